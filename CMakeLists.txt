@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(troupe VERSION 0.1.0 DESCRIPTION "Client-server simulator for minimalist multi-robot systems" LANGUAGES CXX)
+
+option(TROUPE_BUILD_TESTS "Build the GoogleTest unit tests and ctest scenarios" ON)
+option(TROUPE_BUILD_BENCHMARKS "Build the benchmarks behind 'tools/troupe bench'" ON)
+option(TROUPE_BUILD_JAVA "Build the Java jar of the LCM types (for lcm-spy)" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Bit-for-bit repeatable trials need the compiler not to fuse a*b+c differently
+# from one build site to another.
+add_compile_options(-ffp-contract=off)
+
+find_package(box2d 2.4 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+find_program(LCM_GEN lcm-gen REQUIRED)
+
+add_subdirectory(proto_lcm)
+add_subdirectory(server)
+add_subdirectory(client)
+
+if(TROUPE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TROUPE_BUILD_BENCHMARKS)
+  add_subdirectory(tools/bench)
+endif()

@@ -1,0 +1,26 @@
+# The simulation core: Box2D world, device models, metric. No LCM, YAML or CLI.
+add_library(troupe_core STATIC
+  core/world_def.cpp
+  core/metric.cpp
+  core/gripper_model.cpp
+  core/laser_model.cpp
+  core/blobfinder_model.cpp
+  core/simulation.cpp)
+add_library(troupe::core ALIAS troupe_core)
+target_include_directories(troupe_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
+target_link_libraries(troupe_core PUBLIC Eigen3::Eigen PRIVATE box2d::box2d)
+
+# The server's I/O around the core: world files, results files, the LCM adapter and loop.
+add_library(troupe_server_io STATIC
+  io/world_loader.cpp
+  io/results_writer.cpp
+  io/lcm_codec.cpp
+  io/arena_server.cpp)
+add_library(troupe::server_io ALIAS troupe_server_io)
+target_include_directories(troupe_server_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
+target_link_libraries(troupe_server_io PUBLIC troupe::core troupe::proto yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_definitions(troupe_server_io PRIVATE TROUPE_VERSION="${PROJECT_VERSION}")
+
+add_executable(troupe-server main.cpp)
+target_link_libraries(troupe-server PRIVATE troupe::server_io CLI11::CLI11)
+target_compile_definitions(troupe-server PRIVATE TROUPE_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,93 @@
+// Planar geometry for the sensor models: poses, ray casts against segments
+// and discs. Angles are radians, counter-clockwise from +x; lengths metres.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace troupe {
+
+using Vec2 = Eigen::Vector2d;
+
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kNoHit = std::numeric_limits<double>::infinity();
+
+constexpr double deg_to_rad(double deg) { return deg * (kPi / 180.0); }
+constexpr double rad_to_deg(double rad) { return rad * (180.0 / kPi); }
+
+// Wraps an angle to (-pi, pi].
+inline double wrap_angle(double a) {
+    a = std::fmod(a + kPi, 2.0 * kPi);
+    if (a <= 0.0) a += 2.0 * kPi;
+    return a - kPi;
+}
+
+struct Pose2 {
+    double x_m = 0.0;
+    double y_m = 0.0;
+    double yaw_rad = 0.0;
+
+    Vec2 position() const { return {x_m, y_m}; }
+    // A point given in this pose's frame, expressed in the parent frame.
+    Vec2 to_world(const Vec2& local) const {
+        const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+        return {x_m + c * local.x() - s * local.y(), y_m + s * local.x() + c * local.y()};
+    }
+    // A parent-frame point expressed in this pose's frame.
+    Vec2 to_local(const Vec2& world) const {
+        const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+        const double dx = world.x() - x_m, dy = world.y() - y_m;
+        return {c * dx + s * dy, -s * dx + c * dy};
+    }
+};
+
+struct Segment {
+    Vec2 a;
+    Vec2 b;
+};
+
+// Distance along the unit direction dir from origin to segment s, or kNoHit.
+inline double ray_segment(const Vec2& origin, const Vec2& dir, const Segment& s) {
+    const Vec2 e = s.b - s.a;
+    const double denom = dir.x() * e.y() - dir.y() * e.x();
+    if (std::abs(denom) < 1e-12) return kNoHit;  // parallel
+    const Vec2 w = s.a - origin;
+    const double t = (w.x() * e.y() - w.y() * e.x()) / denom;     // along the ray
+    const double u = (w.x() * dir.y() - w.y() * dir.x()) / denom; // along the segment
+    if (t < 0.0 || u < 0.0 || u > 1.0) return kNoHit;
+    return t;
+}
+
+// Distance along the unit direction dir from origin to the first point of the
+// disc (centre, radius), or kNoHit. An origin inside the disc reads 0.
+inline double ray_disc(const Vec2& origin, const Vec2& dir, const Vec2& centre, double radius) {
+    const Vec2 m = origin - centre;
+    const double b = m.dot(dir);
+    const double c = m.squaredNorm() - radius * radius;
+    if (c <= 0.0) return 0.0;
+    if (b > 0.0) return kNoHit;  // pointing away
+    const double disc = b * b - c;
+    if (disc < 0.0) return kNoHit;
+    return -b - std::sqrt(disc);
+}
+
+// True when the segment from p to q passes within radius of centre.
+inline bool segment_touches_disc(const Vec2& p, const Vec2& q, const Vec2& centre, double radius) {
+    const Vec2 d = q - p;
+    const double len2 = d.squaredNorm();
+    double t = len2 > 0.0 ? (centre - p).dot(d) / len2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    return (p + t * d - centre).squaredNorm() < radius * radius;
+}
+
+// True when segments p-q and s cross.
+inline bool segments_cross(const Vec2& p, const Vec2& q, const Segment& s) {
+    const Vec2 d = q - p;
+    const double len = d.norm();
+    if (len <= 0.0) return false;
+    return ray_segment(p, d / len, s) <= len;
+}
+
+}  // namespace troupe

@@ -1,0 +1,86 @@
+#include "laser_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace troupe {
+
+namespace {
+
+// Distance from origin (inside the box [0,w]x[0,h]) along dir to the box's boundary.
+double ray_box_inside(const Vec2& o, const Vec2& dir, double w, double h) {
+    double t = kNoHit;
+    if (dir.x() > 1e-12) t = std::min(t, (w - o.x()) / dir.x());
+    else if (dir.x() < -1e-12) t = std::min(t, -o.x() / dir.x());
+    if (dir.y() > 1e-12) t = std::min(t, (h - o.y()) / dir.y());
+    else if (dir.y() < -1e-12) t = std::min(t, -o.y() / dir.y());
+    return std::max(0.0, t);
+}
+
+}  // namespace
+
+void scan_laser(const LaserDef& laser, const SensorScene& scene, int self, const Pose2& pose,
+                Stream* noise, LaserScan& out) {
+    const int n = std::max(1, laser.samples);
+    const double fov = deg_to_rad(laser.fov_deg);
+    out.min_angle_rad = n > 1 ? -fov / 2 : 0.0;
+    out.resolution_rad = n > 1 ? fov / (n - 1) : 0.0;
+    out.max_range_m = laser.max_range_m;
+    out.ranges_m.resize(static_cast<std::size_t>(n));
+
+    const Vec2 origin = pose.to_world({laser.offset_m, 0.0});
+    const double first = pose.yaw_rad + out.min_angle_rad;
+
+    // Beam directions by rotating the first one: one sin/cos pair per scan.
+    thread_local std::vector<Vec2> dirs;
+    thread_local std::vector<double> ranges;
+    dirs.resize(static_cast<std::size_t>(n));
+    ranges.resize(static_cast<std::size_t>(n));
+    const double cr = std::cos(out.resolution_rad), sr = std::sin(out.resolution_rad);
+    Vec2 d{std::cos(first), std::sin(first)};
+    for (int j = 0; j < n; ++j) {
+        dirs[static_cast<std::size_t>(j)] = d;
+        d = Vec2{cr * d.x() - sr * d.y(), sr * d.x() + cr * d.y()};
+    }
+
+    for (int j = 0; j < n; ++j) {
+        const auto k = static_cast<std::size_t>(j);
+        double r = ray_box_inside(origin, dirs[k], scene.arena_width_m, scene.arena_height_m);
+        for (const Segment& wall : scene.interior_walls) r = std::min(r, ray_segment(origin, dirs[k], wall));
+        ranges[k] = r;
+    }
+
+    const double radius = scene.robot_radius_m;
+    const double reach = laser.max_range_m + radius;
+    scene.robot_grid.for_each_near(origin, reach, [&](int other) {
+        if (other == self) return;
+        const Vec2 centre = scene.robot_positions[static_cast<std::size_t>(other)];
+        const Vec2 rel = centre - origin;
+        const double dist = rel.norm();
+        if (dist > reach) return;
+        int lo = 0, hi = n - 1;
+        if (dist > radius && n > 1) {
+            const double half = std::asin(radius / dist);
+            // Bearing measured from the first beam, wrapped about the heading so
+            // the seam lies behind the robot, outside any field of view < 360 deg.
+            const double mid = wrap_angle(std::atan2(rel.y(), rel.x()) - pose.yaw_rad) - out.min_angle_rad;
+            const double a0 = mid - half, a1 = mid + half;
+            if (a1 < 0.0 || a0 > fov) return;
+            lo = std::max(0, static_cast<int>(std::floor(a0 / out.resolution_rad)));
+            hi = std::min(n - 1, static_cast<int>(std::ceil(a1 / out.resolution_rad)));
+        }
+        for (int j = lo; j <= hi; ++j) {
+            const auto k = static_cast<std::size_t>(j);
+            ranges[k] = std::min(ranges[k], ray_disc(origin, dirs[k], centre, radius));
+        }
+    });
+
+    for (int j = 0; j < n; ++j) {
+        const auto k = static_cast<std::size_t>(j);
+        double r = std::min(ranges[k], laser.max_range_m);
+        if (noise != nullptr && laser.noise_sd_m > 0.0) r = std::clamp(r + noise->normal(laser.noise_sd_m), 0.0, laser.max_range_m);
+        out.ranges_m[k] = static_cast<float>(r);
+    }
+}
+
+}  // namespace troupe

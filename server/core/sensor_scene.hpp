@@ -1,0 +1,36 @@
+// The read-only view of the world that the sensor models see at a step
+// boundary: wall segments, robot and puck discs, and grids to find them.
+// The Simulation fills it after physics; the models never touch Box2D.
+#pragma once
+
+#include "colour.hpp"
+#include "geometry.hpp"
+#include "spatial_grid.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace troupe {
+
+struct SensorScene {
+    double arena_width_m = 0.0;
+    double arena_height_m = 0.0;
+    std::vector<Segment> interior_walls;  // the arena's own four walls are handled analytically
+
+    double robot_radius_m = 0.0;
+    std::vector<Vec2> robot_positions;
+    std::vector<std::uint8_t> robot_present;  // every robot is present; kept for the grid
+    SpatialGrid robot_grid;
+
+    double puck_radius_m = 0.0;
+    std::vector<Vec2> puck_positions;
+    std::vector<Colour> puck_colours;
+    std::vector<std::uint8_t> puck_visible;   // in the arena and not held by a gripper
+    SpatialGrid puck_grid;
+
+    SensorScene(double width_m, double height_m, double robot_cell_m, double puck_cell_m)
+        : arena_width_m(width_m), arena_height_m(height_m),
+          robot_grid(width_m, height_m, robot_cell_m), puck_grid(width_m, height_m, puck_cell_m) {}
+};
+
+}  // namespace troupe

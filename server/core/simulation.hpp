@@ -1,0 +1,87 @@
+// The arena: robots, pucks and walls in a Box2D world, advanced one step at a
+// time, with every robot's device readings computed at each step boundary.
+//
+// This is the simulation core. It knows nothing of LCM, YAML, files or the
+// command line; the server, the tests and the benchmarks all drive it through
+// this class. One step, in this order and nowhere else:
+//   1. actuate  - each robot (index order) takes its command: motor velocities
+//                 (clamped) and its gripper action; paddles that finish closing
+//                 grip the puck in the break-beam zone, paddles that begin to
+//                 open release theirs (inside home: removed and deposited);
+//   2. physics  - Box2D advances time_step_s (in physics_substeps parts);
+//                 carried pucks are placed in their grippers;
+//   3. metric   - the step's deposits update the sequential utility;
+//   4. clock    - the step index advances; the trial may end;
+//   5. sense    - every robot's readings are computed for the new step.
+// Readings for step 0 exist right after construction.
+#pragma once
+
+#include "metric.hpp"
+#include "readings.hpp"
+#include "world_def.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+namespace troupe {
+
+enum class PuckStatus : std::uint8_t { InArena = 0, Carried = 1, Home = 2 };
+enum class EndReason : std::uint8_t { Running = 0, AllPucksHome, TimeLimit };
+
+std::string_view name_of(EndReason reason);
+
+struct Deposit {
+    std::int64_t step = 0;  // the step during which the puck was released in home
+    Colour colour = Colour::Red;
+    int robot = 0;          // index into WorldDef::robots
+    int puck = 0;           // index into WorldDef::pucks
+    double util_gain = 0.0; // what the deposit added to Util
+};
+
+class Simulation {
+public:
+    Simulation(const WorldDef& world, std::uint64_t seed);
+    ~Simulation();
+    Simulation(const Simulation&) = delete;
+    Simulation& operator=(const Simulation&) = delete;
+
+    const WorldDef& world() const;
+    int robot_count() const;
+    int puck_count() const;
+    int robot_index(std::string_view name) const;  // -1 when there is no such robot
+
+    // The command holds until the next call (the gripper action acts once).
+    // NaN becomes 0 and values beyond the limits are clamped; returns true if so.
+    bool set_command(int robot, const RobotCommand& command);
+
+    void step();
+
+    std::int64_t step_index() const;
+    double sim_time_s() const;
+    bool finished() const { return end_reason() != EndReason::Running; }
+    EndReason end_reason() const;
+    const SequentialUtility& metric() const;
+    const std::vector<Deposit>& deposits() const;  // in step order, then robot order
+
+    const RobotReadings& readings(int robot) const;
+    Pose2 robot_pose(int robot) const;
+    Pose2 puck_pose(int puck) const;
+    PuckStatus puck_status(int puck) const;
+    Colour puck_colour(int puck) const;
+
+    // Fault injection: moves a body, dropping a carried puck from its gripper.
+    // Returns false for a pose outside the arena or a puck already home.
+    bool set_robot_pose(int robot, const Pose2& pose);
+    bool set_puck_pose(int puck, const Pose2& pose);
+
+    // FNV-1a over every robot's and puck's pose bits and every puck's status.
+    std::uint64_t state_hash() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace troupe

@@ -1,0 +1,397 @@
+#include "arena_server.hpp"
+
+#include "lcm_codec.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+#include <troupe_lcm/attach_reply_t.hpp>
+#include <troupe_lcm/attach_request_t.hpp>
+#include <troupe_lcm/detach_t.hpp>
+#include <troupe_lcm/supervisor_cmd_t.hpp>
+#include <troupe_lcm/trial_status_t.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace troupe {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::int64_t read_trial_nonce() {
+    std::int64_t id = 0;
+    std::ifstream urandom("/dev/urandom", std::ios::binary);
+    urandom.read(reinterpret_cast<char*>(&id), sizeof id);
+    id &= 0x7fffffffffffffffLL;
+    return id == 0 ? 1 : id;
+}
+
+int ms_until(Clock::time_point t) {
+    const auto us = std::chrono::duration_cast<std::chrono::microseconds>(t - Clock::now()).count();
+    return us <= 0 ? 0 : static_cast<int>((us + 999) / 1000);
+}
+
+// Decodes an LCM message, treating any failure (including a throw) as garbled.
+template <class Msg>
+bool decode(const lcm::ReceiveBuffer* rbuf, Msg& msg) {
+    try {
+        return msg.decode(rbuf->data, 0, rbuf->data_size) >= 0;
+    } catch (...) {
+        return false;
+    }
+}
+
+}  // namespace
+
+struct ArenaServer::Impl {
+    struct Link {
+        bool attached = false;
+        bool answered = false;
+        std::int64_t client_nonce = 0;
+        Clock::time_point last_command{};
+    };
+
+    Simulation sim;
+    ServerOptions opt;
+    lcm::LCM lcm;
+    std::int64_t trial_id = read_trial_nonce();
+    std::vector<Link> links;
+    std::vector<std::string> data_channels;
+    std::map<std::string, std::int64_t> counters{{"garbled", 0}, {"foreign_trial", 0}, {"unknown_robot", 0},
+                                                 {"stale_step", 0}, {"not_attached", 0}, {"clamped", 0},
+                                                 {"attaches", 0}, {"detaches_deadline", 0}, {"detaches_watchdog", 0},
+                                                 {"detaches_requested", 0}};
+    std::map<std::string, std::int64_t> robot_detaches;
+    bool paused = false;
+    std::int64_t step_budget = 0;  // steps to take while paused
+    bool ended_by_supervisor = false;
+    troupe_lcm::robot_data_t data_msg;
+    Clock::time_point started = Clock::now();
+
+    Impl(const WorldDef& world, ServerOptions o) : sim(world, o.seed), opt(std::move(o)), lcm(opt.lcm_url) {
+        links.resize(static_cast<std::size_t>(sim.robot_count()));
+        for (const RobotDef& r : world.robots) data_channels.push_back(opt.channel_prefix + "/" + r.name + "/DATA");
+    }
+
+    std::string channel(const char* name) const { return opt.channel_prefix + "/" + name; }
+    int attached_count() const {
+        return static_cast<int>(std::count_if(links.begin(), links.end(), [](const Link& l) { return l.attached; }));
+    }
+    void log(const std::string& text) const {
+        if (!opt.quiet) std::fprintf(stderr, "troupe-server: %s\n", text.c_str());
+    }
+
+    void subscribe() {
+        lcm.subscribe(channel("ATTACH"), &Impl::on_attach, this);
+        lcm.subscribe(opt.channel_prefix + "/[^/]+/CMD", &Impl::on_command, this);
+        lcm.subscribe(channel("DETACH"), &Impl::on_detach, this);
+        lcm.subscribe(channel("SUPERVISOR"), &Impl::on_supervisor, this);
+    }
+
+    // ---- incoming ----------------------------------------------------------
+
+    void on_attach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+        troupe_lcm::attach_request_t req;
+        if (!decode(rbuf, req)) { ++counters["garbled"]; return; }
+        troupe_lcm::attach_reply_t reply;
+        reply.robot = req.robot;
+        reply.client_nonce = req.client_nonce;
+        reply.trial_id = trial_id;
+        reply.step = sim.step_index();
+        reply.mode = opt.mode == ClockMode::LockStep ? troupe_lcm::attach_reply_t::MODE_LOCKSTEP
+                                                     : troupe_lcm::attach_reply_t::MODE_REALTIME;
+        reply.time_step_s = sim.world().time_step_s;
+        const int i = sim.robot_index(req.robot);
+        if (i < 0) {
+            ++counters["unknown_robot"];
+            reply.accepted = false;
+            reply.reason = "no robot named '" + req.robot + "' in world " + sim.world().name;
+        } else if (sim.finished()) {
+            reply.accepted = false;
+            reply.reason = "the trial is over";
+        } else {
+            Link& link = links[static_cast<std::size_t>(i)];
+            if (!link.attached || link.client_nonce != req.client_nonce) {
+                ++counters["attaches"];
+                log("robot " + req.robot + (link.attached ? " re-attached" : " attached") + " at step " +
+                    std::to_string(sim.step_index()));
+            }
+            link.attached = true;
+            link.client_nonce = req.client_nonce;
+            link.last_command = Clock::now();
+            reply.accepted = true;
+        }
+        lcm.publish(channel("ATTACH_REPLY"), &reply);
+    }
+
+    void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+        troupe_lcm::robot_cmd_t cmd;
+        if (!decode(rbuf, cmd)) { ++counters["garbled"]; return; }
+        if (cmd.header.trial_id != trial_id) { ++counters["foreign_trial"]; return; }
+        const int i = sim.robot_index(cmd.header.robot);
+        if (i < 0 || chan != opt.channel_prefix + "/" + cmd.header.robot + "/CMD") { ++counters["unknown_robot"]; return; }
+        Link& link = links[static_cast<std::size_t>(i)];
+        if (!link.attached) { ++counters["not_attached"]; return; }
+        if (opt.mode == ClockMode::LockStep && (cmd.header.step != sim.step_index() || link.answered)) {
+            ++counters["stale_step"];
+            return;
+        }
+        if (sim.set_command(i, decode_command(cmd))) ++counters["clamped"];
+        link.answered = true;
+        link.last_command = Clock::now();
+    }
+
+    void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+        troupe_lcm::detach_t msg;
+        if (!decode(rbuf, msg)) { ++counters["garbled"]; return; }
+        if (msg.from_server) return;  // our own
+        if (msg.header.trial_id != trial_id) { ++counters["foreign_trial"]; return; }
+        const int i = sim.robot_index(msg.header.robot);
+        if (i < 0) { ++counters["unknown_robot"]; return; }
+        if (!links[static_cast<std::size_t>(i)].attached) return;
+        ++counters["detaches_requested"];
+        detach(i, "robot asked: " + msg.reason, false);
+    }
+
+    void on_supervisor(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+        troupe_lcm::supervisor_cmd_t cmd;
+        if (!decode(rbuf, cmd)) { ++counters["garbled"]; return; }
+        if (cmd.trial_id != trial_id) { ++counters["foreign_trial"]; return; }
+        using S = troupe_lcm::supervisor_cmd_t;
+        switch (cmd.action) {
+            case S::PAUSE: paused = true; step_budget = 0; break;
+            case S::RESUME: paused = false; break;
+            case S::STEP: step_budget += std::max(0, cmd.steps); break;
+            case S::END_TRIAL: ended_by_supervisor = true; break;
+            case S::SET_POSE: set_pose(cmd); break;
+            default: ++counters["garbled"]; return;
+        }
+        publish_status();
+    }
+
+    void set_pose(const troupe_lcm::supervisor_cmd_t& cmd) {
+        const Pose2 pose{cmd.x_m, cmd.y_m, cmd.yaw_rad};
+        bool ok = false;
+        if (cmd.object.rfind("puck:", 0) == 0) {
+            try {
+                ok = sim.set_puck_pose(std::stoi(cmd.object.substr(5)), pose);
+            } catch (...) {
+                ok = false;
+            }
+        } else {
+            ok = sim.set_robot_pose(sim.robot_index(cmd.object), pose);
+        }
+        if (!ok) {
+            ++counters["clamped"];
+            log("supervisor SET_POSE refused for '" + cmd.object + "' (no such object, home, or outside the arena)");
+        }
+    }
+
+    // ---- outgoing ----------------------------------------------------------
+
+    void detach(int i, const std::string& reason, bool tell_robot) {
+        Link& link = links[static_cast<std::size_t>(i)];
+        link.attached = false;
+        link.answered = false;
+        sim.set_command(i, RobotCommand{});
+        const std::string& name = sim.world().robots[static_cast<std::size_t>(i)].name;
+        ++robot_detaches[name];
+        log("robot " + name + " detached at step " + std::to_string(sim.step_index()) + ": " + reason);
+        if (!tell_robot) return;
+        troupe_lcm::detach_t msg;
+        msg.header = {trial_id, sim.step_index(), name};
+        msg.from_server = true;
+        msg.reason = reason;
+        lcm.publish(channel("DETACH"), &msg);
+    }
+
+    void publish_data(int i) {
+        data_msg.header.trial_id = trial_id;
+        data_msg.header.step = sim.step_index();
+        data_msg.header.robot = sim.world().robots[static_cast<std::size_t>(i)].name;
+        data_msg.sim_time_s = sim.sim_time_s();
+        encode_readings(sim.readings(i), data_msg);
+        lcm.publish(data_channels[static_cast<std::size_t>(i)], &data_msg);
+    }
+
+    std::int64_t rejected() const {
+        return counters.at("garbled") + counters.at("foreign_trial") + counters.at("unknown_robot") +
+               counters.at("stale_step") + counters.at("not_attached");
+    }
+
+    void publish_status(std::int8_t state_override = -1, const std::string& end_reason = "") {
+        using T = troupe_lcm::trial_status_t;
+        T s;
+        s.header = {trial_id, sim.step_index(), ""};
+        s.state = state_override >= 0 ? state_override : paused ? T::PAUSED : T::RUNNING;
+        s.sim_time_s = sim.sim_time_s();
+        s.util = sim.metric().util();
+        s.util_final = sim.metric().util_final();
+        for (Colour c : kColours) {
+            s.home[index_of(c)] = sim.metric().home(c);
+            s.total[index_of(c)] = sim.metric().total(c);
+        }
+        s.robots_attached = attached_count();
+        s.robots_total = sim.robot_count();
+        s.end_reason = end_reason;
+        s.rejected_messages = rejected();
+        s.clamped_commands = counters.at("clamped");
+        lcm.publish(channel("STATUS"), &s);
+    }
+
+    void publish_snapshot() {
+        troupe_lcm::world_snapshot_t snap;
+        snap.header = {trial_id, sim.step_index(), ""};
+        std::vector<std::uint8_t> attached;
+        for (const Link& l : links) attached.push_back(l.attached ? 1 : 0);
+        encode_snapshot(sim, attached, snap);
+        lcm.publish(channel("WORLD"), &snap);
+    }
+
+    void after_step() {
+        const std::int64_t k = sim.step_index();
+        if (opt.status_every > 0 && k % opt.status_every == 0) publish_status();
+        if (opt.snapshot_every > 0 && k % opt.snapshot_every == 0) publish_snapshot();
+    }
+
+    // ---- loops -------------------------------------------------------------
+
+    void drain() {
+        while (lcm.handleTimeout(0) > 0) {}
+    }
+
+    // Returns false when stopped while paused.
+    bool wait_while_paused(const std::atomic<bool>& stop) {
+        auto next_status = Clock::now();
+        while (paused && step_budget == 0 && !stop && !ended_by_supervisor) {
+            if (Clock::now() >= next_status) {
+                publish_status();
+                next_status = Clock::now() + std::chrono::milliseconds(500);
+            }
+            lcm.handleTimeout(50);
+        }
+        return !stop && !ended_by_supervisor;
+    }
+
+    void wait_for_robots(const std::atomic<bool>& stop) {
+        const auto give_up = Clock::now() + std::chrono::milliseconds(opt.start_wait_ms);
+        auto next_status = Clock::now();
+        while (!stop && attached_count() < sim.robot_count() && Clock::now() < give_up) {
+            if (Clock::now() >= next_status) {
+                publish_status(troupe_lcm::trial_status_t::WAITING);
+                next_status = Clock::now() + std::chrono::milliseconds(200);
+            }
+            lcm.handleTimeout(std::max(1, std::min(50, ms_until(give_up))));
+        }
+        if (attached_count() < sim.robot_count())
+            log("starting with " + std::to_string(attached_count()) + " of " + std::to_string(sim.robot_count()) +
+                " robots attached; the rest may attach late");
+    }
+
+    void run_lockstep(const std::atomic<bool>& stop) {
+        wait_for_robots(stop);
+        while (!stop && !sim.finished() && !ended_by_supervisor) {
+            if (!wait_while_paused(stop)) break;
+            drain();  // late attaches, supervisor commands
+            for (std::size_t i = 0; i < links.size(); ++i)
+                if (links[i].attached) {
+                    links[i].answered = false;
+                    publish_data(static_cast<int>(i));
+                }
+            const auto deadline = Clock::now() + std::chrono::milliseconds(opt.deadline_ms);
+            while (!stop) {
+                const bool all = std::all_of(links.begin(), links.end(), [](const Link& l) { return !l.attached || l.answered; });
+                if (all) break;
+                const int wait = ms_until(deadline);
+                if (wait <= 0) break;
+                lcm.handleTimeout(wait);
+            }
+            if (stop) break;
+            for (std::size_t i = 0; i < links.size(); ++i)
+                if (links[i].attached && !links[i].answered) {
+                    ++counters["detaches_deadline"];
+                    detach(static_cast<int>(i), "no command for step " + std::to_string(sim.step_index()) + " within " +
+                                                    std::to_string(opt.deadline_ms) + " ms", true);
+                }
+            sim.step();
+            if (step_budget > 0) --step_budget;
+            after_step();
+        }
+    }
+
+    void run_realtime(const std::atomic<bool>& stop) {
+        const auto period = std::chrono::duration_cast<Clock::duration>(
+            std::chrono::duration<double>(sim.world().time_step_s / std::max(1e-6, opt.speedup)));
+        auto next = Clock::now();
+        while (!stop && !sim.finished() && !ended_by_supervisor) {
+            if (!wait_while_paused(stop)) break;
+            for (std::size_t i = 0; i < links.size(); ++i)
+                if (links[i].attached) publish_data(static_cast<int>(i));
+            next += period;
+            if (paused) next = Clock::now() + period;  // single steps do not race to catch up
+            while (!stop && Clock::now() < next) lcm.handleTimeout(std::max(1, ms_until(next)));
+            const auto now = Clock::now();
+            for (std::size_t i = 0; i < links.size(); ++i)
+                if (links[i].attached && now - links[i].last_command > std::chrono::milliseconds(opt.watchdog_ms)) {
+                    // Stale command: stop the motors but keep the robot attached.
+                    sim.set_command(static_cast<int>(i), RobotCommand{});
+                    if (links[i].last_command != Clock::time_point{}) ++counters["detaches_watchdog"];
+                    links[i].last_command = Clock::time_point{};
+                }
+            if (stop) break;
+            sim.step();
+            if (step_budget > 0) --step_budget;
+            after_step();
+        }
+    }
+};
+
+ArenaServer::ArenaServer(const WorldDef& world, ServerOptions options)
+    : impl_(std::make_unique<Impl>(world, std::move(options))) {}
+ArenaServer::~ArenaServer() = default;
+
+const Simulation& ArenaServer::simulation() const { return impl_->sim; }
+
+int ArenaServer::run(const std::atomic<bool>& stop) {
+    Impl& s = *impl_;
+    if (!s.lcm.good()) {
+        std::fprintf(stderr, "troupe-server: cannot open LCM at '%s' (is there a multicast route?)\n", s.opt.lcm_url.c_str());
+        return 1;
+    }
+    s.subscribe();
+    s.started = Clock::now();
+    s.log("trial " + std::to_string(s.trial_id) + " of world " + s.sim.world().name + ", seed " + std::to_string(s.opt.seed) +
+          ", " + (s.opt.mode == ClockMode::LockStep ? "lock-step" : "real time"));
+    if (s.opt.mode == ClockMode::LockStep) s.run_lockstep(stop);
+    else s.run_realtime(stop);
+
+    TrialInfo info;
+    info.seed = s.opt.seed;
+    info.world_file = s.opt.world_file;
+    info.world_hash = s.opt.world_file.empty() ? "" : fnv1a64_hex_of_file(s.opt.world_file);
+    info.mode = s.opt.mode == ClockMode::LockStep ? "lockstep" : "realtime";
+    info.complete = s.sim.finished() || s.ended_by_supervisor;
+    info.end_reason = s.sim.finished() ? std::string(name_of(s.sim.end_reason())) : s.ended_by_supervisor ? "supervisor" : "signal";
+    info.wall_time_s = std::chrono::duration<double>(Clock::now() - s.started).count();
+    info.counters = s.counters;
+    info.robot_detaches = s.robot_detaches;
+
+    for (int k = 0; k < 3; ++k) s.publish_status(troupe_lcm::trial_status_t::FINISHED, info.end_reason);
+    s.log("trial ended (" + info.end_reason + ") at step " + std::to_string(s.sim.step_index()) + ", Util_Final " +
+          std::to_string(s.sim.metric().util_final()));
+    if (!s.opt.results_path.empty()) {
+        try {
+            write_file_atomically(s.opt.results_path, results_json(s.sim, info));
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "troupe-server: %s\n", e.what());
+            return 1;
+        }
+    }
+    return info.complete ? 0 : 3;
+}
+
+}  // namespace troupe

@@ -1,0 +1,56 @@
+// The server loop: a Simulation served over LCM to robot processes.
+//
+// Lock-step: at step k the server publishes every attached robot's readings
+// stamped k, waits until each has answered with its command for k (or its
+// deadline passes: it is detached and its motors stop), then steps. Real
+// time: steps at wall-clock pace times speedup with each robot's latest
+// command; a command older than the watchdog stops that robot. Every message
+// carries the trial id; what fails to decode, names another trial or robot,
+// or answers an old step is ignored and counted. docs/PROTOCOL.md is the contract.
+#pragma once
+
+#include "results_writer.hpp"
+#include "simulation.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace troupe {
+
+enum class ClockMode { LockStep, RealTime };
+
+struct ServerOptions {
+    std::string lcm_url;             // "" = LCM's default
+    std::string channel_prefix = "TROUPE";
+    ClockMode mode = ClockMode::LockStep;
+    double speedup = 1.0;            // real-time mode: simulated seconds per wall second
+    std::uint64_t seed = 1;
+    std::string results_path;        // "" = no results file
+    std::string world_file;          // for the results file
+    int deadline_ms = 1000;          // lock-step: time a robot has to answer one step
+    int start_wait_ms = 10000;       // lock-step: how long to wait for every robot before starting anyway
+    int watchdog_ms = 500;           // real-time: a command older than this stops the robot
+    int status_every = 10;           // publish STATUS every N steps
+    int snapshot_every = 10;         // publish WORLD every N steps (0 = never)
+    bool quiet = false;
+};
+
+class ArenaServer {
+public:
+    ArenaServer(const WorldDef& world, ServerOptions options);
+    ~ArenaServer();
+
+    // Runs the trial to its end (or until stop is set); writes the results file.
+    // Returns 0 when the trial ended, 3 when stopped early, 1 when LCM failed.
+    int run(const std::atomic<bool>& stop);
+
+    const Simulation& simulation() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace troupe

@@ -1,0 +1,323 @@
+#include "world_loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+
+namespace troupe {
+
+namespace {
+
+// Reads one file, remembering its name so every error can say where it is.
+class Reader {
+public:
+    explicit Reader(std::string file) : file_(std::move(file)) {}
+
+    [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& problem) const {
+        std::ostringstream msg;
+        msg << file_;
+        if (node.IsDefined() && node.Mark().line >= 0) msg << ':' << node.Mark().line + 1 << ':' << node.Mark().column + 1;
+        msg << ": " << key << ": " << problem;
+        throw WorldFileError(msg.str());
+    }
+
+    void only_keys(const YAML::Node& map, const std::string& path, std::initializer_list<const char*> allowed) const {
+        if (!map.IsMap()) fail(map, path, "must be a mapping");
+        for (const auto& kv : map) {
+            const std::string key = kv.first.as<std::string>();
+            bool known = false;
+            std::string list;
+            for (const char* a : allowed) {
+                known = known || key == a;
+                list += list.empty() ? a : std::string(", ") + a;
+            }
+            if (!known) fail(kv.first, join(path, key), "unknown key (expected one of: " + list + ")");
+        }
+    }
+
+    template <class T>
+    T get(const YAML::Node& map, const std::string& path, const char* key, T fallback) const {
+        const YAML::Node v = map[key];
+        if (!v.IsDefined() || v.IsNull()) return fallback;
+        return as<T>(v, join(path, key));
+    }
+
+    template <class T>
+    T as(const YAML::Node& v, const std::string& path) const {
+        if (!v.IsScalar()) fail(v, path, std::string("must be ") + type_name<T>());
+        try {
+            T out = v.as<T>();
+            if constexpr (std::is_floating_point_v<T>)
+                if (!std::isfinite(out)) fail(v, path, "must be a finite number");
+            return out;
+        } catch (const YAML::Exception&) {
+            fail(v, path, std::string("must be ") + type_name<T>() + " (got '" + v.Scalar() + "')");
+        }
+    }
+
+    double positive(const YAML::Node& map, const std::string& path, const char* key, double fallback) const {
+        const double v = get<double>(map, path, key, fallback);
+        if (!(v > 0.0)) fail(map[key], join(path, key), "must be > 0 (got " + num(v) + ")");
+        return v;
+    }
+
+    double non_negative(const YAML::Node& map, const std::string& path, const char* key, double fallback) const {
+        const double v = get<double>(map, path, key, fallback);
+        if (v < 0.0) fail(map[key], join(path, key), "must be >= 0 (got " + num(v) + ")");
+        return v;
+    }
+
+    int positive_int(const YAML::Node& map, const std::string& path, const char* key, int fallback) const {
+        const int v = get<int>(map, path, key, fallback);
+        if (v <= 0) fail(map[key], join(path, key), "must be > 0 (got " + std::to_string(v) + ")");
+        return v;
+    }
+
+    Vec2 point(const YAML::Node& v, const std::string& path) const {
+        if (!v.IsSequence() || v.size() != 2) fail(v, path, "must be a pair [x_m, y_m]");
+        return {as<double>(v[0], path + "[0]"), as<double>(v[1], path + "[1]")};
+    }
+
+    static std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+    static std::string num(double v) {
+        std::ostringstream s;
+        s << v;
+        return s.str();
+    }
+
+private:
+    template <class T>
+    static const char* type_name() {
+        if constexpr (std::is_same_v<T, bool>) return "true or false";
+        else if constexpr (std::is_integral_v<T>) return "an integer";
+        else if constexpr (std::is_floating_point_v<T>) return "a number";
+        else return "a string";
+    }
+    std::string file_;
+};
+
+RectDef read_rect(const Reader& r, const YAML::Node& n, const std::string& path) {
+    r.only_keys(n, path, {"x_min_m", "x_max_m", "y_min_m", "y_max_m", "columns", "rows"});
+    RectDef rect;
+    auto need = [&](const char* key) {
+        if (!n[key].IsDefined()) r.fail(n, Reader::join(path, key), "missing");
+        return r.as<double>(n[key], Reader::join(path, key));
+    };
+    rect.x_min_m = need("x_min_m");
+    rect.x_max_m = need("x_max_m");
+    rect.y_min_m = need("y_min_m");
+    rect.y_max_m = need("y_max_m");
+    if (!(rect.x_max_m > rect.x_min_m)) r.fail(n, path, "x_max_m must be greater than x_min_m");
+    if (!(rect.y_max_m > rect.y_min_m)) r.fail(n, path, "y_max_m must be greater than y_min_m");
+    return rect;
+}
+
+void require_inside(const Reader& r, const YAML::Node& n, const std::string& path, const ArenaDef& arena, double x,
+                    double y, double margin) {
+    if (x - margin < 0.0 || x + margin > arena.width_m || y - margin < 0.0 || y + margin > arena.height_m)
+        r.fail(n, path, "(" + Reader::num(x) + ", " + Reader::num(y) + ") with radius " + Reader::num(margin) +
+                            " m lies outside the " + Reader::num(arena.width_m) + " x " + Reader::num(arena.height_m) + " m arena");
+}
+
+void read_pucks(const Reader& r, const YAML::Node& n, WorldDef& w, std::vector<YAML::Node>& marks) {
+    const std::string path = "pucks";
+    r.only_keys(n, path, {"radius_m", "height_m", "mass_kg", "floor_damping_per_s", "grid", "counts", "shuffle_seed", "list"});
+    PuckModelDef& m = w.puck_model;
+    m.radius_m = r.positive(n, path, "radius_m", m.radius_m);
+    m.height_m = r.positive(n, path, "height_m", m.height_m);
+    m.mass_kg = r.positive(n, path, "mass_kg", m.mass_kg);
+    m.floor_damping_per_s = r.non_negative(n, path, "floor_damping_per_s", m.floor_damping_per_s);
+
+    if (n["list"].IsDefined() && n["grid"].IsDefined()) r.fail(n, path, "give either grid (with counts) or list, not both");
+    if (const YAML::Node grid = n["grid"]; grid.IsDefined()) {
+        const RectDef region = read_rect(r, grid, "pucks.grid");
+        const int columns = r.positive_int(grid, "pucks.grid", "columns", 6);
+        const int rows = r.positive_int(grid, "pucks.grid", "rows", 4);
+        const YAML::Node counts = n["counts"];
+        if (!counts.IsDefined()) r.fail(n, path, "a grid needs counts: {red: N, green: N, blue: N}");
+        r.only_keys(counts, "pucks.counts", {"red", "green", "blue"});
+        std::array<int, kColourCount> c{};
+        for (Colour colour : kColours) {
+            const std::string key(name_of(colour));
+            c[index_of(colour)] = r.get<int>(counts, "pucks.counts", key.c_str(), 0);
+            if (c[index_of(colour)] < 0)
+                r.fail(counts[key], "pucks.counts." + key, "must be >= 0 (got " + std::to_string(c[index_of(colour)]) + ")");
+        }
+        if (c[0] + c[1] + c[2] > columns * rows)
+            r.fail(grid, "pucks.grid", std::to_string(c[0] + c[1] + c[2]) + " pucks do not fit " + std::to_string(columns) +
+                                           " x " + std::to_string(rows) + " cells");
+        const auto seed = r.get<std::uint64_t>(n, path, "shuffle_seed", 1);
+        w.pucks = lay_out_puck_grid(region, columns, rows, c, seed);
+        marks.assign(w.pucks.size(), grid);
+    } else if (const YAML::Node list = n["list"]; list.IsDefined()) {
+        if (n["counts"].IsDefined()) r.fail(n["counts"], "pucks.counts", "counts go with grid; a list gives each puck's colour");
+        if (!list.IsSequence()) r.fail(list, "pucks.list", "must be a list of {x_m, y_m, colour}");
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            const std::string p = "pucks.list[" + std::to_string(i) + "]";
+            r.only_keys(list[i], p, {"x_m", "y_m", "colour"});
+            PuckDef puck;
+            puck.x_m = r.get<double>(list[i], p, "x_m", kNoHit);
+            puck.y_m = r.get<double>(list[i], p, "y_m", kNoHit);
+            if (!std::isfinite(puck.x_m) || !std::isfinite(puck.y_m)) r.fail(list[i], p, "needs x_m and y_m");
+            const std::string colour = r.get<std::string>(list[i], p, "colour", "");
+            const auto c = colour_from_name(colour);
+            if (!c) r.fail(list[i]["colour"], p + ".colour", "must be red, green or blue (got '" + colour + "')");
+            puck.colour = *c;
+            w.pucks.push_back(puck);
+            marks.push_back(list[i]);
+        }
+    }
+}
+
+void read_robots(const Reader& r, const YAML::Node& root, WorldDef& w, std::vector<YAML::Node>& marks) {
+    if (const YAML::Node m = root["robot"]; m.IsDefined()) {
+        r.only_keys(m, "robot", {"radius_m", "mass_kg", "max_speed_mps", "max_turn_rate_dps", "stall_ratio"});
+        RobotModelDef& d = w.robot_model;
+        d.radius_m = r.positive(m, "robot", "radius_m", d.radius_m);
+        d.mass_kg = r.positive(m, "robot", "mass_kg", d.mass_kg);
+        d.max_speed_mps = r.positive(m, "robot", "max_speed_mps", d.max_speed_mps);
+        d.max_turn_rate_dps = r.positive(m, "robot", "max_turn_rate_dps", d.max_turn_rate_dps);
+        d.stall_ratio = r.non_negative(m, "robot", "stall_ratio", d.stall_ratio);
+    }
+    const YAML::Node list = root["robots"];
+    if (!list.IsDefined()) return;
+    if (!list.IsSequence()) r.fail(list, "robots", "must be a list of {name, x_m, y_m, heading_deg}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string p = "robots[" + std::to_string(i) + "]";
+        r.only_keys(list[i], p, {"name", "x_m", "y_m", "heading_deg"});
+        RobotDef robot;
+        robot.name = r.get<std::string>(list[i], p, "name", "");
+        if (robot.name.empty()) r.fail(list[i], p + ".name", "missing");
+        for (char ch : robot.name)
+            if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+                r.fail(list[i]["name"], p + ".name", "may hold only letters, digits, '_' and '-' (it is part of LCM channel names)");
+        for (std::size_t j = 0; j < w.robots.size(); ++j)
+            if (w.robots[j].name == robot.name) r.fail(list[i]["name"], p + ".name", "'" + robot.name + "' is used twice");
+        if (!list[i]["x_m"].IsDefined() || !list[i]["y_m"].IsDefined()) r.fail(list[i], p, "needs x_m and y_m");
+        robot.start.x_m = r.get<double>(list[i], p, "x_m", 0.0);
+        robot.start.y_m = r.get<double>(list[i], p, "y_m", 0.0);
+        robot.start.yaw_rad = wrap_angle(deg_to_rad(r.get<double>(list[i], p, "heading_deg", 0.0)));
+        w.robots.push_back(robot);
+        marks.push_back(list[i]);
+    }
+}
+
+void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML::Node>& puck_marks,
+                     const std::vector<YAML::Node>& robot_marks) {
+    struct Body { Vec2 at; double radius; std::string what; YAML::Node mark; };
+    std::vector<Body> bodies;
+    for (std::size_t i = 0; i < w.robots.size(); ++i)
+        bodies.push_back({w.robots[i].start.position(), w.robot_model.radius_m, "robots[" + std::to_string(i) + "] (" + w.robots[i].name + ")", robot_marks[i]});
+    for (std::size_t i = 0; i < w.pucks.size(); ++i)
+        bodies.push_back({{w.pucks[i].x_m, w.pucks[i].y_m}, w.puck_model.radius_m, "puck " + std::to_string(i), puck_marks[i]});
+    for (const Body& b : bodies) require_inside(r, b.mark, b.what, w.arena, b.at.x(), b.at.y(), b.radius);
+    // Sort-and-sweep along x keeps this linear-ish for the large scale worlds.
+    std::vector<std::size_t> order(bodies.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bodies[a].at.x() < bodies[b].at.x(); });
+    const double widest = std::max(w.robot_model.radius_m, w.puck_model.radius_m) * 2;
+    for (std::size_t a = 0; a < order.size(); ++a)
+        for (std::size_t b = a + 1; b < order.size() && bodies[order[b]].at.x() - bodies[order[a]].at.x() < widest; ++b) {
+            const Body& p = bodies[std::min(order[a], order[b])];
+            const Body& q = bodies[std::max(order[a], order[b])];
+            if ((p.at - q.at).norm() < p.radius + q.radius)
+                r.fail(q.mark, q.what, "overlaps " + p.what);
+        }
+}
+
+WorldDef read_world(const YAML::Node& root, const Reader& r) {
+    WorldDef w;
+    if (!root.IsMap()) r.fail(root, "(top level)", "a world file is a mapping of keys (see docs/WORLDS.md)");
+    r.only_keys(root, "", {"name", "time_step_s", "time_limit_s", "physics_substeps", "arena", "walls", "home", "pucks",
+                           "robot", "robots", "laser", "camera", "gripper"});
+    w.name = r.get<std::string>(root, "", "name", w.name);
+    w.time_step_s = r.positive(root, "", "time_step_s", w.time_step_s);
+    w.time_limit_s = r.positive(root, "", "time_limit_s", w.time_limit_s);
+    w.physics_substeps = r.positive_int(root, "", "physics_substeps", w.physics_substeps);
+
+    const YAML::Node arena = root["arena"];
+    if (!arena.IsDefined()) r.fail(root, "arena", "missing (arena: {width_m: W, height_m: H})");
+    r.only_keys(arena, "arena", {"width_m", "height_m"});
+    w.arena.width_m = r.positive(arena, "arena", "width_m", 0.0);
+    w.arena.height_m = r.positive(arena, "arena", "height_m", 0.0);
+
+    if (const YAML::Node walls = root["walls"]; walls.IsDefined()) {
+        if (!walls.IsSequence()) r.fail(walls, "walls", "must be a list of {from: [x, y], to: [x, y]}");
+        for (std::size_t i = 0; i < walls.size(); ++i) {
+            const std::string p = "walls[" + std::to_string(i) + "]";
+            r.only_keys(walls[i], p, {"from", "to"});
+            WallDef wall{r.point(walls[i]["from"], p + ".from"), r.point(walls[i]["to"], p + ".to")};
+            for (const Vec2& end : {wall.from, wall.to}) require_inside(r, walls[i], p, w.arena, end.x(), end.y(), 0.0);
+            if ((wall.to - wall.from).norm() <= 0.0) r.fail(walls[i], p, "has zero length");
+            w.walls.push_back(wall);
+        }
+    }
+
+    const YAML::Node home = root["home"];
+    if (!home.IsDefined()) r.fail(root, "home", "missing (home: {x_min_m, x_max_m, y_min_m, y_max_m})");
+    w.home = read_rect(r, home, "home");
+    if (home["columns"].IsDefined() || home["rows"].IsDefined()) r.fail(home, "home", "columns and rows belong to pucks.grid");
+    if (w.home.x_min_m < 0 || w.home.y_min_m < 0 || w.home.x_max_m > w.arena.width_m || w.home.y_max_m > w.arena.height_m)
+        r.fail(home, "home", "the home region must lie inside the arena");
+
+    std::vector<YAML::Node> puck_marks, robot_marks;
+    if (const YAML::Node pucks = root["pucks"]; pucks.IsDefined()) read_pucks(r, pucks, w, puck_marks);
+    read_robots(r, root, w, robot_marks);
+
+    if (const YAML::Node n = root["laser"]; n.IsDefined()) {
+        r.only_keys(n, "laser", {"samples", "fov_deg", "max_range_m", "noise_sd_m", "offset_m"});
+        w.laser.samples = r.positive_int(n, "laser", "samples", w.laser.samples);
+        w.laser.fov_deg = r.positive(n, "laser", "fov_deg", w.laser.fov_deg);
+        if (w.laser.fov_deg >= 360.0) r.fail(n["fov_deg"], "laser.fov_deg", "must be < 360");
+        w.laser.max_range_m = r.positive(n, "laser", "max_range_m", w.laser.max_range_m);
+        w.laser.noise_sd_m = r.non_negative(n, "laser", "noise_sd_m", w.laser.noise_sd_m);
+        w.laser.offset_m = r.non_negative(n, "laser", "offset_m", w.laser.offset_m);
+    }
+    if (const YAML::Node n = root["camera"]; n.IsDefined()) {
+        r.only_keys(n, "camera", {"fov_deg", "max_range_m", "image_width_px", "image_height_px", "height_m", "occlusion", "range_noise_sd_m"});
+        w.camera.fov_deg = r.positive(n, "camera", "fov_deg", w.camera.fov_deg);
+        if (w.camera.fov_deg >= 180.0) r.fail(n["fov_deg"], "camera.fov_deg", "must be < 180");
+        w.camera.max_range_m = r.positive(n, "camera", "max_range_m", w.camera.max_range_m);
+        w.camera.image_width_px = r.positive_int(n, "camera", "image_width_px", w.camera.image_width_px);
+        w.camera.image_height_px = r.positive_int(n, "camera", "image_height_px", w.camera.image_height_px);
+        w.camera.height_m = r.positive(n, "camera", "height_m", w.camera.height_m);
+        w.camera.occlusion = r.get<bool>(n, "camera", "occlusion", w.camera.occlusion);
+        w.camera.range_noise_sd_m = r.non_negative(n, "camera", "range_noise_sd_m", w.camera.range_noise_sd_m);
+    }
+    if (const YAML::Node n = root["gripper"]; n.IsDefined()) {
+        r.only_keys(n, "gripper", {"paddle_time_s", "lift_time_s", "reach_m", "width_m"});
+        w.gripper.paddle_time_s = r.positive(n, "gripper", "paddle_time_s", w.gripper.paddle_time_s);
+        w.gripper.lift_time_s = r.positive(n, "gripper", "lift_time_s", w.gripper.lift_time_s);
+        w.gripper.reach_m = r.positive(n, "gripper", "reach_m", w.gripper.reach_m);
+        w.gripper.width_m = r.positive(n, "gripper", "width_m", w.gripper.width_m);
+    }
+    check_placement(r, w, puck_marks, robot_marks);
+    return w;
+}
+
+}  // namespace
+
+WorldDef load_world_text(const std::string& yaml_text, const std::string& name) {
+    const Reader reader(name);
+    YAML::Node root;
+    try {
+        root = YAML::Load(yaml_text);
+    } catch (const YAML::ParserException& e) {
+        throw WorldFileError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                             ": not valid YAML: " + e.msg);
+    }
+    return read_world(root, reader);
+}
+
+WorldDef load_world_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw WorldFileError(path + ": cannot open the world file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return load_world_text(text.str(), path);
+}
+
+}  // namespace troupe

@@ -1,0 +1,67 @@
+// troupe-server: loads a world file and serves the trial over LCM.
+#include "arena_server.hpp"
+#include "world_loader.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"troupe-server: simulates a troupe world in Box2D and serves each robot's devices over LCM.\n"
+                 "Lock-step (default) waits for every attached robot's command each step; real time steps at\n"
+                 "wall-clock pace. See docs/PROTOCOL.md for channels and messages."};
+    std::string world_path;
+    troupe::ServerOptions opt;
+    bool lockstep = false;
+    double realtime = 0.0;
+    app.add_option("world", world_path, "World file (YAML, docs/WORLDS.md)")->required()->check(CLI::ExistingFile);
+    app.add_option("--seed", opt.seed, "Trial seed: every random stream derives from it")->capture_default_str();
+    app.add_flag("--lockstep", lockstep, "Lock-step clock (the default)");
+    app.add_option("--realtime", realtime, "Real-time clock at SPEEDUP x wall-clock pace")
+        ->expected(0, 1)->default_str("1")->check(CLI::PositiveNumber);
+    app.add_option("--lcm-url", opt.lcm_url, "LCM URL, e.g. udpm://239.255.76.67:7667?ttl=0 (default: LCM's own)");
+    app.add_option("--channel-prefix", opt.channel_prefix, "Prefix of every channel name")->capture_default_str();
+    app.add_option("--results", opt.results_path, "Write the results JSON here at trial end (atomically)");
+    app.add_option("--deadline-ms", opt.deadline_ms, "Lock-step: time a robot has to answer one step before it is detached")
+        ->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--start-wait-ms", opt.start_wait_ms, "Lock-step: wait this long for every robot to attach, then start anyway")
+        ->capture_default_str()->check(CLI::NonNegativeNumber);
+    app.add_option("--watchdog-ms", opt.watchdog_ms, "Real time: stop a robot whose latest command is older than this")
+        ->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--status-every", opt.status_every, "Publish STATUS every N steps (0: only on changes and at the end)")
+        ->capture_default_str()->check(CLI::NonNegativeNumber);
+    app.add_option("--snapshot-every", opt.snapshot_every, "Publish the WORLD snapshot every N steps (0: never)")
+        ->capture_default_str()->check(CLI::NonNegativeNumber);
+    app.add_flag("--quiet", opt.quiet, "Print only errors");
+    app.set_version_flag("--version", TROUPE_VERSION);
+    CLI11_PARSE(app, argc, argv);
+
+    if (lockstep && app.count("--realtime") > 0) {
+        std::fprintf(stderr, "troupe-server: --lockstep and --realtime exclude each other\n");
+        return 2;
+    }
+    if (app.count("--realtime") > 0) {
+        opt.mode = troupe::ClockMode::RealTime;
+        opt.speedup = realtime > 0.0 ? realtime : 1.0;
+    }
+    opt.world_file = world_path;
+
+    troupe::WorldDef world;
+    try {
+        world = troupe::load_world_file(world_path);
+    } catch (const troupe::WorldFileError& e) {
+        std::fprintf(stderr, "troupe-server: %s\n", e.what());
+        return 2;
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    troupe::ArenaServer server(world, opt);
+    return server.run(g_stop);
+}
