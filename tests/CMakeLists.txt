@@ -1,1 +1,41 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_executable(troupe-scripted-robot support/scripted_robot.cpp)
+target_include_directories(troupe-scripted-robot PRIVATE support)
+target_link_libraries(troupe-scripted-robot PRIVATE troupe::client CLI11::CLI11)
+
+add_executable(troupe_unit_tests
+  unit/test_geometry.cpp
+  unit/test_metric.cpp
+  unit/test_laser.cpp
+  unit/test_blobfinder.cpp
+  unit/test_gripper.cpp
+  unit/test_world_loader.cpp
+  unit/test_determinism.cpp
+  unit/test_lcm_codec.cpp)
+target_include_directories(troupe_unit_tests PRIVATE support)
+target_link_libraries(troupe_unit_tests PRIVATE troupe::server_io GTest::gtest_main)
+target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(troupe_unit_tests DISCOVERY_TIMEOUT 30)
+
+# Scenario tests start real troupe-server and robot processes over real LCM.
+# Each test runs in a network namespace of its own (tests/scenario/in_netns.sh),
+# so that no packet leaves it and ctest -j cannot mix trials; where namespaces
+# are not allowed the script runs it on the host with ttl=0 and its own port.
+add_executable(troupe_scenario_tests
+  scenario/test_server_scenarios.cpp)
+target_include_directories(troupe_scenario_tests PRIVATE support)
+target_link_libraries(troupe_scenario_tests PRIVATE troupe::client troupe::server_io nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(troupe_scenario_tests PRIVATE
+  TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TROUPE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot)
+set_target_properties(troupe_scenario_tests PROPERTIES
+  CROSSCOMPILING_EMULATOR ${CMAKE_CURRENT_SOURCE_DIR}/scenario/in_netns.sh)
+gtest_discover_tests(troupe_scenario_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS scenario)
+
+if(TROUPE_BUILD_JAVA AND TARGET troupe_lcm_jar)
+  add_test(NAME lcm_spy_decodes_troupe_types
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenario/spy_finds_types.sh ${PROJECT_SOURCE_DIR}/tools/troupe ${CMAKE_BINARY_DIR})
+  set_tests_properties(lcm_spy_decodes_troupe_types PROPERTIES TIMEOUT 90 LABELS scenario)
+endif()

@@ -253,7 +253,8 @@ struct Simulation::Impl {
             step_deposit_colours.clear();
         }
         ++step;
-        if (metric.all_home()) end = EndReason::AllPucksHome;
+        // A world without pucks has nothing to finish: it runs to its time limit.
+        if (!pucks.empty() && metric.all_home()) end = EndReason::AllPucksHome;
         else if (step >= world.time_limit_steps()) end = EndReason::TimeLimit;
     }
 

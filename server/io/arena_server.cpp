@@ -71,6 +71,7 @@ struct ArenaServer::Impl {
     bool ended_by_supervisor = false;
     troupe_lcm::robot_data_t data_msg;
     Clock::time_point started = Clock::now();
+    Clock::time_point stepping_started = Clock::now();  // after the wait for robots
 
     Impl(const WorldDef& world, ServerOptions o) : sim(world, o.seed), opt(std::move(o)), lcm(opt.lcm_url) {
         links.resize(static_cast<std::size_t>(sim.robot_count()));
@@ -119,6 +120,9 @@ struct ArenaServer::Impl {
                 ++counters["attaches"];
                 log("robot " + req.robot + (link.attached ? " re-attached" : " attached") + " at step " +
                     std::to_string(sim.step_index()));
+                // A robot attaching mid-step owes nothing for this step; it
+                // takes part from the next published step on.
+                link.answered = true;
             }
             link.attached = true;
             link.client_nonce = req.client_nonce;
@@ -294,6 +298,7 @@ struct ArenaServer::Impl {
 
     void run_lockstep(const std::atomic<bool>& stop) {
         wait_for_robots(stop);
+        stepping_started = Clock::now();
         while (!stop && !sim.finished() && !ended_by_supervisor) {
             if (!wait_while_paused(stop)) break;
             drain();  // late attaches, supervisor commands
@@ -327,6 +332,7 @@ struct ArenaServer::Impl {
         const auto period = std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double>(sim.world().time_step_s / std::max(1e-6, opt.speedup)));
         auto next = Clock::now();
+        stepping_started = next;
         while (!stop && !sim.finished() && !ended_by_supervisor) {
             if (!wait_while_paused(stop)) break;
             for (std::size_t i = 0; i < links.size(); ++i)
@@ -377,6 +383,7 @@ int ArenaServer::run(const std::atomic<bool>& stop) {
     info.complete = s.sim.finished() || s.ended_by_supervisor;
     info.end_reason = s.sim.finished() ? std::string(name_of(s.sim.end_reason())) : s.ended_by_supervisor ? "supervisor" : "signal";
     info.wall_time_s = std::chrono::duration<double>(Clock::now() - s.started).count();
+    info.stepping_wall_time_s = std::chrono::duration<double>(Clock::now() - s.stepping_started).count();
     info.counters = s.counters;
     info.robot_detaches = s.robot_detaches;
 

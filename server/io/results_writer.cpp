@@ -40,6 +40,13 @@ std::string results_json(const Simulation& sim, const TrialInfo& info) {
                                             {"completed_step", completed < 0 ? json(nullptr) : json(completed)}};
     }
 
+    json robots_final = json::array();
+    for (int i = 0; i < sim.robot_count(); ++i) {
+        const Pose2 pose = sim.robot_pose(i);
+        robots_final.push_back({{"name", w.robots[static_cast<std::size_t>(i)].name}, {"x_m", pose.x_m},
+                                {"y_m", pose.y_m}, {"yaw_rad", pose.yaw_rad}});
+    }
+
     json out = {
         {"troupe_version", TROUPE_VERSION},
         {"world", w.name},
@@ -53,7 +60,9 @@ std::string results_json(const Simulation& sim, const TrialInfo& info) {
         {"time_step_s", w.time_step_s},
         {"sim_time_s", sim.sim_time_s()},
         {"wall_time_s", info.wall_time_s},
+        {"stepping_wall_time_s", info.stepping_wall_time_s},
         {"robots", w.robots.size()},
+        {"robots_final", robots_final},
         {"util", m.util()},
         {"util_final", m.util_final()},
         {"colours", colours},

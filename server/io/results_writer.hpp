@@ -18,7 +18,8 @@ struct TrialInfo {
     std::string mode;         // "lockstep" or "realtime"
     bool complete = false;    // false when stopped by a signal before the trial ended
     std::string end_reason;   // "all_pucks_home", "time_limit", "signal", "supervisor"
-    double wall_time_s = 0.0;
+    double wall_time_s = 0.0;           // from server start to the end
+    double stepping_wall_time_s = 0.0;  // from the first step to the end (no attach wait)
     std::map<std::string, std::int64_t> counters;  // rejected messages by kind, detaches, ...
     std::map<std::string, std::int64_t> robot_detaches;  // per robot
 };

@@ -212,7 +212,7 @@ void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML:
     for (std::size_t i = 0; i < w.robots.size(); ++i)
         bodies.push_back({w.robots[i].start.position(), w.robot_model.radius_m, "robots[" + std::to_string(i) + "] (" + w.robots[i].name + ")", robot_marks[i]});
     for (std::size_t i = 0; i < w.pucks.size(); ++i)
-        bodies.push_back({{w.pucks[i].x_m, w.pucks[i].y_m}, w.puck_model.radius_m, "puck " + std::to_string(i), puck_marks[i]});
+        bodies.push_back({{w.pucks[i].x_m, w.pucks[i].y_m}, w.puck_model.radius_m, "pucks[" + std::to_string(i) + "]", puck_marks[i]});
     for (const Body& b : bodies) require_inside(r, b.mark, b.what, w.arena, b.at.x(), b.at.y(), b.radius);
     // Sort-and-sweep along x keeps this linear-ish for the large scale worlds.
     std::vector<std::size_t> order(bodies.size());

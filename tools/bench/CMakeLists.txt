@@ -1,1 +1,4 @@
-
+# Benchmarks behind 'tools/troupe bench'. They print figures; they never fail on speed.
+add_executable(troupe-bench-core core_bench.cpp)
+target_include_directories(troupe-bench-core PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(troupe-bench-core PRIVATE troupe::server_io CLI11::CLI11)

@@ -1,0 +1,154 @@
+#include "robot_link.hpp"
+
+#include <troupe_lcm/attach_reply_t.hpp>
+#include <troupe_lcm/attach_request_t.hpp>
+#include <troupe_lcm/detach_t.hpp>
+#include <troupe_lcm/trial_status_t.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+namespace troupe::client {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::int64_t fresh_nonce() {
+    std::int64_t n = 0;
+    std::ifstream("/dev/urandom", std::ios::binary).read(reinterpret_cast<char*>(&n), sizeof n);
+    return n == 0 ? 1 : n;
+}
+
+template <class Msg>
+bool decode(const lcm::ReceiveBuffer* rbuf, Msg& msg) {
+    try {
+        return msg.decode(rbuf->data, 0, rbuf->data_size) >= 0;
+    } catch (...) {
+        return false;
+    }
+}
+
+}  // namespace
+
+RobotLink::RobotLink(lcm::LCM& lcm, LinkOptions options)
+    : lcm_(lcm), opt_(std::move(options)), client_nonce_(fresh_nonce()),
+      cmd_channel_(opt_.channel_prefix + "/" + opt_.robot + "/CMD") {
+    lcm_.subscribe(opt_.channel_prefix + "/ATTACH_REPLY", &RobotLink::on_reply, this);
+    lcm_.subscribe(opt_.channel_prefix + "/" + opt_.robot + "/DATA", &RobotLink::on_data, this);
+    lcm_.subscribe(opt_.channel_prefix + "/DETACH", &RobotLink::on_detach, this);
+    lcm_.subscribe(opt_.channel_prefix + "/STATUS", &RobotLink::on_status, this);
+}
+
+void RobotLink::start_attach() {
+    state_ = LinkState::Attaching;
+    trial_id_ = 0;
+    last_step_ = -1;
+    error_.clear();
+    send_request();
+}
+
+void RobotLink::send_request() {
+    troupe_lcm::attach_request_t req;
+    req.robot = opt_.robot;
+    req.client_nonce = client_nonce_;
+    lcm_.publish(opt_.channel_prefix + "/ATTACH", &req);
+    last_request_ = Clock::now();
+}
+
+void RobotLink::tick() {
+    const auto now = Clock::now();
+    if (state_ == LinkState::Attaching && now - last_request_ > std::chrono::milliseconds(250)) send_request();
+    if (state_ == LinkState::Attached && silent_ms() > opt_.silence_timeout_ms) {
+        state_ = LinkState::Detached;
+        error_ = "no data from the server for " + std::to_string(opt_.silence_timeout_ms) + " ms";
+    }
+}
+
+std::int64_t RobotLink::silent_ms() const {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - last_heard_).count();
+}
+
+void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    troupe_lcm::attach_reply_t reply;
+    if (!decode(rbuf, reply) || reply.robot != opt_.robot || reply.client_nonce != client_nonce_) return;
+    if (state_ != LinkState::Attaching) return;
+    if (!reply.accepted) {
+        state_ = LinkState::Refused;
+        error_ = reply.reason;
+        return;
+    }
+    state_ = LinkState::Attached;
+    trial_id_ = reply.trial_id;
+    lockstep_ = reply.mode == troupe_lcm::attach_reply_t::MODE_LOCKSTEP;
+    time_step_s_ = reply.time_step_s;
+    last_heard_ = Clock::now();
+}
+
+void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (state_ != LinkState::Attached) return;
+    troupe_lcm::robot_data_t msg;
+    if (!decode(rbuf, msg) || msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) return;
+    if (msg.header.step <= last_step_) return;  // old or repeated
+    data_ = std::move(msg);
+    last_step_ = data_.header.step;
+    fresh_ = true;
+    last_heard_ = Clock::now();
+}
+
+void RobotLink::on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    troupe_lcm::detach_t msg;
+    if (!decode(rbuf, msg) || !msg.from_server || msg.header.robot != opt_.robot || msg.header.trial_id != trial_id_) return;
+    if (state_ == LinkState::Attached) {
+        state_ = LinkState::Detached;
+        error_ = "detached by the server: " + msg.reason;
+    }
+}
+
+void RobotLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    troupe_lcm::trial_status_t s;
+    if (!decode(rbuf, s)) return;
+    if (state_ == LinkState::Attached && s.header.trial_id != trial_id_) {
+        state_ = LinkState::Detached;  // a new trial: the server restarted
+        error_ = "the server started a new trial";
+        return;
+    }
+    if (s.header.trial_id == trial_id_ && s.state == troupe_lcm::trial_status_t::FINISHED) {
+        state_ = LinkState::Finished;
+        error_ = "the trial ended (" + s.end_reason + ")";
+    }
+}
+
+bool RobotLink::take_readings() {
+    const bool f = fresh_ && state_ == LinkState::Attached;
+    fresh_ = false;
+    return f;
+}
+
+void RobotLink::send(double forward_mps, double turn_radps, std::int8_t gripper_action) {
+    cmd_.header.trial_id = trial_id_;
+    cmd_.header.step = data_.header.step;
+    cmd_.header.robot = opt_.robot;
+    cmd_.position2d.vx_mps = forward_mps;
+    cmd_.position2d.va_radps = turn_radps;
+    cmd_.gripper.action = gripper_action;
+    lcm_.publish(cmd_channel_, &cmd_);
+}
+
+void RobotLink::detach(const std::string& reason) {
+    if (state_ != LinkState::Attached) return;
+    troupe_lcm::detach_t msg;
+    msg.header = {trial_id_, data_.header.step, opt_.robot};
+    msg.from_server = false;
+    msg.reason = reason;
+    lcm_.publish(opt_.channel_prefix + "/DETACH", &msg);
+    state_ = LinkState::Detached;
+}
+
+bool lcm_ok(lcm::LCM& lcm, const std::string& url, const std::string& program) {
+    if (lcm.good()) return true;
+    std::fprintf(stderr, "%s: cannot open LCM at '%s' (is there a multicast route?)\n", program.c_str(), url.c_str());
+    return false;
+}
+
+}  // namespace troupe::client

@@ -1,0 +1,88 @@
+// The client side of the troupe protocol for one robot, in the spirit of
+// libplayerc: attach to a named robot, receive each step's complete device
+// readings, send the step's command, detach.
+//
+// A RobotLink shares one lcm::LCM with any other links of the same process;
+// whoever owns the LCM calls handle() (or lcm.handleTimeout) and then asks
+// each link whether fresh readings arrived. Readings are what the robot's own
+// devices give (laser, blobfinder, GPS, gripper, odometry); nothing else.
+#pragma once
+
+#include <lcm/lcm-cpp.hpp>
+#include <troupe_lcm/robot_cmd_t.hpp>
+#include <troupe_lcm/robot_data_t.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+namespace troupe::client {
+
+struct LinkOptions {
+    std::string channel_prefix = "TROUPE";
+    std::string robot;             // robot name from the world file
+    int silence_timeout_ms = 2000; // no data for this long: the server is gone or has restarted
+};
+
+enum class LinkState {
+    Detached,   // not attached (yet, or any more)
+    Attaching,  // request sent, no reply yet
+    Attached,   // readings flow
+    Refused,    // the server refused the attach (unknown robot, trial over): see error()
+    Finished,   // the trial ended
+};
+
+class RobotLink {
+public:
+    RobotLink(lcm::LCM& lcm, LinkOptions options);
+    RobotLink(const RobotLink&) = delete;
+    RobotLink& operator=(const RobotLink&) = delete;
+
+    // Sends an attach request now and again every 250 ms until answered.
+    void start_attach();
+    // Keeps the attach handshake going and notices a silent server; call often.
+    void tick();
+
+    LinkState state() const { return state_; }
+    const std::string& error() const { return error_; }
+    bool lockstep() const { return lockstep_; }
+    std::int64_t trial_id() const { return trial_id_; }
+    double time_step_s() const { return time_step_s_; }
+
+    // True once per new step of readings; the readings stay valid until the next step arrives.
+    bool take_readings();
+    const troupe_lcm::robot_data_t& readings() const { return data_; }
+    // Milliseconds since the last readings (or since attaching).
+    std::int64_t silent_ms() const;
+
+    // Sends the command answering the current readings.
+    void send(double forward_mps, double turn_radps, std::int8_t gripper_action);
+    void detach(const std::string& reason);
+
+private:
+    void on_reply(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    void on_data(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    void on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+    void send_request();
+
+    lcm::LCM& lcm_;
+    LinkOptions opt_;
+    LinkState state_ = LinkState::Detached;
+    std::string error_;
+    std::int64_t client_nonce_;
+    std::int64_t trial_id_ = 0;
+    bool lockstep_ = true;
+    double time_step_s_ = 0.1;
+    troupe_lcm::robot_data_t data_;
+    std::int64_t last_step_ = -1;
+    bool fresh_ = false;
+    std::chrono::steady_clock::time_point last_heard_{}, last_request_{};
+    std::string cmd_channel_;
+    troupe_lcm::robot_cmd_t cmd_;
+};
+
+// Opens LCM at url ("" = default) and fails with a clear message when it cannot.
+bool lcm_ok(lcm::LCM& lcm, const std::string& url, const std::string& program);
+
+}  // namespace troupe::client

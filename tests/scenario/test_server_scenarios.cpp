@@ -1,0 +1,254 @@
+// Scenario tests: a real troupe-server and real robot processes talking over
+// real LCM (UDP multicast), each test in its own network namespace (see
+// in_netns.sh) and on its own port. Each asserts what a user would check in
+// the results file or on the wire.
+#include "process.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+#include <nlohmann/json.hpp>
+#include <troupe_lcm/robot_cmd_t.hpp>
+#include <troupe_lcm/trial_status_t.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using troupe::test::Process;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kBin = TROUPE_BIN_DIR;
+
+std::string test_name() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    return std::string(info->test_suite_name()) + "." + info->name();
+}
+
+// A port of the test's own (stable per test name), so tests never share one
+// even on the host, and a scratch folder for its files.
+struct Scene {
+    std::string name = test_name();
+    fs::path dir;
+    int port;
+
+    Scene() {
+        std::size_t h = std::hash<std::string>{}(name);
+        port = 20000 + static_cast<int>(h % 20000);
+        dir = fs::temp_directory_path() / ("troupe-scenario-" + name + "-" + std::to_string(::getpid()));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+    }
+    std::string url(int offset = 0) const {
+        return "udpm://239.255.76.67:" + std::to_string(port + offset) + "?ttl=0";
+    }
+    std::string path(const std::string& file) const { return (dir / file).string(); }
+    std::string log() const { return path("log.txt"); }
+
+    std::string write_world(const std::string& file, const std::string& text) const {
+        std::ofstream(path(file)) << text;
+        return path(file);
+    }
+    json results(const std::string& file) const {
+        std::ifstream in(path(file));
+        EXPECT_TRUE(in.good()) << "no results file " << path(file) << "\n" << log_text();
+        json j;
+        if (in) in >> j;
+        return j;
+    }
+    std::string log_text() const {
+        std::ifstream in(log());
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    }
+};
+
+std::string one_robot_world(double time_limit_s, const std::string& pucks = "") {
+    return "name: scenario\ntime_limit_s: " + std::to_string(time_limit_s) +
+           "\narena: {width_m: 6, height_m: 6}\n"
+           "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n" + pucks +
+           "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 180}\n";
+}
+
+std::vector<std::string> server_args(const Scene& s, const std::string& world, const std::string& results, int offset = 0) {
+    return {kBin + "/troupe-server", world, "--lcm-url", s.url(offset), "--results", s.path(results), "--seed", "5",
+            "--deadline-ms", "500"};
+}
+
+std::vector<std::string> robot_args(const Scene& s, const std::string& name, std::vector<std::string> extra, int offset = 0) {
+    std::vector<std::string> a{kBin + "/troupe-scripted-robot", "--robot", name, "--lcm-url", s.url(offset)};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+}
+
+}  // namespace
+
+TEST(Scenario, RobotAttachesAndTheClockAdvancesInLockStep) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", one_robot_world(30));
+    Process server(server_args(s, world, "r.json"), s.log());
+    Process robot(robot_args(s, "robot0", {"--mode", "spin", "--forward", "0.2", "--turn", "0"}), s.log());
+    ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+    EXPECT_EQ(robot.wait_for(5s), 0) << "the robot should exit when the trial ends\n" << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["steps"], 300);
+    EXPECT_EQ(r["end_reason"], "time_limit");
+    EXPECT_TRUE(r["complete"].get<bool>());
+    EXPECT_EQ(r["counters"]["attaches"], 1);
+    EXPECT_EQ(r["counters"]["detaches_deadline"], 0);
+    // Every one of the 300 steps was driven: 0.2 m/s west for 30 s from x = 3 reaches the wall.
+    EXPECT_NEAR(r["robots_final"][0]["x_m"].get<double>(), 0.15, 0.05);
+}
+
+TEST(Scenario, RobotFetchesAPuckHomeAndUtilIsInTheResults) {
+    Scene s;
+    // One green puck and nothing else: PropRed counts as 1, so the deposit earns the full score.
+    const std::string world = s.write_world(
+        "w.yaml", one_robot_world(120, "pucks: {list: [{x_m: 2.2, y_m: 3.5, colour: green}]}\n"));
+    Process server(server_args(s, world, "r.json"), s.log());
+    Process robot(robot_args(s, "robot0", {"--mode", "fetch", "--target-x", "2.2", "--target-y", "3.5", "--home-x", "1.0"}), s.log());
+    ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["end_reason"], "all_pucks_home") << s.log_text();
+    ASSERT_EQ(r["deposits"].size(), 1u);
+    EXPECT_EQ(r["deposits"][0]["colour"], "green");
+    EXPECT_EQ(r["deposits"][0]["robot"], "robot0");
+    EXPECT_DOUBLE_EQ(r["util_final"].get<double>(), 100.0);
+    EXPECT_EQ(r["colours"]["green"]["home"], 1);
+    EXPECT_EQ(r["colours"]["green"]["completed_step"], r["deposits"][0]["step"]);
+}
+
+TEST(Scenario, KilledRobotIsDetachedAndTheTrialFinishes) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml",
+        "name: two\ntime_limit_s: 40\narena: {width_m: 6, height_m: 6}\n"
+        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
+        "robots:\n  - {name: robot0, x_m: 3, y_m: 2, heading_deg: 0}\n  - {name: robot1, x_m: 3, y_m: 4, heading_deg: 0}\n");
+    Process server(server_args(s, world, "r.json"), s.log());
+    Process a(robot_args(s, "robot0", {"--mode", "wander"}), s.log());
+    Process b(robot_args(s, "robot1", {"--mode", "wander", "--die-at-step", "100"}), s.log());
+    ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+    EXPECT_EQ(b.wait_for(1s), 9);  // it crashed as scripted
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["steps"], 400);
+    EXPECT_TRUE(r["complete"].get<bool>());
+    EXPECT_EQ(r["counters"]["detaches_deadline"], 1);
+    EXPECT_EQ(r["robot_detaches"]["robot1"], 1);
+    EXPECT_FALSE(r["robot_detaches"].contains("robot0"));
+}
+
+TEST(Scenario, RobotAttachesLateAndReattachesAfterACrash) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml",
+        "name: two\ntime_limit_s: 300\narena: {width_m: 6, height_m: 6}\n"
+        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
+        "robots:\n  - {name: robot0, x_m: 3, y_m: 2, heading_deg: 0}\n  - {name: robot1, x_m: 3, y_m: 4, heading_deg: 0}\n");
+    auto args = server_args(s, world, "r.json");
+    args.insert(args.end(), {"--start-wait-ms", "2000"});
+    Process server(args, s.log());
+    // robot0 paces the trial: 3000 steps at >= 2 ms each take at least 6 s.
+    // The server gives up waiting for robot1 after 2 s and starts with robot0 alone.
+    Process a(robot_args(s, "robot0", {"--mode", "wander", "--slow-ms", "2"}), s.log());
+    std::this_thread::sleep_for(3s);
+    {
+        Process late(robot_args(s, "robot1", {"--mode", "wander", "--die-at-step", "1200"}), s.log());
+        EXPECT_EQ(late.wait_for(30s), 9) << s.log_text();
+    }
+    Process again(robot_args(s, "robot1", {"--mode", "wander"}), s.log());
+    ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_TRUE(r["complete"].get<bool>());
+    EXPECT_EQ(r["counters"]["attaches"], 3) << s.log_text();  // robot0, robot1 late, robot1 again
+    // The new process may re-attach before the dead one's deadline passes, so
+    // robot1 is detached at most once.
+    EXPECT_LE(r["robot_detaches"].value("robot1", 0), 1);
+    EXPECT_EQ(again.wait_for(5s), 0);
+}
+
+TEST(Scenario, TwoServersSideBySideDoNotHearEachOther) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", one_robot_world(20));
+    Process server_a(server_args(s, world, "a.json", 0), s.log());
+    Process server_b(server_args(s, world, "b.json", 1), s.log());
+    Process robot_a(robot_args(s, "robot0", {"--mode", "spin", "--forward", "0.2"}, 0), s.log());
+    Process robot_b(robot_args(s, "robot0", {"--mode", "idle"}, 1), s.log());
+    ASSERT_EQ(server_a.wait_for(60s), 0) << s.log_text();
+    ASSERT_EQ(server_b.wait_for(60s), 0) << s.log_text();
+    const json a = s.results("a.json"), b = s.results("b.json");
+    EXPECT_EQ(a["counters"]["attaches"], 1);
+    EXPECT_EQ(b["counters"]["attaches"], 1);
+    EXPECT_EQ(a["counters"]["foreign_trial"], 0);
+    EXPECT_EQ(b["counters"]["foreign_trial"], 0);
+    EXPECT_LT(a["robots_final"][0]["x_m"].get<double>(), 2.0);   // drove
+    EXPECT_DOUBLE_EQ(b["robots_final"][0]["x_m"].get<double>(), 3.0);  // stood still
+}
+
+TEST(Scenario, GarbageOnEveryChannelIsCountedAndNeverCrashesTheServer) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", one_robot_world(60));
+    Process server(server_args(s, world, "r.json"), s.log());
+    Process robot(robot_args(s, "robot0", {"--mode", "wander", "--slow-ms", "1"}), s.log());
+    lcm::LCM lcm(s.url());
+    ASSERT_TRUE(lcm.good());
+    std::mt19937 bytes(7);  // test input only, not simulation randomness
+    const char* channels[] = {"TROUPE/robot0/CMD", "TROUPE/ghost/CMD", "TROUPE/ATTACH", "TROUPE/DETACH", "TROUPE/SUPERVISOR"};
+    for (int k = 0; k < 4000 && server.running(); ++k) {
+        std::vector<std::uint8_t> junk(1 + bytes() % 600);
+        for (auto& b : junk) b = static_cast<std::uint8_t>(bytes());
+        lcm.publish(channels[k % 5], junk.data(), static_cast<unsigned>(junk.size()));
+        if (k % 4 == 0) {  // well-formed but wrong: foreign trial, NaN speeds
+            troupe_lcm::robot_cmd_t cmd;
+            cmd.header = {12345, k, "robot0"};
+            cmd.position2d.vx_mps = std::nan("");
+            cmd.position2d.va_radps = 1e9;
+            lcm.publish("TROUPE/robot0/CMD", &cmd);
+        }
+        if (k % 50 == 0) std::this_thread::sleep_for(1ms);
+    }
+    ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_TRUE(r["complete"].get<bool>());
+    EXPECT_EQ(r["steps"], 600);
+    EXPECT_GT(r["counters"]["garbled"].get<int>(), 1000);
+    EXPECT_GT(r["counters"]["foreign_trial"].get<int>(), 100);
+    EXPECT_EQ(r["counters"]["detaches_deadline"], 0) << "garbage must not starve the real robot";
+}
+
+TEST(Scenario, SignalWritesResultsMarkedIncomplete) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", one_robot_world(600));
+    Process server(server_args(s, world, "r.json"), s.log());
+    Process robot(robot_args(s, "robot0", {"--mode", "wander", "--slow-ms", "2"}), s.log());
+    std::this_thread::sleep_for(1500ms);
+    server.kill(SIGTERM);
+    EXPECT_EQ(server.wait_for(10s), 3);
+    const json r = s.results("r.json");
+    EXPECT_FALSE(r["complete"].get<bool>());
+    EXPECT_EQ(r["end_reason"], "signal");
+    EXPECT_GT(r["steps"].get<int>(), 10);
+    EXPECT_EQ(robot.wait_for(5s), 0) << "the robot leaves when the server says the trial is over";
+}
+
+TEST(Scenario, SameSeedSameWorldGivesTheSameTrajectory) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml",
+        "name: two\ntime_limit_s: 60\narena: {width_m: 6, height_m: 6}\n"
+        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
+        "pucks: {list: [{x_m: 4, y_m: 3, colour: red}, {x_m: 4.5, y_m: 3, colour: blue}]}\n"
+        "robots:\n  - {name: robot0, x_m: 2, y_m: 2, heading_deg: 0}\n  - {name: robot1, x_m: 2, y_m: 4, heading_deg: 0}\n");
+    std::string hashes[2];
+    for (int run = 0; run < 2; ++run) {
+        const std::string file = "r" + std::to_string(run) + ".json";
+        Process server(server_args(s, world, file), s.log());
+        Process a(robot_args(s, "robot0", {"--mode", "wander", "--turn", "0.2"}), s.log());
+        Process b(robot_args(s, "robot1", {"--mode", "wander", "--turn", "-0.3"}), s.log());
+        ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+        hashes[run] = s.results(file)["state_hash"];
+    }
+    EXPECT_EQ(hashes[0], hashes[1]);
+}

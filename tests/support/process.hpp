@@ -1,0 +1,62 @@
+// Starting, waiting for and killing the real processes a scenario test runs.
+#pragma once
+
+#include <csignal>
+#include <chrono>
+#include <cstdlib>
+#include <fcntl.h>
+#include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+namespace troupe::test {
+
+class Process {
+public:
+    // Starts argv[0] with its output appended to log_path.
+    Process(const std::vector<std::string>& argv, const std::string& log_path) {
+        pid_ = ::fork();
+        if (pid_ == 0) {
+            const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+            if (fd >= 0) { ::dup2(fd, 1); ::dup2(fd, 2); }
+            std::vector<char*> args;
+            for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+            args.push_back(nullptr);
+            ::execv(args[0], args.data());
+            ::_exit(127);
+        }
+    }
+    ~Process() {
+        if (running()) { kill(SIGKILL); wait_for(std::chrono::seconds(5)); }
+    }
+    Process(const Process&) = delete;
+    Process& operator=(const Process&) = delete;
+
+    bool running() {
+        if (exited_) return false;
+        int status = 0;
+        if (::waitpid(pid_, &status, WNOHANG) == pid_) record(status);
+        return !exited_;
+    }
+    void kill(int sig) { if (!exited_) ::kill(pid_, sig); }
+
+    // Waits up to timeout; returns the exit code, 128+signal, or -1 if still running.
+    int wait_for(std::chrono::milliseconds timeout) {
+        const auto until = std::chrono::steady_clock::now() + timeout;
+        while (running() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        return exited_ ? code_ : -1;
+    }
+
+private:
+    void record(int status) {
+        exited_ = true;
+        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    pid_t pid_ = -1;
+    bool exited_ = false;
+    int code_ = -1;
+};
+
+}  // namespace troupe::test

@@ -1,0 +1,79 @@
+// troupe-scripted-robot: a test robot process driven by a script, not by a
+// study algorithm. It attaches over LCM like any robot and answers every step.
+#include "robot_link.hpp"
+#include "scripted_pilot.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <optional>
+#include <thread>
+#include <unistd.h>
+
+int main(int argc, char** argv) {
+    CLI::App app{"troupe-scripted-robot: scripted test robot (modes idle, spin, wander, fetch)"};
+    std::string url, prefix = "TROUPE", robot, mode = "idle";
+    double forward = 0.0, turn = 0.0, tx = 0, ty = 0, home_x = 1.0;
+    long die_at = -1;
+    int slow_ms = 0, attach_timeout_ms = 10000;
+    bool wait = false;
+    app.add_option("--robot", robot, "Robot name")->required();
+    app.add_option("--lcm-url", url, "LCM URL");
+    app.add_option("--channel-prefix", prefix, "Channel prefix")->capture_default_str();
+    app.add_option("--mode", mode, "idle | spin | wander | fetch")->check(CLI::IsMember({"idle", "spin", "wander", "fetch"}));
+    app.add_option("--forward", forward, "spin: forward speed, m/s");
+    app.add_option("--turn", turn, "spin and wander: turn rate, rad/s");
+    app.add_option("--target-x", tx, "fetch: puck x, m");
+    app.add_option("--target-y", ty, "fetch: puck y, m");
+    app.add_option("--home-x", home_x, "fetch: home line x, m");
+    app.add_option("--die-at-step", die_at, "Exit abruptly (as if crashed) on receiving this step");
+    app.add_option("--slow-ms", slow_ms, "Sleep this long before answering each step");
+    app.add_option("--attach-timeout-ms", attach_timeout_ms, "Give up attaching after this long");
+    app.add_flag("--wait", wait, "Keep waiting and re-attaching when the server goes silent");
+    CLI11_PARSE(app, argc, argv);
+
+    lcm::LCM lcm(url);
+    if (!troupe::client::lcm_ok(lcm, url, "troupe-scripted-robot")) return 1;
+    troupe::client::RobotLink link(lcm, {prefix, robot, 2000});
+    std::optional<troupe::test::FetchPilot> fetch;
+    if (mode == "fetch") fetch.emplace(tx, ty, home_x);
+
+    auto attach_started = std::chrono::steady_clock::now();
+    link.start_attach();
+    while (true) {
+        lcm.handleTimeout(50);
+        link.tick();
+        using S = troupe::client::LinkState;
+        if (link.state() == S::Finished) return 0;
+        if (link.state() == S::Refused) {
+            std::fprintf(stderr, "troupe-scripted-robot: %s: %s\n", robot.c_str(), link.error().c_str());
+            return 2;
+        }
+        if (link.state() == S::Attaching && !wait &&
+            std::chrono::steady_clock::now() - attach_started > std::chrono::milliseconds(attach_timeout_ms)) {
+            std::fprintf(stderr, "troupe-scripted-robot: %s: no answer to attach\n", robot.c_str());
+            return 4;
+        }
+        if (link.state() == S::Detached) {
+            std::fprintf(stderr, "troupe-scripted-robot: %s: %s\n", robot.c_str(), link.error().c_str());
+            if (!wait) return 4;
+            attach_started = std::chrono::steady_clock::now();
+            link.start_attach();
+            continue;
+        }
+        while (link.take_readings()) {
+            const auto& d = link.readings();
+            if (die_at >= 0 && d.header.step >= die_at) _exit(9);
+            if (slow_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(slow_ms));
+            troupe::test::PilotInput in{d.gps.x_m, d.gps.y_m, d.gps.heading_rad, (d.gripper.beams & 1) != 0,
+                                        d.gripper.paddles, d.gripper.lift, d.laser.ranges_m};
+            troupe::test::PilotOutput out;
+            if (mode == "spin") out = {forward, turn, 0};
+            else if (mode == "wander") out = troupe::test::wander(in, turn);
+            else if (fetch) out = fetch->decide(in);
+            link.send(out.forward_mps, out.turn_radps, out.gripper);
+            lcm.handleTimeout(0);
+        }
+    }
+}

@@ -1,0 +1,148 @@
+// The world loader: the study's worlds load as SPEC section 6 says, and each
+// class of bad input is refused with a message naming file, line and key.
+#include "world_loader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace troupe;
+
+namespace {
+const std::string kMinimal = R"(name: t
+arena: {width_m: 4, height_m: 4}
+home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 4}
+)";
+
+// Loads text and returns the error message ("" when it loads).
+std::string error_of(const std::string& text) {
+    try {
+        load_world_text(text, "bad.yaml");
+    } catch (const WorldFileError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+void expect_error(const std::string& text, const std::string& where, const std::string& what) {
+    const std::string msg = error_of(text);
+    EXPECT_NE(msg.find(where), std::string::npos) << "message: " << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << "message: " << msg;
+}
+}  // namespace
+
+TEST(WorldLoader, StudyEnvironmentsMatchTheSpec) {
+    const struct { const char* file; double side; int red, green, blue; } envs[] = {
+        {"env1.yaml", 8.75, 8, 8, 8}, {"env2.yaml", 8.75, 14, 8, 2},
+        {"env3.yaml", 8.75, 2, 8, 14}, {"env4.yaml", 17.5, 8, 8, 8}};
+    for (const auto& e : envs) {
+        SCOPED_TRACE(e.file);
+        const WorldDef w = load_world_file(std::string(TROUPE_SOURCE_DIR) + "/worlds/" + e.file);
+        EXPECT_DOUBLE_EQ(w.arena.width_m, e.side);
+        EXPECT_DOUBLE_EQ(w.arena.height_m, e.side);
+        EXPECT_EQ(w.pucks.size(), 24u);
+        EXPECT_EQ(w.puck_totals()[0], e.red);
+        EXPECT_EQ(w.puck_totals()[1], e.green);
+        EXPECT_EQ(w.puck_totals()[2], e.blue);
+        EXPECT_EQ(w.robots.size(), 4u);
+        EXPECT_DOUBLE_EQ(w.time_step_s, 0.1);
+        EXPECT_DOUBLE_EQ(w.home.x_min_m, 0.0);  // a strip along the left wall
+        EXPECT_DOUBLE_EQ(w.home.y_max_m, e.side);
+        for (const RobotDef& r : w.robots) EXPECT_GT(r.start.x_m, e.side / 2);  // right side
+    }
+}
+
+TEST(WorldLoader, SameFileGivesTheSameLayoutEveryTime) {
+    const std::string path = std::string(TROUPE_SOURCE_DIR) + "/worlds/env1.yaml";
+    const WorldDef a = load_world_file(path), b = load_world_file(path);
+    for (std::size_t i = 0; i < a.pucks.size(); ++i) {
+        EXPECT_EQ(a.pucks[i].colour, b.pucks[i].colour);
+        EXPECT_EQ(a.pucks[i].x_m, b.pucks[i].x_m);
+    }
+}
+
+TEST(WorldLoader, DefaultsApplyWhenKeysAreOmitted) {
+    const WorldDef w = load_world_text(kMinimal, "t.yaml");
+    EXPECT_EQ(w.laser.samples, 181);
+    EXPECT_DOUBLE_EQ(w.camera.fov_deg, 45.0);
+    EXPECT_DOUBLE_EQ(w.camera.max_range_m, 1.2);
+    EXPECT_DOUBLE_EQ(w.time_step_s, 0.1);
+}
+
+TEST(WorldLoader, ExplicitPuckListAndRobots) {
+    const WorldDef w = load_world_text(kMinimal + R"(pucks:
+  list: [{x_m: 2, y_m: 2, colour: blue}, {x_m: 3, y_m: 2, colour: red}]
+robots: [{name: a, x_m: 3, y_m: 3, heading_deg: 90}]
+)", "t.yaml");
+    ASSERT_EQ(w.pucks.size(), 2u);
+    EXPECT_EQ(w.pucks[0].colour, Colour::Blue);
+    EXPECT_NEAR(w.robots[0].start.yaw_rad, kPi / 2, 1e-12);
+}
+
+TEST(WorldLoaderErrors, UnknownKeyIsAnErrorWithLineAndKey) {
+    expect_error(kMinimal + "lazer: {samples: 10}\n", "bad.yaml:4:1: lazer", "unknown key");
+    expect_error(kMinimal + "laser: {sampels: 10}\n", "laser.sampels", "unknown key");
+}
+
+TEST(WorldLoaderErrors, WrongType) {
+    expect_error(kMinimal + "laser: {samples: many}\n", "laser.samples", "must be an integer");
+    expect_error(kMinimal + "time_limit_s: [1, 2]\n", "time_limit_s", "must be a number");
+}
+
+TEST(WorldLoaderErrors, NonPositiveSizes) {
+    expect_error("arena: {width_m: 0, height_m: 4}\nhome: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 4}\n",
+                 "arena.width_m", "must be > 0");
+    expect_error(kMinimal + "robot: {radius_m: -0.1}\n", "robot.radius_m", "must be > 0");
+    expect_error(kMinimal + "time_step_s: 0\n", "time_step_s", "must be > 0");
+}
+
+TEST(WorldLoaderErrors, PuckOutsideTheArena) {
+    expect_error(kMinimal + "pucks: {list: [{x_m: 5, y_m: 2, colour: red}]}\n", "pucks[0]", "outside");
+}
+
+TEST(WorldLoaderErrors, RobotOutsideTheArena) {
+    expect_error(kMinimal + "robots: [{name: a, x_m: 3.9, y_m: 2}]\n", "robots[0]", "outside");
+}
+
+TEST(WorldLoaderErrors, OverlappingBodies) {
+    expect_error(kMinimal + "robots: [{name: a, x_m: 2, y_m: 2}, {name: b, x_m: 2.2, y_m: 2}]\n", "robots[", "overlaps");
+    expect_error(kMinimal + "robots: [{name: a, x_m: 2, y_m: 2}]\npucks: {list: [{x_m: 2.1, y_m: 2, colour: red}]}\n",
+                 "pucks[0]", "overlaps robots[0]");
+}
+
+TEST(WorldLoaderErrors, HomeOutsideTheArena) {
+    expect_error("arena: {width_m: 4, height_m: 4}\nhome: {x_min_m: -1, x_max_m: 1, y_min_m: 0, y_max_m: 4}\n", "home",
+                 "inside the arena");
+}
+
+TEST(WorldLoaderErrors, NegativeColourCount) {
+    expect_error(kMinimal + "pucks:\n  grid: {x_min_m: 1, x_max_m: 3, y_min_m: 1, y_max_m: 3, columns: 2, rows: 2}\n"
+                            "  counts: {red: -1, green: 1, blue: 1}\n",
+                 "pucks.counts.red", "must be >= 0");
+}
+
+TEST(WorldLoaderErrors, MoreGridPucksThanCells) {
+    expect_error(kMinimal + "pucks:\n  grid: {x_min_m: 1, x_max_m: 3, y_min_m: 1, y_max_m: 3, columns: 2, rows: 2}\n"
+                            "  counts: {red: 3, green: 1, blue: 1}\n",
+                 "pucks.grid", "do not fit");
+}
+
+TEST(WorldLoaderErrors, BadColourAndDuplicateRobotNames) {
+    expect_error(kMinimal + "pucks: {list: [{x_m: 2, y_m: 2, colour: purple}]}\n", "pucks.list[0].colour", "red, green or blue");
+    expect_error(kMinimal + "robots: [{name: a, x_m: 2, y_m: 2}, {name: a, x_m: 3, y_m: 3}]\n", "robots[1].name", "used twice");
+}
+
+TEST(WorldLoaderErrors, MalformedYamlAndMissingFile) {
+    expect_error("arena: {width_m: 4\n", "bad.yaml:", "not valid YAML");
+    try {
+        load_world_file("/nonexistent/world.yaml");
+        FAIL();
+    } catch (const WorldFileError& e) {
+        EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+    }
+}
+
+TEST(WorldLoaderErrors, MissingArenaOrHome) {
+    expect_error("name: x\n", "arena", "missing");
+    expect_error("arena: {width_m: 4, height_m: 4}\n", "home", "missing");
+}

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Prints every benchmark figure as "key: value" (keys: docs/PERFORMANCE.md).
+#   tools/troupe bench [--quick]
+set -euo pipefail
+build=$1; shift || true
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+quick=0; [[ ${1:-} == --quick ]] && quick=1
+bin=$build/bin
+
+echo "machine_cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
+echo "machine_cores: $(nproc)"
+
+# 1. The core in-process on env1 with 4 scripted robots.
+steps=$(( quick ? 5000 : 40000 ))
+"$bin/troupe-bench-core" --world "$root/worlds/env1.yaml" --steps $steps
+
+# 2. The core with 16 .. 1024 robots in proportionally larger arenas (one process each: peak memory is its own).
+for n in 16 64 256 1024; do
+  s=$(( quick ? 50 : (n <= 64 ? 5000 : (n == 256 ? 1000 : 300)) ))
+  "$bin/troupe-bench-core" --robots $n --steps $s | sed "s/^core_scale_/core_${n}_/"
+done
+
+# 3. The full lock-step path over LCM: a troupe-server and 4 troupe-scripted-robot processes.
+exec "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 2000 : 20000 ))
