@@ -252,3 +252,26 @@ TEST(Scenario, SameSeedSameWorldGivesTheSameTrajectory) {
     }
     EXPECT_EQ(hashes[0], hashes[1]);
 }
+
+TEST(Scenario, RealTimeModeKeepsWallClockPaceAndStopsASilentRobot) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", one_robot_world(20));
+    auto args = server_args(s, world, "r.json");
+    args.insert(args.end(), {"--realtime", "10", "--watchdog-ms", "300"});
+    Process server(args, s.log());
+    // Drives west at 0.3 m/s and dies at step 50 (5 simulated s): the watchdog must stop it.
+    Process robot(robot_args(s, "robot0", {"--mode", "spin", "--forward", "0.3", "--die-at-step", "50"}), s.log());
+    ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["mode"], "realtime");
+    EXPECT_EQ(r["steps"], 200);
+    // 20 simulated seconds at 10x take about 2 wall seconds.
+    EXPECT_GT(r["stepping_wall_time_s"].get<double>(), 1.8);
+    EXPECT_LT(r["stepping_wall_time_s"].get<double>(), 4.0);
+    EXPECT_EQ(r["counters"]["detaches_watchdog"], 1);
+    // It drove 5 s, then at most the watchdog (0.3 wall s = 3 simulated s at 10x)
+    // more, and stopped well short of the wall at x = 0.15.
+    const double x = r["robots_final"][0]["x_m"].get<double>();
+    EXPECT_GT(x, 3.0 - 0.3 * 8.6) << x;
+    EXPECT_LT(x, 3.0 - 0.3 * 5.0) << x;
+}
