@@ -27,6 +27,7 @@ pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
 add_subdirectory(proto_lcm)
+add_subdirectory(common)
 add_subdirectory(server)
 add_subdirectory(client)
 

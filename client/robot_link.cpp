@@ -44,6 +44,7 @@ void RobotLink::start_attach() {
     state_ = LinkState::Attaching;
     trial_id_ = 0;
     last_step_ = -1;
+    answered_step_ = -1;
     error_.clear();
     send_request();
 }
@@ -89,7 +90,11 @@ void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     if (state_ != LinkState::Attached) return;
     troupe_lcm::robot_data_t msg;
     if (!decode(rbuf, msg) || msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) return;
-    if (msg.header.step <= last_step_) return;  // old or repeated
+    if (msg.header.step == answered_step_) {  // our command was lost: say it again
+        lcm_.publish(cmd_channel_, &cmd_);
+        return;
+    }
+    if (msg.header.step <= last_step_) return;  // old, or a repeat of a step still being decided
     data_ = std::move(msg);
     last_step_ = data_.header.step;
     fresh_ = true;
@@ -132,6 +137,7 @@ void RobotLink::send(double forward_mps, double turn_radps, std::int8_t gripper_
     cmd_.position2d.vx_mps = forward_mps;
     cmd_.position2d.va_radps = turn_radps;
     cmd_.gripper.action = gripper_action;
+    answered_step_ = cmd_.header.step;
     lcm_.publish(cmd_channel_, &cmd_);
 }
 

@@ -76,6 +76,7 @@ private:
     double time_step_s_ = 0.1;
     troupe_lcm::robot_data_t data_;
     std::int64_t last_step_ = -1;
+    std::int64_t answered_step_ = -1;  // step of the last command sent
     bool fresh_ = false;
     std::chrono::steady_clock::time_point last_heard_{}, last_request_{};
     std::string cmd_channel_;

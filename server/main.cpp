@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
     app.add_option("--results", opt.results_path, "Write the results JSON here at trial end (atomically)");
     app.add_option("--deadline-ms", opt.deadline_ms, "Lock-step: time a robot has to answer one step before it is detached")
         ->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--resend-ms", opt.resend_ms, "Lock-step: re-publish readings to a robot that has not answered after this long (lost datagrams)")
+        ->capture_default_str()->check(CLI::PositiveNumber);
     app.add_option("--start-wait-ms", opt.start_wait_ms, "Lock-step: wait this long for every robot to attach, then start anyway")
         ->capture_default_str()->check(CLI::NonNegativeNumber);
     app.add_option("--watchdog-ms", opt.watchdog_ms, "Real time: stop a robot whose latest command is older than this")

@@ -64,7 +64,7 @@ struct ArenaServer::Impl {
     std::map<std::string, std::int64_t> counters{{"garbled", 0}, {"foreign_trial", 0}, {"unknown_robot", 0},
                                                  {"stale_step", 0}, {"not_attached", 0}, {"clamped", 0},
                                                  {"attaches", 0}, {"detaches_deadline", 0}, {"detaches_watchdog", 0},
-                                                 {"detaches_requested", 0}};
+                                                 {"detaches_requested", 0}, {"resent", 0}};
     std::map<std::string, std::int64_t> robot_detaches;
     bool paused = false;
     std::int64_t step_budget = 0;  // steps to take while paused
@@ -106,6 +106,10 @@ struct ArenaServer::Impl {
         reply.mode = opt.mode == ClockMode::LockStep ? troupe_lcm::attach_reply_t::MODE_LOCKSTEP
                                                      : troupe_lcm::attach_reply_t::MODE_REALTIME;
         reply.time_step_s = sim.world().time_step_s;
+        reply.home_x_min_m = sim.world().home.x_min_m;
+        reply.home_x_max_m = sim.world().home.x_max_m;
+        reply.home_y_min_m = sim.world().home.y_min_m;
+        reply.home_y_max_m = sim.world().home.y_max_m;
         const int i = sim.robot_index(req.robot);
         if (i < 0) {
             ++counters["unknown_robot"];
@@ -308,12 +312,22 @@ struct ArenaServer::Impl {
                     publish_data(static_cast<int>(i));
                 }
             const auto deadline = Clock::now() + std::chrono::milliseconds(opt.deadline_ms);
+            auto resend_at = Clock::now() + std::chrono::milliseconds(opt.resend_ms);
             while (!stop) {
                 const bool all = std::all_of(links.begin(), links.end(), [](const Link& l) { return !l.attached || l.answered; });
                 if (all) break;
-                const int wait = ms_until(deadline);
-                if (wait <= 0) break;
-                lcm.handleTimeout(wait);
+                if (ms_until(deadline) <= 0) break;
+                if (Clock::now() >= resend_at) {
+                    // UDP may lose a datagram either way; a robot that has
+                    // answered this step repeats its command on a repeat.
+                    for (std::size_t i = 0; i < links.size(); ++i)
+                        if (links[i].attached && !links[i].answered) {
+                            ++counters["resent"];
+                            publish_data(static_cast<int>(i));
+                        }
+                    resend_at = Clock::now() + std::chrono::milliseconds(opt.resend_ms);
+                }
+                lcm.handleTimeout(std::max(1, std::min(ms_until(deadline), ms_until(resend_at))));
             }
             if (stop) break;
             for (std::size_t i = 0; i < links.size(); ++i)

@@ -30,6 +30,7 @@ struct ServerOptions {
     std::string results_path;        // "" = no results file
     std::string world_file;          // for the results file
     int deadline_ms = 1000;          // lock-step: time a robot has to answer one step
+    int resend_ms = 100;             // lock-step: re-publish a step's readings to a robot that has not answered
     int start_wait_ms = 10000;       // lock-step: how long to wait for every robot before starting anyway
     int watchdog_ms = 500;           // real-time: a command older than this stops the robot
     int status_every = 10;           // publish STATUS every N steps

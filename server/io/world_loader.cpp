@@ -1,5 +1,7 @@
 #include "world_loader.hpp"
 
+#include "strict_yaml.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -11,93 +13,8 @@ namespace troupe {
 
 namespace {
 
-// Reads one file, remembering its name so every error can say where it is.
-class Reader {
-public:
-    explicit Reader(std::string file) : file_(std::move(file)) {}
+using Reader = StrictYamlReader<WorldFileError>;
 
-    [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& problem) const {
-        std::ostringstream msg;
-        msg << file_;
-        if (node.IsDefined() && node.Mark().line >= 0) msg << ':' << node.Mark().line + 1 << ':' << node.Mark().column + 1;
-        msg << ": " << key << ": " << problem;
-        throw WorldFileError(msg.str());
-    }
-
-    void only_keys(const YAML::Node& map, const std::string& path, std::initializer_list<const char*> allowed) const {
-        if (!map.IsMap()) fail(map, path, "must be a mapping");
-        for (const auto& kv : map) {
-            const std::string key = kv.first.as<std::string>();
-            bool known = false;
-            std::string list;
-            for (const char* a : allowed) {
-                known = known || key == a;
-                list += list.empty() ? a : std::string(", ") + a;
-            }
-            if (!known) fail(kv.first, join(path, key), "unknown key (expected one of: " + list + ")");
-        }
-    }
-
-    template <class T>
-    T get(const YAML::Node& map, const std::string& path, const char* key, T fallback) const {
-        const YAML::Node v = map[key];
-        if (!v.IsDefined() || v.IsNull()) return fallback;
-        return as<T>(v, join(path, key));
-    }
-
-    template <class T>
-    T as(const YAML::Node& v, const std::string& path) const {
-        if (!v.IsScalar()) fail(v, path, std::string("must be ") + type_name<T>());
-        try {
-            T out = v.as<T>();
-            if constexpr (std::is_floating_point_v<T>)
-                if (!std::isfinite(out)) fail(v, path, "must be a finite number");
-            return out;
-        } catch (const YAML::Exception&) {
-            fail(v, path, std::string("must be ") + type_name<T>() + " (got '" + v.Scalar() + "')");
-        }
-    }
-
-    double positive(const YAML::Node& map, const std::string& path, const char* key, double fallback) const {
-        const double v = get<double>(map, path, key, fallback);
-        if (!(v > 0.0)) fail(map[key], join(path, key), "must be > 0 (got " + num(v) + ")");
-        return v;
-    }
-
-    double non_negative(const YAML::Node& map, const std::string& path, const char* key, double fallback) const {
-        const double v = get<double>(map, path, key, fallback);
-        if (v < 0.0) fail(map[key], join(path, key), "must be >= 0 (got " + num(v) + ")");
-        return v;
-    }
-
-    int positive_int(const YAML::Node& map, const std::string& path, const char* key, int fallback) const {
-        const int v = get<int>(map, path, key, fallback);
-        if (v <= 0) fail(map[key], join(path, key), "must be > 0 (got " + std::to_string(v) + ")");
-        return v;
-    }
-
-    Vec2 point(const YAML::Node& v, const std::string& path) const {
-        if (!v.IsSequence() || v.size() != 2) fail(v, path, "must be a pair [x_m, y_m]");
-        return {as<double>(v[0], path + "[0]"), as<double>(v[1], path + "[1]")};
-    }
-
-    static std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
-    static std::string num(double v) {
-        std::ostringstream s;
-        s << v;
-        return s.str();
-    }
-
-private:
-    template <class T>
-    static const char* type_name() {
-        if constexpr (std::is_same_v<T, bool>) return "true or false";
-        else if constexpr (std::is_integral_v<T>) return "an integer";
-        else if constexpr (std::is_floating_point_v<T>) return "a number";
-        else return "a string";
-    }
-    std::string file_;
-};
 
 RectDef read_rect(const Reader& r, const YAML::Node& n, const std::string& path) {
     r.only_keys(n, path, {"x_min_m", "x_max_m", "y_min_m", "y_max_m", "columns", "rows"});
@@ -249,7 +166,9 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
         for (std::size_t i = 0; i < walls.size(); ++i) {
             const std::string p = "walls[" + std::to_string(i) + "]";
             r.only_keys(walls[i], p, {"from", "to"});
-            WallDef wall{r.point(walls[i]["from"], p + ".from"), r.point(walls[i]["to"], p + ".to")};
+            const auto [fx, fy] = r.point(walls[i]["from"], p + ".from");
+            const auto [tx, ty] = r.point(walls[i]["to"], p + ".to");
+            WallDef wall{{fx, fy}, {tx, ty}};
             for (const Vec2& end : {wall.from, wall.to}) require_inside(r, walls[i], p, w.arena, end.x(), end.y(), 0.0);
             if ((wall.to - wall.from).norm() <= 0.0) r.fail(walls[i], p, "has zero length");
             w.walls.push_back(wall);

@@ -45,6 +45,10 @@ struct Scene {
         fs::remove_all(dir);
         fs::create_directories(dir);
     }
+    ~Scene() {
+        // Kept when the test failed, for its logs and results.
+        if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+    }
     std::string url(int offset = 0) const {
         return "udpm://239.255.76.67:" + std::to_string(port + offset) + "?ttl=0";
     }

@@ -78,10 +78,10 @@ int main(int argc, char** argv) {
     std::printf("%s_robots: %d\n", tag, n);
     std::printf("%s_pucks: %d\n", tag, sim.puck_count());
     std::printf("%s_steps: %ld\n", tag, steps);
-    std::printf("%s_steps_per_s: %.0f\n", tag, steps / wall);
-    std::printf("%s_robot_steps_per_s: %.0f\n", tag, steps * n / wall);
-    std::printf("%s_realtime_factor: %.0f\n", tag, steps * w.time_step_s / wall);
+    std::printf("%s_steps_per_s: %.0f\n", tag, static_cast<double>(steps) / wall);
+    std::printf("%s_robot_steps_per_s: %.0f\n", tag, static_cast<double>(steps * n) / wall);
+    std::printf("%s_realtime_factor: %.0f\n", tag, static_cast<double>(steps) * w.time_step_s / wall);
     std::printf("%s_pilot_share: %.3f\n", tag, pilot_s / wall);
-    std::printf("%s_peak_rss_mib: %.1f\n", tag, usage.ru_maxrss / 1024.0);
+    std::printf("%s_peak_rss_mib: %.1f\n", tag, static_cast<double>(usage.ru_maxrss) / 1024.0);
     return 0;
 }
