@@ -1,5 +1,20 @@
-# Device proxies and the attach / lock-step protocol for robot processes.
-add_library(troupe_client STATIC robot_link.cpp)
+# The robot side: the protocol library (attach, readings, commands), the
+# client-side device proxies, and the behaviour-based controllers.
+add_library(troupe_client STATIC robot_link.cpp readings.cpp)
 add_library(troupe::client ALIAS troupe_client)
 target_include_directories(troupe_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(troupe_client PUBLIC troupe::proto)
+
+add_library(troupe_control STATIC
+  control/params.cpp
+  control/conditions.cpp
+  control/behaviours.cpp
+  control/network.cpp
+  control/algorithms.cpp
+  control/controller.cpp)
+add_library(troupe::control ALIAS troupe_control)
+target_include_directories(troupe_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/control)
+target_link_libraries(troupe_control PUBLIC troupe::client troupe::common PRIVATE troupe::strict_yaml)
+
+add_executable(troupe-robot robot_main.cpp)
+target_link_libraries(troupe-robot PRIVATE troupe::control CLI11::CLI11)

@@ -83,6 +83,7 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     trial_id_ = reply.trial_id;
     lockstep_ = reply.mode == troupe_lcm::attach_reply_t::MODE_LOCKSTEP;
     time_step_s_ = reply.time_step_s;
+    home_ = {reply.home_x_min_m, reply.home_x_max_m, reply.home_y_min_m, reply.home_y_max_m};
     last_heard_ = Clock::now();
 }
 

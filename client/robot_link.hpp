@@ -48,6 +48,9 @@ public:
     bool lockstep() const { return lockstep_; }
     std::int64_t trial_id() const { return trial_id_; }
     double time_step_s() const { return time_step_s_; }
+    // The home region from the attach reply (world frame, metres).
+    struct Home { double x_min_m = 0, x_max_m = 0, y_min_m = 0, y_max_m = 0; };
+    const Home& home() const { return home_; }
 
     // True once per new step of readings; the readings stay valid until the next step arrives.
     bool take_readings();
@@ -74,6 +77,7 @@ private:
     std::int64_t trial_id_ = 0;
     bool lockstep_ = true;
     double time_step_s_ = 0.1;
+    Home home_;
     troupe_lcm::robot_data_t data_;
     std::int64_t last_step_ = -1;
     std::int64_t answered_step_ = -1;  // step of the last command sent

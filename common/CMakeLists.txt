@@ -1,5 +1,9 @@
-# Header-only helpers that both the server's I/O layer and the client use.
+# Header-only pieces shared by the server and the client, with no I/O of their
+# own except the YAML reader: named random streams, and the strict YAML reader.
+add_library(troupe_common INTERFACE)
+add_library(troupe::common ALIAS troupe_common)
+target_include_directories(troupe_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_library(troupe_strict_yaml INTERFACE)
 add_library(troupe::strict_yaml ALIAS troupe_strict_yaml)
-target_include_directories(troupe_strict_yaml INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(troupe_strict_yaml INTERFACE yaml-cpp)
+target_link_libraries(troupe_strict_yaml INTERFACE troupe::common yaml-cpp)

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <fstream>
 #include <initializer_list>
 #include <sstream>
 #include <string>
@@ -101,5 +102,26 @@ private:
     }
     std::string file_;
 };
+
+// Parses YAML text, turning a syntax error into Error("name:line:col: not valid YAML: ...").
+template <class Error>
+YAML::Node parse_strict_yaml(const std::string& text, const std::string& name) {
+    try {
+        return YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+        throw Error(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                    ": not valid YAML: " + e.msg);
+    }
+}
+
+// The whole file as text, or Error("path: cannot open the <what>").
+template <class Error>
+std::string read_config_file(const std::string& path, const std::string& what) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot open the " + what);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
 
 }  // namespace troupe

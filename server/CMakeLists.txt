@@ -8,7 +8,7 @@ add_library(troupe_core STATIC
   core/simulation.cpp)
 add_library(troupe::core ALIAS troupe_core)
 target_include_directories(troupe_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
-target_link_libraries(troupe_core PUBLIC Eigen3::Eigen PRIVATE box2d::box2d)
+target_link_libraries(troupe_core PUBLIC Eigen3::Eigen troupe::common PRIVATE box2d::box2d)
 
 # The server's I/O around the core: world files, results files, the LCM adapter and loop.
 add_library(troupe_server_io STATIC

@@ -5,7 +5,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
 #include <sstream>
 
@@ -220,23 +219,11 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
 }  // namespace
 
 WorldDef load_world_text(const std::string& yaml_text, const std::string& name) {
-    const Reader reader(name);
-    YAML::Node root;
-    try {
-        root = YAML::Load(yaml_text);
-    } catch (const YAML::ParserException& e) {
-        throw WorldFileError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                             ": not valid YAML: " + e.msg);
-    }
-    return read_world(root, reader);
+    return read_world(parse_strict_yaml<WorldFileError>(yaml_text, name), Reader(name));
 }
 
 WorldDef load_world_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw WorldFileError(path + ": cannot open the world file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return load_world_text(text.str(), path);
+    return load_world_text(read_config_file<WorldFileError>(path, "world file"), path);
 }
 
 }  // namespace troupe

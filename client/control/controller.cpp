@@ -1,0 +1,40 @@
+#include "controller.hpp"
+
+namespace troupe::client {
+
+Controller::Controller(const std::string& robot_name, std::unique_ptr<Algorithm> algorithm, ControllerParams params,
+                       HomeRegion home, std::uint64_t seed)
+    : params_(std::move(params)), home_(home), random_(seed, "robot/" + robot_name),
+      algorithm_(std::move(algorithm)), behaviours_(params_, home_, random_) {}
+
+const Decision& Controller::step(const Readings& readings) {
+    Decision d;
+    d.conditions = sense_conditions(readings, params_, home_);
+    const Conditions& c = d.conditions;
+    algorithm_->begin_step(random_);
+
+    // Which puck is held is not sensed (the carried puck is not in view): the
+    // controller remembers the colour it saw when the grasp began.
+    if (c.gripper_idle && !c.break_beam) carried_.reset();
+
+    if (started_ && behaviours_.busy()) {
+        d.behaviour = last_.behaviour;
+    } else {
+        const BehaviourNetwork& net = algorithm_->network();
+        d.network_row = select_row(net, algorithm_->column_values(c, carried_));
+        d.behaviour = d.network_row >= 0 ? net.rows[static_cast<std::size_t>(d.network_row)].behaviour : Behaviour::RandomWalk;
+        if (d.network_row >= 0) algorithm_->on_selected(d.network_row, c);
+        const bool rerun = d.behaviour == Behaviour::CollisionAvoidance || d.behaviour == Behaviour::GraspPuck ||
+                           d.behaviour == Behaviour::DropPuck;
+        if (!started_ || d.behaviour != last_.behaviour || rerun) behaviours_.start(d.behaviour, c);
+        if (d.behaviour == Behaviour::GraspPuck && !carried_) carried_ = c.det;
+    }
+    started_ = true;
+    d.command = behaviours_.run(d.behaviour, readings, c);
+    d.carried = carried_;
+    algorithm_->end_step();
+    last_ = d;
+    return last_;
+}
+
+}  // namespace troupe::client

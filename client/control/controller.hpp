@@ -1,0 +1,49 @@
+// One robot's controller: conditions from its readings, arbitration by its
+// algorithm's behaviour network, and the active behaviour's command. The same
+// code runs in a troupe-robot process and in-process in tests.
+#pragma once
+
+#include "algorithms.hpp"
+#include "behaviours.hpp"
+#include "conditions.hpp"
+#include "params.hpp"
+#include "readings.hpp"
+#include "rng.hpp"
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace troupe::client {
+
+struct Decision {
+    Behaviour behaviour = Behaviour::RandomWalk;
+    int network_row = -1;  // -1: a run-to-completion behaviour kept control
+    Conditions conditions;
+    std::optional<PuckColour> carried;
+    Command command;
+};
+
+class Controller {
+public:
+    // seed: the trial's seed; the robot's stream derives from it and robot_name.
+    Controller(const std::string& robot_name, std::unique_ptr<Algorithm> algorithm, ControllerParams params,
+               HomeRegion home, std::uint64_t seed);
+
+    const Decision& step(const Readings& readings);
+    const Decision& last() const { return last_; }
+    const Algorithm& algorithm() const { return *algorithm_; }
+    const Behaviours& behaviours() const { return behaviours_; }
+
+private:
+    ControllerParams params_;
+    HomeRegion home_;
+    Stream random_;
+    std::unique_ptr<Algorithm> algorithm_;
+    Behaviours behaviours_;
+    bool started_ = false;
+    std::optional<PuckColour> carried_;  // colour of the puck believed held
+    Decision last_;
+};
+
+}  // namespace troupe::client

@@ -1,0 +1,80 @@
+// Every tunable of the behaviours and algorithms, with the study's values or
+// the documented Readings as defaults (docs/CONTROLLERS.md). Loaded from a
+// YAML parameter file; a missing key keeps its default, an unknown one is an error.
+#pragma once
+
+#include <array>
+#include <stdexcept>
+#include <string>
+
+namespace troupe::client {
+
+struct HomeRegion {
+    double x_min_m = 0, x_max_m = 0, y_min_m = 0, y_max_m = 0;
+    bool contains(double x, double y) const { return x >= x_min_m && x <= x_max_m && y >= y_min_m && y <= y_max_m; }
+};
+
+struct RandomWalkParams {
+    double forward_mps = 0.3;        // Reading: cruising speed
+    double turn_rate_max_dps = 20.0; // turn rate drawn uniformly in [-max, max], deg/s (Reading: per second)
+    int redraw_steps = 20;           // a new turn rate every this many steps
+};
+
+struct CollisionAvoidanceParams {
+    double obstacle_range_m = 0.6;   // Obstacle Detected: any laser range under this
+    double turn_rate_min_dps = 20.0; // turn away at a rate drawn in [min, max], deg/s
+    double turn_rate_max_dps = 40.0;
+    int steps = 15;                  // how long the turn lasts
+};
+
+struct VisualServoParams {
+    double detect_range_m = 1.2;     // Puck Detected: a puck blob within this range
+    double forward_mps = 0.15;       // Reading: slower than cruising
+    double gain_per_s = 1.5;         // turn rate = gain * bearing
+    double max_turn_rate_dps = 60.0;
+};
+
+struct HomingParams {
+    double forward_mps = 0.3;
+    double gain_per_s = 1.5;         // turn rate = gain * heading error
+    double max_turn_rate_dps = 60.0;
+    double turn_in_place_deg = 80.0; // with a larger heading error, turn on the spot first
+};
+
+struct DropPuckParams {
+    int back_off_steps = 10;         // Reading: after a drop, reverse this many steps...
+    double back_off_mps = 0.2;
+    int turn_away_steps = 12;        // ...then turn on the spot this many steps...
+    double turn_away_dps = 90.0;     // ...at this rate (about 108 degrees in all)
+};
+
+struct TimerParams {
+    std::array<long, 3> alarm_steps{0, 750, 1500};  // Alarm(red), Alarm(green), Alarm(blue)
+};
+
+struct ProbabilisticParams {
+    std::array<double, 3> p_ignore{0.0, 0.065, 0.12};  // PIgnore(red, green, blue)
+    std::array<double, 3> p_drop{0.0, 0.065, 0.12};    // PDrop(red, green, blue)
+};
+
+struct ControllerParams {
+    RandomWalkParams random_walk;
+    CollisionAvoidanceParams collision_avoidance;
+    VisualServoParams visual_servo;
+    HomingParams homing;
+    DropPuckParams drop_puck;
+    TimerParams timer;
+    ProbabilisticParams probabilistic;
+    bool home_override = false;  // true when the file gives a home region (else the server's)
+    HomeRegion home;
+};
+
+class ParamsFileError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+ControllerParams load_params_file(const std::string& path);
+ControllerParams load_params_text(const std::string& yaml_text, const std::string& name);
+
+}  // namespace troupe::client

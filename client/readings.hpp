@@ -1,0 +1,56 @@
+// One step's readings as a robot's controller sees them: the client-side
+// device proxies (laser, blobfinder, GPS, gripper, position2d), decoded from
+// the wire. Nothing here is ground truth beyond what those devices report.
+#pragma once
+
+#include <troupe_lcm/robot_data_t.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace troupe::client {
+
+// Puck colours by foraging order; blobs of any other colour are not pucks.
+enum class PuckColour : std::uint8_t { Red = 0, Green = 1, Blue = 2 };
+inline constexpr int kPuckColours = 3;
+std::optional<PuckColour> puck_colour_of(std::int32_t rgb);
+std::int32_t rgb_of(PuckColour c);
+const char* name_of(PuckColour c);
+
+struct LaserProxy {
+    double min_angle_rad = 0, resolution_rad = 0, max_range_m = 0;
+    std::vector<float> ranges_m;  // ranges_m[0] is the rightmost beam
+    double bearing_of(std::size_t i) const { return min_angle_rad + resolution_rad * static_cast<double>(i); }
+};
+
+struct BlobProxy {
+    PuckColour colour = PuckColour::Red;
+    double range_m = 0, bearing_rad = 0;  // bearing: CCW (left) positive
+    int area_px = 0, x_px = 0;
+};
+
+struct GpsProxy {
+    double x_m = 0, y_m = 0, heading_rad = 0;
+};
+
+struct GripperProxy {
+    bool paddles_open = true, paddles_closed = false;
+    bool lift_down = true, lift_up = false;
+    bool break_beam = false;
+    int stored = 0;
+};
+
+struct Readings {
+    std::int64_t step = 0;
+    LaserProxy laser;
+    std::vector<BlobProxy> blobs;  // pucks only, nearest first
+    GpsProxy gps;
+    GripperProxy gripper;
+    double odometry_speed_mps = 0;
+    bool stall = false;
+};
+
+Readings readings_from(const troupe_lcm::robot_data_t& msg);
+
+}  // namespace troupe::client

@@ -1,0 +1,156 @@
+// troupe-robot: runs the behaviour-based controller of one or more robots,
+// each seeing only its own devices over LCM.
+#include "control/controller.hpp"
+#include "robot_link.hpp"
+
+#include <CLI/CLI.hpp>
+#include <troupe_lcm/robot_state_t.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+using namespace troupe::client;
+
+struct Robot {
+    std::string name;
+    std::unique_ptr<RobotLink> link;
+    std::unique_ptr<Controller> controller;  // made on attach: the home region comes with the reply
+    std::string state_channel;
+    std::chrono::steady_clock::time_point attach_started;
+    bool done = false;
+};
+
+std::int32_t rgb_or_zero(std::optional<PuckColour> c) { return c ? rgb_of(*c) : 0; }
+
+void publish_state(lcm::LCM& lcm, const Robot& r, const troupe_lcm::robot_data_t& data) {
+    const Decision& d = r.controller->last();
+    const Algorithm& a = r.controller->algorithm();
+    troupe_lcm::robot_state_t s;
+    s.header = data.header;
+    s.algorithm = a.name();
+    s.behaviour = std::string(name_of(d.behaviour));
+    s.network_row = d.network_row;
+    s.obstacle = d.conditions.obstacle;
+    s.puck = d.conditions.puck;
+    s.puck_color = rgb_or_zero(d.conditions.det);
+    s.grasping = d.conditions.grasping;
+    s.break_beam = d.conditions.break_beam;
+    s.inside_home = d.conditions.inside_home;
+    s.carried_color = rgb_or_zero(d.carried);
+    s.timer = a.timer();
+    s.ignore_draw = a.ignore_draw();
+    s.drop_draw = a.drop_draw();
+    lcm.publish(r.state_channel, &s);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"troupe-robot: behaviour-based foraging controllers (Standard, Timer-based, Probabilistic).\n"
+                 "Each robot attaches to a troupe-server, reads its own devices every step and answers with a command."};
+    std::string robot, robots_csv, algorithm, params_path, url, prefix = "TROUPE";
+    std::uint64_t seed = 1;
+    bool wait = false, no_state = false;
+    int attach_timeout_ms = 10000, silence_ms = 2000;
+    auto* one = app.add_option("--robot", robot, "Robot name (from the world file)");
+    auto* many = app.add_option("--robots", robots_csv, "Several robots in this process, comma-separated (independent state and streams)");
+    one->excludes(many);
+    app.add_option("--algorithm", algorithm, "standard | timer | probabilistic")->required()
+        ->check(CLI::IsMember(algorithm_names()));
+    app.add_option("--params", params_path, "Controller parameter file (YAML, docs/CONTROLLERS.md); defaults otherwise")
+        ->check(CLI::ExistingFile);
+    app.add_option("--seed", seed, "Trial seed; each robot's stream derives from it and the robot's name")->capture_default_str();
+    app.add_option("--lcm-url", url, "LCM URL (default: LCM's own)");
+    app.add_option("--channel-prefix", prefix, "Channel prefix")->capture_default_str();
+    app.add_option("--attach-timeout-ms", attach_timeout_ms, "Give up when no server answers the attach within this")
+        ->capture_default_str();
+    app.add_option("--silence-ms", silence_ms, "Stop and leave when the server is silent this long")->capture_default_str();
+    app.add_flag("--wait", wait, "Keep waiting for a server and re-attach when it goes silent or restarts");
+    app.add_flag("--no-state", no_state, "Do not publish <prefix>/<robot>/STATE");
+    CLI11_PARSE(app, argc, argv);
+
+    std::vector<std::string> names;
+    if (!robot.empty()) names.push_back(robot);
+    std::stringstream csv(robots_csv);
+    for (std::string n; std::getline(csv, n, ',');)
+        if (!n.empty()) names.push_back(n);
+    if (names.empty()) {
+        std::fprintf(stderr, "troupe-robot: give --robot NAME or --robots A,B,...\n");
+        return 2;
+    }
+    ControllerParams params;
+    if (!params_path.empty()) {
+        try {
+            params = load_params_file(params_path);
+        } catch (const ParamsFileError& e) {
+            std::fprintf(stderr, "troupe-robot: %s\n", e.what());
+            return 2;
+        }
+    }
+
+    lcm::LCM lcm(url);
+    if (!lcm_ok(lcm, url, "troupe-robot")) return 1;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+
+    std::vector<Robot> robots;
+    for (const std::string& n : names) {
+        Robot r;
+        r.name = n;
+        r.link = std::make_unique<RobotLink>(lcm, LinkOptions{prefix, n, silence_ms});
+        r.state_channel = prefix + "/" + n + "/STATE";
+        r.attach_started = std::chrono::steady_clock::now();
+        r.link->start_attach();
+        robots.push_back(std::move(r));
+    }
+
+    int exit_code = 0;
+    std::size_t done = 0;
+    while (!g_stop && done < robots.size()) {
+        lcm.handleTimeout(20);
+        for (Robot& r : robots) {
+            if (r.done) continue;
+            r.link->tick();
+            const auto state = r.link->state();
+            auto finish = [&](int code, const std::string& why) {
+                if (!why.empty()) std::fprintf(stderr, "troupe-robot: %s: %s\n", r.name.c_str(), why.c_str());
+                r.done = true;
+                ++done;
+                exit_code = std::max(exit_code, code);
+            };
+            if (state == LinkState::Finished) { finish(0, ""); continue; }
+            if (state == LinkState::Refused) { finish(2, r.link->error()); continue; }
+            const bool attach_late = state == LinkState::Attaching &&
+                std::chrono::steady_clock::now() - r.attach_started > std::chrono::milliseconds(attach_timeout_ms);
+            if (attach_late && !wait) { finish(4, "no server answered the attach request"); continue; }
+            if (state == LinkState::Detached) {
+                if (!wait) { finish(4, r.link->error() + "; stopping"); continue; }
+                std::fprintf(stderr, "troupe-robot: %s: %s; attaching again\n", r.name.c_str(), r.link->error().c_str());
+                r.controller.reset();  // a new attachment starts a fresh controller (as a rebooted robot would)
+                r.attach_started = std::chrono::steady_clock::now();
+                r.link->start_attach();
+                continue;
+            }
+            if (!r.link->take_readings()) continue;
+            if (!r.controller) {
+                const auto& h = r.link->home();
+                HomeRegion home = params.home_override ? params.home : HomeRegion{h.x_min_m, h.x_max_m, h.y_min_m, h.y_max_m};
+                r.controller = std::make_unique<Controller>(r.name, make_algorithm(algorithm, params), params, home, seed);
+            }
+            const Decision& d = r.controller->step(readings_from(r.link->readings()));
+            r.link->send(d.command.forward_mps, d.command.turn_radps, d.command.gripper);
+            if (!no_state) publish_state(lcm, r, r.link->readings());
+        }
+    }
+    for (Robot& r : robots) r.link->detach(g_stop ? "stopped by a signal" : "leaving");
+    return exit_code;
+}
