@@ -13,9 +13,12 @@ add_executable(troupe_unit_tests
   unit/test_gripper.cpp
   unit/test_world_loader.cpp
   unit/test_determinism.cpp
-  unit/test_lcm_codec.cpp)
+  unit/test_lcm_codec.cpp
+  unit/test_networks.cpp
+  unit/test_controller.cpp
+  unit/test_params.cpp)
 target_include_directories(troupe_unit_tests PRIVATE support)
-target_link_libraries(troupe_unit_tests PRIVATE troupe::server_io GTest::gtest_main)
+target_link_libraries(troupe_unit_tests PRIVATE troupe::server_io troupe::control GTest::gtest_main)
 target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(troupe_unit_tests DISCOVERY_TIMEOUT 30)
 
@@ -24,12 +27,13 @@ gtest_discover_tests(troupe_unit_tests DISCOVERY_TIMEOUT 30)
 # so that no packet leaves it and ctest -j cannot mix trials; where namespaces
 # are not allowed the script runs it on the host with ttl=0 and its own port.
 add_executable(troupe_scenario_tests
-  scenario/test_server_scenarios.cpp)
+  scenario/test_server_scenarios.cpp
+  scenario/test_robot_scenarios.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::client troupe::server_io nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE
   TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TROUPE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot)
+add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-robot)
 set_target_properties(troupe_scenario_tests PROPERTIES
   CROSSCOMPILING_EMULATOR ${CMAKE_CURRENT_SOURCE_DIR}/scenario/in_netns.sh)
 gtest_discover_tests(troupe_scenario_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS scenario)

@@ -9,7 +9,7 @@
 
 #include "conditions.hpp"
 #include "params.hpp"
-#include "readings.hpp"
+#include "device_proxies.hpp"
 #include "rng.hpp"
 
 #include <cstdint>

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "params.hpp"
-#include "readings.hpp"
+#include "device_proxies.hpp"
 
 #include <optional>
 

@@ -7,7 +7,7 @@
 #include "behaviours.hpp"
 #include "conditions.hpp"
 #include "params.hpp"
-#include "readings.hpp"
+#include "device_proxies.hpp"
 #include "rng.hpp"
 
 #include <memory>
@@ -29,6 +29,9 @@ public:
     // seed: the trial's seed; the robot's stream derives from it and robot_name.
     Controller(const std::string& robot_name, std::unique_ptr<Algorithm> algorithm, ControllerParams params,
                HomeRegion home, std::uint64_t seed);
+    // The behaviours hold references into the controller: it stays where it was made.
+    Controller(const Controller&) = delete;
+    Controller& operator=(const Controller&) = delete;
 
     const Decision& step(const Readings& readings);
     const Decision& last() const { return last_; }

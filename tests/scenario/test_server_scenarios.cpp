@@ -2,7 +2,7 @@
 // real LCM (UDP multicast), each test in its own network namespace (see
 // in_netns.sh) and on its own port. Each asserts what a user would check in
 // the results file or on the wire.
-#include "process.hpp"
+#include "scenario.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 #include <nlohmann/json.hpp>
@@ -17,60 +17,13 @@
 #include <random>
 #include <string>
 
-namespace fs = std::filesystem;
 using nlohmann::json;
 using troupe::test::Process;
+using troupe::test::Scene;
+using troupe::test::kBin;
 using namespace std::chrono_literals;
 
 namespace {
-
-const std::string kBin = TROUPE_BIN_DIR;
-
-std::string test_name() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    return std::string(info->test_suite_name()) + "." + info->name();
-}
-
-// A port of the test's own (stable per test name), so tests never share one
-// even on the host, and a scratch folder for its files.
-struct Scene {
-    std::string name = test_name();
-    fs::path dir;
-    int port;
-
-    Scene() {
-        std::size_t h = std::hash<std::string>{}(name);
-        port = 20000 + static_cast<int>(h % 20000);
-        dir = fs::temp_directory_path() / ("troupe-scenario-" + name + "-" + std::to_string(::getpid()));
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    ~Scene() {
-        // Kept when the test failed, for its logs and results.
-        if (!::testing::Test::HasFailure()) fs::remove_all(dir);
-    }
-    std::string url(int offset = 0) const {
-        return "udpm://239.255.76.67:" + std::to_string(port + offset) + "?ttl=0";
-    }
-    std::string path(const std::string& file) const { return (dir / file).string(); }
-    std::string log() const { return path("log.txt"); }
-
-    std::string write_world(const std::string& file, const std::string& text) const {
-        std::ofstream(path(file)) << text;
-        return path(file);
-    }
-    json results(const std::string& file) const {
-        std::ifstream in(path(file));
-        EXPECT_TRUE(in.good()) << "no results file " << path(file) << "\n" << log_text();
-        json j;
-        if (in) in >> j;
-        return j;
-    }
-    std::string log_text() const {
-        std::ifstream in(log());
-        return std::string(std::istreambuf_iterator<char>(in), {});
-    }
-};
 
 std::string one_robot_world(double time_limit_s, const std::string& pucks = "") {
     return "name: scenario\ntime_limit_s: " + std::to_string(time_limit_s) +

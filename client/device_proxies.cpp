@@ -1,4 +1,4 @@
-#include "readings.hpp"
+#include "device_proxies.hpp"
 
 #include <troupe_lcm/gripper_data_t.hpp>
 

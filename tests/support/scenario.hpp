@@ -1,0 +1,67 @@
+// What every scenario test needs: a scratch folder, a port of its own, the
+// built programs, and reading back the results file.
+#pragma once
+
+#include "process.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace troupe::test {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+inline const std::string kBin = TROUPE_BIN_DIR;
+
+inline std::string test_name() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    return std::string(info->test_suite_name()) + "." + info->name();
+}
+
+// A port of the test's own (stable per test name), so tests never share one
+// even on the host, and a scratch folder for its files.
+struct Scene {
+    std::string name = test_name();
+    fs::path dir;
+    int port;
+
+    Scene() {
+        std::size_t h = std::hash<std::string>{}(name);
+        port = 20000 + static_cast<int>(h % 20000);
+        dir = fs::temp_directory_path() / ("troupe-scenario-" + name + "-" + std::to_string(::getpid()));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+    }
+    ~Scene() {
+        // Kept when the test failed, for its logs and results.
+        if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+    }
+    std::string url(int offset = 0) const {
+        return "udpm://239.255.76.67:" + std::to_string(port + offset) + "?ttl=0";
+    }
+    std::string path(const std::string& file) const { return (dir / file).string(); }
+    std::string log() const { return path("log.txt"); }
+
+    std::string write_world(const std::string& file, const std::string& text) const {
+        std::ofstream(path(file)) << text;
+        return path(file);
+    }
+    json results(const std::string& file) const {
+        std::ifstream in(path(file));
+        EXPECT_TRUE(in.good()) << "no results file " << path(file) << "\n" << log_text();
+        json j;
+        if (in) in >> j;
+        return j;
+    }
+    std::string log_text() const {
+        std::ifstream in(log());
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    }
+};
+
+}  // namespace troupe::test

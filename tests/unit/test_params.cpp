@@ -1,0 +1,45 @@
+// The controller parameter file: defaults, overrides, and its errors.
+#include "params.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace troupe::client;
+
+namespace {
+std::string error_of(const std::string& text) {
+    try {
+        load_params_text(text, "p.yaml");
+    } catch (const ParamsFileError& e) {
+        return e.what();
+    }
+    return "";
+}
+}  // namespace
+
+TEST(ControllerParams, DefaultsAreTheStudysValues) {
+    const ControllerParams p = load_params_text("", "p.yaml");
+    EXPECT_EQ(p.timer.alarm_steps, (std::array<long, 3>{0, 750, 1500}));
+    EXPECT_EQ(p.probabilistic.p_ignore, (std::array<double, 3>{0.0, 0.065, 0.12}));
+    EXPECT_EQ(p.probabilistic.p_drop, (std::array<double, 3>{0.0, 0.065, 0.12}));
+    EXPECT_DOUBLE_EQ(p.random_walk.turn_rate_max_dps, 20.0);
+    EXPECT_EQ(p.random_walk.redraw_steps, 20);
+    EXPECT_DOUBLE_EQ(p.collision_avoidance.obstacle_range_m, 0.6);
+    EXPECT_EQ(p.collision_avoidance.steps, 15);
+    EXPECT_DOUBLE_EQ(p.visual_servo.detect_range_m, 1.2);
+}
+
+TEST(ControllerParams, FileOverridesSomeKeys) {
+    const ControllerParams p = load_params_text("timer: {alarm_steps: {green: 500}}\nprobabilistic: {p_drop: {blue: 0.5}}\n", "p.yaml");
+    EXPECT_EQ(p.timer.alarm_steps[1], 500);
+    EXPECT_EQ(p.timer.alarm_steps[2], 1500);
+    EXPECT_DOUBLE_EQ(p.probabilistic.p_drop[2], 0.5);
+}
+
+TEST(ControllerParams, Errors) {
+    EXPECT_NE(error_of("timer: {alarm: {}}\n").find("p.yaml:1:9: timer.alarm: unknown key"), std::string::npos) << error_of("timer: {alarm: {}}\n");
+    EXPECT_NE(error_of("probabilistic: {p_ignore: {red: 1.5}}\n").find("must be a probability"), std::string::npos);
+    EXPECT_NE(error_of("collision_avoidance: {steps: 0}\n").find("collision_avoidance.steps: must be > 0"), std::string::npos);
+    EXPECT_NE(error_of("random_walk: {forward_mps: fast}\n").find("must be a number"), std::string::npos);
+    EXPECT_NE(error_of("collision_avoidance: {turn_rate_min_dps: 50}\n").find("turn_rate_max_dps must be >="), std::string::npos);
+    EXPECT_NE(error_of("timer: {alarm_steps: {red: -1}}\n").find("must be >= 0"), std::string::npos);
+}
