@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The full client-server path: troupe-server in lock-step on env1 with four
-# troupe-scripted-robot processes (wander) over real LCM, in a private network
-# namespace when allowed. Prints lockstep_* figures from the results file.
+# robot processes over real LCM, in a private network namespace when allowed.
+# ROBOT is "scripted" (troupe-scripted-robot, wander) or an algorithm of
+# troupe-robot. Prints lockstep_<ROBOT>_* figures from the results file.
+#   lockstep_bench.sh BUILD STEPS [ROBOT]
 set -euo pipefail
-build=$1 steps=$2
+build=$1 steps=$2 kind=${3:-scripted}
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 if [[ ${TROUPE_IN_NETNS:-0} != 1 ]]; then
   TROUPE_IN_NETNS=1 exec "$root/tests/scenario/in_netns.sh" "$0" "$@"
@@ -13,20 +15,28 @@ trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$dir"' EXIT
 # env1 with its time limit set to the step count asked for.
 sed "s/^time_limit_s:.*/time_limit_s: $(awk "BEGIN{print $steps/10}")/" "$root/worlds/env1.yaml" >"$dir/world.yaml"
 url="udpm://239.255.76.67:7450?ttl=0"
-"$build/bin/troupe-server" "$dir/world.yaml" --lcm-url "$url" --results "$dir/r.json" --quiet --snapshot-every 0 --status-every 100 &
+"$build/bin/troupe-server" "$dir/world.yaml" --lcm-url "$url" --results "$dir/r.json" --quiet --snapshot-every 0 --status-every 100 --seed 1 &
 server=$!
 for i in 0 1 2 3; do
-  "$build/bin/troupe-scripted-robot" --robot robot$i --mode wander --turn 0.$i --lcm-url "$url" &
+  if [[ $kind == scripted ]]; then
+    "$build/bin/troupe-scripted-robot" --robot robot$i --mode wander --turn 0.$i --lcm-url "$url" &
+  else
+    "$build/bin/troupe-robot" --robot robot$i --algorithm "$kind" --seed 1 --lcm-url "$url" &
+  fi
 done
 wait $server
-python3 - "$dir/r.json" <<'PY'
+python3 - "$dir/r.json" "$kind" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
+k = "lockstep_" + sys.argv[2]
 wall = r["stepping_wall_time_s"]
-print(f"lockstep_robots: {r['robots']}")
-print(f"lockstep_steps: {r['steps']}")
-print(f"lockstep_steps_per_s: {r['steps'] / wall:.0f}")
-print(f"lockstep_robot_steps_per_s: {r['steps'] * r['robots'] / wall:.0f}")
-print(f"lockstep_realtime_factor: {r['sim_time_s'] / wall:.0f}")
-print(f"lockstep_deadline_detaches: {r['counters']['detaches_deadline']}")
+print(f"{k}_robots: {r['robots']}")
+print(f"{k}_steps: {r['steps']}")
+print(f"{k}_steps_per_s: {r['steps'] / wall:.0f}")
+print(f"{k}_robot_steps_per_s: {r['steps'] * r['robots'] / wall:.0f}")
+print(f"{k}_realtime_factor: {r['sim_time_s'] / wall:.0f}")
+print(f"{k}_deadline_detaches: {r['counters']['detaches_deadline']}")
+if sys.argv[2] != "scripted":
+    print(f"{k}_util_final: {r['util_final']:.1f}")
+    print(f"{k}_end_reason: {r['end_reason']}")
 PY

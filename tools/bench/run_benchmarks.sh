@@ -20,5 +20,12 @@ for n in 16 64 256 1024; do
   "$bin/troupe-bench-core" --robots $n --steps $s | sed "s/^core_scale_/core_${n}_/"
 done
 
-# 3. The full lock-step path over LCM: a troupe-server and 4 troupe-scripted-robot processes.
-exec "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 2000 : 20000 ))
+# 3. The controllers: decision cost, and whole in-process env1 trials.
+"$bin/troupe-bench-controllers" --world "$root/worlds/env1.yaml" --trials $(( quick ? 1 : 3 ))
+
+# 4. The full lock-step path over LCM: a troupe-server and 4 robot processes,
+#    scripted, then each study algorithm (a whole env1 trial, to its end).
+"$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 2000 : 20000 )) scripted
+for a in standard timer probabilistic; do
+  "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 3000 : 18000 )) $a
+done
