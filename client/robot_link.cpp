@@ -119,6 +119,8 @@ void RobotLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string&) {
         error_ = "the server started a new trial";
         return;
     }
+    // The server waiting for other robots (or paused) is not a silent server.
+    if (state_ == LinkState::Attached && s.header.trial_id == trial_id_) last_heard_ = Clock::now();
     if (s.header.trial_id == trial_id_ && s.state == troupe_lcm::trial_status_t::FINISHED) {
         state_ = LinkState::Finished;
         error_ = "the trial ended (" + s.end_reason + ")";

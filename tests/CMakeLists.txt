@@ -16,26 +16,28 @@ add_executable(troupe_unit_tests
   unit/test_lcm_codec.cpp
   unit/test_networks.cpp
   unit/test_controller.cpp
-  unit/test_params.cpp)
+  unit/test_params.cpp
+  unit/test_runner.cpp)
 target_include_directories(troupe_unit_tests PRIVATE support)
-target_link_libraries(troupe_unit_tests PRIVATE troupe::server_io troupe::control GTest::gtest_main)
+target_link_libraries(troupe_unit_tests PRIVATE troupe::server_io troupe::control troupe::runner GTest::gtest_main)
 target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(troupe_unit_tests DISCOVERY_TIMEOUT 30)
 
 # Scenario tests start real troupe-server and robot processes over real LCM.
-# Each test runs in a network namespace of its own (tests/scenario/in_netns.sh),
+# Each test runs in a network namespace of its own (tools/in_netns.sh),
 # so that no packet leaves it and ctest -j cannot mix trials; where namespaces
 # are not allowed the script runs it on the host with ttl=0 and its own port.
 add_executable(troupe_scenario_tests
   scenario/test_server_scenarios.cpp
-  scenario/test_robot_scenarios.cpp)
+  scenario/test_robot_scenarios.cpp
+  scenario/test_runner_scenarios.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::client troupe::server_io nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE
   TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TROUPE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-robot)
+add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-robot troupe-run)
 set_target_properties(troupe_scenario_tests PROPERTIES
-  CROSSCOMPILING_EMULATOR ${CMAKE_CURRENT_SOURCE_DIR}/scenario/in_netns.sh)
+  CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tools/in_netns.sh)
 gtest_discover_tests(troupe_scenario_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS scenario)
 
 if(TROUPE_BUILD_JAVA AND TARGET troupe_lcm_jar)

@@ -2,7 +2,7 @@
 // built programs, and reading back the results file.
 #pragma once
 
-#include "process.hpp"
+#include "child_process.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -12,6 +12,8 @@
 #include <string>
 
 namespace troupe::test {
+
+using troupe::Process;
 
 namespace fs = std::filesystem;
 using nlohmann::json;

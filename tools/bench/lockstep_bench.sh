@@ -8,7 +8,7 @@ set -euo pipefail
 build=$1 steps=$2 kind=${3:-scripted}
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 if [[ ${TROUPE_IN_NETNS:-0} != 1 ]]; then
-  TROUPE_IN_NETNS=1 exec "$root/tests/scenario/in_netns.sh" "$0" "$@"
+  TROUPE_IN_NETNS=1 exec "$root/tools/in_netns.sh" "$0" "$@"
 fi
 dir=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$dir"' EXIT

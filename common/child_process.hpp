@@ -1,4 +1,7 @@
-// Starting, waiting for and killing the real processes a scenario test runs.
+// A child process: started with its output appended to a log file, in a
+// process group of its own (so it and everything it starts can be signalled
+// at once), waited for with a timeout, killed on destruction if still running.
+// Used by the experiment runner and by the scenario tests.
 #pragma once
 
 #include <csignal>
@@ -11,7 +14,7 @@
 #include <unistd.h>
 #include <vector>
 
-namespace troupe::test {
+namespace troupe {
 
 class Process {
 public:
@@ -19,6 +22,7 @@ public:
     Process(const std::vector<std::string>& argv, const std::string& log_path) {
         pid_ = ::fork();
         if (pid_ == 0) {
+            ::setpgid(0, 0);
             const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
             if (fd >= 0) { ::dup2(fd, 1); ::dup2(fd, 2); }
             std::vector<char*> args;
@@ -27,9 +31,10 @@ public:
             ::execv(args[0], args.data());
             ::_exit(127);
         }
+        if (pid_ > 0) ::setpgid(pid_, pid_);  // also here, so a signal sent at once reaches the group
     }
     ~Process() {
-        if (running()) { kill(SIGKILL); wait_for(std::chrono::seconds(5)); }
+        if (running()) { kill_group(SIGKILL); wait_for(std::chrono::seconds(5)); }
     }
     Process(const Process&) = delete;
     Process& operator=(const Process&) = delete;
@@ -41,6 +46,9 @@ public:
         return !exited_;
     }
     void kill(int sig) { if (!exited_) ::kill(pid_, sig); }
+    // Signals the child and every process it started (its process group).
+    void kill_group(int sig) { if (!exited_) ::kill(-pid_, sig); }
+    pid_t pid() const { return pid_; }
 
     // Waits up to timeout; returns the exit code, 128+signal, or -1 if still running.
     int wait_for(std::chrono::milliseconds timeout) {
@@ -59,4 +67,4 @@ private:
     int code_ = -1;
 };
 
-}  // namespace troupe::test
+}  // namespace troupe

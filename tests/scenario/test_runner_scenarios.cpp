@@ -1,0 +1,180 @@
+// Scenario tests of troupe-run: whole experiments of real trials (server and
+// robot processes over LCM, each trial in a network namespace of its own).
+#include "scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <thread>
+
+using nlohmann::json;
+using troupe::test::Process;
+using troupe::test::Scene;
+using troupe::test::kBin;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+// 2 algorithms x 2 trials of env1, cut short.
+std::string small_experiment(const Scene& s, double time_limit_s, int trials = 2) {
+    std::ofstream(s.path("exp.yaml")) << "name: small\nworlds: [" << TROUPE_SOURCE_DIR << "/worlds/env1.yaml]\n"
+                                      << "algorithms: [standard, timer]\ntrials: " << trials
+                                      << "\nbase_seed: 4\ntime_limit_s: " << time_limit_s << "\n";
+    return s.path("exp.yaml");
+}
+
+int run_experiment(const Scene& s, const std::string& file, const std::string& out, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{kBin + "/troupe-run", "--no-plots", "experiment", file, "--out", s.path(out),
+                                  "--port-base", std::to_string(s.port)};
+    args.insert(args.end(), extra.begin(), extra.end());
+    Process p(args, s.log());
+    return p.wait_for(300s);
+}
+
+std::vector<std::vector<std::string>> read_csv(const std::string& path) {
+    std::ifstream in(path);
+    std::vector<std::vector<std::string>> rows;
+    for (std::string line; std::getline(in, line);) {
+        std::vector<std::string> cells;
+        std::stringstream ss(line);
+        for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+        rows.push_back(cells);
+    }
+    return rows;
+}
+
+// trials.csv without the wall_time_s column.
+std::string without_wall_time(const std::string& path) {
+    const auto rows = read_csv(path);
+    std::size_t wall = 0;
+    for (std::size_t i = 0; i < rows[0].size(); ++i)
+        if (rows[0][i] == "wall_time_s") wall = i;
+    std::string out;
+    for (const auto& r : rows) {
+        for (std::size_t i = 0; i < r.size(); ++i)
+            if (i != wall) out += r[i] + ",";
+        out += "\n";
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(RunnerScenario, SmallExperimentEndToEndAndTheSummaryMatchesTheTrialFiles) {
+    Scene s;
+    ASSERT_EQ(run_experiment(s, small_experiment(s, 120), "out"), 0) << s.log_text();
+    const auto trials = read_csv(s.path("out/trials.csv"));
+    ASSERT_EQ(trials.size(), 1u + 4u);
+    // Recompute each cell's mean and sample sd from the per-trial results files.
+    std::map<std::string, std::vector<double>> util;
+    for (const auto& entry : fs::directory_iterator(s.path("out/trials"))) {
+        std::ifstream m(entry.path() / "trial.json"), r(entry.path() / "results.json");
+        const json meta = json::parse(m), res = json::parse(r);
+        EXPECT_EQ(meta["status"], "ok");
+        util[meta["algorithm"]].push_back(res["util_final"]);
+    }
+    const auto summary = read_csv(s.path("out/summary.csv"));
+    ASSERT_EQ(summary.size(), 3u);
+    for (std::size_t row = 1; row < summary.size(); ++row) {
+        const auto& v = util[summary[row][1]];
+        ASSERT_EQ(v.size(), 2u);
+        const double mean = (v[0] + v[1]) / 2, sd = std::abs(v[0] - v[1]) / std::sqrt(2.0);
+        EXPECT_NEAR(std::stod(summary[row][6]), mean, 1e-3) << summary[row][1];
+        EXPECT_NEAR(std::stod(summary[row][7]), sd, 1e-3) << summary[row][1];
+        EXPECT_EQ(summary[row][4], "2");
+    }
+    std::ifstream md(s.path("out/summary.md"));
+    const std::string text(std::istreambuf_iterator<char>(md), {});
+    EXPECT_NE(text.find("0 of 2 cells incomplete"), std::string::npos) << text;
+}
+
+TEST(RunnerScenario, ResultsDoNotDependOnJobsAndRepeatExactly) {
+    Scene s;
+    const std::string file = small_experiment(s, 60);
+    ASSERT_EQ(run_experiment(s, file, "one", {"--jobs", "1"}), 0) << s.log_text();
+    ASSERT_EQ(run_experiment(s, file, "two", {"--jobs", "2"}), 0) << s.log_text();
+    const std::string a = without_wall_time(s.path("one/trials.csv")), b = without_wall_time(s.path("two/trials.csv"));
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(read_csv(s.path("one/trials.csv")).size(), 5u);
+}
+
+TEST(RunnerScenario, AnInterruptedRunKeepsItsTrialsAndTheNextRunDoesOnlyTheRest) {
+    Scene s;
+    const std::string file = small_experiment(s, 300, 3);  // 6 trials
+    {
+        Process p({kBin + "/troupe-run", "--no-plots", "experiment", file, "--out", s.path("out"), "--jobs", "1",
+                   "--port-base", std::to_string(s.port)},
+                  s.log());
+        // Wait for two finished trials, then interrupt as Ctrl-C would.
+        for (int i = 0; i < 1200; ++i) {
+            int finished = 0;
+            if (fs::exists(s.path("out/trials")))
+                for (const auto& e : fs::directory_iterator(s.path("out/trials")))
+                    finished += e.path().extension() != ".partial" && fs::exists(e.path() / "trial.json");
+            if (finished >= 2) break;
+            std::this_thread::sleep_for(50ms);
+        }
+        p.kill(SIGINT);
+        EXPECT_EQ(p.wait_for(30s), 130) << s.log_text();
+    }
+    int kept = 0;
+    for (const auto& e : fs::directory_iterator(s.path("out/trials"))) {
+        EXPECT_NE(e.path().extension(), ".partial") << "an unfinished trial was left behind";
+        kept += fs::exists(e.path() / "trial.json");
+    }
+    ASSERT_GE(kept, 2);
+    ASSERT_LT(kept, 6);
+    const auto log_before = s.log_text().size();
+    ASSERT_EQ(run_experiment(s, file, "out", {"--jobs", "1"}), 0) << s.log_text();
+    const std::string second = s.log_text().substr(log_before);
+    EXPECT_NE(second.find(std::to_string(kept) + " already done, " + std::to_string(6 - kept) + " to run"), std::string::npos)
+        << second;
+    EXPECT_EQ(read_csv(s.path("out/trials.csv")).size(), 7u);
+}
+
+TEST(RunnerScenario, ATrialWhoseRobotIsKilledIsReportedAndTheOthersFinish) {
+    Scene s;
+    const std::string file = small_experiment(s, 300);
+    Process p({kBin + "/troupe-run", "--no-plots", "experiment", file, "--out", s.path("out"), "--jobs", "1",
+               "--port-base", std::to_string(s.port)},
+              s.log());
+    // Kill robot1 of the first trial once it is running (this test's port only:
+    // other tests' robots run beside it).
+    const std::string pkill = "pkill -KILL -f -- 'troupe-robot --robot robot1 .*:" + std::to_string(s.port) +
+                              "[?]ttl' >/dev/null 2>&1";
+    bool killed = false;
+    for (int i = 0; i < 2000 && !killed; ++i) {
+        killed = std::system(pkill.c_str()) == 0;
+        if (!killed) std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_TRUE(killed);
+    EXPECT_EQ(p.wait_for(300s), 1) << "an experiment with a failed trial exits 1\n" << s.log_text();
+    const auto rows = read_csv(s.path("out/trials.csv"));
+    ASSERT_EQ(rows.size(), 5u) << s.log_text();
+    int failed = 0, ok = 0;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+        failed += rows[i][6] == "failed";
+        ok += rows[i][6] == "ok";
+    }
+    EXPECT_EQ(failed, 1);
+    EXPECT_EQ(ok, 3);
+    std::ifstream md(s.path("out/summary.md"));
+    const std::string text(std::istreambuf_iterator<char>(md), {});
+    EXPECT_NE(text.find("1 of 2 cells incomplete"), std::string::npos) << text;
+    EXPECT_NE(text.find("troupe-robot robot1 died of signal 9"), std::string::npos) << text;
+}
+
+TEST(RunnerScenario, ShardsMergeIntoTheWholeExperiment) {
+    Scene s;
+    const std::string file = small_experiment(s, 60);
+    ASSERT_EQ(run_experiment(s, file, "s1", {"--shard", "1/2"}), 0) << s.log_text();
+    ASSERT_EQ(run_experiment(s, file, "s2", {"--shard", "2/2"}), 0) << s.log_text();
+    EXPECT_EQ(read_csv(s.path("s1/trials.csv")).size(), 3u);
+    Process merge({kBin + "/troupe-run", "--no-plots", "merge", s.path("s1"), s.path("s2"), "--out", s.path("all")}, s.log());
+    ASSERT_EQ(merge.wait_for(60s), 0) << s.log_text();
+    ASSERT_EQ(run_experiment(s, file, "whole"), 0) << s.log_text();
+    EXPECT_EQ(without_wall_time(s.path("all/trials.csv")), without_wall_time(s.path("whole/trials.csv")));
+}

@@ -1,0 +1,180 @@
+// The experiment runner's pure parts: experiment files and their errors,
+// matrix and seed expansion, resume keys, shards, and summaries.
+#include "experiment.hpp"
+#include "summary.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+using namespace troupe::run;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kWorlds = std::string(TROUPE_SOURCE_DIR) + "/worlds";
+
+std::string experiment_text(const std::string& algorithms = "[standard, timer]", const std::string& extra = "") {
+    return "name: t\nworlds: [env1.yaml, env2.yaml]\nalgorithms: " + algorithms + "\ntrials: 3\nbase_seed: 9\n" + extra;
+}
+
+std::string error_of(const std::string& text) {
+    try {
+        load_experiment_text(text, "exp.yaml", kWorlds);
+    } catch (const ExperimentFileError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST(ExperimentFile, LoadsAndResolvesPathsAgainstItsFolder) {
+    const ExperimentDef e = load_experiment_text(experiment_text(), "exp.yaml", kWorlds);
+    EXPECT_EQ(e.name, "t");
+    ASSERT_EQ(e.worlds.size(), 2u);
+    EXPECT_EQ(e.worlds[0], (fs::path(kWorlds) / "env1.yaml").lexically_normal().string());
+    EXPECT_EQ(e.algorithms, (std::vector<std::string>{"standard", "timer"}));
+    EXPECT_EQ(e.params, (std::vector<std::string>{""}));
+    EXPECT_EQ(e.trials, 3);
+    EXPECT_EQ(e.base_seed, 9u);
+}
+
+TEST(ExperimentFile, TheStudysExperimentShipsAsAFile) {
+    const ExperimentDef e = load_experiment_file(std::string(TROUPE_SOURCE_DIR) + "/tools/experiments/paper.yaml");
+    EXPECT_EQ(e.worlds.size(), 4u);
+    EXPECT_EQ(e.algorithms.size(), 3u);
+    EXPECT_EQ(e.trials, 5);
+    EXPECT_EQ(expand(e, "v").size(), 60u);
+}
+
+TEST(ExperimentFile, Errors) {
+    EXPECT_NE(error_of(experiment_text("[standard]", "trails: 5\n")).find("exp.yaml:6:1: trails: unknown key"), std::string::npos)
+        << error_of(experiment_text("[standard]", "trails: 5\n"));
+    EXPECT_NE(error_of(experiment_text("[standard, greedy]")).find("unknown algorithm 'greedy'"), std::string::npos);
+    EXPECT_NE(error_of("name: t\nalgorithms: [timer]\n").find("worlds: missing"), std::string::npos);
+    EXPECT_NE(error_of("name: t\nworlds: [nope.yaml]\nalgorithms: [timer]\n").find("no such world file"), std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[timer]", "").replace(experiment_text("[timer]", "").find("trials: 3"), 9, "trials: 0"))
+                  .find("trials: must be > 0"), std::string::npos);
+    EXPECT_NE(error_of("name: a b\nworlds: [env1.yaml]\nalgorithms: [timer]\n").find("name: may hold only"), std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[timer]", "params: [missing.yaml]\n")).find("no such parameter file"), std::string::npos);
+    EXPECT_NE(error_of("name: t\nworlds: env1.yaml\nalgorithms: [timer]\n").find("must be a non-empty list"), std::string::npos);
+}
+
+TEST(Expansion, EveryCellGetsItsTrialsInAFixedOrder) {
+    const auto trials = expand(load_experiment_text(experiment_text(), "exp.yaml", kWorlds), "v1");
+    ASSERT_EQ(trials.size(), 2u * 2u * 3u);
+    EXPECT_EQ(trials[0].world_name, "env1");
+    EXPECT_EQ(trials[0].algorithm, "standard");
+    EXPECT_EQ(trials[2].trial, 2);
+    EXPECT_EQ(trials[3].algorithm, "timer");
+    EXPECT_EQ(trials[6].world_name, "env2");
+    std::set<std::uint64_t> seeds;
+    std::set<std::string> keys;
+    for (std::size_t i = 0; i < trials.size(); ++i) {
+        EXPECT_EQ(trials[i].index, i);
+        seeds.insert(trials[i].seed);
+        keys.insert(trials[i].key);
+    }
+    EXPECT_EQ(seeds.size(), trials.size());
+    EXPECT_EQ(keys.size(), trials.size());
+}
+
+TEST(Expansion, SeedsDependOnTheCellNotOnItsPositionInTheFile) {
+    const auto a = expand(load_experiment_text(experiment_text("[standard, timer]"), "exp.yaml", kWorlds), "v1");
+    const auto b = expand(load_experiment_text(experiment_text("[timer, standard]"), "exp.yaml", kWorlds), "v1");
+    for (const TrialSpec& x : a)
+        for (const TrialSpec& y : b)
+            if (x.cell() == y.cell() && x.trial == y.trial) {
+                EXPECT_EQ(x.seed, y.seed);
+                EXPECT_EQ(x.key, y.key);
+            }
+    const auto c = expand(load_experiment_text(experiment_text("[standard, timer]").replace(
+                                                   experiment_text().find("base_seed: 9"), 12, "base_seed: 8"),
+                                               "exp.yaml", kWorlds),
+                          "v1");
+    EXPECT_NE(a[0].seed, c[0].seed);
+}
+
+TEST(Expansion, ResumeKeysChangeWithTheWorldFileAndTheVersion) {
+    const fs::path dir = fs::temp_directory_path() / ("troupe-keys-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    fs::copy_file(kWorlds + "/env1.yaml", dir / "env1.yaml", fs::copy_options::overwrite_existing);
+    const std::string text = "name: t\nworlds: [env1.yaml]\nalgorithms: [timer]\ntrials: 1\n";
+    const std::string before = expand(load_experiment_text(text, "e.yaml", dir.string()), "v1")[0].key;
+    EXPECT_EQ(before, expand(load_experiment_text(text, "e.yaml", dir.string()), "v1")[0].key);
+    EXPECT_NE(before, expand(load_experiment_text(text, "e.yaml", dir.string()), "v2")[0].key);
+    std::ofstream(dir / "env1.yaml", std::ios::app) << "# changed\n";
+    EXPECT_NE(before, expand(load_experiment_text(text, "e.yaml", dir.string()), "v1")[0].key);
+    fs::remove_all(dir);
+}
+
+TEST(Shards, EveryTrialRunsInExactlyOneShard) {
+    const auto trials = expand(load_experiment_text(experiment_text(), "exp.yaml", kWorlds), "v1");
+    for (int n = 1; n <= 5; ++n) {
+        std::multiset<std::string> seen;
+        for (int k = 1; k <= n; ++k)
+            for (const TrialSpec& t : shard(trials, k, n)) seen.insert(t.key);
+        EXPECT_EQ(seen.size(), trials.size()) << n;
+        for (const TrialSpec& t : trials) EXPECT_EQ(seen.count(t.key), 1u);
+    }
+    EXPECT_EQ(parse_shard("2/8"), (std::pair<int, int>{2, 8}));
+    EXPECT_THROW(parse_shard("0/8"), std::invalid_argument);
+    EXPECT_THROW(parse_shard("9/8"), std::invalid_argument);
+    EXPECT_THROW(parse_shard("2-8"), std::invalid_argument);
+    EXPECT_THROW(parse_shard("2/8x"), std::invalid_argument);
+}
+
+namespace {
+TrialRecord record(const std::string& world, const std::string& alg, double util, const std::string& status = "ok") {
+    TrialRecord r;
+    r.world_name = world;
+    r.algorithm = alg;
+    r.params = "default";
+    r.util_final = util;
+    r.status = status;
+    r.pucks_home = 10;
+    return r;
+}
+}  // namespace
+
+TEST(Summary, MeanAndSampleStandardDeviationPerCell) {
+    const std::vector<TrialRecord> records{record("env1", "timer", 10), record("env1", "timer", 20),
+                                           record("env1", "timer", 30), record("env1", "standard", 50),
+                                           record("env1", "standard", 0, "failed")};
+    const auto cells = summarise(records, {{"env1/standard/default", 2}});
+    ASSERT_EQ(cells.size(), 2u);
+    EXPECT_EQ(cells[0].algorithm, "timer");
+    EXPECT_DOUBLE_EQ(cells[0].util_mean, 20.0);
+    EXPECT_DOUBLE_EQ(cells[0].util_sd, 10.0);
+    EXPECT_EQ(cells[0].expected, 3);
+    EXPECT_EQ(cells[1].ok, 1);
+    EXPECT_EQ(cells[1].failed, 1);
+    EXPECT_EQ(cells[1].expected, 2);
+    EXPECT_DOUBLE_EQ(cells[1].util_sd, 0.0);
+    EXPECT_NE(summary_table(cells).find("1 of 2 cells incomplete"), std::string::npos);
+    EXPECT_NE(summary_markdown("x", cells, records, {}).find("| env1 | timer | default | 3/3 | 20.0 ± 10.0 |"), std::string::npos);
+}
+
+TEST(Summary, ReadsATrialFolderAndCountsOutOfOrderDeposits) {
+    const fs::path dir = fs::temp_directory_path() / ("troupe-trial-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::ofstream(dir / "trial.json") << R"({"key": "k", "index": 3, "world_name": "env1", "algorithm": "timer",
+        "params": "", "trial": 1, "seed": 5, "robots": 4, "status": "ok", "reason": ""})";
+    // Totals 1 red, 1 green, 1 blue: blue first (out of order), red, green (in order).
+    std::ofstream(dir / "results.json") << R"({"util_final": 50.0, "steps": 100, "sim_time_s": 10.0, "wall_time_s": 0.5,
+        "time_step_s": 0.1, "colours": {"red": {"home": 1, "total": 1}, "green": {"home": 1, "total": 1},
+        "blue": {"home": 1, "total": 1}}, "deposits": [{"step": 10, "colour": "blue"}, {"step": 20, "colour": "red"},
+        {"step": 30, "colour": "green"}]})";
+    const TrialRecord r = read_trial(dir.string());
+    EXPECT_EQ(r.out_of_order, 1);
+    EXPECT_EQ(r.pucks_home, 3);
+    EXPECT_DOUBLE_EQ(r.last_deposit_s, 3.0);
+    EXPECT_EQ(r.params, "default");
+    EXPECT_NE(trials_csv({r}).find("env1,timer,default,1,5,4,ok,50.0000,1,1,1,3,3.0,1,100,10.0,0.500,k,"), std::string::npos)
+        << trials_csv({r});
+    fs::remove_all(dir);
+}

@@ -1,0 +1,140 @@
+#include "experiment.hpp"
+
+#include "rng.hpp"
+#include "strict_yaml.hpp"
+
+#include <filesystem>
+#include <sstream>
+
+namespace troupe::run {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Reader = StrictYamlReader<ExperimentFileError>;
+
+std::vector<std::string> string_list(const Reader& r, const YAML::Node& root, const char* key, bool required) {
+    const YAML::Node n = root[key];
+    if (!n.IsDefined()) {
+        if (required) r.fail(root, key, "missing");
+        return {};
+    }
+    if (!n.IsSequence() || n.size() == 0) r.fail(n, key, "must be a non-empty list");
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(r.as<std::string>(n[i], std::string(key) + "[" + std::to_string(i) + "]"));
+    return out;
+}
+
+std::string hex(std::uint64_t v) {
+    std::ostringstream s;
+    s << std::hex;
+    s.width(16);
+    s.fill('0');
+    s << v;
+    return s.str();
+}
+
+std::uint64_t hash_file(const std::string& path) {
+    return path.empty() ? 0 : fnv1a64(read_config_file<ExperimentFileError>(path, "file"));
+}
+
+}  // namespace
+
+ExperimentDef load_experiment_text(const std::string& yaml_text, const std::string& name, const std::string& base_dir) {
+    const Reader r(name);
+    const YAML::Node root = parse_strict_yaml<ExperimentFileError>(yaml_text, name);
+    if (!root.IsMap()) r.fail(root, "(top level)", "an experiment file is a mapping (see docs/EXPERIMENTS.md)");
+    r.only_keys(root, "", {"name", "worlds", "algorithms", "params", "trials", "base_seed", "robots", "time_limit_s"});
+    ExperimentDef e;
+    e.name = r.get<std::string>(root, "", "name", "");
+    if (e.name.empty()) r.fail(root, "name", "missing (it names the results folder)");
+    for (char ch : e.name)
+        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+            r.fail(root["name"], "name", "may hold only letters, digits, '_' and '-'");
+    auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).lexically_normal().string(); };
+    for (const std::string& w : string_list(r, root, "worlds", true)) {
+        if (!fs::exists(resolve(w))) r.fail(root["worlds"], "worlds", "no such world file: " + resolve(w));
+        e.worlds.push_back(resolve(w));
+    }
+    e.algorithms = string_list(r, root, "algorithms", true);
+    for (std::size_t i = 0; i < e.algorithms.size(); ++i)
+        if (e.algorithms[i] != "standard" && e.algorithms[i] != "timer" && e.algorithms[i] != "probabilistic")
+            r.fail(root["algorithms"][i], "algorithms[" + std::to_string(i) + "]",
+                   "unknown algorithm '" + e.algorithms[i] + "' (expected standard, timer or probabilistic)");
+    for (const std::string& p : string_list(r, root, "params", false)) {
+        if (p == "default") { e.params.push_back(""); continue; }
+        if (!fs::exists(resolve(p))) r.fail(root["params"], "params", "no such parameter file: " + resolve(p));
+        e.params.push_back(resolve(p));
+    }
+    if (e.params.empty()) e.params.push_back("");
+    e.trials = r.positive_int(root, "", "trials", e.trials);
+    e.base_seed = r.get<std::uint64_t>(root, "", "base_seed", e.base_seed);
+    e.robots = r.get<int>(root, "", "robots", 0);
+    if (e.robots < 0) r.fail(root["robots"], "robots", "must be >= 0 (0: the world's own robots)");
+    e.time_limit_s = r.non_negative(root, "", "time_limit_s", 0.0);
+    return e;
+}
+
+ExperimentDef load_experiment_file(const std::string& path) {
+    return load_experiment_text(read_config_file<ExperimentFileError>(path, "experiment file"), path,
+                                fs::path(path).parent_path().string());
+}
+
+std::vector<TrialSpec> expand(const ExperimentDef& e, const std::string& version) {
+    std::vector<TrialSpec> out;
+    for (const std::string& world : e.worlds) {
+        const std::uint64_t world_hash = hash_file(world);
+        const std::string world_name = fs::path(world).stem().string();
+        for (const std::string& algorithm : e.algorithms)
+            for (const std::string& params : e.params) {
+                const std::uint64_t params_hash = hash_file(params);
+                for (int t = 0; t < e.trials; ++t) {
+                    TrialSpec s;
+                    s.index = out.size();
+                    s.world = world;
+                    s.world_name = world_name;
+                    s.algorithm = algorithm;
+                    s.params = params;
+                    s.trial = t;
+                    s.robots = e.robots;
+                    s.time_limit_s = e.time_limit_s;
+                    // The seed names the cell by its content, not its position in the file.
+                    const std::string cell = world_name + "|" + algorithm + "|" + fs::path(params).filename().string() +
+                                             "|" + std::to_string(t);
+                    s.seed = Stream(e.base_seed, "trial-seed/" + cell).next_u64() >> 1;
+                    std::ostringstream what;
+                    what << hex(world_hash) << '|' << algorithm << '|' << hex(params_hash) << '|' << s.seed << '|'
+                         << s.robots << '|' << s.time_limit_s << '|' << version;
+                    s.key = world_name + "-" + algorithm + "-t" + std::to_string(t) + "-" + hex(fnv1a64(what.str()));
+                    out.push_back(s);
+                }
+            }
+    }
+    return out;
+}
+
+std::vector<TrialSpec> shard(const std::vector<TrialSpec>& trials, int k, int n) {
+    std::vector<TrialSpec> out;
+    for (const TrialSpec& t : trials)
+        if (static_cast<int>(t.index % static_cast<std::size_t>(n)) == k - 1) out.push_back(t);
+    return out;
+}
+
+std::pair<int, int> parse_shard(const std::string& text) {
+    const auto slash = text.find('/');
+    int k = 0, n = 0;
+    try {
+        if (slash == std::string::npos) throw std::invalid_argument("");
+        std::size_t used = 0;
+        k = std::stoi(text.substr(0, slash), &used);
+        if (used != slash) throw std::invalid_argument("");
+        n = std::stoi(text.substr(slash + 1), &used);
+        if (used != text.size() - slash - 1) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+        throw std::invalid_argument("--shard takes K/N, e.g. 2/8 (got '" + text + "')");
+    }
+    if (n < 1 || k < 1 || k > n) throw std::invalid_argument("--shard K/N needs 1 <= K <= N (got '" + text + "')");
+    return {k, n};
+}
+
+}  // namespace troupe::run

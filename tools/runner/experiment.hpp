@@ -1,0 +1,57 @@
+// An experiment: worlds x algorithms x parameter files, trials per cell, a
+// base seed; expanded into a list of trials in a fixed order, each with its
+// own seed and a resume key. Pure data and functions: no processes, no I/O
+// beyond reading the experiment file and hashing the files it names.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace troupe::run {
+
+class ExperimentFileError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct ExperimentDef {
+    std::string name;
+    std::vector<std::string> worlds;      // paths (resolved against the experiment file's folder)
+    std::vector<std::string> algorithms;  // standard, timer, probabilistic
+    std::vector<std::string> params;      // controller parameter files; "" = the defaults
+    int trials = 5;                       // per cell
+    std::uint64_t base_seed = 1;
+    int robots = 0;                       // 0 = the world's own robots; N = N robots lined up on the start line
+    double time_limit_s = 0.0;            // 0 = the world's own
+};
+
+struct TrialSpec {
+    std::size_t index = 0;   // position in the expanded order
+    std::string world;       // path
+    std::string world_name;  // file name without .yaml
+    std::string algorithm;
+    std::string params;      // path or ""
+    int trial = 0;           // 0-based within the cell
+    std::uint64_t seed = 0;
+    int robots = 0;
+    double time_limit_s = 0.0;
+    std::string key;         // resume key: hex digest of everything that makes the trial
+    std::string cell() const { return world_name + "/" + algorithm + (params.empty() ? "" : "/" + params); }
+};
+
+ExperimentDef load_experiment_file(const std::string& path);
+ExperimentDef load_experiment_text(const std::string& yaml_text, const std::string& name, const std::string& base_dir);
+
+// Every trial, in world, algorithm, params, trial order. The seed of a trial
+// depends only on the base seed, its cell and its trial number; the key also
+// on the bytes of the world and parameter files and the troupe version.
+std::vector<TrialSpec> expand(const ExperimentDef& experiment, const std::string& version);
+
+// Shard k of n (1-based k): the trials whose index % n == k - 1.
+std::vector<TrialSpec> shard(const std::vector<TrialSpec>& trials, int k, int n);
+// Parses "K/N"; throws std::invalid_argument with a clear message.
+std::pair<int, int> parse_shard(const std::string& text);
+
+}  // namespace troupe::run

@@ -1,0 +1,292 @@
+// troupe-run: the experiment runner.
+//   troupe-run trial WORLD --algorithm A --seed S [--robots N] [--params F] [--out DIR]
+//   troupe-run experiment FILE [--jobs J] [--shard K/N] [--out DIR]
+//   troupe-run merge DIR... --out DIR
+#include "experiment.hpp"
+#include "summary.hpp"
+#include "trial_runner.hpp"
+
+#include "child_process.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <thread>
+#include <unistd.h>
+
+#ifndef TROUPE_VERSION
+#define TROUPE_VERSION "unknown"
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace troupe::run;
+using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+std::string self_path() { return fs::read_symlink("/proc/self/exe").string(); }
+std::string bin_dir() { return fs::path(self_path()).parent_path().string(); }
+
+void write_atomically(const fs::path& path, const std::string& text) {
+    const fs::path tmp = path.string() + ".tmp";
+    std::ofstream(tmp) << text;
+    fs::rename(tmp, path);
+}
+
+std::string duration(double s) {
+    char b[32];
+    if (s < 0) return "?";
+    if (s >= 3600) std::snprintf(b, sizeof b, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+    else std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+    return b;
+}
+
+// Writes trials.csv, summary.csv, summary.md and the figures for root; prints the table.
+void write_outputs(const std::string& root, const std::string& title, const std::set<std::string>* keys,
+                   const std::map<std::string, int>& expected, bool plots) {
+    std::vector<TrialRecord> records = read_trials(root);
+    if (keys) std::erase_if(records, [&](const TrialRecord& r) { return !keys->count(r.key); });
+    const std::vector<CellSummary> cells = summarise(records, expected);
+    write_atomically(fs::path(root) / "trials.csv", trials_csv(records));
+    write_atomically(fs::path(root) / "summary.csv", summary_csv(cells));
+    std::vector<std::string> figures;
+    if (plots) {
+        const std::string script = std::string(TROUPE_SOURCE_DIR) + "/tools/plot_results.py";
+        troupe::Process plot({"/usr/bin/python3", script, root}, (fs::path(root) / "plots.log").string());
+        if (plot.wait_for(std::chrono::minutes(5)) == 0) {
+            std::ifstream list(fs::path(root) / "figures.txt");
+            for (std::string f; std::getline(list, f);)
+                if (!f.empty()) figures.push_back(f);
+        } else {
+            std::fprintf(stderr, "troupe-run: the figures could not be drawn (see %s/plots.log)\n", root.c_str());
+        }
+    }
+    write_atomically(fs::path(root) / "summary.md", summary_markdown(title, cells, records, figures));
+    std::printf("%s", summary_table(cells).c_str());
+    std::printf("summary: %s/summary.md", root.c_str());
+    if (!figures.empty()) std::printf("  figures: %s/figures/", root.c_str());
+    std::printf("\n");
+}
+
+int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& url, double timeout_s) {
+    TrialOptions opt{bin_dir(), url, timeout_s};
+    const TrialOutcome o = run_trial(spec, out, opt, g_stop);
+    if (!o.ok) std::fprintf(stderr, "troupe-run: trial %s failed: %s\n", spec.key.c_str(), o.reason.c_str());
+    else std::fprintf(stderr, "troupe-run: trial done: %s/results.json\n", out.c_str());
+    return o.ok ? 0 : 1;
+}
+
+int cmd_experiment(const std::string& file, int jobs, const std::string& shard_text, std::string out, double timeout_s,
+                   bool plots, int port_base) {
+    ExperimentDef e;
+    try {
+        e = load_experiment_file(file);
+    } catch (const ExperimentFileError& err) {
+        std::fprintf(stderr, "troupe-run: %s\n", err.what());
+        return 2;
+    }
+    std::vector<TrialSpec> trials = expand(e, TROUPE_VERSION);
+    if (!shard_text.empty()) {
+        const auto [k, n] = parse_shard(shard_text);
+        trials = shard(trials, k, n);
+    }
+    if (out.empty()) out = (fs::path("results") / e.name).string();
+    const fs::path trials_dir = fs::path(out) / "trials";
+    fs::create_directories(trials_dir);
+
+    std::set<std::string> keys;
+    std::map<std::string, int> expected;
+    std::vector<TrialSpec> todo;
+    int already = 0;
+    for (const TrialSpec& t : trials) {
+        keys.insert(t.key);
+        ++expected[t.world_name + "/" + t.algorithm + "/" + (t.params.empty() ? "default" : fs::path(t.params).filename().string())];
+        bool done = false;
+        if (fs::exists(trials_dir / t.key / "trial.json")) {
+            try { done = read_trial((trials_dir / t.key).string()).status == "ok"; } catch (...) {}
+        }
+        if (done) ++already;
+        else todo.push_back(t);
+    }
+    std::fprintf(stderr, "troupe-run: %s: %zu trials, %d already done, %zu to run with %d jobs\n", e.name.c_str(),
+                 trials.size(), already, todo.size(), jobs);
+
+    struct Running {
+        TrialSpec spec;
+        std::unique_ptr<troupe::Process> process;
+        int slot;
+        fs::path partial;
+    };
+    std::vector<Running> running;
+    std::vector<int> free_slots;
+    for (int s = jobs - 1; s >= 0; --s) free_slots.push_back(s);
+    std::size_t next = 0;
+    int done = 0, failed = 0;
+    const auto started = Clock::now();
+    const bool tty = ::isatty(2);
+    auto progress = [&](bool final_line) {
+        const int total = static_cast<int>(todo.size());
+        const int width = 30;
+        const int filled = total ? width * (done + failed) / total : width;
+        const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
+        const double eta = done + failed > 0 ? elapsed / (done + failed) * (total - done - failed) : -1;
+        std::fprintf(stderr, "%s[%s%s] %d/%d done, %zu running, %d failed, elapsed %s, ETA %s%s", tty ? "\r" : "",
+                     std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                     std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done, total, running.size(),
+                     failed, duration(elapsed).c_str(), duration(eta).c_str(), tty && !final_line ? "" : "\n");
+        std::fflush(stderr);
+    };
+
+    while ((next < todo.size() || !running.empty()) && !g_stop) {
+        while (next < todo.size() && !free_slots.empty()) {
+            const TrialSpec& t = todo[next++];
+            const int slot = free_slots.back();
+            free_slots.pop_back();
+            const fs::path partial = trials_dir / (t.key + ".partial");
+            fs::remove_all(partial);
+            fs::create_directories(partial);
+            const std::string url = "udpm://239.255.76.67:" + std::to_string(port_base + slot) + "?ttl=0";
+            std::vector<std::string> args{std::string(TROUPE_SOURCE_DIR) + "/tools/in_netns.sh", self_path(), "trial", t.world,
+                                          "--algorithm", t.algorithm, "--seed", std::to_string(t.seed), "--robots",
+                                          std::to_string(t.robots), "--time-limit-s", std::to_string(t.time_limit_s),
+                                          "--out", partial.string(), "--lcm-url", url, "--timeout-s", std::to_string(timeout_s),
+                                          "--key", t.key, "--index", std::to_string(t.index), "--trial-number",
+                                          std::to_string(t.trial), "--world-name", t.world_name};
+            if (!t.params.empty()) args.insert(args.end(), {"--params", t.params});
+            running.push_back({t, std::make_unique<troupe::Process>(args, (partial / "runner.log").string()), slot, partial});
+            progress(false);
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        for (std::size_t i = 0; i < running.size();) {
+            Running& r = running[i];
+            if (r.process->running()) { ++i; continue; }
+            bool ok = false;
+            try { ok = read_trial(r.partial.string()).status == "ok"; } catch (...) {}
+            const fs::path final_dir = trials_dir / (r.spec.key + (ok ? "" : ".failed"));
+            fs::remove_all(final_dir);
+            fs::rename(r.partial, final_dir);  // a whole folder appears at once
+            if (ok) {
+                ++done;
+                fs::remove_all(trials_dir / (r.spec.key + ".failed"));
+            } else {
+                ++failed;
+                if (!tty) {}
+                std::fprintf(stderr, "%stroupe-run: trial %s failed (log: %s/trial.log)\n", tty ? "\n" : "", r.spec.key.c_str(),
+                             final_dir.string().c_str());
+            }
+            free_slots.push_back(r.slot);
+            running.erase(running.begin() + static_cast<long>(i));
+            progress(false);
+        }
+    }
+    if (g_stop) {
+        for (Running& r : running) r.process->kill_group(SIGTERM);
+        for (Running& r : running) {
+            if (r.process->wait_for(std::chrono::seconds(10)) < 0) r.process->kill_group(SIGKILL);
+            fs::remove_all(r.partial);
+        }
+        running.clear();
+    }
+    progress(true);
+    write_outputs(out, "Experiment " + e.name, &keys, expected, plots);
+    if (g_stop) {
+        std::fprintf(stderr, "troupe-run: interrupted; %d trials finished this run are kept; run again to finish the rest\n", done);
+        return 130;
+    }
+    return failed > 0 ? 1 : 0;
+}
+
+int cmd_merge(const std::vector<std::string>& dirs, const std::string& out, bool plots) {
+    const fs::path trials_dir = fs::path(out) / "trials";
+    fs::create_directories(trials_dir);
+    int copied = 0;
+    for (const std::string& d : dirs)
+        for (const TrialRecord& r : read_trials(d)) {
+            const fs::path from = r.dir;
+            const fs::path to = trials_dir / from.filename();
+            if (fs::exists(to)) {
+                // Keep one copy of a trial; an ok one wins over a failed one.
+                try { if (read_trial(to.string()).status == "ok" || r.status != "ok") continue; } catch (...) {}
+                fs::remove_all(to);
+            }
+            fs::copy(from, to, fs::copy_options::recursive);
+            ++copied;
+        }
+    std::fprintf(stderr, "troupe-run: merged %d trial folders from %zu result folders into %s\n", copied, dirs.size(), out.c_str());
+    write_outputs(out, "Merged results", nullptr, {}, plots);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"troupe-run: runs troupe trials and experiments and summarises their results (docs/EXPERIMENTS.md)"};
+    app.require_subcommand(1);
+    bool no_plots = false;
+    app.add_flag("--no-plots", no_plots, "Do not draw the figures");
+
+    auto* trial = app.add_subcommand("trial", "Run one trial: a troupe-server and its troupe-robot processes");
+    TrialSpec spec;
+    std::string trial_out, url = "udpm://239.255.76.67:7667?ttl=0";
+    double timeout_s = 900;
+    trial->add_option("world", spec.world, "World file")->required()->check(CLI::ExistingFile);
+    trial->add_option("--algorithm", spec.algorithm, "standard | timer | probabilistic")->required()
+        ->check(CLI::IsMember({"standard", "timer", "probabilistic"}));
+    trial->add_option("--seed", spec.seed, "Trial seed")->required();
+    trial->add_option("--robots", spec.robots, "N robots on the start line instead of the world's (0: the world's)");
+    trial->add_option("--params", spec.params, "Controller parameter file")->check(CLI::ExistingFile);
+    trial->add_option("--time-limit-s", spec.time_limit_s, "Override the world's time limit (0: keep it)");
+    trial->add_option("--out", trial_out, "Folder for results.json, trial.json and trial.log (default: results/trial-SEED)");
+    trial->add_option("--lcm-url", url, "LCM URL for this trial")->capture_default_str();
+    trial->add_option("--timeout-s", timeout_s, "Wall-clock limit for the trial")->capture_default_str();
+    trial->add_option("--key", spec.key, "Resume key (set by 'experiment')");
+    trial->add_option("--index", spec.index, "Position in the experiment (set by 'experiment')");
+    trial->add_option("--trial-number", spec.trial, "Trial number in its cell (set by 'experiment')");
+    trial->add_option("--world-name", spec.world_name, "Name of the world in summaries (default: the file's stem)");
+
+    auto* experiment = app.add_subcommand("experiment", "Run every trial of an experiment file, resuming what is done");
+    std::string file, shard_text, exp_out;
+    int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    int port_base = 7700;
+    experiment->add_option("file", file, "Experiment file (YAML)")->required()->check(CLI::ExistingFile);
+    experiment->add_option("--jobs,-j", jobs, "Trials side by side (default: the core count)")->check(CLI::PositiveNumber);
+    experiment->add_option("--shard", shard_text, "Run only shard K of N (K/N), e.g. for a job array");
+    experiment->add_option("--out", exp_out, "Results folder (default: results/<experiment name>)");
+    experiment->add_option("--timeout-s", timeout_s, "Wall-clock limit per trial")->capture_default_str();
+    experiment->add_option("--port-base", port_base, "First LCM port; trial slot i uses port-base + i")->capture_default_str();
+
+    auto* merge = app.add_subcommand("merge", "Combine result folders (e.g. shards) into one summary");
+    std::vector<std::string> dirs;
+    std::string merge_out;
+    merge->add_option("dirs", dirs, "Result folders")->required()->check(CLI::ExistingDirectory);
+    merge->add_option("--out", merge_out, "Folder for the merged results")->required();
+
+    CLI11_PARSE(app, argc, argv);
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+
+    try {
+        if (*trial) {
+            if (spec.world_name.empty()) spec.world_name = fs::path(spec.world).stem().string();
+            if (spec.key.empty()) spec.key = spec.world_name + "-" + spec.algorithm + "-s" + std::to_string(spec.seed);
+            if (trial_out.empty()) trial_out = (fs::path("results") / ("trial-" + spec.key)).string();
+            return cmd_trial(spec, trial_out, url, timeout_s);
+        }
+        if (*experiment) return cmd_experiment(file, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base);
+        return cmd_merge(dirs, merge_out, !no_plots);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "troupe-run: %s\n", e.what());
+        return 2;
+    }
+}
