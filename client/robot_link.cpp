@@ -1,12 +1,13 @@
 #include "robot_link.hpp"
 
+#include "receive.hpp"
+
 #include <troupe_lcm/attach_reply_t.hpp>
 #include <troupe_lcm/attach_request_t.hpp>
 #include <troupe_lcm/detach_t.hpp>
 #include <troupe_lcm/trial_status_t.hpp>
 
 #include <cstdio>
-#include <fstream>
 
 namespace troupe::client {
 
@@ -14,25 +15,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::int64_t fresh_nonce() {
-    std::int64_t n = 0;
-    std::ifstream("/dev/urandom", std::ios::binary).read(reinterpret_cast<char*>(&n), sizeof n);
-    return n == 0 ? 1 : n;
-}
-
-template <class Msg>
-bool decode(const lcm::ReceiveBuffer* rbuf, Msg& msg) {
-    try {
-        return msg.decode(rbuf->data, 0, rbuf->data_size) >= 0;
-    } catch (...) {
-        return false;
-    }
-}
-
 }  // namespace
 
 RobotLink::RobotLink(lcm::LCM& lcm, LinkOptions options)
-    : lcm_(lcm), opt_(std::move(options)), client_nonce_(fresh_nonce()),
+    : lcm_(lcm), opt_(std::move(options)), client_nonce_(random_nonce()),
       cmd_channel_(opt_.channel_prefix + "/" + opt_.robot + "/CMD") {
     lcm_.subscribe(opt_.channel_prefix + "/ATTACH_REPLY", &RobotLink::on_reply, this);
     lcm_.subscribe(opt_.channel_prefix + "/" + opt_.robot + "/DATA", &RobotLink::on_data, this);
@@ -72,7 +58,7 @@ std::int64_t RobotLink::silent_ms() const {
 
 void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     troupe_lcm::attach_reply_t reply;
-    if (!decode(rbuf, reply) || reply.robot != opt_.robot || reply.client_nonce != client_nonce_) return;
+    if (!decode_message(rbuf, reply) || reply.robot != opt_.robot || reply.client_nonce != client_nonce_) return;
     if (state_ != LinkState::Attaching) return;
     if (!reply.accepted) {
         state_ = LinkState::Refused;
@@ -90,7 +76,7 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     if (state_ != LinkState::Attached) return;
     troupe_lcm::robot_data_t msg;
-    if (!decode(rbuf, msg) || msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) return;
+    if (!decode_message(rbuf, msg) || msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) return;
     if (msg.header.step == answered_step_) {  // our command was lost: say it again
         lcm_.publish(cmd_channel_, &cmd_);
         return;
@@ -104,7 +90,7 @@ void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 
 void RobotLink::on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     troupe_lcm::detach_t msg;
-    if (!decode(rbuf, msg) || !msg.from_server || msg.header.robot != opt_.robot || msg.header.trial_id != trial_id_) return;
+    if (!decode_message(rbuf, msg) || !msg.from_server || msg.header.robot != opt_.robot || msg.header.trial_id != trial_id_) return;
     if (state_ == LinkState::Attached) {
         state_ = LinkState::Detached;
         error_ = "detached by the server: " + msg.reason;
@@ -113,7 +99,7 @@ void RobotLink::on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 
 void RobotLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     troupe_lcm::trial_status_t s;
-    if (!decode(rbuf, s)) return;
+    if (!decode_message(rbuf, s)) return;
     if (state_ == LinkState::Attached && s.header.trial_id != trial_id_) {
         state_ = LinkState::Detached;  // a new trial: the server restarted
         error_ = "the server started a new trial";

@@ -29,6 +29,7 @@ add_library(troupe_proto INTERFACE)
 add_library(troupe::proto ALIAS troupe_proto)
 add_dependencies(troupe_proto troupe_lcm_gen)
 target_include_directories(troupe_proto SYSTEM INTERFACE ${gen}/cpp)
+target_include_directories(troupe_proto INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(troupe_proto INTERFACE PkgConfig::LCM)
 
 if(TROUPE_BUILD_JAVA)

@@ -1,6 +1,7 @@
 #include "arena_server.hpp"
 
 #include "lcm_codec.hpp"
+#include "receive.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 #include <troupe_lcm/attach_reply_t.hpp>
@@ -12,7 +13,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -22,27 +22,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::int64_t read_trial_nonce() {
-    std::int64_t id = 0;
-    std::ifstream urandom("/dev/urandom", std::ios::binary);
-    urandom.read(reinterpret_cast<char*>(&id), sizeof id);
-    id &= 0x7fffffffffffffffLL;
-    return id == 0 ? 1 : id;
-}
-
 int ms_until(Clock::time_point t) {
     const auto us = std::chrono::duration_cast<std::chrono::microseconds>(t - Clock::now()).count();
     return us <= 0 ? 0 : static_cast<int>((us + 999) / 1000);
-}
-
-// Decodes an LCM message, treating any failure (including a throw) as garbled.
-template <class Msg>
-bool decode(const lcm::ReceiveBuffer* rbuf, Msg& msg) {
-    try {
-        return msg.decode(rbuf->data, 0, rbuf->data_size) >= 0;
-    } catch (...) {
-        return false;
-    }
 }
 
 }  // namespace
@@ -58,7 +40,7 @@ struct ArenaServer::Impl {
     Simulation sim;
     ServerOptions opt;
     lcm::LCM lcm;
-    std::int64_t trial_id = read_trial_nonce();
+    std::int64_t trial_id = random_nonce();
     std::vector<Link> links;
     std::vector<std::string> data_channels;
     std::map<std::string, std::int64_t> counters{{"garbled", 0}, {"foreign_trial", 0}, {"unknown_robot", 0},
@@ -97,7 +79,7 @@ struct ArenaServer::Impl {
 
     void on_attach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
         troupe_lcm::attach_request_t req;
-        if (!decode(rbuf, req)) { ++counters["garbled"]; return; }
+        if (!decode_message(rbuf, req)) { ++counters["garbled"]; return; }
         troupe_lcm::attach_reply_t reply;
         reply.robot = req.robot;
         reply.client_nonce = req.client_nonce;
@@ -138,7 +120,7 @@ struct ArenaServer::Impl {
 
     void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
         troupe_lcm::robot_cmd_t cmd;
-        if (!decode(rbuf, cmd)) { ++counters["garbled"]; return; }
+        if (!decode_message(rbuf, cmd)) { ++counters["garbled"]; return; }
         if (cmd.header.trial_id != trial_id) { ++counters["foreign_trial"]; return; }
         const int i = sim.robot_index(cmd.header.robot);
         if (i < 0 || chan != opt.channel_prefix + "/" + cmd.header.robot + "/CMD") { ++counters["unknown_robot"]; return; }
@@ -155,7 +137,7 @@ struct ArenaServer::Impl {
 
     void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
         troupe_lcm::detach_t msg;
-        if (!decode(rbuf, msg)) { ++counters["garbled"]; return; }
+        if (!decode_message(rbuf, msg)) { ++counters["garbled"]; return; }
         if (msg.from_server) return;  // our own
         if (msg.header.trial_id != trial_id) { ++counters["foreign_trial"]; return; }
         const int i = sim.robot_index(msg.header.robot);
@@ -167,7 +149,7 @@ struct ArenaServer::Impl {
 
     void on_supervisor(const lcm::ReceiveBuffer* rbuf, const std::string&) {
         troupe_lcm::supervisor_cmd_t cmd;
-        if (!decode(rbuf, cmd)) { ++counters["garbled"]; return; }
+        if (!decode_message(rbuf, cmd)) { ++counters["garbled"]; return; }
         if (cmd.trial_id != trial_id) { ++counters["foreign_trial"]; return; }
         using S = troupe_lcm::supervisor_cmd_t;
         switch (cmd.action) {

@@ -79,8 +79,12 @@ TEST(RobotScenario, TimerBasedNeverDepositsAGreenBefore750NorABlueBefore1500) {
     ASSERT_TRUE(r["complete"].get<bool>());
     ASSERT_GE(r["deposits"].size(), 6u);
     for (const auto& d : r["deposits"]) {
-        if (d["colour"] == "green") EXPECT_GE(d["step"].get<int>(), 750) << d;
-        if (d["colour"] == "blue") EXPECT_GE(d["step"].get<int>(), 1500) << d;
+        if (d["colour"] == "green") {
+            EXPECT_GE(d["step"].get<int>(), 750) << d;
+        }
+        if (d["colour"] == "blue") {
+            EXPECT_GE(d["step"].get<int>(), 1500) << d;
+        }
     }
     EXPECT_GE(first_step_of(r, "green"), 0) << "some green should come home within 600 s";
 }

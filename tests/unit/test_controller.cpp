@@ -47,7 +47,9 @@ TEST(TimerBased, TheStudysExampleTimer800WithAlarms0_750_1500) {
         ASSERT_EQ(c->algorithm().timer(), 800);
         const Decision& d = c->step(with_puck(colour));
         EXPECT_EQ(d.behaviour == B::VisualServo, expect_servo);
-        if (!expect_servo) EXPECT_EQ(d.behaviour, B::RandomWalk);
+        if (!expect_servo) {
+            EXPECT_EQ(d.behaviour, B::RandomWalk);
+        }
         EXPECT_EQ(c->algorithm().timer(), timer_after + 1);  // +1 for this step
     }
 }

@@ -147,6 +147,27 @@ int cmd_experiment(const std::string& file, int jobs, const std::string& shard_t
     };
 
     while ((next < todo.size() || !running.empty()) && !g_stop) {
+        bool changed = false;
+        for (std::size_t i = 0; i < running.size();) {
+            Running& r = running[i];
+            if (r.process->running()) { ++i; continue; }
+            bool ok = false;
+            try { ok = read_trial(r.partial.string()).status == "ok"; } catch (...) {}
+            const fs::path final_dir = trials_dir / (r.spec.key + (ok ? "" : ".failed"));
+            fs::remove_all(final_dir);
+            fs::rename(r.partial, final_dir);  // a whole folder appears at once
+            if (ok) {
+                ++done;
+                fs::remove_all(trials_dir / (r.spec.key + ".failed"));
+            } else {
+                ++failed;
+                std::fprintf(stderr, "%stroupe-run: trial %s failed (log: %s/trial.log)\n", tty ? "\n" : "", r.spec.key.c_str(),
+                             final_dir.string().c_str());
+            }
+            free_slots.push_back(r.slot);
+            running.erase(running.begin() + static_cast<long>(i));
+            changed = true;
+        }
         while (next < todo.size() && !free_slots.empty()) {
             const TrialSpec& t = todo[next++];
             const int slot = free_slots.back();
@@ -163,30 +184,10 @@ int cmd_experiment(const std::string& file, int jobs, const std::string& shard_t
                                           std::to_string(t.trial), "--world-name", t.world_name};
             if (!t.params.empty()) args.insert(args.end(), {"--params", t.params});
             running.push_back({t, std::make_unique<troupe::Process>(args, (partial / "runner.log").string()), slot, partial});
-            progress(false);
+            changed = true;
         }
+        if (changed) progress(false);
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        for (std::size_t i = 0; i < running.size();) {
-            Running& r = running[i];
-            if (r.process->running()) { ++i; continue; }
-            bool ok = false;
-            try { ok = read_trial(r.partial.string()).status == "ok"; } catch (...) {}
-            const fs::path final_dir = trials_dir / (r.spec.key + (ok ? "" : ".failed"));
-            fs::remove_all(final_dir);
-            fs::rename(r.partial, final_dir);  // a whole folder appears at once
-            if (ok) {
-                ++done;
-                fs::remove_all(trials_dir / (r.spec.key + ".failed"));
-            } else {
-                ++failed;
-                if (!tty) {}
-                std::fprintf(stderr, "%stroupe-run: trial %s failed (log: %s/trial.log)\n", tty ? "\n" : "", r.spec.key.c_str(),
-                             final_dir.string().c_str());
-            }
-            free_slots.push_back(r.slot);
-            running.erase(running.begin() + static_cast<long>(i));
-            progress(false);
-        }
     }
     if (g_stop) {
         for (Running& r : running) r.process->kill_group(SIGTERM);
@@ -196,7 +197,7 @@ int cmd_experiment(const std::string& file, int jobs, const std::string& shard_t
         }
         running.clear();
     }
-    progress(true);
+    if (tty || todo.empty()) progress(true);
     write_outputs(out, "Experiment " + e.name, &keys, expected, plots);
     if (g_stop) {
         std::fprintf(stderr, "troupe-run: interrupted; %d trials finished this run are kept; run again to finish the rest\n", done);
