@@ -32,7 +32,7 @@ add_executable(troupe_scenario_tests
   scenario/test_robot_scenarios.cpp
   scenario/test_runner_scenarios.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
-target_link_libraries(troupe_scenario_tests PRIVATE troupe::client troupe::server_io nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(troupe_scenario_tests PRIVATE troupe::control troupe::server_io nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE
   TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TROUPE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-robot troupe-run)

@@ -1,6 +1,8 @@
 // Scenario tests of the controllers: a real troupe-server on env1 and four
 // real troupe-robot processes over real LCM, as a user would run them.
+#include "inprocess_trial.hpp"
 #include "scenario.hpp"
+#include "world_loader.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 #include <troupe_lcm/robot_state_t.hpp>
@@ -10,6 +12,7 @@
 #include <atomic>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 using nlohmann::json;
@@ -168,4 +171,19 @@ TEST(RobotScenario, StoppingTheServerMakesEveryRobotExitWithin2Seconds) {
     const auto t0 = std::chrono::steady_clock::now();
     for (auto& r : robots) EXPECT_GE(r->wait_for(3s), 0) << s.log_text();
     EXPECT_LT(std::chrono::steady_clock::now() - t0, 2500ms);
+}
+
+TEST(RobotScenario, OverLcmAndInProcessTheSameSeedGivesTheSameTrial) {
+    // The client-server path adds processes and sockets, never a difference:
+    // the same world, seed and controllers in one process end in the same state.
+    Scene s;
+    const std::string world = env1_with_limit(s, 300);
+    const json r = run_trial(s, world, "timer", "r.json", 21);
+    troupe::test::InProcessTrial trial(troupe::load_world_file(world), "timer", 21);
+    trial.run();
+    std::ostringstream hash;
+    hash << std::hex << trial.sim().state_hash();
+    EXPECT_EQ(r["state_hash"], hash.str());
+    EXPECT_EQ(r["steps"], trial.sim().step_index());
+    EXPECT_DOUBLE_EQ(r["util_final"].get<double>(), trial.sim().metric().util_final());
 }
