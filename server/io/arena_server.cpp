@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace troupe {
@@ -383,7 +384,12 @@ int ArenaServer::run(const std::atomic<bool>& stop) {
     info.counters = s.counters;
     info.robot_detaches = s.robot_detaches;
 
-    for (int k = 0; k < 3; ++k) s.publish_status(troupe_lcm::trial_status_t::FINISHED, info.end_reason);
+    // Said three times, a little apart, so that one lost datagram does not
+    // leave a robot waiting for a server that has gone.
+    for (int k = 0; k < 3; ++k) {
+        if (k > 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        s.publish_status(troupe_lcm::trial_status_t::FINISHED, info.end_reason);
+    }
     s.log("trial ended (" + info.end_reason + ") at step " + std::to_string(s.sim.step_index()) + ", Util_Final " +
           std::to_string(s.sim.metric().util_final()));
     if (!s.opt.results_path.empty()) {

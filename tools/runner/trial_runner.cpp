@@ -64,6 +64,19 @@ std::string prepare_world(const TrialSpec& spec, const std::string& dir, std::ve
     return path;
 }
 
+namespace {
+
+// troupe-robot exits 4 when the server falls silent. After a trial that ended
+// well that only means it missed the server's goodbye; it is a failure when
+// the server had detached that robot during the trial.
+bool was_detached(const std::string& results_path, const std::string& robot) {
+    std::ifstream in(results_path);
+    const nlohmann::json r = nlohmann::json::parse(in, nullptr, false);
+    return r.is_discarded() || !r.contains("robot_detaches") || r["robot_detaches"].value(robot, 0) > 0;
+}
+
+}  // namespace
+
 TrialOutcome run_trial(const TrialSpec& spec, const std::string& dir, const TrialOptions& opt, const std::atomic<bool>& stop) {
     fs::create_directories(dir);
     const std::string log = (fs::path(dir) / "trial.log").string();
@@ -112,7 +125,7 @@ TrialOutcome run_trial(const TrialSpec& spec, const std::string& dir, const Tria
         else if (server_code != 0) outcome.reason = "troupe-server exited with status " + std::to_string(server_code);
         else
             for (std::size_t i = 0; i < robot_codes.size(); ++i)
-                if (robot_codes[i] != 0)
+                if (robot_codes[i] != 0 && !(robot_codes[i] == 4 && !was_detached(results, names[i])))
                     outcome.reason += (outcome.reason.empty() ? "" : "; ") + std::string("troupe-robot ") + names[i] +
                                       (robot_codes[i] > 128 ? " died of signal " + std::to_string(robot_codes[i] - 128)
                                                             : " exited with status " + std::to_string(robot_codes[i]));
