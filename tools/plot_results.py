@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Draws an experiment's figures from its trial folders (ROOT/trials/*/).
 
     plot_results.py ROOT
@@ -42,8 +42,21 @@ def load_trials(root):
     return trials
 
 
+def label_groups(trials):
+    """Names each trial's group: its world, and its team size where a world was run with several."""
+    sizes, order = {}, {}
+    for t in trials:
+        sizes.setdefault(t["world_name"], set()).add(t["robots"])
+    for t in trials:
+        several = len(sizes[t["world_name"]]) > 1
+        t["group"] = f"{t['world_name']} ({t['robots']} robots)" if several else t["world_name"]
+        order[t["group"]] = (t["world_name"], t["robots"])
+    return order
+
+
 def cells(trials):
-    worlds = sorted({t["world_name"] for t in trials})
+    order = label_groups(trials)
+    worlds = sorted(order, key=order.get)
     algorithms = sorted({t["algorithm"] for t in trials},
                         key=lambda a: ALGORITHM_ORDER.index(a) if a in ALGORITHM_ORDER else 99)
     return worlds, algorithms
@@ -59,12 +72,12 @@ def stats(values):
 
 
 def grouped_bars(trials, worlds, algorithms, which, path, ylabel, title):
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig, ax = plt.subplots(figsize=(max(8, 1.1 * len(worlds)), 4.5))
     width = 0.8 / max(1, len(algorithms))
     for i, a in enumerate(algorithms):
         means, sds = [], []
         for w in worlds:
-            m, s = stats([t["results"]["util_final"] for t in trials if t["world_name"] == w and t["algorithm"] == a])
+            m, s = stats([t["results"]["util_final"] for t in trials if t["group"] == w and t["algorithm"] == a])
             means.append(m)
             sds.append(s)
         xs = [k + (i - (len(algorithms) - 1) / 2) * width for k in range(len(worlds))]
@@ -73,7 +86,7 @@ def grouped_bars(trials, worlds, algorithms, which, path, ylabel, title):
         else:
             ax.bar(xs, sds, width, label=a)
     ax.set_xticks(range(len(worlds)))
-    ax.set_xticklabels(worlds)
+    ax.set_xticklabels([w.replace(" (", "\n(") for w in worlds])
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.legend()
@@ -114,7 +127,7 @@ def main(root):
 
     for w in worlds:
         fig, ax = plt.subplots(figsize=(8, 4.5))
-        in_world = [t for t in trials if t["world_name"] == w]
+        in_world = [t for t in trials if t["group"] == w]
         last = max(t["results"]["steps"] for t in in_world)
         dt = in_world[0]["results"]["time_step_s"]
         grid = list(range(0, last + 1, max(1, last // 400)))
@@ -129,7 +142,7 @@ def main(root):
         ax.set_title(f"Mean Util(t) in {w}")
         ax.legend()
         fig.tight_layout()
-        path = f"figures/util_curve_{w}.png"
+        path = "figures/util_curve_" + w.replace(" (", "_").replace(" robots)", "robots") + ".png"
         fig.savefig(os.path.join(root, path), dpi=100)
         plt.close(fig)
         figures.append(path)

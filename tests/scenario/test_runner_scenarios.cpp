@@ -82,9 +82,11 @@ TEST(RunnerScenario, SmallExperimentEndToEndAndTheSummaryMatchesTheTrialFiles) {
         const auto& v = util[summary[row][1]];
         ASSERT_EQ(v.size(), 2u);
         const double mean = (v[0] + v[1]) / 2, sd = std::abs(v[0] - v[1]) / std::sqrt(2.0);
-        EXPECT_NEAR(std::stod(summary[row][6]), mean, 1e-3) << summary[row][1];
-        EXPECT_NEAR(std::stod(summary[row][7]), sd, 1e-3) << summary[row][1];
-        EXPECT_EQ(summary[row][4], "2");
+        EXPECT_EQ(summary[0][7], "util_final_mean");
+        EXPECT_NEAR(std::stod(summary[row][7]), mean, 1e-3) << summary[row][1];
+        EXPECT_NEAR(std::stod(summary[row][8]), sd, 1e-3) << summary[row][1];
+        EXPECT_EQ(summary[row][5], "2");  // trials_ok
+        EXPECT_EQ(summary[row][3], "4");  // robots
     }
     std::ifstream md(s.path("out/summary.md"));
     const std::string text(std::istreambuf_iterator<char>(md), {});

@@ -112,6 +112,20 @@ TEST(Expansion, ResumeKeysChangeWithTheWorldFileAndTheVersion) {
     fs::remove_all(dir);
 }
 
+TEST(Expansion, TeamSizesAreAnotherAxisAndTheDefaultKeepsItsSeeds) {
+    const auto plain = expand(load_experiment_text(experiment_text("[timer]"), "exp.yaml", kWorlds), "v1");
+    const auto sizes = expand(load_experiment_text(experiment_text("[timer]", "robots: [0, 2, 8]\n"), "exp.yaml", kWorlds), "v1");
+    ASSERT_EQ(sizes.size(), plain.size() * 3);
+    EXPECT_EQ(sizes[0].team_size, 4);  // env1's own four robots
+    EXPECT_EQ(sizes[3].team_size, 2);
+    EXPECT_EQ(sizes[6].team_size, 8);
+    EXPECT_EQ(sizes[0].seed, plain[0].seed);  // adding sizes leaves the world's own team's trials alone
+    EXPECT_EQ(sizes[0].key, plain[0].key);
+    EXPECT_NE(sizes[3].seed, sizes[0].seed);
+    EXPECT_NE(sizes[3].cell(), sizes[0].cell());
+    EXPECT_NE(error_of(experiment_text("[timer]", "robots: [4, -1]\n")).find("robots: must be >= 0"), std::string::npos);
+}
+
 TEST(Shards, EveryTrialRunsInExactlyOneShard) {
     const auto trials = expand(load_experiment_text(experiment_text(), "exp.yaml", kWorlds), "v1");
     for (int n = 1; n <= 5; ++n) {
@@ -137,6 +151,7 @@ TrialRecord record(const std::string& world, const std::string& alg, double util
     r.util_final = util;
     r.status = status;
     r.pucks_home = 10;
+    r.robots = 4;
     return r;
 }
 }  // namespace
@@ -145,7 +160,7 @@ TEST(Summary, MeanAndSampleStandardDeviationPerCell) {
     const std::vector<TrialRecord> records{record("env1", "timer", 10), record("env1", "timer", 20),
                                            record("env1", "timer", 30), record("env1", "standard", 50),
                                            record("env1", "standard", 0, "failed")};
-    const auto cells = summarise(records, {{"env1/standard/default", 2}});
+    const auto cells = summarise(records, {{cell_name("env1", "standard", "default", 4), 2}});
     ASSERT_EQ(cells.size(), 2u);
     EXPECT_EQ(cells[0].algorithm, "timer");
     EXPECT_DOUBLE_EQ(cells[0].util_mean, 20.0);
@@ -156,7 +171,7 @@ TEST(Summary, MeanAndSampleStandardDeviationPerCell) {
     EXPECT_EQ(cells[1].expected, 2);
     EXPECT_DOUBLE_EQ(cells[1].util_sd, 0.0);
     EXPECT_NE(summary_table(cells).find("1 of 2 cells incomplete"), std::string::npos);
-    EXPECT_NE(summary_markdown("x", cells, records, {}).find("| env1 | timer | default | 3/3 | 20.0 ± 10.0 |"), std::string::npos);
+    EXPECT_NE(summary_markdown("x", cells, records, {}).find("| env1 | timer | default | 4 | 3/3 | 20.0 ± 10.0 |"), std::string::npos);
 }
 
 TEST(Summary, ReadsATrialFolderAndCountsOutOfOrderDeposits) {

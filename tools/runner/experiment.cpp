@@ -69,8 +69,18 @@ ExperimentDef load_experiment_text(const std::string& yaml_text, const std::stri
     if (e.params.empty()) e.params.push_back("");
     e.trials = r.positive_int(root, "", "trials", e.trials);
     e.base_seed = r.get<std::uint64_t>(root, "", "base_seed", e.base_seed);
-    e.robots = r.get<int>(root, "", "robots", 0);
-    if (e.robots < 0) r.fail(root["robots"], "robots", "must be >= 0 (0: the world's own robots)");
+    if (const YAML::Node n = root["robots"]; n.IsDefined()) {
+        // One team size, or a list of them (another axis of the matrix).
+        e.robots.clear();
+        if (n.IsSequence()) {
+            if (n.size() == 0) r.fail(n, "robots", "must be a team size or a non-empty list of them");
+            for (std::size_t i = 0; i < n.size(); ++i) e.robots.push_back(r.as<int>(n[i], "robots[" + std::to_string(i) + "]"));
+        } else {
+            e.robots.push_back(r.as<int>(n, "robots"));
+        }
+        for (int count : e.robots)
+            if (count < 0) r.fail(n, "robots", "must be >= 0 (0: the world's own robots)");
+    }
     e.time_limit_s = r.non_negative(root, "", "time_limit_s", 0.0);
     return e;
 }
@@ -85,32 +95,53 @@ std::vector<TrialSpec> expand(const ExperimentDef& e, const std::string& version
     for (const std::string& world : e.worlds) {
         const std::uint64_t world_hash = hash_file(world);
         const std::string world_name = fs::path(world).stem().string();
+        const int world_robots = world_robot_count(world);
         for (const std::string& algorithm : e.algorithms)
-            for (const std::string& params : e.params) {
-                const std::uint64_t params_hash = hash_file(params);
-                for (int t = 0; t < e.trials; ++t) {
-                    TrialSpec s;
-                    s.index = out.size();
-                    s.world = world;
-                    s.world_name = world_name;
-                    s.algorithm = algorithm;
-                    s.params = params;
-                    s.trial = t;
-                    s.robots = e.robots;
-                    s.time_limit_s = e.time_limit_s;
-                    // The seed names the cell by its content, not its position in the file.
-                    const std::string cell = world_name + "|" + algorithm + "|" + fs::path(params).filename().string() +
-                                             "|" + std::to_string(t);
-                    s.seed = Stream(e.base_seed, "trial-seed/" + cell).next_u64() >> 1;
-                    std::ostringstream what;
-                    what << hex(world_hash) << '|' << algorithm << '|' << hex(params_hash) << '|' << s.seed << '|'
-                         << s.robots << '|' << s.time_limit_s << '|' << version;
-                    s.key = world_name + "-" + algorithm + "-t" + std::to_string(t) + "-" + hex(fnv1a64(what.str()));
-                    out.push_back(s);
+            for (const std::string& params : e.params)
+                for (const int robots : e.robots) {
+                    const std::uint64_t params_hash = hash_file(params);
+                    for (int t = 0; t < e.trials; ++t) {
+                        TrialSpec s;
+                        s.index = out.size();
+                        s.world = world;
+                        s.world_name = world_name;
+                        s.algorithm = algorithm;
+                        s.params = params;
+                        s.trial = t;
+                        s.robots = robots;
+                        s.team_size = robots > 0 ? robots : world_robots;
+                        s.time_limit_s = e.time_limit_s;
+                        // The seed names the cell by its content, not its position in the file.
+                        const std::string cell = world_name + "|" + algorithm + "|" + fs::path(params).filename().string() +
+                                                 (robots > 0 ? "|r" + std::to_string(robots) : "") + "|" + std::to_string(t);
+                        s.seed = Stream(e.base_seed, "trial-seed/" + cell).next_u64() >> 1;
+                        std::ostringstream what;
+                        what << hex(world_hash) << '|' << algorithm << '|' << hex(params_hash) << '|' << s.seed << '|'
+                             << s.robots << '|' << s.time_limit_s << '|' << version;
+                        s.key = world_name + "-" + algorithm + (robots > 0 ? "-r" + std::to_string(robots) : "") + "-t" +
+                                std::to_string(t) + "-" + hex(fnv1a64(what.str()));
+                        out.push_back(s);
+                    }
                 }
-            }
     }
     return out;
+}
+
+int world_robot_count(const std::string& world_path) {
+    try {
+        const YAML::Node robots = YAML::LoadFile(world_path)["robots"];
+        return robots.IsSequence() ? static_cast<int>(robots.size()) : 0;
+    } catch (const YAML::Exception&) {
+        return 0;  // the server reports a bad world file with its line and key
+    }
+}
+
+std::string cell_name(const std::string& world, const std::string& algorithm, const std::string& params, int team_size) {
+    return world + "/" + algorithm + "/" + params + "/" + std::to_string(team_size);
+}
+
+std::string TrialSpec::cell() const {
+    return cell_name(world_name, algorithm, params.empty() ? "default" : fs::path(params).filename().string(), team_size);
 }
 
 std::vector<TrialSpec> shard(const std::vector<TrialSpec>& trials, int k, int n) {

@@ -23,7 +23,7 @@ struct ExperimentDef {
     std::vector<std::string> params;      // controller parameter files; "" = the defaults
     int trials = 5;                       // per cell
     std::uint64_t base_seed = 1;
-    int robots = 0;                       // 0 = the world's own robots; N = N robots lined up on the start line
+    std::vector<int> robots{0};           // team sizes: 0 = the world's own robots; N = N robots on the start line
     double time_limit_s = 0.0;            // 0 = the world's own
 };
 
@@ -35,10 +35,12 @@ struct TrialSpec {
     std::string params;      // path or ""
     int trial = 0;           // 0-based within the cell
     std::uint64_t seed = 0;
-    int robots = 0;
+    int robots = 0;          // requested: 0 = the world's own
+    int team_size = 0;       // robots that will run (the world's count when robots is 0)
     double time_limit_s = 0.0;
     std::string key;         // resume key: hex digest of everything that makes the trial
-    std::string cell() const { return world_name + "/" + algorithm + (params.empty() ? "" : "/" + params); }
+    // The cell as summaries name it: world/algorithm/params/team size.
+    std::string cell() const;
 };
 
 ExperimentDef load_experiment_file(const std::string& path);
@@ -48,6 +50,12 @@ ExperimentDef load_experiment_text(const std::string& yaml_text, const std::stri
 // depends only on the base seed, its cell and its trial number; the key also
 // on the bytes of the world and parameter files and the troupe version.
 std::vector<TrialSpec> expand(const ExperimentDef& experiment, const std::string& version);
+
+// How many robots a world file places (0 when it names none).
+int world_robot_count(const std::string& world_path);
+
+// The summaries' name of a cell; params is a file name or "default".
+std::string cell_name(const std::string& world, const std::string& algorithm, const std::string& params, int team_size);
 
 // Shard k of n (1-based k): the trials whose index % n == k - 1.
 std::vector<TrialSpec> shard(const std::vector<TrialSpec>& trials, int k, int n);

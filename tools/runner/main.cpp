@@ -109,7 +109,7 @@ int cmd_experiment(const std::string& file, int jobs, const std::string& shard_t
     int already = 0;
     for (const TrialSpec& t : trials) {
         keys.insert(t.key);
-        ++expected[t.world_name + "/" + t.algorithm + "/" + (t.params.empty() ? "default" : fs::path(t.params).filename().string())];
+        ++expected[t.cell()];
         bool done = false;
         if (fs::exists(trials_dir / t.key / "trial.json")) {
             try { done = read_trial((trials_dir / t.key).string()).status == "ok"; } catch (...) {}

@@ -38,7 +38,7 @@ double sd(const std::vector<double>& v) {
     return std::sqrt(s / static_cast<double>(v.size() - 1));
 }
 
-std::string cell_of(const TrialRecord& r) { return r.world_name + "/" + r.algorithm + "/" + r.params; }
+std::string cell_of(const TrialRecord& r) { return cell_name(r.world_name, r.algorithm, r.params, r.robots); }
 
 }  // namespace
 
@@ -111,14 +111,14 @@ std::vector<CellSummary> summarise(const std::vector<TrialRecord>& records, cons
         const std::string c = cell_of(r);
         if (!at.count(c)) {
             at[c] = cells.size();
-            cells.push_back({r.world_name, r.algorithm, r.params});
+            cells.push_back({r.world_name, r.algorithm, r.params, r.robots});
         }
         CellSummary& s = cells[at[c]];
         if (r.status == "ok") { ++s.ok; ok[c].push_back(&r); }
         else ++s.failed;
     }
     for (CellSummary& s : cells) {
-        const std::string c = s.world_name + "/" + s.algorithm + "/" + s.params;
+        const std::string c = cell_name(s.world_name, s.algorithm, s.params, s.robots);
         const auto e = expected.find(c);
         s.expected = e != expected.end() ? e->second : s.ok + s.failed;
         std::vector<double> util, home, last, order;
@@ -151,10 +151,11 @@ std::string trials_csv(const std::vector<TrialRecord>& records) {
 
 std::string summary_csv(const std::vector<CellSummary>& cells) {
     std::ostringstream o;
-    o << "world,algorithm,params,trials_expected,trials_ok,trials_failed,util_final_mean,util_final_sd,"
+    o << "world,algorithm,params,robots,trials_expected,trials_ok,trials_failed,util_final_mean,util_final_sd,"
          "pucks_home_mean,last_deposit_s_mean,out_of_order_mean\n";
     for (const CellSummary& s : cells)
-        o << s.world_name << ',' << s.algorithm << ',' << s.params << ',' << s.expected << ',' << s.ok << ',' << s.failed
+        o << s.world_name << ',' << s.algorithm << ',' << s.params << ',' << s.robots << ',' << s.expected << ',' << s.ok
+          << ',' << s.failed
           << ',' << fixed(s.util_mean, 4) << ',' << fixed(s.util_sd, 4) << ',' << fixed(s.pucks_home_mean, 2) << ','
           << fixed(s.last_deposit_s_mean, 1) << ',' << fixed(s.out_of_order_mean, 2) << '\n';
     return o.str();
@@ -163,14 +164,14 @@ std::string summary_csv(const std::vector<CellSummary>& cells) {
 std::string summary_table(const std::vector<CellSummary>& cells) {
     std::ostringstream o;
     char line[256];
-    std::snprintf(line, sizeof line, "%-8s %-14s %-10s %6s %16s %10s %14s %12s\n", "world", "algorithm", "params",
-                  "trials", "Util_Final", "pucks_home", "last_deposit_s", "out_of_order");
+    std::snprintf(line, sizeof line, "%-8s %-14s %-10s %6s %6s %16s %10s %14s %12s\n", "world", "algorithm", "params",
+                  "robots", "trials", "Util_Final", "pucks_home", "last_deposit_s", "out_of_order");
     o << line;
     for (const CellSummary& s : cells) {
         const std::string trials = std::to_string(s.ok) + "/" + std::to_string(s.expected);
         const std::string util = fixed(s.util_mean, 1) + " +- " + fixed(s.util_sd, 1);
-        std::snprintf(line, sizeof line, "%-8s %-14s %-10s %6s %16s %10.1f %14.0f %12.1f\n", s.world_name.c_str(),
-                      s.algorithm.c_str(), s.params.c_str(), trials.c_str(), util.c_str(), s.pucks_home_mean,
+        std::snprintf(line, sizeof line, "%-8s %-14s %-10s %6d %6s %16s %10.1f %14.0f %12.1f\n", s.world_name.c_str(),
+                      s.algorithm.c_str(), s.params.c_str(), s.robots, trials.c_str(), util.c_str(), s.pucks_home_mean,
                       s.last_deposit_s_mean, s.out_of_order_mean);
         o << line;
     }
@@ -186,10 +187,11 @@ std::string summary_markdown(const std::string& title, const std::vector<CellSum
     o << "Util_Final (SPEC section 7) per environment and algorithm: mean ± sample standard deviation over the\n"
          "trials that finished; pucks home, simulated time of the last deposit, and deposits made while an earlier\n"
          "colour still had pucks out (out of order), as means.\n\n";
-    o << "| world | algorithm | params | trials ok | Util_Final | pucks home | last deposit (s) | out of order |\n";
-    o << "|---|---|---|---|---|---|---|---|\n";
+    o << "| world | algorithm | params | robots | trials ok | Util_Final | pucks home | last deposit (s) | out of order |\n";
+    o << "|---|---|---|---|---|---|---|---|---|\n";
     for (const CellSummary& s : cells)
-        o << "| " << s.world_name << " | " << s.algorithm << " | " << s.params << " | " << s.ok << "/" << s.expected
+        o << "| " << s.world_name << " | " << s.algorithm << " | " << s.params << " | " << s.robots << " | " << s.ok << "/"
+          << s.expected
           << " | " << fixed(s.util_mean, 1) << " ± " << fixed(s.util_sd, 1) << " | " << fixed(s.pucks_home_mean, 1)
           << " | " << fixed(s.last_deposit_s_mean, 0) << " | " << fixed(s.out_of_order_mean, 1) << " |\n";
     const auto incomplete = std::count_if(cells.begin(), cells.end(), [](const CellSummary& s) { return s.ok < s.expected; });

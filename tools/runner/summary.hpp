@@ -3,6 +3,8 @@
 // algorithm (summary.csv, summary.md).
 #pragma once
 
+#include "experiment.hpp"
+
 #include <map>
 #include <string>
 #include <vector>
@@ -33,12 +35,14 @@ std::vector<TrialRecord> read_trials(const std::string& root);
 
 struct CellSummary {
     std::string world_name, algorithm, params;
+    int robots = 0;  // team size
     int expected = 0, ok = 0, failed = 0;
     double util_mean = 0, util_sd = 0, pucks_home_mean = 0, last_deposit_s_mean = 0, out_of_order_mean = 0;
 };
 
-// One summary per cell, in the order cells first appear in records. expected
-// maps a cell "world/algorithm/params" to its trial count (0: count the records).
+// One summary per cell (world, algorithm, params, team size), in the order
+// cells first appear in records. expected maps a cell_name() to its trial
+// count (absent: count the records).
 std::vector<CellSummary> summarise(const std::vector<TrialRecord>& records, const std::map<std::string, int>& expected);
 
 std::string trials_csv(const std::vector<TrialRecord>& records);
