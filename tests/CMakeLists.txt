@@ -41,7 +41,7 @@ set_target_properties(troupe_scenario_tests PROPERTIES
 gtest_discover_tests(troupe_scenario_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS scenario)
 
 if(TROUPE_BUILD_JAVA AND TARGET troupe_lcm_jar)
-  add_test(NAME lcm_spy_decodes_troupe_types
+  add_test(NAME lcm_spy_finds_every_troupe_type
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenario/spy_finds_types.sh ${PROJECT_SOURCE_DIR}/tools/troupe ${CMAKE_BINARY_DIR})
-  set_tests_properties(lcm_spy_decodes_troupe_types PROPERTIES TIMEOUT 90 LABELS scenario)
+  set_tests_properties(lcm_spy_finds_every_troupe_type PROPERTIES TIMEOUT 90 LABELS scenario)
 endif()
