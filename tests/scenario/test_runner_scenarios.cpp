@@ -88,8 +88,7 @@ TEST(RunnerScenario, SmallExperimentEndToEndAndTheSummaryMatchesTheTrialFiles) {
         EXPECT_EQ(summary[row][5], "2");  // trials_ok
         EXPECT_EQ(summary[row][3], "4");  // robots
     }
-    std::ifstream md(s.path("out/summary.md"));
-    const std::string text(std::istreambuf_iterator<char>(md), {});
+    const std::string text = s.text_of("out/summary.md");
     EXPECT_NE(text.find("0 of 2 cells incomplete"), std::string::npos) << text;
 }
 
@@ -163,8 +162,7 @@ TEST(RunnerScenario, ATrialWhoseRobotIsKilledIsReportedAndTheOthersFinish) {
     }
     EXPECT_EQ(failed, 1);
     EXPECT_EQ(ok, 3);
-    std::ifstream md(s.path("out/summary.md"));
-    const std::string text(std::istreambuf_iterator<char>(md), {});
+    const std::string text = s.text_of("out/summary.md");
     EXPECT_NE(text.find("1 of 2 cells incomplete"), std::string::npos) << text;
     EXPECT_NE(text.find("troupe-robot robot1 died of signal 9"), std::string::npos) << text;
 }

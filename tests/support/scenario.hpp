@@ -60,10 +60,12 @@ struct Scene {
         if (in) in >> j;
         return j;
     }
-    std::string log_text() const {
-        std::ifstream in(log());
+    // The whole of a file in the scratch folder ("" when absent).
+    std::string text_of(const std::string& file) const {
+        std::ifstream in(path(file));
         return std::string(std::istreambuf_iterator<char>(in), {});
     }
+    std::string log_text() const { return text_of("log.txt"); }
 };
 
 }  // namespace troupe::test
