@@ -30,6 +30,7 @@ add_subdirectory(proto_lcm)
 add_subdirectory(common)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(tools/inprocess)
 add_subdirectory(tools/runner)
 
 if(TROUPE_BUILD_TESTS)

@@ -53,4 +53,14 @@ struct Readings {
 
 Readings readings_from(const troupe_lcm::robot_data_t& msg);
 
+// What a controller commands, in the proxies' own terms (as libplayerc's
+// position2d and gripper commands): the transport maps it to its wire.
+enum class GripperCommand : std::uint8_t { None, Open, Close, Lift, Lower, Stop };
+
+struct Command {
+    double forward_mps = 0.0;  // position2d: forward speed
+    double turn_radps = 0.0;   // position2d: turn rate, CCW positive
+    GripperCommand gripper = GripperCommand::None;  // starts a motion; None lets the current one run
+};
+
 }  // namespace troupe::client

@@ -119,13 +119,27 @@ bool RobotLink::take_readings() {
     return f;
 }
 
-void RobotLink::send(double forward_mps, double turn_radps, std::int8_t gripper_action) {
+std::int8_t wire_action(GripperCommand g) {
+    using G = troupe_lcm::gripper_cmd_t;
+    switch (g) {
+        case GripperCommand::None: return G::NONE;
+        case GripperCommand::Open: return G::OPEN;
+        case GripperCommand::Close: return G::CLOSE;
+        case GripperCommand::Lift: return G::LIFT;
+        case GripperCommand::Lower: return G::LOWER;
+        case GripperCommand::Stop: return G::STOP;
+    }
+    return G::NONE;
+}
+
+void RobotLink::send(const Command& command, const std::string& behaviour) {
     cmd_.header.trial_id = trial_id_;
     cmd_.header.step = data_.header.step;
     cmd_.header.robot = opt_.robot;
-    cmd_.position2d.vx_mps = forward_mps;
-    cmd_.position2d.va_radps = turn_radps;
-    cmd_.gripper.action = gripper_action;
+    cmd_.position2d.vx_mps = command.forward_mps;
+    cmd_.position2d.va_radps = command.turn_radps;
+    cmd_.gripper.action = wire_action(command.gripper);
+    cmd_.behaviour = behaviour;
     answered_step_ = cmd_.header.step;
     lcm_.publish(cmd_channel_, &cmd_);
 }

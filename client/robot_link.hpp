@@ -8,6 +8,8 @@
 // devices give (laser, blobfinder, GPS, gripper, odometry); nothing else.
 #pragma once
 
+#include "device_proxies.hpp"
+
 #include <lcm/lcm-cpp.hpp>
 #include <troupe_lcm/robot_cmd_t.hpp>
 #include <troupe_lcm/robot_data_t.hpp>
@@ -58,8 +60,9 @@ public:
     // Milliseconds since the last readings (or since attaching).
     std::int64_t silent_ms() const;
 
-    // Sends the command answering the current readings.
-    void send(double forward_mps, double turn_radps, std::int8_t gripper_action);
+    // Sends the command answering the current readings; behaviour names what
+    // produced it, for the trial's record ("" to say nothing).
+    void send(const Command& command, const std::string& behaviour = "");
     void detach(const std::string& reason);
 
 private:
@@ -86,6 +89,9 @@ private:
     std::string cmd_channel_;
     troupe_lcm::robot_cmd_t cmd_;
 };
+
+// The wire's gripper_cmd_t action for a proxy command.
+std::int8_t wire_action(GripperCommand g);
 
 // Opens LCM at url ("" = default) and fails with a clear message when it cannot.
 bool lcm_ok(lcm::LCM& lcm, const std::string& url, const std::string& program);

@@ -3,6 +3,8 @@
 #include "control/controller.hpp"
 #include "robot_link.hpp"
 
+#include "exit_status.hpp"
+
 #include <CLI/CLI.hpp>
 #include <troupe_lcm/robot_state_t.hpp>
 
@@ -128,12 +130,12 @@ int main(int argc, char** argv) {
                 exit_code = std::max(exit_code, code);
             };
             if (state == LinkState::Finished) { finish(0, ""); continue; }
-            if (state == LinkState::Refused) { finish(2, r.link->error()); continue; }
+            if (state == LinkState::Refused) { finish(troupe::kExitUsage, r.link->error()); continue; }
             const bool attach_late = state == LinkState::Attaching &&
                 std::chrono::steady_clock::now() - r.attach_started > std::chrono::milliseconds(attach_timeout_ms);
-            if (attach_late && !wait) { finish(4, "no server answered the attach request"); continue; }
+            if (attach_late && !wait) { finish(troupe::kExitServerSilent, "no server answered the attach request"); continue; }
             if (state == LinkState::Detached) {
-                if (!wait) { finish(4, r.link->error() + "; stopping"); continue; }
+                if (!wait) { finish(troupe::kExitServerSilent, r.link->error() + "; stopping"); continue; }
                 std::fprintf(stderr, "troupe-robot: %s: %s; attaching again\n", r.name.c_str(), r.link->error().c_str());
                 r.controller.reset();  // a new attachment starts a fresh controller (as a rebooted robot would)
                 r.attach_started = std::chrono::steady_clock::now();
@@ -147,7 +149,7 @@ int main(int argc, char** argv) {
                 r.controller = std::make_unique<Controller>(r.name, make_algorithm(algorithm, params), params, home, seed);
             }
             const Decision& d = r.controller->step(readings_from(r.link->readings()));
-            r.link->send(d.command.forward_mps, d.command.turn_radps, d.command.gripper);
+            r.link->send(d.command, std::string(name_of(d.behaviour)));
             if (!no_state) publish_state(lcm, r, r.link->readings());
         }
     }

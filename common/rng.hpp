@@ -7,25 +7,18 @@
 // that the same seed gives the same numbers with any standard library.
 #pragma once
 
+#include "hash.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <string_view>
 
 namespace troupe {
 
-// 64-bit FNV-1a, used to turn a stream's name into seed material.
-constexpr std::uint64_t fnv1a64(std::string_view text, std::uint64_t hash = 0xcbf29ce484222325ULL) {
-    for (unsigned char c : text) {
-        hash ^= c;
-        hash *= 0x100000001b3ULL;
-    }
-    return hash;
-}
-
 class Stream {
 public:
     Stream(std::uint64_t seed, std::string_view name) {
-        std::uint64_t x = seed ^ fnv1a64(name);
+        std::uint64_t x = seed ^ fnv1a64(name);  // the name becomes seed material
         for (auto& word : state_) word = splitmix64(x);
     }
 

@@ -10,6 +10,14 @@ add_library(troupe::core ALIAS troupe_core)
 target_include_directories(troupe_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(troupe_core PUBLIC Eigen3::Eigen troupe::common PRIVATE box2d::box2d)
 
+# A whole trial around the core: hooks, the record that explains it (server/trial/trial.hpp).
+add_library(troupe_trial STATIC
+  trial/trial.cpp
+  trial/trial_stats.cpp)
+add_library(troupe::trial ALIAS troupe_trial)
+target_include_directories(troupe_trial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/trial)
+target_link_libraries(troupe_trial PUBLIC troupe::core)
+
 # The server's I/O around the core: world files, results files, the LCM adapter and loop.
 add_library(troupe_server_io STATIC
   io/world_loader.cpp
@@ -18,7 +26,7 @@ add_library(troupe_server_io STATIC
   io/arena_server.cpp)
 add_library(troupe::server_io ALIAS troupe_server_io)
 target_include_directories(troupe_server_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
-target_link_libraries(troupe_server_io PUBLIC troupe::core troupe::proto troupe::strict_yaml nlohmann_json::nlohmann_json)
+target_link_libraries(troupe_server_io PUBLIC troupe::trial troupe::proto troupe::strict_yaml nlohmann_json::nlohmann_json)
 target_compile_definitions(troupe_server_io PRIVATE TROUPE_VERSION="${PROJECT_VERSION}")
 
 add_executable(troupe-server main.cpp)

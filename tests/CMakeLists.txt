@@ -17,9 +17,10 @@ add_executable(troupe_unit_tests
   unit/test_networks.cpp
   unit/test_controller.cpp
   unit/test_params.cpp
-  unit/test_runner.cpp)
+  unit/test_runner.cpp
+  unit/test_trial.cpp)
 target_include_directories(troupe_unit_tests PRIVATE support)
-target_link_libraries(troupe_unit_tests PRIVATE troupe::server_io troupe::control troupe::runner GTest::gtest_main)
+target_link_libraries(troupe_unit_tests PRIVATE troupe::inprocess troupe::runner GTest::gtest_main)
 target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(troupe_unit_tests DISCOVERY_TIMEOUT 30)
 
@@ -32,7 +33,7 @@ add_executable(troupe_scenario_tests
   scenario/test_robot_scenarios.cpp
   scenario/test_runner_scenarios.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
-target_link_libraries(troupe_scenario_tests PRIVATE troupe::control troupe::server_io nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(troupe_scenario_tests PRIVATE troupe::inprocess nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE
   TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TROUPE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-robot troupe-run)

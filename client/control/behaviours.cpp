@@ -1,7 +1,5 @@
 #include "behaviours.hpp"
 
-#include <troupe_lcm/gripper_cmd_t.hpp>
-
 #include <algorithm>
 #include <cmath>
 
@@ -12,7 +10,7 @@ constexpr double kPi = 3.14159265358979323846;
 double rad(double deg) { return deg * kPi / 180.0; }
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 double clamp_abs(double v, double limit) { return std::clamp(v, -limit, limit); }
-using G = troupe_lcm::gripper_cmd_t;
+using G = GripperCommand;
 // A gripper motion that has not finished after this many steps is given up
 // (the gripper was stopped or is broken); the network decides again.
 constexpr int kGripperGiveUpSteps = 50;
@@ -74,17 +72,17 @@ Command Behaviours::random_walk() {
         walk_steps_ = 0;
     }
     ++walk_steps_;
-    return {w.forward_mps, rad(walk_rate_dps_), G::NONE};
+    return {w.forward_mps, rad(walk_rate_dps_), G::None};
 }
 
 Command Behaviours::collision_avoidance() {
     if (--avoid_left_ <= 0) busy_ = false;
-    return {0.0, rad(avoid_rate_dps_), G::NONE};
+    return {0.0, rad(avoid_rate_dps_), G::None};
 }
 
 Command Behaviours::visual_servo(const Conditions& c) const {
     const auto& v = p_.visual_servo;
-    return {v.forward_mps, clamp_abs(v.gain_per_s * c.puck_bearing_rad, rad(v.max_turn_rate_dps)), G::NONE};
+    return {v.forward_mps, clamp_abs(v.gain_per_s * c.puck_bearing_rad, rad(v.max_turn_rate_dps)), G::None};
 }
 
 Command Behaviours::grasp_puck(const Readings& r) {
@@ -93,9 +91,9 @@ Command Behaviours::grasp_puck(const Readings& r) {
     Command cmd;
     const auto& g = r.gripper;
     if (++total_steps_ > kGripperGiveUpSteps) { busy_ = false; return cmd; }
-    if (!g.paddles_closed) cmd.gripper = G::CLOSE;
+    if (!g.paddles_closed) cmd.gripper = G::Close;
     else if (!g.break_beam) busy_ = false;
-    else if (!g.lift_up) cmd.gripper = G::LIFT;
+    else if (!g.lift_up) cmd.gripper = G::Lift;
     else busy_ = false;
     return cmd;
 }
@@ -122,11 +120,11 @@ Command Behaviours::drop_puck(const Readings& r) {
     Command cmd;
     if (phase_ <= 1 && ++total_steps_ > kGripperGiveUpSteps) { busy_ = false; return cmd; }
     if (phase_ == 0) {
-        if (!r.gripper.lift_down) { cmd.gripper = G::LOWER; return cmd; }
+        if (!r.gripper.lift_down) { cmd.gripper = G::Lower; return cmd; }
         phase_ = 1;
     }
     if (phase_ == 1) {
-        if (!r.gripper.paddles_open) { cmd.gripper = G::OPEN; return cmd; }
+        if (!r.gripper.paddles_open) { cmd.gripper = G::Open; return cmd; }
         phase_ = 2;
         phase_steps_ = 0;
     }

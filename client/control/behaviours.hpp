@@ -20,12 +20,6 @@ namespace troupe::client {
 enum class Behaviour : std::uint8_t { RandomWalk, CollisionAvoidance, VisualServo, GraspPuck, Homing, DropPuck };
 std::string_view name_of(Behaviour b);
 
-struct Command {
-    double forward_mps = 0.0;
-    double turn_radps = 0.0;
-    std::int8_t gripper = 0;  // troupe_lcm::gripper_cmd_t action
-};
-
 class Behaviours {
 public:
     Behaviours(const ControllerParams& params, const HomeRegion& home, Stream& random);

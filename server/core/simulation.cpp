@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include "blobfinder_model.hpp"
+#include "hash.hpp"
 #include "gripper_model.hpp"
 #include "laser_model.hpp"
 #include "rng.hpp"
@@ -10,19 +11,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <optional>
 #include <string>
 
 namespace troupe {
 
-std::string_view name_of(EndReason reason) {
-    switch (reason) {
-        case EndReason::Running: return "";
-        case EndReason::AllPucksHome: return "all_pucks_home";
-        case EndReason::TimeLimit: return "time_limit";
+std::string_view name_of(PuckStatus status) {
+    switch (status) {
+        case PuckStatus::InArena: return "arena";
+        case PuckStatus::Carried: return "carried";
+        case PuckStatus::Home: return "home";
     }
-    return "";
+    return "arena";
 }
 
 namespace {
@@ -68,6 +68,7 @@ struct Simulation::Impl {
     SequentialUtility metric;
     std::vector<Deposit> deposits;
     std::vector<Colour> step_deposit_colours;
+    SimStepEvents step_events;
     std::int64_t step = 0;
     EndReason end = EndReason::Running;
 
@@ -189,6 +190,7 @@ struct Simulation::Impl {
         Robot& r = robots[static_cast<std::size_t>(robot)];
         Puck& p = pucks[static_cast<std::size_t>(puck)];
         r.held_puck = puck;
+        step_events.grasps.push_back({robot, puck});
         p.status = PuckStatus::Carried;
         p.body->SetEnabled(false);
         place_carried(r);
@@ -203,7 +205,9 @@ struct Simulation::Impl {
         p.body->SetTransform(b2Vec2(static_cast<float>(at.x()), static_cast<float>(at.y())), 0.0f);
         p.body->SetLinearVelocity(b2Vec2(0, 0));
         p.body->SetAngularVelocity(0);
-        if (world.home.contains(at.x(), at.y())) {
+        const bool home = world.home.contains(at.x(), at.y());
+        step_events.releases.push_back({robot, puck, home});
+        if (home) {
             p.status = PuckStatus::Home;  // removed from the arena, counted
             deposits.push_back({step, p.colour, robot, puck, 0.0});
             step_deposit_colours.push_back(p.colour);
@@ -221,6 +225,8 @@ struct Simulation::Impl {
     }
 
     void actuate() {
+        step_events.grasps.clear();
+        step_events.releases.clear();
         for (std::size_t i = 0; i < robots.size(); ++i) {
             Robot& r = robots[i];
             const double yaw = r.body->GetAngle();
@@ -342,6 +348,13 @@ double Simulation::sim_time_s() const { return static_cast<double>(impl_->step) 
 EndReason Simulation::end_reason() const { return impl_->end; }
 const SequentialUtility& Simulation::metric() const { return impl_->metric; }
 const std::vector<Deposit>& Simulation::deposits() const { return impl_->deposits; }
+const SimStepEvents& Simulation::last_step_events() const { return impl_->step_events; }
+int Simulation::held_puck(int robot) const { return impl_->robots[static_cast<std::size_t>(robot)].held_puck; }
+int Simulation::puck_holder(int puck) const {
+    for (std::size_t i = 0; i < impl_->robots.size(); ++i)
+        if (impl_->robots[i].held_puck == puck) return static_cast<int>(i);
+    return -1;
+}
 const RobotReadings& Simulation::readings(int robot) const { return impl_->robots[static_cast<std::size_t>(robot)].readings; }
 Pose2 Simulation::robot_pose(int robot) const { return Impl::pose_of(impl_->robots[static_cast<std::size_t>(robot)].body); }
 Pose2 Simulation::puck_pose(int puck) const { return Impl::pose_of(impl_->pucks[static_cast<std::size_t>(puck)].body); }
@@ -377,22 +390,18 @@ bool Simulation::set_puck_pose(int puck, const Pose2& pose) {
 }
 
 std::uint64_t Simulation::state_hash() const {
-    std::uint64_t h = 0xcbf29ce484222325ULL;
-    auto mix = [&h](const void* data, std::size_t n) {
-        const auto* bytes = static_cast<const unsigned char*>(data);
-        for (std::size_t i = 0; i < n; ++i) { h ^= bytes[i]; h *= 0x100000001b3ULL; }
-    };
-    auto mix_body = [&](const b2Body* body) {
+    std::uint64_t h = kFnvOffsetBasis;
+    auto mix_body = [&h](const b2Body* body) {
         const b2Vec2 p = body->GetPosition();
         const float a = body->GetAngle();
-        mix(&p.x, sizeof p.x);
-        mix(&p.y, sizeof p.y);
-        mix(&a, sizeof a);
+        h = fnv1a64_bytes(&p.x, sizeof p.x, h);
+        h = fnv1a64_bytes(&p.y, sizeof p.y, h);
+        h = fnv1a64_bytes(&a, sizeof a, h);
     };
     for (const auto& r : impl_->robots) mix_body(r.body);
     for (const auto& p : impl_->pucks) {
         mix_body(p.body);
-        mix(&p.status, sizeof p.status);
+        h = fnv1a64_bytes(&p.status, sizeof p.status, h);
     }
     return h;
 }

@@ -30,7 +30,23 @@ namespace troupe {
 enum class PuckStatus : std::uint8_t { InArena = 0, Carried = 1, Home = 2 };
 enum class EndReason : std::uint8_t { Running = 0, AllPucksHome, TimeLimit };
 
-std::string_view name_of(EndReason reason);
+std::string_view name_of(PuckStatus status);  // "arena", "carried", "home"
+
+// What one step() did to the pucks, in robot index order: the puck each
+// gripper closed on, and each puck released (inside home: deposited).
+struct GraspEvent {
+    int robot = 0;  // index into WorldDef::robots
+    int puck = 0;   // index into WorldDef::pucks
+};
+struct ReleaseEvent {
+    int robot = 0;
+    int puck = 0;
+    bool home = false;  // released inside the home region: removed and deposited
+};
+struct SimStepEvents {
+    std::vector<GraspEvent> grasps;
+    std::vector<ReleaseEvent> releases;
+};
 
 struct Deposit {
     std::int64_t step = 0;  // the step during which the puck was released in home
@@ -64,12 +80,16 @@ public:
     EndReason end_reason() const;
     const SequentialUtility& metric() const;
     const std::vector<Deposit>& deposits() const;  // in step order, then robot order
+    // What the last step() did (empty before the first).
+    const SimStepEvents& last_step_events() const;
 
     const RobotReadings& readings(int robot) const;
     Pose2 robot_pose(int robot) const;
     Pose2 puck_pose(int puck) const;
     PuckStatus puck_status(int puck) const;
     Colour puck_colour(int puck) const;
+    int held_puck(int robot) const;    // the puck in the robot's gripper; -1 when none
+    int puck_holder(int puck) const;   // the robot holding the puck; -1 when none
 
     // Fault injection: moves a body, dropping a carried puck from its gripper.
     // Returns false for a pose outside the arena or a puck already home.

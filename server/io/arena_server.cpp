@@ -1,7 +1,10 @@
 #include "arena_server.hpp"
 
+#include "atomic_file.hpp"
+#include "exit_status.hpp"
 #include "lcm_codec.hpp"
 #include "receive.hpp"
+#include "server_counters.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 #include <troupe_lcm/attach_reply_t.hpp>
@@ -38,25 +41,22 @@ struct ArenaServer::Impl {
         Clock::time_point last_command{};
     };
 
-    Simulation sim;
+    Trial trial;
+    Simulation& sim;
     ServerOptions opt;
     lcm::LCM lcm;
     std::int64_t trial_id = random_nonce();
     std::vector<Link> links;
     std::vector<std::string> data_channels;
-    std::map<std::string, std::int64_t> counters{{"garbled", 0}, {"foreign_trial", 0}, {"unknown_robot", 0},
-                                                 {"stale_step", 0}, {"not_attached", 0}, {"clamped", 0},
-                                                 {"attaches", 0}, {"detaches_deadline", 0}, {"detaches_watchdog", 0},
-                                                 {"detaches_requested", 0}, {"resent", 0}};
-    std::map<std::string, std::int64_t> robot_detaches;
+    ServerCounters counters;
     bool paused = false;
     std::int64_t step_budget = 0;  // steps to take while paused
-    bool ended_by_supervisor = false;
     troupe_lcm::robot_data_t data_msg;
     Clock::time_point started = Clock::now();
     Clock::time_point stepping_started = Clock::now();  // after the wait for robots
 
-    Impl(const WorldDef& world, ServerOptions o) : sim(world, o.seed), opt(std::move(o)), lcm(opt.lcm_url) {
+    Impl(const WorldDef& world, ServerOptions o)
+        : trial(world, o.seed), sim(trial.sim()), opt(std::move(o)), lcm(opt.lcm_url) {
         links.resize(static_cast<std::size_t>(sim.robot_count()));
         for (const RobotDef& r : world.robots) data_channels.push_back(opt.channel_prefix + "/" + r.name + "/DATA");
     }
@@ -80,7 +80,7 @@ struct ArenaServer::Impl {
 
     void on_attach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
         troupe_lcm::attach_request_t req;
-        if (!decode_message(rbuf, req)) { ++counters["garbled"]; return; }
+        if (!decode_message(rbuf, req)) { ++counters.garbled; return; }
         troupe_lcm::attach_reply_t reply;
         reply.robot = req.robot;
         reply.client_nonce = req.client_nonce;
@@ -95,16 +95,16 @@ struct ArenaServer::Impl {
         reply.home_y_max_m = sim.world().home.y_max_m;
         const int i = sim.robot_index(req.robot);
         if (i < 0) {
-            ++counters["unknown_robot"];
+            ++counters.unknown_robot;
             reply.accepted = false;
             reply.reason = "no robot named '" + req.robot + "' in world " + sim.world().name;
-        } else if (sim.finished()) {
+        } else if (trial.finished()) {
             reply.accepted = false;
             reply.reason = "the trial is over";
         } else {
             Link& link = links[static_cast<std::size_t>(i)];
             if (!link.attached || link.client_nonce != req.client_nonce) {
-                ++counters["attaches"];
+                ++counters.attaches;
                 log("robot " + req.robot + (link.attached ? " re-attached" : " attached") + " at step " +
                     std::to_string(sim.step_index()));
                 // A robot attaching mid-step owes nothing for this step; it
@@ -121,45 +121,45 @@ struct ArenaServer::Impl {
 
     void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
         troupe_lcm::robot_cmd_t cmd;
-        if (!decode_message(rbuf, cmd)) { ++counters["garbled"]; return; }
-        if (cmd.header.trial_id != trial_id) { ++counters["foreign_trial"]; return; }
+        if (!decode_message(rbuf, cmd)) { ++counters.garbled; return; }
+        if (cmd.header.trial_id != trial_id) { ++counters.foreign_trial; return; }
         const int i = sim.robot_index(cmd.header.robot);
-        if (i < 0 || chan != opt.channel_prefix + "/" + cmd.header.robot + "/CMD") { ++counters["unknown_robot"]; return; }
+        if (i < 0 || chan != opt.channel_prefix + "/" + cmd.header.robot + "/CMD") { ++counters.unknown_robot; return; }
         Link& link = links[static_cast<std::size_t>(i)];
-        if (!link.attached) { ++counters["not_attached"]; return; }
+        if (!link.attached) { ++counters.not_attached; return; }
         if (opt.mode == ClockMode::LockStep && (cmd.header.step != sim.step_index() || link.answered)) {
-            ++counters["stale_step"];
+            ++counters.stale_step;
             return;
         }
-        if (sim.set_command(i, decode_command(cmd))) ++counters["clamped"];
+        if (trial.set_command(i, decode_command(cmd), cmd.behaviour)) ++counters.clamped;
         link.answered = true;
         link.last_command = Clock::now();
     }
 
     void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
         troupe_lcm::detach_t msg;
-        if (!decode_message(rbuf, msg)) { ++counters["garbled"]; return; }
+        if (!decode_message(rbuf, msg)) { ++counters.garbled; return; }
         if (msg.from_server) return;  // our own
-        if (msg.header.trial_id != trial_id) { ++counters["foreign_trial"]; return; }
+        if (msg.header.trial_id != trial_id) { ++counters.foreign_trial; return; }
         const int i = sim.robot_index(msg.header.robot);
-        if (i < 0) { ++counters["unknown_robot"]; return; }
+        if (i < 0) { ++counters.unknown_robot; return; }
         if (!links[static_cast<std::size_t>(i)].attached) return;
-        ++counters["detaches_requested"];
+        ++counters.detaches_requested;
         detach(i, "robot asked: " + msg.reason, false);
     }
 
     void on_supervisor(const lcm::ReceiveBuffer* rbuf, const std::string&) {
         troupe_lcm::supervisor_cmd_t cmd;
-        if (!decode_message(rbuf, cmd)) { ++counters["garbled"]; return; }
-        if (cmd.trial_id != trial_id) { ++counters["foreign_trial"]; return; }
+        if (!decode_message(rbuf, cmd)) { ++counters.garbled; return; }
+        if (cmd.trial_id != trial_id) { ++counters.foreign_trial; return; }
         using S = troupe_lcm::supervisor_cmd_t;
         switch (cmd.action) {
             case S::PAUSE: paused = true; step_budget = 0; break;
             case S::RESUME: paused = false; break;
             case S::STEP: step_budget += std::max(0, cmd.steps); break;
-            case S::END_TRIAL: ended_by_supervisor = true; break;
+            case S::END_TRIAL: trial.end(TrialEnd::Supervisor); break;
             case S::SET_POSE: set_pose(cmd); break;
-            default: ++counters["garbled"]; return;
+            default: ++counters.garbled; return;
         }
         publish_status();
     }
@@ -177,7 +177,7 @@ struct ArenaServer::Impl {
             ok = sim.set_robot_pose(sim.robot_index(cmd.object), pose);
         }
         if (!ok) {
-            ++counters["clamped"];
+            ++counters.refused_set_pose;
             log("supervisor SET_POSE refused for '" + cmd.object + "' (no such object, home, or outside the arena)");
         }
     }
@@ -188,9 +188,8 @@ struct ArenaServer::Impl {
         Link& link = links[static_cast<std::size_t>(i)];
         link.attached = false;
         link.answered = false;
-        sim.set_command(i, RobotCommand{});
+        trial.note_detach(i, reason);
         const std::string& name = sim.world().robots[static_cast<std::size_t>(i)].name;
-        ++robot_detaches[name];
         log("robot " + name + " detached at step " + std::to_string(sim.step_index()) + ": " + reason);
         if (!tell_robot) return;
         troupe_lcm::detach_t msg;
@@ -209,10 +208,6 @@ struct ArenaServer::Impl {
         lcm.publish(data_channels[static_cast<std::size_t>(i)], &data_msg);
     }
 
-    std::int64_t rejected() const {
-        return counters.at("garbled") + counters.at("foreign_trial") + counters.at("unknown_robot") +
-               counters.at("stale_step") + counters.at("not_attached");
-    }
 
     void publish_status(std::int8_t state_override = -1, const std::string& end_reason = "") {
         using T = troupe_lcm::trial_status_t;
@@ -229,8 +224,8 @@ struct ArenaServer::Impl {
         s.robots_attached = attached_count();
         s.robots_total = sim.robot_count();
         s.end_reason = end_reason;
-        s.rejected_messages = rejected();
-        s.clamped_commands = counters.at("clamped");
+        s.rejected_messages = counters.rejected();
+        s.clamped_commands = counters.clamped;
         lcm.publish(channel("STATUS"), &s);
     }
 
@@ -258,14 +253,14 @@ struct ArenaServer::Impl {
     // Returns false when stopped while paused.
     bool wait_while_paused(const std::atomic<bool>& stop) {
         auto next_status = Clock::now();
-        while (paused && step_budget == 0 && !stop && !ended_by_supervisor) {
+        while (paused && step_budget == 0 && !stop && !trial.finished()) {
             if (Clock::now() >= next_status) {
                 publish_status();
                 next_status = Clock::now() + std::chrono::milliseconds(500);
             }
             lcm.handleTimeout(50);
         }
-        return !stop && !ended_by_supervisor;
+        return !stop && !trial.finished();
     }
 
     void wait_for_robots(const std::atomic<bool>& stop) {
@@ -286,7 +281,7 @@ struct ArenaServer::Impl {
     void run_lockstep(const std::atomic<bool>& stop) {
         wait_for_robots(stop);
         stepping_started = Clock::now();
-        while (!stop && !sim.finished() && !ended_by_supervisor) {
+        while (!stop && !trial.finished()) {
             if (!wait_while_paused(stop)) break;
             drain();  // late attaches, supervisor commands
             for (std::size_t i = 0; i < links.size(); ++i)
@@ -305,7 +300,7 @@ struct ArenaServer::Impl {
                     // answered this step repeats its command on a repeat.
                     for (std::size_t i = 0; i < links.size(); ++i)
                         if (links[i].attached && !links[i].answered) {
-                            ++counters["resent"];
+                            ++counters.resent;
                             publish_data(static_cast<int>(i));
                         }
                     resend_at = Clock::now() + std::chrono::milliseconds(opt.resend_ms);
@@ -315,11 +310,11 @@ struct ArenaServer::Impl {
             if (stop) break;
             for (std::size_t i = 0; i < links.size(); ++i)
                 if (links[i].attached && !links[i].answered) {
-                    ++counters["detaches_deadline"];
+                    ++counters.detaches_deadline;
                     detach(static_cast<int>(i), "no command for step " + std::to_string(sim.step_index()) + " within " +
                                                     std::to_string(opt.deadline_ms) + " ms", true);
                 }
-            sim.step();
+            trial.step();
             if (step_budget > 0) --step_budget;
             after_step();
         }
@@ -330,7 +325,7 @@ struct ArenaServer::Impl {
             std::chrono::duration<double>(sim.world().time_step_s / std::max(1e-6, opt.speedup)));
         auto next = Clock::now();
         stepping_started = next;
-        while (!stop && !sim.finished() && !ended_by_supervisor) {
+        while (!stop && !trial.finished()) {
             if (!wait_while_paused(stop)) break;
             for (std::size_t i = 0; i < links.size(); ++i)
                 if (links[i].attached) publish_data(static_cast<int>(i));
@@ -341,12 +336,12 @@ struct ArenaServer::Impl {
             for (std::size_t i = 0; i < links.size(); ++i)
                 if (links[i].attached && now - links[i].last_command > std::chrono::milliseconds(opt.watchdog_ms)) {
                     // Stale command: stop the motors but keep the robot attached.
-                    sim.set_command(static_cast<int>(i), RobotCommand{});
-                    if (links[i].last_command != Clock::time_point{}) ++counters["detaches_watchdog"];
+                    trial.set_command(static_cast<int>(i), RobotCommand{});
+                    if (links[i].last_command != Clock::time_point{}) ++counters.detaches_watchdog;
                     links[i].last_command = Clock::time_point{};
                 }
             if (stop) break;
-            sim.step();
+            trial.step();
             if (step_budget > 0) --step_budget;
             after_step();
         }
@@ -357,13 +352,13 @@ ArenaServer::ArenaServer(const WorldDef& world, ServerOptions options)
     : impl_(std::make_unique<Impl>(world, std::move(options))) {}
 ArenaServer::~ArenaServer() = default;
 
-const Simulation& ArenaServer::simulation() const { return impl_->sim; }
+const Trial& ArenaServer::trial() const { return impl_->trial; }
 
 int ArenaServer::run(const std::atomic<bool>& stop) {
     Impl& s = *impl_;
     if (!s.lcm.good()) {
         std::fprintf(stderr, "troupe-server: cannot open LCM at '%s' (is there a multicast route?)\n", s.opt.lcm_url.c_str());
-        return 1;
+        return kExitFailure;
     }
     s.subscribe();
     s.started = Clock::now();
@@ -372,35 +367,33 @@ int ArenaServer::run(const std::atomic<bool>& stop) {
     if (s.opt.mode == ClockMode::LockStep) s.run_lockstep(stop);
     else s.run_realtime(stop);
 
+    if (!s.trial.finished()) s.trial.end(TrialEnd::Interrupted);
     TrialInfo info;
-    info.seed = s.opt.seed;
     info.world_file = s.opt.world_file;
-    info.world_hash = s.opt.world_file.empty() ? "" : fnv1a64_hex_of_file(s.opt.world_file);
+    info.world_hash = s.opt.world_file.empty() ? "" : world_file_hash(s.opt.world_file);
     info.mode = s.opt.mode == ClockMode::LockStep ? "lockstep" : "realtime";
-    info.complete = s.sim.finished() || s.ended_by_supervisor;
-    info.end_reason = s.sim.finished() ? std::string(name_of(s.sim.end_reason())) : s.ended_by_supervisor ? "supervisor" : "signal";
     info.wall_time_s = std::chrono::duration<double>(Clock::now() - s.started).count();
     info.stepping_wall_time_s = std::chrono::duration<double>(Clock::now() - s.stepping_started).count();
-    info.counters = s.counters;
-    info.robot_detaches = s.robot_detaches;
+    info.counters = s.counters.by_name();
+    const std::string end_reason(name_of(s.trial.end_reason()));
 
     // Said three times, a little apart, so that one lost datagram does not
     // leave a robot waiting for a server that has gone.
     for (int k = 0; k < 3; ++k) {
         if (k > 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-        s.publish_status(troupe_lcm::trial_status_t::FINISHED, info.end_reason);
+        s.publish_status(troupe_lcm::trial_status_t::FINISHED, end_reason);
     }
-    s.log("trial ended (" + info.end_reason + ") at step " + std::to_string(s.sim.step_index()) + ", Util_Final " +
+    s.log("trial ended (" + end_reason + ") at step " + std::to_string(s.sim.step_index()) + ", Util_Final " +
           std::to_string(s.sim.metric().util_final()));
     if (!s.opt.results_path.empty()) {
         try {
-            write_file_atomically(s.opt.results_path, results_json(s.sim, info));
+            write_file_atomically(s.opt.results_path, results_json(s.trial, info));
         } catch (const std::exception& e) {
             std::fprintf(stderr, "troupe-server: %s\n", e.what());
-            return 1;
+            return kExitFailure;
         }
     }
-    return info.complete ? 0 : 3;
+    return s.trial.end_reason() == TrialEnd::Interrupted ? kExitServerStopped : 0;
 }
 
 }  // namespace troupe

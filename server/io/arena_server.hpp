@@ -10,7 +10,7 @@
 #pragma once
 
 #include "results_writer.hpp"
-#include "simulation.hpp"
+#include "trial.hpp"
 
 #include <atomic>
 #include <cstdint>
@@ -44,10 +44,11 @@ public:
     ~ArenaServer();
 
     // Runs the trial to its end (or until stop is set); writes the results file.
-    // Returns 0 when the trial ended, 3 when stopped early, 1 when LCM failed.
+    // Returns kExitOk when the trial ended, kExitServerStopped when stopped
+    // early, kExitFailure when LCM or the results file failed (exit_status.hpp).
     int run(const std::atomic<bool>& stop);
 
-    const Simulation& simulation() const;
+    const Trial& trial() const;
 
 private:
     struct Impl;

@@ -1,6 +1,26 @@
 #include "lcm_codec.hpp"
 
+#include <troupe_lcm/gripper_cmd_t.hpp>
+#include <troupe_lcm/gripper_data_t.hpp>
+
 namespace troupe {
+
+// The core's enums are mapped to the wire's constants by value: these keep them in step.
+namespace {
+using GC = troupe_lcm::gripper_cmd_t;
+using GD = troupe_lcm::gripper_data_t;
+static_assert(static_cast<int>(GripperAction::None) == GC::NONE && static_cast<int>(GripperAction::Open) == GC::OPEN &&
+              static_cast<int>(GripperAction::Close) == GC::CLOSE && static_cast<int>(GripperAction::Lift) == GC::LIFT &&
+              static_cast<int>(GripperAction::Lower) == GC::LOWER && static_cast<int>(GripperAction::Stop) == GC::STOP);
+static_assert(static_cast<int>(PaddleState::Open) == GD::PADDLES_OPEN &&
+              static_cast<int>(PaddleState::Closed) == GD::PADDLES_CLOSED &&
+              static_cast<int>(PaddleState::Moving) == GD::PADDLES_MOVING);
+static_assert(static_cast<int>(LiftState::Down) == GD::LIFT_DOWN && static_cast<int>(LiftState::Up) == GD::LIFT_UP &&
+              static_cast<int>(LiftState::Moving) == GD::LIFT_MOVING);
+// object_pose_t.status for pucks: 0 in the arena, 1 carried, 2 home.
+static_assert(static_cast<int>(PuckStatus::InArena) == 0 && static_cast<int>(PuckStatus::Carried) == 1 &&
+              static_cast<int>(PuckStatus::Home) == 2);
+}  // namespace
 
 void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out) {
     auto& p = out.position2d;

@@ -1,16 +1,11 @@
 #include "results_writer.hpp"
 
-#include "rng.hpp"
+#include "hash.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <sstream>
-#include <stdexcept>
-#include <unistd.h>
 
 #ifndef TROUPE_VERSION
 #define TROUPE_VERSION "unknown"
@@ -18,17 +13,12 @@
 
 namespace troupe {
 
-std::string results_json(const Simulation& sim, const TrialInfo& info) {
-    using nlohmann::json;
+namespace {
+
+using nlohmann::json;
+
+json colours_of(const Simulation& sim) {
     const SequentialUtility& m = sim.metric();
-    const WorldDef& w = sim.world();
-
-    json deposits = json::array();
-    for (const Deposit& d : sim.deposits())
-        deposits.push_back({{"step", d.step}, {"colour", name_of(d.colour)},
-                            {"robot", w.robots[static_cast<std::size_t>(d.robot)].name}, {"puck", d.puck},
-                            {"util_gain", d.util_gain}});
-
     json colours = json::object();
     for (Colour c : kColours) {
         std::int64_t completed = -1;  // the step of the colour's last deposit, once all are home
@@ -39,62 +29,105 @@ std::string results_json(const Simulation& sim, const TrialInfo& info) {
         colours[std::string(name_of(c))] = {{"total", m.total(c)}, {"home", m.home(c)},
                                             {"completed_step", completed < 0 ? json(nullptr) : json(completed)}};
     }
+    return colours;
+}
 
-    json robots_final = json::array();
+json robots_of(const Trial& trial) {
+    const Simulation& sim = trial.sim();
+    const double dt = trial.world().time_step_s;
+    json robots = json::array();
     for (int i = 0; i < sim.robot_count(); ++i) {
         const Pose2 pose = sim.robot_pose(i);
-        robots_final.push_back({{"name", w.robots[static_cast<std::size_t>(i)].name}, {"x_m", pose.x_m},
-                                {"y_m", pose.y_m}, {"yaw_rad", pose.yaw_rad}});
+        const RobotTally& t = trial.stats().robots()[static_cast<std::size_t>(i)];
+        json behaviours = json::object();
+        for (const auto& [name, b] : t.behaviours)
+            behaviours[name] = {{"steps", b.steps}, {"episodes", b.episodes},
+                                {"longest_s", static_cast<double>(b.longest_steps) * dt}};
+        robots.push_back({{"name", trial.world().robots[static_cast<std::size_t>(i)].name},
+                          {"x_m", pose.x_m}, {"y_m", pose.y_m}, {"yaw_rad", pose.yaw_rad},
+                          {"carrying", sim.held_puck(i) >= 0 ? json(sim.held_puck(i)) : json(nullptr)},
+                          {"steps_reported", t.steps_reported}, {"behaviours", behaviours},
+                          {"grasps", t.grasps}, {"drops_outside_home", t.drops_outside_home},
+                          {"deposits", t.deposits}, {"detaches", t.detaches}});
     }
+    return robots;
+}
 
-    json out = {
+json pucks_of(const Trial& trial) {
+    const Simulation& sim = trial.sim();
+    json pucks = json::array();
+    for (int p = 0; p < sim.puck_count(); ++p) {
+        const Pose2 pose = sim.puck_pose(p);
+        const int holder = sim.puck_holder(p);
+        pucks.push_back({{"index", p}, {"colour", name_of(sim.puck_colour(p))}, {"status", name_of(sim.puck_status(p))},
+                         {"x_m", pose.x_m}, {"y_m", pose.y_m},
+                         {"held_by", holder >= 0 ? json(trial.world().robots[static_cast<std::size_t>(holder)].name) : json(nullptr)}});
+    }
+    return pucks;
+}
+
+}  // namespace
+
+std::string results_json(const Trial& trial, const TrialInfo& info) {
+    const Simulation& sim = trial.sim();
+    const SequentialUtility& m = sim.metric();
+    const WorldDef& w = trial.world();
+    const TrialStats& stats = trial.stats();
+
+    json deposits = json::array();
+    for (const Deposit& d : sim.deposits())
+        deposits.push_back({{"step", d.step}, {"colour", name_of(d.colour)},
+                            {"robot", w.robots[static_cast<std::size_t>(d.robot)].name}, {"puck", d.puck},
+                            {"util_gain", d.util_gain}});
+    json util_at = json::array();
+    for (const UtilAtHorizon& u : stats.util_at())
+        util_at.push_back({{"horizon_s", u.horizon_s}, {"util_final", u.util_final ? json(*u.util_final) : json(nullptr)}});
+    json detaches = json::object();
+    for (std::size_t i = 0; i < stats.robots().size(); ++i)
+        if (stats.robots()[i].detaches > 0) detaches[w.robots[i].name] = stats.robots()[i].detaches;
+
+    const json out = {
         {"troupe_version", TROUPE_VERSION},
         {"world", w.name},
         {"world_file", info.world_file},
         {"world_hash", info.world_hash},
-        {"seed", info.seed},
+        {"seed", trial.seed()},
         {"mode", info.mode},
-        {"complete", info.complete},
-        {"end_reason", info.end_reason},
+        {"status", status_of(trial.end_reason())},
+        {"complete", trial.finished() && trial.end_reason() != TrialEnd::Interrupted},
+        {"end_reason", name_of(trial.end_reason())},
         {"steps", sim.step_index()},
         {"time_step_s", w.time_step_s},
+        {"time_limit_s", w.time_limit_s},
         {"sim_time_s", sim.sim_time_s()},
         {"wall_time_s", info.wall_time_s},
         {"stepping_wall_time_s", info.stepping_wall_time_s},
-        {"robots", w.robots.size()},
-        {"robots_final", robots_final},
+        {"team_size", w.robots.size()},
         {"util", m.util()},
         {"util_final", m.util_final()},
-        {"colours", colours},
+        {"util_at", util_at},
+        {"longest_without_deposit",
+         {{"s", static_cast<double>(stats.longest_without_deposit_steps()) * w.time_step_s},
+          {"from_s", static_cast<double>(stats.longest_without_deposit_from_step()) * w.time_step_s},
+          {"flagged", stats.stalled(w.time_step_s)},
+          {"flag_s", stats.options().stall_flag_s}}},
+        {"colours", colours_of(sim)},
         {"deposits", deposits},
+        {"robots", robots_of(trial)},
+        {"pucks", pucks_of(trial)},
         {"counters", info.counters},
-        {"robot_detaches", info.robot_detaches},
-        {"state_hash", [&] { std::ostringstream s; s << std::hex << sim.state_hash(); return s.str(); }()},
+        {"robot_detaches", detaches},
+        {"state_hash", hex16(sim.state_hash())},
     };
     return out.dump(2) + "\n";
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (f == nullptr) throw std::runtime_error(path + ": cannot write results: " + std::strerror(errno));
-    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 &&
-                    ::fsync(::fileno(f)) == 0;
-    std::fclose(f);
-    if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string why = std::strerror(errno);
-        std::remove(tmp.c_str());
-        throw std::runtime_error(path + ": cannot write results: " + why);
-    }
-}
-
-std::string fnv1a64_hex_of_file(const std::string& path) {
+std::string world_file_hash(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
+    if (!in) return "";
     std::ostringstream text;
     text << in.rdbuf();
-    std::ostringstream hex;
-    hex << std::hex << fnv1a64(text.str());
-    return hex.str();
+    return hex16(fnv1a64(text.str()));
 }
 
 }  // namespace troupe

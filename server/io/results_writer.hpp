@@ -1,9 +1,10 @@
-// Writes a trial's results file (JSON, schema in docs/PROTOCOL.md) atomically:
-// to a temporary file beside the target, flushed, then renamed over it, so a
-// reader never sees half a file and a crash never leaves a corrupt one.
+// A trial's results file (JSON; every key in docs/PROTOCOL.md): what ran, how
+// it ended, the metric, every deposit, and the record that explains the
+// trial (per robot and per puck). The same function writes it for a trial
+// served over LCM and for one run in process, so the two can be compared.
 #pragma once
 
-#include "simulation.hpp"
+#include "trial.hpp"
 
 #include <cstdint>
 #include <map>
@@ -12,23 +13,17 @@
 namespace troupe {
 
 struct TrialInfo {
-    std::uint64_t seed = 0;
     std::string world_file;
     std::string world_hash;   // FNV-1a 64 of the world file's bytes, hex
-    std::string mode;         // "lockstep" or "realtime"
-    bool complete = false;    // false when stopped by a signal before the trial ended
-    std::string end_reason;   // "all_pucks_home", "time_limit", "signal", "supervisor"
-    double wall_time_s = 0.0;           // from server start to the end
+    std::string mode;         // "lockstep", "realtime" or "inprocess"
+    double wall_time_s = 0.0;           // from start to the end
     double stepping_wall_time_s = 0.0;  // from the first step to the end (no attach wait)
-    std::map<std::string, std::int64_t> counters;  // rejected messages by kind, detaches, ...
-    std::map<std::string, std::int64_t> robot_detaches;  // per robot
+    std::map<std::string, std::int64_t> counters;  // the server's: rejected messages by kind, detaches, ...
 };
 
-std::string results_json(const Simulation& sim, const TrialInfo& info);
+std::string results_json(const Trial& trial, const TrialInfo& info);
 
-// Throws std::runtime_error naming the path when the file cannot be written.
-void write_file_atomically(const std::string& path, const std::string& text);
-
-std::string fnv1a64_hex_of_file(const std::string& path);
+// The world file's digest as results.json records it ("" when it cannot be read).
+std::string world_file_hash(const std::string& path);
 
 }  // namespace troupe

@@ -1,5 +1,6 @@
 // Scenario tests of the controllers: a real troupe-server on env1 and four
 // real troupe-robot processes over real LCM, as a user would run them.
+#include "hash.hpp"
 #include "inprocess_trial.hpp"
 #include "scenario.hpp"
 #include "world_loader.hpp"
@@ -139,24 +140,32 @@ TEST(RobotScenario, SameSeedTwiceGivesIdenticalResultsApartFromWallTime) {
 
 TEST(RobotScenario, AKilledRobotIsDetachedTheOthersFinishAndItReattaches) {
     Scene s;
-    const std::string world = env1_with_limit(s, 900);
+    // env1 without pucks runs to its time limit, so the trial is still going
+    // whenever the restarted robot comes back, however loaded the machine.
+    std::string text = s.text_of_file(kEnv1);
+    text.erase(text.find("pucks:"), text.find("robots:") - text.find("pucks:"));
+    text.replace(text.find("time_limit_s: "), text.find('\n', text.find("time_limit_s: ")) - text.find("time_limit_s: "),
+                 "time_limit_s: 3000");
+    const std::string world = s.write_world("empty_env1.yaml", text);
     Process srv(server(s, world, "r.json"), s.log());
     std::vector<std::unique_ptr<Process>> robots;
     for (int i = 0; i < 4; ++i)
         robots.push_back(std::make_unique<Process>(robot(s, "robot" + std::to_string(i), "standard"), s.log()));
-    std::this_thread::sleep_for(1s);
+    ASSERT_TRUE(s.wait_for_log("robot robot0 attached", 10s)) << s.log_text();
+    std::this_thread::sleep_for(500ms);
     robots[2]->kill(SIGKILL);
     EXPECT_GE(robots[2]->wait_for(2s), 128);
-    std::this_thread::sleep_for(1500ms);  // past the 1 s deadline: detached
+    ASSERT_TRUE(s.wait_for_log("robot robot2 detached", 5s)) << "detached after the 1 s deadline\n" << s.log_text();
     Process again(robot(s, "robot2", "standard"), s.log());
     ASSERT_EQ(srv.wait_for(120s), 0) << s.log_text();
     EXPECT_EQ(again.wait_for(5s), 0);
     const json r = s.results("r.json");
     EXPECT_TRUE(r["complete"].get<bool>());
     EXPECT_EQ(r["robot_detaches"]["robot2"], 1) << s.log_text();
-    EXPECT_EQ(r["counters"]["attaches"], 5);
-    EXPECT_LE(r["steps"].get<int>(), 9000);
-    EXPECT_TRUE(r["end_reason"] == "time_limit" || r["end_reason"] == "all_pucks_home") << r["end_reason"];
+    EXPECT_EQ(r["counters"]["attaches"], 5) << s.log_text();
+    EXPECT_EQ(r["steps"].get<int>(), 30000);
+    EXPECT_EQ(r["end_reason"], "time_limit");
+    EXPECT_EQ(r["status"], "truncated");
 }
 
 TEST(RobotScenario, StoppingTheServerMakesEveryRobotExitWithin2Seconds) {
@@ -179,11 +188,9 @@ TEST(RobotScenario, OverLcmAndInProcessTheSameSeedGivesTheSameTrial) {
     Scene s;
     const std::string world = env1_with_limit(s, 300);
     const json r = run_trial(s, world, "timer", "r.json", 21);
-    troupe::test::InProcessTrial trial(troupe::load_world_file(world), "timer", 21);
+    troupe::InProcessTrial trial(troupe::load_world_file(world), "timer", 21);
     trial.run();
-    std::ostringstream hash;
-    hash << std::hex << trial.sim().state_hash();
-    EXPECT_EQ(r["state_hash"], hash.str());
+    EXPECT_EQ(r["state_hash"], troupe::hex16(trial.sim().state_hash()));
     EXPECT_EQ(r["steps"], trial.sim().step_index());
     EXPECT_DOUBLE_EQ(r["util_final"].get<double>(), trial.sim().metric().util_final());
 }

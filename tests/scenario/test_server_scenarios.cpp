@@ -59,7 +59,7 @@ TEST(Scenario, RobotAttachesAndTheClockAdvancesInLockStep) {
     EXPECT_EQ(r["counters"]["attaches"], 1);
     EXPECT_EQ(r["counters"]["detaches_deadline"], 0);
     // Every one of the 300 steps was driven: 0.2 m/s west for 30 s from x = 3 reaches the wall.
-    EXPECT_NEAR(r["robots_final"][0]["x_m"].get<double>(), 0.15, 0.05);
+    EXPECT_NEAR(r["robots"][0]["x_m"].get<double>(), 0.15, 0.05);
 }
 
 TEST(Scenario, RobotFetchesAPuckHomeAndUtilIsInTheResults) {
@@ -141,8 +141,8 @@ TEST(Scenario, TwoServersSideBySideDoNotHearEachOther) {
     EXPECT_EQ(b["counters"]["attaches"], 1);
     EXPECT_EQ(a["counters"]["foreign_trial"], 0);
     EXPECT_EQ(b["counters"]["foreign_trial"], 0);
-    EXPECT_LT(a["robots_final"][0]["x_m"].get<double>(), 2.0);   // drove
-    EXPECT_DOUBLE_EQ(b["robots_final"][0]["x_m"].get<double>(), 3.0);  // stood still
+    EXPECT_LT(a["robots"][0]["x_m"].get<double>(), 2.0);   // drove
+    EXPECT_DOUBLE_EQ(b["robots"][0]["x_m"].get<double>(), 3.0);  // stood still
 }
 
 TEST(Scenario, GarbageOnEveryChannelIsCountedAndNeverCrashesTheServer) {
@@ -228,7 +228,7 @@ TEST(Scenario, RealTimeModeKeepsWallClockPaceAndStopsASilentRobot) {
     EXPECT_EQ(r["counters"]["detaches_watchdog"], 1);
     // It drove 5 s, then at most the watchdog (0.3 wall s = 3 simulated s at 10x)
     // more, and stopped well short of the wall at x = 0.15.
-    const double x = r["robots_final"][0]["x_m"].get<double>();
+    const double x = r["robots"][0]["x_m"].get<double>();
     EXPECT_GT(x, 3.0 - 0.3 * 8.6) << x;
     EXPECT_LT(x, 3.0 - 0.3 * 5.0) << x;
 }

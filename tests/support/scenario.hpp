@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <chrono>
 #include <fstream>
+#include <thread>
 #include <string>
 
 namespace troupe::test {
@@ -66,6 +68,19 @@ struct Scene {
         return std::string(std::istreambuf_iterator<char>(in), {});
     }
     std::string log_text() const { return text_of("log.txt"); }
+    static std::string text_of_file(const std::string& path) {
+        std::ifstream in(path);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    }
+    // Waits until the log holds text; false after timeout.
+    bool wait_for_log(const std::string& text, std::chrono::milliseconds timeout) const {
+        const auto until = std::chrono::steady_clock::now() + timeout;
+        while (std::chrono::steady_clock::now() < until) {
+            if (log_text().find(text) != std::string::npos) return true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+        return false;
+    }
 };
 
 }  // namespace troupe::test

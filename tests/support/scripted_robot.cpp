@@ -72,7 +72,10 @@ int main(int argc, char** argv) {
             if (mode == "spin") out = {forward, turn, 0};
             else if (mode == "wander") out = troupe::test::wander(in, turn);
             else if (fetch) out = fetch->decide(in);
-            link.send(out.forward_mps, out.turn_radps, out.gripper);
+            // The pilot speaks gripper_cmd_t's numbers (NONE, OPEN, CLOSE, LIFT, LOWER, STOP).
+            using G = troupe::client::GripperCommand;
+            constexpr G kByWire[] = {G::None, G::Open, G::Close, G::Lift, G::Lower, G::Stop};
+            link.send({out.forward_mps, out.turn_radps, kByWire[out.gripper]}, "scripted_" + mode);
             lcm.handleTimeout(0);
         }
     }

@@ -206,13 +206,13 @@ TEST(GraspAndDrop, RunToTheirEndAndCloseThenLift) {
     Readings r = with_puck(PuckColour::Green, 0.2);
     r.gripper = {true, false, true, false, true, 0};  // open, down, beam on
     EXPECT_EQ(c->step(r).behaviour, B::GraspPuck);
-    EXPECT_EQ(c->last().command.gripper, 2);  // CLOSE
+    EXPECT_EQ(c->last().command.gripper, GripperCommand::Close);
     r.gripper = {false, false, true, false, true, 0};  // paddles moving
     r.laser.ranges_m[90] = 0.3f;                        // an obstacle appears: the grasp goes on
     EXPECT_EQ(c->step(r).behaviour, B::GraspPuck);
     EXPECT_EQ(c->last().network_row, -1);
     r.gripper = {false, true, true, false, true, 1};  // closed: now lift
-    EXPECT_EQ(c->step(r).command.gripper, 3);
+    EXPECT_EQ(c->step(r).command.gripper, GripperCommand::Lift);
 }
 
 TEST(DropPuck, BacksOffAndTurnsAwayAfterOpening) {
@@ -222,9 +222,9 @@ TEST(DropPuck, BacksOffAndTurnsAwayAfterOpening) {
     r.gps.x_m = 0.5;  // inside home
     r.gripper = {false, true, false, true, true, 1};
     EXPECT_EQ(c->step(r).behaviour, B::DropPuck);
-    EXPECT_EQ(c->last().command.gripper, 4);  // LOWER
+    EXPECT_EQ(c->last().command.gripper, GripperCommand::Lower);
     r.gripper = {false, true, true, false, true, 1};
-    EXPECT_EQ(c->step(r).command.gripper, 1);  // OPEN
+    EXPECT_EQ(c->step(r).command.gripper, GripperCommand::Open);
     r.gripper = {true, false, true, false, false, 0};
     int back = 0, turn = 0;
     for (int k = 0; k < 40 && c->step(r).behaviour == B::DropPuck; ++k) {

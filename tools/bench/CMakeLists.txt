@@ -4,5 +4,4 @@ target_include_directories(troupe-bench-core PRIVATE ${PROJECT_SOURCE_DIR}/tests
 target_link_libraries(troupe-bench-core PRIVATE troupe::server_io CLI11::CLI11)
 
 add_executable(troupe-bench-controllers controller_bench.cpp)
-target_include_directories(troupe-bench-controllers PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(troupe-bench-controllers PRIVATE troupe::server_io troupe::control CLI11::CLI11)
+target_link_libraries(troupe-bench-controllers PRIVATE troupe::inprocess CLI11::CLI11)

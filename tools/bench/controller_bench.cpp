@@ -1,13 +1,34 @@
 // troupe-bench-controllers: the cost of one controller decision (conditions,
-// arbitration, behaviour) per robot-step, and whole in-process env1 trials,
-// for each algorithm. Prints "key: value" lines (docs/PERFORMANCE.md).
+// arbitration, behaviour) per robot-step, and whole in-process env1 trials
+// (troupe::InProcessTrial, to their end), for each algorithm. Prints
+// "key: value" lines (docs/PERFORMANCE.md).
 #include "inprocess_trial.hpp"
+#include "lcm_codec.hpp"
 #include "world_loader.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The readings every robot saw during the first steps of a trial, as its controller receives them.
+std::vector<troupe::client::Readings> sample_readings(const troupe::WorldDef& world, const std::string& algorithm, int steps) {
+    troupe::InProcessTrial trial(world, algorithm, 99);
+    std::vector<troupe::client::Readings> out;
+    troupe_lcm::robot_data_t msg;
+    trial.run(steps, [&](int i, const troupe::client::Decision&, const troupe::Trial& t) {
+        troupe::encode_readings(t.sim().readings(i), msg);
+        out.push_back(troupe::client::readings_from(msg));
+    });
+    return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"troupe-bench-controllers: controller decision cost and in-process trials"};
@@ -19,34 +40,31 @@ int main(int argc, char** argv) {
     const troupe::WorldDef world = troupe::load_world_file(world_path);
 
     for (const std::string& algorithm : troupe::client::algorithm_names()) {
-        double decide_s = 0.0, wall_s = 0.0, util = 0.0;
-        long decisions = 0, steps = 0;
+        // Decisions replayed on recorded readings: the controller alone.
+        const auto samples = sample_readings(world, algorithm, 2000);
+        troupe::client::Controller controller("robot0", troupe::client::make_algorithm(algorithm, {}), {},
+                                              {world.home.x_min_m, world.home.x_max_m, world.home.y_min_m, world.home.y_max_m}, 1);
+        const int rounds = 20;
+        const auto d0 = Clock::now();
+        for (int k = 0; k < rounds; ++k)
+            for (const auto& r : samples) controller.step(r);
+        const double decide_s = seconds_since(d0);
+
+        double wall_s = 0.0, util = 0.0;
+        long steps = 0;
         for (int t = 0; t < trials; ++t) {
-            troupe::test::InProcessTrial trial(world, algorithm, static_cast<std::uint64_t>(t + 1));
-            troupe::Simulation& sim = trial.sim();
-            troupe_lcm::robot_data_t msg;
-            const auto t0 = std::chrono::steady_clock::now();
-            while (!sim.finished()) {
-                for (int i = 0; i < sim.robot_count(); ++i) {
-                    troupe::encode_readings(sim.readings(i), msg);
-                    const auto readings = troupe::client::readings_from(msg);
-                    const auto d0 = std::chrono::steady_clock::now();
-                    const auto& d = trial.controller(i).step(readings);
-                    decide_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - d0).count();
-                    ++decisions;
-                    sim.set_command(i, {d.command.forward_mps, d.command.turn_radps,
-                                        static_cast<troupe::GripperAction>(d.command.gripper)});
-                }
-                sim.step();
-            }
-            wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            steps += sim.step_index();
-            util += sim.metric().util_final();
+            troupe::InProcessTrial trial(world, algorithm, static_cast<std::uint64_t>(t + 1));
+            const auto t0 = Clock::now();
+            trial.run();
+            wall_s += seconds_since(t0);
+            steps += trial.sim().step_index();
+            util += trial.sim().metric().util_final();
         }
         const char* a = algorithm.c_str();
-        std::printf("controller_%s_decision_us: %.2f\n", a, 1e6 * decide_s / static_cast<double>(decisions));
+        std::printf("controller_%s_decision_us: %.2f\n", a, 1e6 * decide_s / static_cast<double>(rounds * samples.size()));
         std::printf("inprocess_%s_steps_per_s: %.0f\n", a, static_cast<double>(steps) / wall_s);
         std::printf("inprocess_%s_realtime_factor: %.0f\n", a, static_cast<double>(steps) * world.time_step_s / wall_s);
+        std::printf("inprocess_%s_mean_steps: %.0f\n", a, static_cast<double>(steps) / trials);
         std::printf("inprocess_%s_mean_util_final: %.1f\n", a, util / trials);
     }
     return 0;

@@ -1,0 +1,49 @@
+// What the server ignored, clamped or did to its robots, counted by kind.
+// Every counter is a named field, so a typo is a compile error; by_name()
+// gives results.json its "counters" object.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace troupe {
+
+struct ServerCounters {
+    // Rejected messages (trial_status_t.rejected_messages is their sum).
+    std::int64_t garbled = 0;        // does not decode as its channel's type, or an unknown supervisor action
+    std::int64_t foreign_trial = 0;  // names another trial
+    std::int64_t unknown_robot = 0;  // names a robot not in the world, or arrived on another robot's channel
+    std::int64_t stale_step = 0;     // lock-step: a command for another step, or a second one for this step
+    std::int64_t not_attached = 0;   // a command from a robot that is not attached
+    // Accepted, but not as sent.
+    std::int64_t clamped = 0;           // a command with NaN or out-of-range values (applied, clamped)
+    std::int64_t refused_set_pose = 0;  // a SET_POSE for no such object, a puck at home, or a pose outside the arena
+    // What happened to the robots.
+    std::int64_t attaches = 0;
+    std::int64_t detaches_deadline = 0;   // lock-step: no command within the deadline
+    std::int64_t detaches_watchdog = 0;   // real time: latest command too old, motors stopped
+    std::int64_t detaches_requested = 0;  // the robot said it was leaving
+    std::int64_t resent = 0;              // lock-step: readings published again to a robot that had not answered
+
+    std::int64_t rejected() const { return garbled + foreign_trial + unknown_robot + stale_step + not_attached; }
+
+    std::map<std::string, std::int64_t> by_name() const {
+        return {{"garbled", garbled},
+                {"foreign_trial", foreign_trial},
+                {"unknown_robot", unknown_robot},
+                {"stale_step", stale_step},
+                {"not_attached", not_attached},
+                {"clamped", clamped},
+                {"refused_set_pose", refused_set_pose},
+                {"attaches", attaches},
+                {"detaches_deadline", detaches_deadline},
+                {"detaches_watchdog", detaches_watchdog},
+                {"detaches_requested", detaches_requested},
+                {"resent", resent}};
+    }
+};
+// A field added above must be named in by_name() too.
+static_assert(sizeof(ServerCounters) == 12 * sizeof(std::int64_t), "name every counter in by_name()");
+
+}  // namespace troupe

@@ -1,0 +1,85 @@
+#include "trial.hpp"
+
+namespace troupe {
+
+std::string_view name_of(TrialEnd end) {
+    switch (end) {
+        case TrialEnd::Running: return "running";
+        case TrialEnd::AllPucksHome: return "all_pucks_home";
+        case TrialEnd::TimeLimit: return "time_limit";
+        case TrialEnd::Supervisor: return "supervisor";
+        case TrialEnd::Interrupted: return "signal";
+    }
+    return "running";
+}
+
+std::string_view status_of(TrialEnd end) {
+    switch (end) {
+        case TrialEnd::Running: return "running";
+        case TrialEnd::AllPucksHome: return "done";
+        case TrialEnd::TimeLimit: return "truncated";
+        case TrialEnd::Supervisor: return "ended";
+        case TrialEnd::Interrupted: return "interrupted";
+    }
+    return "running";
+}
+
+Trial::Trial(const WorldDef& world, std::uint64_t seed, TrialOptions options)
+    : sim_(world, seed), seed_(seed), stats_(std::move(options)),
+      behaviours_(static_cast<std::size_t>(sim_.robot_count())) {
+    hooks_.push_back(&stats_);
+}
+
+void Trial::add_hook(TrialHook& hook) { hooks_.push_back(&hook); }
+
+void Trial::start() {
+    if (started_) return;
+    started_ = true;
+    for (TrialHook* h : hooks_) h->pre_step(*this);
+}
+
+bool Trial::set_command(int robot, const RobotCommand& command, std::string_view behaviour) {
+    std::string& name = behaviours_[static_cast<std::size_t>(robot)];
+    if (name != behaviour) name.assign(behaviour);
+    return sim_.set_command(robot, command);
+}
+
+void Trial::note_detach(int robot, std::string_view reason) {
+    sim_.set_command(robot, RobotCommand{});
+    behaviours_[static_cast<std::size_t>(robot)].clear();
+    events_.detaches.push_back({robot, std::string(reason)});
+}
+
+void Trial::step() {
+    if (finished()) return;
+    start();
+    const std::int64_t k = sim_.step_index();
+    const std::size_t deposits_before = sim_.deposits().size();
+    sim_.step();
+    const SimStepEvents& e = sim_.last_step_events();
+    events_.step = k;
+    events_.grasps = e.grasps;
+    events_.releases = e.releases;
+    events_.deposits = std::span<const Deposit>(sim_.deposits()).subspan(deposits_before);
+    for (TrialHook* h : hooks_) h->post_step(*this, events_);
+    events_.detaches.clear();
+    if (sim_.finished())
+        end_ = sim_.end_reason() == EndReason::AllPucksHome ? TrialEnd::AllPucksHome : TrialEnd::TimeLimit;
+    if (finished()) run_finished_hooks();
+    else
+        for (TrialHook* h : hooks_) h->pre_step(*this);
+}
+
+void Trial::end(TrialEnd reason) {
+    if (finished() || reason == TrialEnd::Running) return;
+    end_ = reason;
+    run_finished_hooks();
+}
+
+void Trial::run_finished_hooks() {
+    if (finished_hooks_run_) return;
+    finished_hooks_run_ = true;
+    for (TrialHook* h : hooks_) h->finished(*this);
+}
+
+}  // namespace troupe

@@ -1,0 +1,98 @@
+// One trial of the experiment: the Simulation, the commands of its robots,
+// the hooks that watch or change it, and the record of what happened.
+//
+// The LCM server, the in-process engine, the benchmarks and the tests all
+// run trials through this class, so a trial is the same whoever drives it.
+// Like the core it knows nothing of LCM, YAML, files or the command line:
+// commands come from whoever drives the trial (robot processes over LCM, or
+// controllers in the same process), with the name of the behaviour that
+// produced each one, for the record.
+//
+// The tick order, here and nowhere else (docs/ARCHITECTURE.md):
+//   start()       pre_step hooks for step 0; the readings of step 0 are final.
+//   then, for each step k while !finished():
+//     the driver reads readings(i) and calls set_command(i, ...) per robot;
+//     step():  1. the Simulation steps k -> k+1 (actuate, physics, metric,
+//                 clock, sense; see simulation.hpp);
+//              2. post_step hooks see the step's events (grasps, releases,
+//                 deposits, detaches), the built-in TrialStats first;
+//              3. if the trial is over: finished hooks, once;
+//                 else pre_step hooks for step k+1 (a hook that changes the
+//                 world re-senses it, so the readings of k+1 show the change).
+//   end(reason) ends the trial from outside (supervisor, signal): finished
+//   hooks run then.
+#pragma once
+
+#include "simulation.hpp"
+#include "trial_hooks.hpp"
+#include "trial_stats.hpp"
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace troupe {
+
+enum class TrialEnd : std::uint8_t {
+    Running = 0,
+    AllPucksHome,  // the task is done
+    TimeLimit,     // the safety net: the trial is truncated
+    Supervisor,    // ended on request (supervisor END_TRIAL)
+    Interrupted,   // stopped from outside before it could end (a signal)
+};
+
+// "running", "all_pucks_home", "time_limit", "supervisor", "signal".
+std::string_view name_of(TrialEnd end);
+// What the trial's outcome is called in results.json and trials.csv:
+// "running", "done", "truncated", "ended", "interrupted".
+std::string_view status_of(TrialEnd end);
+
+class Trial {
+public:
+    Trial(const WorldDef& world, std::uint64_t seed, TrialOptions options = {});
+    Trial(const Trial&) = delete;
+    Trial& operator=(const Trial&) = delete;
+
+    // Hooks are called in the order they were added, after the built-in
+    // TrialStats; the trial does not own them. Add them before start().
+    void add_hook(TrialHook& hook);
+    void start();
+
+    // The command holds until the next call; behaviour names the behaviour
+    // that produced it ("" when the driver does not say). Returns true when
+    // the command was clamped (see Simulation::set_command).
+    bool set_command(int robot, const RobotCommand& command, std::string_view behaviour = {});
+    // The robot stopped answering (detached, failed): its motors stop, its
+    // behaviour is no longer reported, and the step's events say why.
+    void note_detach(int robot, std::string_view reason);
+
+    void step();
+    void end(TrialEnd reason);
+
+    bool finished() const { return end_ != TrialEnd::Running; }
+    TrialEnd end_reason() const { return end_; }
+    std::int64_t step_index() const { return sim_.step_index(); }
+    const std::string& behaviour(int robot) const { return behaviours_[static_cast<std::size_t>(robot)]; }
+
+    Simulation& sim() { return sim_; }
+    const Simulation& sim() const { return sim_; }
+    const WorldDef& world() const { return sim_.world(); }
+    std::uint64_t seed() const { return seed_; }
+    const TrialStats& stats() const { return stats_; }
+
+private:
+    void run_finished_hooks();
+
+    Simulation sim_;
+    std::uint64_t seed_;
+    TrialStats stats_;
+    std::vector<TrialHook*> hooks_;
+    std::vector<std::string> behaviours_;
+    StepEvents events_;
+    TrialEnd end_ = TrialEnd::Running;
+    bool started_ = false;
+    bool finished_hooks_run_ = false;
+};
+
+}  // namespace troupe

@@ -1,0 +1,48 @@
+// What a hook of a Trial sees, and the hook interface itself (in the manner of
+// ARGoS loop functions): the experiment's own logic (statistics, stall
+// detection, scripted world events, recording, fault injection) lives in
+// hooks, never in Trial::step(). The order in which hooks are called is in
+// trial.hpp.
+#pragma once
+
+#include "simulation.hpp"
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace troupe {
+
+class Trial;
+
+// A robot that stopped answering during the step (detached by the server, or
+// failed), in the order they were noted.
+struct DetachEvent {
+    int robot = 0;
+    std::string reason;
+};
+
+// Everything that happened during one step, as arrays in a stable order
+// (robot index order within each), so a hook need not poll the world.
+struct StepEvents {
+    std::int64_t step = 0;                // the step taken: from step to step + 1
+    std::span<const GraspEvent> grasps;   // paddles that closed on a puck
+    std::span<const ReleaseEvent> releases;  // pucks let go (home = deposited)
+    std::span<const Deposit> deposits;    // this step's deposits, with their Util gains
+    std::vector<DetachEvent> detaches;
+};
+
+class TrialHook {
+public:
+    virtual ~TrialHook() = default;
+    // Before the readings of the trial's current step are handed out: the
+    // place to change the world (scripted events, faults).
+    virtual void pre_step(Trial&) {}
+    // After a step, with what happened during it.
+    virtual void post_step(Trial&, const StepEvents&) {}
+    // Once, when the trial has ended for whatever reason.
+    virtual void finished(Trial&) {}
+};
+
+}  // namespace troupe

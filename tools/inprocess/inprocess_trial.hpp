@@ -1,0 +1,51 @@
+// A whole trial in one process: a Trial and one Controller per robot,
+// connected through the very wire types the server and the robot processes
+// use (core readings -> robot_data_t -> the robot's readings; the robot's
+// command -> robot_cmd_t -> core command), minus the sockets. It ends in
+// exactly the state of the same trial run as troupe-server and troupe-robot
+// processes over LCM (RobotScenario.OverLcmAndInProcess...), so the runner
+// (--engine inprocess), the benchmarks and the tests can use it in their place.
+#pragma once
+
+#include "controller.hpp"
+#include "trial.hpp"
+
+#include <troupe_lcm/robot_cmd_t.hpp>
+#include <troupe_lcm/robot_data_t.hpp>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace troupe {
+
+class InProcessTrial {
+public:
+    // Throws std::invalid_argument for an unknown algorithm.
+    InProcessTrial(const WorldDef& world, const std::string& algorithm, std::uint64_t seed,
+                   const client::ControllerParams& params = {}, TrialOptions options = {});
+
+    // Sees every robot's decision, each step, before its command is applied.
+    using DecisionObserver = std::function<void(int robot, const client::Decision&, const Trial&)>;
+
+    // Hooks must be added before the first step.
+    void add_hook(TrialHook& hook) { trial_.add_hook(hook); }
+    // One step: every robot decides on its readings, then the trial steps.
+    void step(const DecisionObserver& observe = {});
+    // Steps until the trial ends, or until max_steps steps have been taken in all (max_steps >= 0).
+    void run(std::int64_t max_steps = -1, const DecisionObserver& observe = {});
+
+    Trial& trial() { return trial_; }
+    const Trial& trial() const { return trial_; }
+    const Simulation& sim() const { return trial_.sim(); }
+    client::Controller& controller(int robot) { return *controllers_[static_cast<std::size_t>(robot)]; }
+
+private:
+    Trial trial_;
+    std::vector<std::unique_ptr<client::Controller>> controllers_;
+    troupe_lcm::robot_data_t data_;
+    troupe_lcm::robot_cmd_t cmd_;
+};
+
+}  // namespace troupe
