@@ -26,6 +26,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
+# The scripts the programs start live beside them, in bin/../share/troupe, in
+# the build tree as in an installed one: no source path is baked into a binary.
+set(TROUPE_SHARE_DIR ${CMAKE_BINARY_DIR}/share/troupe)
+foreach(script in_netns.sh plot_results.py)
+  configure_file(tools/${script} ${TROUPE_SHARE_DIR}/${script} COPYONLY)
+endforeach()
+
 add_subdirectory(proto_lcm)
 add_subdirectory(common)
 add_subdirectory(server)
@@ -40,3 +47,9 @@ endif()
 if(TROUPE_BUILD_BENCHMARKS)
   add_subdirectory(tools/bench)
 endif()
+
+include(GNUInstallDirs)
+install(TARGETS troupe-server troupe-robot troupe-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS tools/in_netns.sh tools/plot_results.py DESTINATION ${CMAKE_INSTALL_DATADIR}/troupe)
+install(DIRECTORY worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/troupe/worlds)
+install(DIRECTORY tools/experiments/ DESTINATION ${CMAKE_INSTALL_DATADIR}/troupe/experiments)

@@ -46,6 +46,14 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
     return rows;
 }
 
+// The index of a column of a CSV file's header.
+std::size_t column(const std::vector<std::vector<std::string>>& rows, const std::string& name) {
+    for (std::size_t i = 0; i < rows.at(0).size(); ++i)
+        if (rows[0][i] == name) return i;
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+}
+
 // trials.csv without the wall_time_s column.
 std::string without_wall_time(const std::string& path) {
     const auto rows = read_csv(path);
@@ -82,11 +90,11 @@ TEST(RunnerScenario, SmallExperimentEndToEndAndTheSummaryMatchesTheTrialFiles) {
         const auto& v = util[summary[row][1]];
         ASSERT_EQ(v.size(), 2u);
         const double mean = (v[0] + v[1]) / 2, sd = std::abs(v[0] - v[1]) / std::sqrt(2.0);
-        EXPECT_EQ(summary[0][7], "util_final_mean");
-        EXPECT_NEAR(std::stod(summary[row][7]), mean, 1e-3) << summary[row][1];
-        EXPECT_NEAR(std::stod(summary[row][8]), sd, 1e-3) << summary[row][1];
-        EXPECT_EQ(summary[row][5], "2");  // trials_ok
-        EXPECT_EQ(summary[row][3], "4");  // robots
+        EXPECT_NEAR(std::stod(summary[row][column(summary, "util_final_mean")]), mean, 1e-3) << summary[row][1];
+        EXPECT_NEAR(std::stod(summary[row][column(summary, "util_final_sd")]), sd, 1e-3) << summary[row][1];
+        EXPECT_EQ(summary[row][column(summary, "trials_ok")], "2");
+        EXPECT_EQ(summary[row][column(summary, "trials_truncated")], "2") << "120 s is not enough to bring every puck home";
+        EXPECT_EQ(summary[row][column(summary, "robots")], "4");
     }
     const std::string text = s.text_of("out/summary.md");
     EXPECT_NE(text.find("0 of 2 cells incomplete"), std::string::npos) << text;
@@ -157,14 +165,38 @@ TEST(RunnerScenario, ATrialWhoseRobotIsKilledIsReportedAndTheOthersFinish) {
     ASSERT_EQ(rows.size(), 5u) << s.log_text();
     int failed = 0, ok = 0;
     for (std::size_t i = 1; i < rows.size(); ++i) {
-        failed += rows[i][6] == "failed";
-        ok += rows[i][6] == "ok";
+        failed += rows[i][column(rows, "status")] == "failed";
+        ok += rows[i][column(rows, "status")] == "truncated";
     }
     EXPECT_EQ(failed, 1);
     EXPECT_EQ(ok, 3);
     const std::string text = s.text_of("out/summary.md");
     EXPECT_NE(text.find("1 of 2 cells incomplete"), std::string::npos) << text;
     EXPECT_NE(text.find("troupe-robot robot1 died of signal 9"), std::string::npos) << text;
+}
+
+TEST(RunnerScenario, TheInProcessEngineEndsEveryTrialInExactlyTheStateOfTheTrialOverLcm) {
+    Scene s;
+    const std::string file = small_experiment(s, 150);
+    ASSERT_EQ(run_experiment(s, file, "lcm"), 0) << s.log_text();
+    ASSERT_EQ(run_experiment(s, file, "inprocess", {"--engine", "inprocess"}), 0) << s.log_text();
+    int compared = 0;
+    for (const auto& entry : fs::directory_iterator(s.path("lcm/trials"))) {
+        const fs::path twin = fs::path(s.path("inprocess/trials")) / entry.path().filename();
+        ASSERT_TRUE(fs::exists(twin / "results.json")) << twin;
+        std::ifstream a_in(entry.path() / "results.json"), b_in(twin / "results.json");
+        json a = json::parse(a_in), b = json::parse(b_in);
+        EXPECT_EQ(a["mode"], "lockstep");
+        EXPECT_EQ(b["mode"], "inprocess");
+        // What only the transport knows (wall time, its counters, where the world file was) aside,
+        // everything is equal: the trajectory, every deposit, every robot's and puck's record.
+        for (json* j : {&a, &b})
+            for (const char* k : {"mode", "wall_time_s", "stepping_wall_time_s", "counters", "world_file"}) j->erase(k);
+        EXPECT_EQ(a.dump(1), b.dump(1)) << entry.path().filename();
+        EXPECT_GT(a["robots"][0]["behaviours"].size(), 2u) << "the behaviours came over the wire";
+        ++compared;
+    }
+    EXPECT_EQ(compared, 4);
 }
 
 TEST(RunnerScenario, ShardsMergeIntoTheWholeExperiment) {

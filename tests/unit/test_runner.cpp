@@ -143,13 +143,15 @@ TEST(Shards, EveryTrialRunsInExactlyOneShard) {
 }
 
 namespace {
-TrialRecord record(const std::string& world, const std::string& alg, double util, const std::string& status = "ok") {
+TrialRecord record(const std::string& world, const std::string& alg, double util, const std::string& status = "ok",
+                   const std::string& outcome = "done") {
     TrialRecord r;
     r.world_name = world;
     r.algorithm = alg;
     r.params = "default";
     r.util_final = util;
-    r.status = status;
+    r.run_status = status;
+    r.outcome = outcome;
     r.pucks_home = 10;
     r.robots = 4;
     return r;
@@ -157,39 +159,61 @@ TrialRecord record(const std::string& world, const std::string& alg, double util
 }  // namespace
 
 TEST(Summary, MeanAndSampleStandardDeviationPerCell) {
-    const std::vector<TrialRecord> records{record("env1", "timer", 10), record("env1", "timer", 20),
-                                           record("env1", "timer", 30), record("env1", "standard", 50),
-                                           record("env1", "standard", 0, "failed")};
+    std::vector<TrialRecord> records{record("env1", "timer", 10), record("env1", "timer", 20),
+                                     record("env1", "timer", 30, "ok", "truncated"), record("env1", "standard", 50),
+                                     record("env1", "standard", 0, "failed", "")};
+    records[0].util_at = {{1800.0, 4.0}};
+    records[1].util_at = {{1800.0, 8.0}, {3600.0, 20.0}};
+    records[2].stalled = true;
+    records[2].longest_gap_s = 2500;
     const auto cells = summarise(records, {{cell_name("env1", "standard", "default", 4), 2}});
     ASSERT_EQ(cells.size(), 2u);
     EXPECT_EQ(cells[0].algorithm, "timer");
-    EXPECT_DOUBLE_EQ(cells[0].util_mean, 20.0);
+    EXPECT_DOUBLE_EQ(cells[0].util_mean, 20.0) << "a truncated trial counts as it stands";
     EXPECT_DOUBLE_EQ(cells[0].util_sd, 10.0);
     EXPECT_EQ(cells[0].expected, 3);
+    EXPECT_EQ(cells[0].done, 2);
+    EXPECT_EQ(cells[0].truncated, 1);
+    EXPECT_EQ(cells[0].stalled, 1);
+    EXPECT_DOUBLE_EQ(cells[0].util_at_mean.at(1800.0), 6.0);
+    EXPECT_DOUBLE_EQ(cells[0].util_at_mean.at(3600.0), 20.0);
     EXPECT_EQ(cells[1].ok, 1);
     EXPECT_EQ(cells[1].failed, 1);
     EXPECT_EQ(cells[1].expected, 2);
     EXPECT_DOUBLE_EQ(cells[1].util_sd, 0.0);
-    EXPECT_NE(summary_table(cells).find("1 of 2 cells incomplete"), std::string::npos);
-    EXPECT_NE(summary_markdown("x", cells, records, {}).find("| env1 | timer | default | 4 | 3/3 | 20.0 ± 10.0 |"), std::string::npos);
+    EXPECT_NE(summary_table(cells).find("1 of 2 cells incomplete; 1 with a trial flagged"), std::string::npos)
+        << summary_table(cells);
+    const std::string md = summary_markdown("x", cells, records, {});
+    EXPECT_NE(md.find("| env1 | timer | default | 4 | 3/3 | 2 | 1 | 20.0 ± 10.0 | 6.0 | 20.0 |"), std::string::npos) << md;
+    EXPECT_NE(md.find("2500 s without a deposit; truncated"), std::string::npos) << md;
+    EXPECT_NE(summary_csv(cells).find("trials_done,trials_truncated,trials_failed,util_final_mean,util_final_sd,"
+                                      "util_1800s_mean,util_3600s_mean"),
+              std::string::npos);
 }
 
 TEST(Summary, ReadsATrialFolderAndCountsOutOfOrderDeposits) {
     const fs::path dir = fs::temp_directory_path() / ("troupe-trial-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     std::ofstream(dir / "trial.json") << R"({"key": "k", "index": 3, "world_name": "env1", "algorithm": "timer",
-        "params": "", "trial": 1, "seed": 5, "robots": 4, "status": "ok", "reason": ""})";
+        "params": "", "trial": 1, "seed": 5, "robots": 4, "engine": "inprocess", "status": "ok", "reason": ""})";
     // Totals 1 red, 1 green, 1 blue: blue first (out of order), red, green (in order).
-    std::ofstream(dir / "results.json") << R"({"util_final": 50.0, "steps": 100, "sim_time_s": 10.0, "wall_time_s": 0.5,
-        "time_step_s": 0.1, "colours": {"red": {"home": 1, "total": 1}, "green": {"home": 1, "total": 1},
+    std::ofstream(dir / "results.json") << R"({"status": "done", "util_final": 50.0, "steps": 100, "sim_time_s": 10.0,
+        "wall_time_s": 0.5, "time_step_s": 0.1, "colours": {"red": {"home": 1, "total": 1}, "green": {"home": 1, "total": 1},
         "blue": {"home": 1, "total": 1}}, "deposits": [{"step": 10, "colour": "blue"}, {"step": 20, "colour": "red"},
-        {"step": 30, "colour": "green"}]})";
+        {"step": 30, "colour": "green"}], "util_at": [{"horizon_s": 1800, "util_final": 50.0}],
+        "longest_without_deposit": {"s": 1.0, "flagged": false},
+        "robots": [{"grasps": 2, "drops_outside_home": 1}, {"grasps": 1, "drops_outside_home": 0}]})";
     const TrialRecord r = read_trial(dir.string());
     EXPECT_EQ(r.out_of_order, 1);
     EXPECT_EQ(r.pucks_home, 3);
     EXPECT_DOUBLE_EQ(r.last_deposit_s, 3.0);
     EXPECT_EQ(r.params, "default");
-    EXPECT_NE(trials_csv({r}).find("env1,timer,default,1,5,4,ok,50.0000,1,1,1,3,3.0,1,100,10.0,0.500,k,"), std::string::npos)
+    EXPECT_EQ(r.status(), "done");
+    EXPECT_EQ(r.grasps, 3);
+    EXPECT_EQ(r.drops_outside_home, 1);
+    EXPECT_NE(trials_csv({r}).find("env1,timer,default,1,5,4,done,50.0000,50.0000,1,1,1,3,3.0,1.0,0,1,3,1,100,10.0,0.500,"
+                                   "inprocess,k,"),
+              std::string::npos)
         << trials_csv({r});
     fs::remove_all(dir);
 }

@@ -1,8 +1,11 @@
 #include "experiment.hpp"
 
+#include "algorithms.hpp"
+#include "hash.hpp"
 #include "rng.hpp"
 #include "strict_yaml.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -25,13 +28,15 @@ std::vector<std::string> string_list(const Reader& r, const YAML::Node& root, co
     return out;
 }
 
-std::string hex(std::uint64_t v) {
-    std::ostringstream s;
-    s << std::hex;
-    s.width(16);
-    s.fill('0');
-    s << v;
-    return s.str();
+bool is_algorithm(const std::string& name) {
+    const auto names = client::algorithm_names();
+    return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+std::string algorithm_list() {
+    std::string out;
+    for (const std::string& n : client::algorithm_names()) out += (out.empty() ? "" : ", ") + n;
+    return out;
 }
 
 std::uint64_t hash_file(const std::string& path) {
@@ -58,9 +63,9 @@ ExperimentDef load_experiment_text(const std::string& yaml_text, const std::stri
     }
     e.algorithms = string_list(r, root, "algorithms", true);
     for (std::size_t i = 0; i < e.algorithms.size(); ++i)
-        if (e.algorithms[i] != "standard" && e.algorithms[i] != "timer" && e.algorithms[i] != "probabilistic")
+        if (!is_algorithm(e.algorithms[i]))
             r.fail(root["algorithms"][i], "algorithms[" + std::to_string(i) + "]",
-                   "unknown algorithm '" + e.algorithms[i] + "' (expected standard, timer or probabilistic)");
+                   "unknown algorithm '" + e.algorithms[i] + "' (expected " + algorithm_list() + ")");
     for (const std::string& p : string_list(r, root, "params", false)) {
         if (p == "default") { e.params.push_back(""); continue; }
         if (!fs::exists(resolve(p))) r.fail(root["params"], "params", "no such parameter file: " + resolve(p));
@@ -116,10 +121,10 @@ std::vector<TrialSpec> expand(const ExperimentDef& e, const std::string& version
                                                  (robots > 0 ? "|r" + std::to_string(robots) : "") + "|" + std::to_string(t);
                         s.seed = Stream(e.base_seed, "trial-seed/" + cell).next_u64() >> 1;
                         std::ostringstream what;
-                        what << hex(world_hash) << '|' << algorithm << '|' << hex(params_hash) << '|' << s.seed << '|'
+                        what << hex16(world_hash) << '|' << algorithm << '|' << hex16(params_hash) << '|' << s.seed << '|'
                              << s.robots << '|' << s.time_limit_s << '|' << version;
                         s.key = world_name + "-" + algorithm + (robots > 0 ? "-r" + std::to_string(robots) : "") + "-t" +
-                                std::to_string(t) + "-" + hex(fnv1a64(what.str()));
+                                std::to_string(t) + "-" + hex16(fnv1a64(what.str()));
                         out.push_back(s);
                     }
                 }

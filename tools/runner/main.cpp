@@ -6,7 +6,10 @@
 #include "summary.hpp"
 #include "trial_runner.hpp"
 
+#include "algorithms.hpp"
+#include "atomic_file.hpp"
 #include "child_process.hpp"
+#include "exit_status.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -35,12 +38,12 @@ void on_signal(int) { g_stop = true; }
 
 std::string self_path() { return fs::read_symlink("/proc/self/exe").string(); }
 std::string bin_dir() { return fs::path(self_path()).parent_path().string(); }
-
-void write_atomically(const fs::path& path, const std::string& text) {
-    const fs::path tmp = path.string() + ".tmp";
-    std::ofstream(tmp) << text;
-    fs::rename(tmp, path);
+// The scripts troupe-run starts (in_netns.sh, plot_results.py) live beside the
+// programs, in ../share/troupe, in the build tree as in an installed one.
+std::string share_file(const std::string& name) {
+    return (fs::path(bin_dir()).parent_path() / "share" / "troupe" / name).string();
 }
+void write_atomically(const fs::path& path, const std::string& text) { troupe::write_file_atomically(path.string(), text); }
 
 std::string duration(double s) {
     char b[32];
@@ -60,7 +63,7 @@ void write_outputs(const std::string& root, const std::string& title, const std:
     write_atomically(fs::path(root) / "summary.csv", summary_csv(cells));
     std::vector<std::string> figures;
     if (plots) {
-        const std::string script = std::string(TROUPE_SOURCE_DIR) + "/tools/plot_results.py";
+        const std::string script = share_file("plot_results.py");
         troupe::Process plot({"/usr/bin/python3", script, root}, (fs::path(root) / "plots.log").string());
         if (plot.wait_for(std::chrono::minutes(5)) == 0) {
             std::ifstream list(fs::path(root) / "figures.txt");
@@ -77,22 +80,23 @@ void write_outputs(const std::string& root, const std::string& title, const std:
     std::printf("\n");
 }
 
-int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& url, double timeout_s) {
-    TrialOptions opt{bin_dir(), url, timeout_s};
+int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& engine, const std::string& url,
+              double timeout_s) {
+    const RunOptions opt{engine, bin_dir(), url, timeout_s};
     const TrialOutcome o = run_trial(spec, out, opt, g_stop);
     if (!o.ok) std::fprintf(stderr, "troupe-run: trial %s failed: %s\n", spec.key.c_str(), o.reason.c_str());
     else std::fprintf(stderr, "troupe-run: trial done: %s/results.json\n", out.c_str());
     return o.ok ? 0 : 1;
 }
 
-int cmd_experiment(const std::string& file, int jobs, const std::string& shard_text, std::string out, double timeout_s,
-                   bool plots, int port_base) {
+int cmd_experiment(const std::string& file, const std::string& engine, int jobs, const std::string& shard_text,
+                   std::string out, double timeout_s, bool plots, int port_base) {
     ExperimentDef e;
     try {
         e = load_experiment_file(file);
     } catch (const ExperimentFileError& err) {
         std::fprintf(stderr, "troupe-run: %s\n", err.what());
-        return 2;
+        return troupe::kExitUsage;
     }
     std::vector<TrialSpec> trials = expand(e, TROUPE_VERSION);
     if (!shard_text.empty()) {
@@ -112,13 +116,13 @@ int cmd_experiment(const std::string& file, int jobs, const std::string& shard_t
         ++expected[t.cell()];
         bool done = false;
         if (fs::exists(trials_dir / t.key / "trial.json")) {
-            try { done = read_trial((trials_dir / t.key).string()).status == "ok"; } catch (...) {}
+            try { done = read_trial((trials_dir / t.key).string()).ok(); } catch (...) {}
         }
         if (done) ++already;
         else todo.push_back(t);
     }
-    std::fprintf(stderr, "troupe-run: %s: %zu trials, %d already done, %zu to run with %d jobs\n", e.name.c_str(),
-                 trials.size(), already, todo.size(), jobs);
+    std::fprintf(stderr, "troupe-run: %s: %zu trials, %d already done, %zu to run with %d jobs (engine %s)\n",
+                 e.name.c_str(), trials.size(), already, todo.size(), jobs, engine.c_str());
 
     struct Running {
         TrialSpec spec;
@@ -151,8 +155,12 @@ int cmd_experiment(const std::string& file, int jobs, const std::string& shard_t
         for (std::size_t i = 0; i < running.size();) {
             Running& r = running[i];
             if (r.process->running()) { ++i; continue; }
+            if (!fs::exists(r.partial / "trial.json"))
+                record_failed_trial(r.spec, r.partial.string(), engine,
+                                    "troupe-run trial exited with status " + std::to_string(r.process->wait_for(std::chrono::milliseconds(0))) +
+                                        " without a record (see runner.log)");
             bool ok = false;
-            try { ok = read_trial(r.partial.string()).status == "ok"; } catch (...) {}
+            try { ok = read_trial(r.partial.string()).ok(); } catch (...) {}
             const fs::path final_dir = trials_dir / (r.spec.key + (ok ? "" : ".failed"));
             fs::remove_all(final_dir);
             fs::rename(r.partial, final_dir);  // a whole folder appears at once
@@ -176,12 +184,14 @@ int cmd_experiment(const std::string& file, int jobs, const std::string& shard_t
             fs::remove_all(partial);
             fs::create_directories(partial);
             const std::string url = "udpm://239.255.76.67:" + std::to_string(port_base + slot) + "?ttl=0";
-            std::vector<std::string> args{std::string(TROUPE_SOURCE_DIR) + "/tools/in_netns.sh", self_path(), "trial", t.world,
+            std::vector<std::string> args{self_path(), "trial", t.world, "--engine", engine,
                                           "--algorithm", t.algorithm, "--seed", std::to_string(t.seed), "--robots",
                                           std::to_string(t.robots), "--time-limit-s", std::to_string(t.time_limit_s),
                                           "--out", partial.string(), "--lcm-url", url, "--timeout-s", std::to_string(timeout_s),
                                           "--key", t.key, "--index", std::to_string(t.index), "--trial-number",
                                           std::to_string(t.trial), "--world-name", t.world_name};
+            // Over LCM each trial gets a network namespace of its own (its traffic stays in it).
+            if (engine == "lcm") args.insert(args.begin(), share_file("in_netns.sh"));
             if (!t.params.empty()) args.insert(args.end(), {"--params", t.params});
             running.push_back({t, std::make_unique<troupe::Process>(args, (partial / "runner.log").string()), slot, partial});
             changed = true;
@@ -216,7 +226,7 @@ int cmd_merge(const std::vector<std::string>& dirs, const std::string& out, bool
             const fs::path to = trials_dir / from.filename();
             if (fs::exists(to)) {
                 // Keep one copy of a trial; an ok one wins over a failed one.
-                try { if (read_trial(to.string()).status == "ok" || r.status != "ok") continue; } catch (...) {}
+                try { if (read_trial(to.string()).ok() || !r.ok()) continue; } catch (...) {}
                 fs::remove_all(to);
             }
             fs::copy(from, to, fs::copy_options::recursive);
@@ -235,13 +245,16 @@ int main(int argc, char** argv) {
     bool no_plots = false;
     app.add_flag("--no-plots", no_plots, "Do not draw the figures");
 
-    auto* trial = app.add_subcommand("trial", "Run one trial: a troupe-server and its troupe-robot processes");
+    auto* trial = app.add_subcommand("trial", "Run one trial: a troupe-server and its troupe-robot processes, or in process");
     TrialSpec spec;
-    std::string trial_out, url = "udpm://239.255.76.67:7667?ttl=0";
+    std::string trial_out, url = "udpm://239.255.76.67:7667?ttl=0", engine = "lcm";
+    const auto engines = CLI::IsMember(kEngines);
     double timeout_s = 900;
     trial->add_option("world", spec.world, "World file")->required()->check(CLI::ExistingFile);
-    trial->add_option("--algorithm", spec.algorithm, "standard | timer | probabilistic")->required()
-        ->check(CLI::IsMember({"standard", "timer", "probabilistic"}));
+    trial->add_option("--algorithm", spec.algorithm, "One of the controllers' algorithms")->required()
+        ->check(CLI::IsMember(troupe::client::algorithm_names()));
+    trial->add_option("--engine", engine, "lcm: server and robot processes over LCM; inprocess: the same trial in this process")
+        ->capture_default_str()->check(engines);
     trial->add_option("--seed", spec.seed, "Trial seed")->required();
     trial->add_option("--robots", spec.robots, "N robots on the start line instead of the world's (0: the world's)");
     trial->add_option("--params", spec.params, "Controller parameter file")->check(CLI::ExistingFile);
@@ -260,6 +273,8 @@ int main(int argc, char** argv) {
     int port_base = 7700;
     experiment->add_option("file", file, "Experiment file (YAML)")->required()->check(CLI::ExistingFile);
     experiment->add_option("--jobs,-j", jobs, "Trials side by side (default: the core count)")->check(CLI::PositiveNumber);
+    experiment->add_option("--engine", engine, "lcm: server and robot processes over LCM; inprocess: each trial in one process")
+        ->capture_default_str()->check(engines);
     experiment->add_option("--shard", shard_text, "Run only shard K of N (K/N), e.g. for a job array");
     experiment->add_option("--out", exp_out, "Results folder (default: results/<experiment name>)");
     experiment->add_option("--timeout-s", timeout_s, "Wall-clock limit per trial")->capture_default_str();
@@ -282,12 +297,12 @@ int main(int argc, char** argv) {
             if (spec.world_name.empty()) spec.world_name = fs::path(spec.world).stem().string();
             if (spec.key.empty()) spec.key = spec.world_name + "-" + spec.algorithm + "-s" + std::to_string(spec.seed);
             if (trial_out.empty()) trial_out = (fs::path("results") / ("trial-" + spec.key)).string();
-            return cmd_trial(spec, trial_out, url, timeout_s);
+            return cmd_trial(spec, trial_out, engine, url, timeout_s);
         }
-        if (*experiment) return cmd_experiment(file, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base);
+        if (*experiment) return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base);
         return cmd_merge(dirs, merge_out, !no_plots);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "troupe-run: %s\n", e.what());
-        return 2;
+        return troupe::kExitUsage;
     }
 }

@@ -1,6 +1,8 @@
 // From finished trial folders to what a researcher reads: one record per
-// trial (trials.csv) and mean +- standard deviation per environment x
-// algorithm (summary.csv, summary.md).
+// trial (trials.csv) and, per cell (world x algorithm x params x team size),
+// how many trials were done, truncated or failed, Util_Final's mean and sample
+// standard deviation, Util at fixed horizons, and the trials flagged for a
+// long interval without a deposit (summary.csv, summary.md).
 #pragma once
 
 #include "experiment.hpp"
@@ -17,15 +19,26 @@ struct TrialRecord {
     int trial = 0;
     unsigned long long seed = 0;
     int robots = 0;
-    std::string status, reason;  // "ok" or "failed"
+    std::string engine;          // "lcm" or "inprocess"
+    std::string run_status;      // trial.json: "ok" (the trial ran and reported) or "failed"
+    std::string outcome;         // results.json status: "done", "truncated", "ended", "interrupted"; "" when none
+    std::string reason;          // why it failed
     double util_final = 0;
+    std::map<double, double> util_at;  // horizon (s) -> Util_Final there, for the horizons the trial reached
     int home[3] = {0, 0, 0}, total[3] = {0, 0, 0};
     int pucks_home = 0;
     double last_deposit_s = -1;  // simulated time of the last deposit; -1: none
+    double longest_gap_s = 0;    // the longest interval without a deposit while pucks remained
+    bool stalled = false;        // that interval reached the flag (1800 s)
     int out_of_order = 0;        // deposits made while an earlier colour still had pucks out
+    int grasps = 0, drops_outside_home = 0;  // summed over the robots
     long steps = 0;
     double sim_time_s = 0, wall_time_s = 0;
     std::string dir;             // the trial's folder
+
+    bool ok() const { return run_status == "ok"; }
+    // trials.csv's status: "failed", or the outcome.
+    std::string status() const { return ok() ? outcome : "failed"; }
 };
 
 // Reads DIR/trial.json and DIR/results.json (when present).
@@ -37,12 +50,15 @@ struct CellSummary {
     std::string world_name, algorithm, params;
     int robots = 0;  // team size
     int expected = 0, ok = 0, failed = 0;
+    int done = 0, truncated = 0;  // of the ok trials: every puck home, or the time limit reached
+    int stalled = 0;              // ok trials flagged for a long interval without a deposit
     double util_mean = 0, util_sd = 0, pucks_home_mean = 0, last_deposit_s_mean = 0, out_of_order_mean = 0;
+    double finish_s_mean = -1;    // simulated time to the end of the done trials; -1: none done
+    std::map<double, double> util_at_mean;  // horizon (s) -> mean Util_Final there
 };
 
-// One summary per cell (world, algorithm, params, team size), in the order
-// cells first appear in records. expected maps a cell_name() to its trial
-// count (absent: count the records).
+// One summary per cell, in the order cells first appear in records. expected
+// maps a cell_name() to its trial count (absent: count the records).
 std::vector<CellSummary> summarise(const std::vector<TrialRecord>& records, const std::map<std::string, int>& expected);
 
 std::string trials_csv(const std::vector<TrialRecord>& records);

@@ -1,7 +1,9 @@
-// Runs one trial: a troupe-server and its robot processes, to the end, with a
-// wall-clock timeout, and always cleans up every process it started. Writes
-// DIR/results.json (the server's), DIR/trial.json (what ran and how it ended)
-// and DIR/trial.log (every process's output).
+// Runs one trial to its end and always cleans up after it. Two engines give
+// the same trial: "lcm", a troupe-server and its robot processes over real
+// LCM (the default, the system under study), and "inprocess", the same
+// world and controllers in this process (troupe::InProcessTrial), much
+// faster. Writes DIR/results.json (the trial's), DIR/trial.json (what ran,
+// with which engine, and how it ended) and DIR/trial.log.
 #pragma once
 
 #include "experiment.hpp"
@@ -11,9 +13,13 @@
 
 namespace troupe::run {
 
-struct TrialOptions {
-    std::string bin_dir;     // where troupe-server and troupe-robot are
-    std::string lcm_url;
+// The engines, one list for the command line, the docs and the checks.
+inline const std::vector<std::string> kEngines{"lcm", "inprocess"};
+
+struct RunOptions {
+    std::string engine = "lcm";
+    std::string bin_dir;     // lcm: where troupe-server and troupe-robot are
+    std::string lcm_url;     // lcm: the trial's LCM URL
     double timeout_s = 900;  // wall-clock limit for the whole trial
 };
 
@@ -23,8 +29,12 @@ struct TrialOutcome {
 };
 
 // stop: set by a signal handler; the trial is then ended and reported failed.
-TrialOutcome run_trial(const TrialSpec& spec, const std::string& dir, const TrialOptions& options,
+TrialOutcome run_trial(const TrialSpec& spec, const std::string& dir, const RunOptions& options,
                        const std::atomic<bool>& stop);
+
+// Writes DIR/trial.json for a trial that could not even report for itself
+// (its process died or could not start), so it is counted as failed.
+void record_failed_trial(const TrialSpec& spec, const std::string& dir, const std::string& engine, const std::string& reason);
 
 // The world file the trial uses: the spec's own, or (with robots or a time
 // limit overridden) a copy written into dir. Robots named robot0..N-1 line up
