@@ -5,9 +5,12 @@
 
 Writes ROOT/figures/: util_mean.png and util_sd.png (grouped bars per
 environment, one bar per algorithm: the study's Figures 2 and 3),
-util_curve_<world>.png (mean Util_Final(t), one line per algorithm), and
+util_curve_<world>.png (mean Util_Final(t) to the end of the longest trial,
+one line per algorithm, on a logarithmic time axis so that fast and slow
+algorithms are both seen; the 1800 s and 3600 s horizons marked), and
 timelines/<key>.png (each deposit as a coloured mark against time). Lists
 the figures, relative to ROOT, in ROOT/figures.txt for summary.md to link.
+Truncated trials are drawn as they stand; failed ones are left out.
 """
 import json
 import math
@@ -20,7 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 COLOURS = {"red": "#d62728", "green": "#2ca02c", "blue": "#1f77b4"}
-ALGORITHM_ORDER = ["standard", "timer", "probabilistic"]
+HORIZONS_S = (1800, 3600)
 
 
 def load_trials(root):
@@ -57,8 +60,10 @@ def label_groups(trials):
 def cells(trials):
     order = label_groups(trials)
     worlds = sorted(order, key=order.get)
-    algorithms = sorted({t["algorithm"] for t in trials},
-                        key=lambda a: ALGORITHM_ORDER.index(a) if a in ALGORITHM_ORDER else 99)
+    algorithms = []  # in the experiment's order: as they first appear in trial index order
+    for t in sorted(trials, key=lambda t: t["index"]):
+        if t["algorithm"] not in algorithms:
+            algorithms.append(t["algorithm"])
     return worlds, algorithms
 
 
@@ -130,16 +135,20 @@ def main(root):
         in_world = [t for t in trials if t["group"] == w]
         last = max(t["results"]["steps"] for t in in_world)
         dt = in_world[0]["results"]["time_step_s"]
-        grid = list(range(0, last + 1, max(1, last // 400)))
+        first = max(1, int(10 / dt))  # from 10 s, on a logarithmic axis
+        grid = sorted({int(first * (last / first) ** (i / 400)) for i in range(401)} | {last})
         for a in algorithms:
             curves = [util_curve(t, grid) for t in in_world if t["algorithm"] == a]
             if not curves:
                 continue
             mean = [sum(c[i] for c in curves) / len(curves) for i in range(len(grid))]
             ax.plot([s * dt for s in grid], mean, label=f"{a} ({len(curves)} trials)")
-        ax.set_xlabel("simulated time (s)")
+        for h in HORIZONS_S:
+            ax.axvline(h, color="#999999", ls="--", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_xlabel("simulated time (s), to the end of the longest trial")
         ax.set_ylabel("Util so far, normalised (x100)")
-        ax.set_title(f"Mean Util(t) in {w}")
+        ax.set_title(f"Mean Util(t) in {w} (dashed: the 1800 s and 3600 s horizons)")
         ax.legend()
         fig.tight_layout()
         path = "figures/util_curve_" + w.replace(" (", "_").replace(" robots)", "robots") + ".png"

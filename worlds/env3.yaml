@@ -4,7 +4,7 @@
 # the arena, so a larger arena has sparser pucks, not a tight block in an empty room.
 name: env3
 time_step_s: 0.1
-time_limit_s: 1800
+time_limit_s: 43200   # the safety net only: a trial runs until every puck is home (SPEC section 6)
 arena: {width_m: 8.75, height_m: 8.75}
 # The home region: a strip along the left wall, behind the line x = 1.25 m.
 home: {x_min_m: 0.0, x_max_m: 1.25, y_min_m: 0.0, y_max_m: 8.75}

@@ -4,7 +4,7 @@
 # the arena, so a larger arena has sparser pucks, not a tight block in an empty room.
 name: env4
 time_step_s: 0.1
-time_limit_s: 3600
+time_limit_s: 43200   # the safety net only: a trial runs until every puck is home (SPEC section 6)
 arena: {width_m: 17.5, height_m: 17.5}
 # The home region: a strip along the left wall, behind the line x = 2.5 m.
 home: {x_min_m: 0.0, x_max_m: 2.5, y_min_m: 0.0, y_max_m: 17.5}

@@ -1,16 +1,38 @@
 #include "conditions.hpp"
 
+#include <cmath>
+
 namespace troupe::client {
+
+namespace {
+
+// Reading (docs/CONTROLLERS.md, "The jam"): a return is in the robot's way
+// when it lies in the strip its body sweeps driving forward: ahead of its
+// centre and nearer than half_width_m to the line along its heading. A wall
+// or a robot beside it is not, so a robot flanked on two sides can still turn
+// to a free heading and leave, which turning in place never gives it when
+// every return of the 180-degree scan counts.
+bool in_path(double range_m, double bearing_rad, double half_width_m) {
+    const double ahead_m = range_m * std::cos(bearing_rad);
+    return ahead_m > 1e-9 && std::abs(range_m * std::sin(bearing_rad)) < half_width_m;
+}
+
+}  // namespace
 
 Conditions sense_conditions(const Readings& r, const ControllerParams& p, const HomeRegion& home) {
     Conditions c;
-    float nearest = static_cast<float>(p.collision_avoidance.obstacle_range_m);
-    for (std::size_t i = 0; i < r.laser.ranges_m.size(); ++i)
-        if (r.laser.ranges_m[i] < nearest) {
-            nearest = r.laser.ranges_m[i];
-            c.obstacle = true;
-            c.obstacle_side = r.laser.bearing_of(i) >= 0.0 ? +1 : -1;
-        }
+    const CollisionAvoidanceParams& a = p.collision_avoidance;
+    const bool whole_scan = a.obstacle_in == ObstacleZone::FieldOfView;
+    float nearest = static_cast<float>(a.obstacle_range_m);
+    for (std::size_t i = 0; i < r.laser.ranges_m.size(); ++i) {
+        const float range = r.laser.ranges_m[i];
+        if (range >= nearest) continue;  // most beams: far, and no trigonometry
+        const double bearing = r.laser.bearing_of(i);
+        if (!whole_scan && !in_path(range, bearing, a.path_half_width_m)) continue;
+        nearest = range;
+        c.obstacle = true;
+        c.obstacle_side = bearing >= 0.0 ? +1 : -1;
+    }
     for (const BlobProxy& b : r.blobs)  // nearest first
         if (b.range_m <= p.visual_servo.detect_range_m) {
             c.puck = true;

@@ -10,8 +10,8 @@
 namespace troupe::client {
 
 struct Conditions {
-    bool obstacle = false;           // Obstacle Detected: any laser range under obstacle_range_m
-    int obstacle_side = 0;           // side of the nearest laser return: +1 left, -1 right (0: none)
+    bool obstacle = false;           // Obstacle Detected: a laser return under obstacle_range_m, in the robot's path (Reading)
+    int obstacle_side = 0;           // side of the nearest such return: +1 left, -1 right (0: none)
     bool puck = false;               // Puck Detected: a puck blob within detect_range_m
     std::optional<PuckColour> det;   // Det: colour of the nearest such puck
     double puck_bearing_rad = 0.0;   // its bearing, CCW (left) positive

@@ -37,9 +37,15 @@ ControllerParams read(const YAML::Node& root, const Reader& r) {
     }
     if (const YAML::Node n = root["collision_avoidance"]; n.IsDefined()) {
         const std::string path = "collision_avoidance";
-        r.only_keys(n, path, {"obstacle_range_m", "turn_rate_min_dps", "turn_rate_max_dps", "steps"});
+        r.only_keys(n, path, {"obstacle_range_m", "obstacle_in", "path_half_width_m", "turn_rate_min_dps",
+                              "turn_rate_max_dps", "steps"});
         auto& c = p.collision_avoidance;
         c.obstacle_range_m = r.positive(n, path, "obstacle_range_m", c.obstacle_range_m);
+        const std::string zone = r.get<std::string>(n, path, "obstacle_in", c.obstacle_in == ObstacleZone::Path ? "path" : "field_of_view");
+        if (zone == "path") c.obstacle_in = ObstacleZone::Path;
+        else if (zone == "field_of_view") c.obstacle_in = ObstacleZone::FieldOfView;
+        else r.fail(n["obstacle_in"], path + ".obstacle_in", "must be path or field_of_view (got '" + zone + "')");
+        c.path_half_width_m = r.positive(n, path, "path_half_width_m", c.path_half_width_m);
         c.turn_rate_min_dps = rate(r, n, path, "turn_rate_min_dps", c.turn_rate_min_dps);
         c.turn_rate_max_dps = rate(r, n, path, "turn_rate_max_dps", c.turn_rate_max_dps);
         if (c.turn_rate_max_dps < c.turn_rate_min_dps) r.fail(n, path, "turn_rate_max_dps must be >= turn_rate_min_dps");

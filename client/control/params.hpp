@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -20,8 +21,16 @@ struct RandomWalkParams {
     int redraw_steps = 20;           // a new turn rate every this many steps
 };
 
+// Which laser returns Obstacle Detected looks at (docs/CONTROLLERS.md, "The jam").
+enum class ObstacleZone : std::uint8_t {
+    Path,         // Reading: returns in the robot's way, in the strip its body sweeps driving forward
+    FieldOfView,  // the literal "any laser range", over the whole 180 degrees (robots flanked on two sides freeze)
+};
+
 struct CollisionAvoidanceParams {
-    double obstacle_range_m = 0.6;   // Obstacle Detected: any laser range under this
+    double obstacle_range_m = 0.6;   // Obstacle Detected: a laser range under this...
+    ObstacleZone obstacle_in = ObstacleZone::Path;  // ...among these returns
+    double path_half_width_m = 0.20; // Path: returns closer than this to the line ahead (body radius 0.15 m + 5 cm)
     double turn_rate_min_dps = 20.0; // turn away at a rate drawn in [min, max], deg/s
     double turn_rate_max_dps = 40.0;
     int steps = 15;                  // how long the turn lasts

@@ -89,7 +89,7 @@ struct WallDef {
 struct WorldDef {
     std::string name = "world";
     double time_step_s = 0.1;        // simulated seconds per step (SPEC section 2)
-    double time_limit_s = 600.0;     // the trial ends here if pucks remain, seconds
+    double time_limit_s = 43200.0;   // the safety net: a trial still running here is truncated, seconds (12 h)
     int physics_substeps = 1;        // Box2D steps per simulation step
     ArenaDef arena;
     std::vector<WallDef> walls;      // interior walls, besides the four arena walls

@@ -79,6 +79,8 @@ std::string results_json(const Trial& trial, const TrialInfo& info) {
         deposits.push_back({{"step", d.step}, {"colour", name_of(d.colour)},
                             {"robot", w.robots[static_cast<std::size_t>(d.robot)].name}, {"puck", d.puck},
                             {"util_gain", d.util_gain}});
+    json walls = json::array();
+    for (const WallDef& wall : w.walls) walls.push_back({wall.from.x(), wall.from.y(), wall.to.x(), wall.to.y()});
     json util_at = json::array();
     for (const UtilAtHorizon& u : stats.util_at())
         util_at.push_back({{"horizon_s", u.horizon_s}, {"util_final", u.util_final ? json(*u.util_final) : json(nullptr)}});
@@ -103,6 +105,12 @@ std::string results_json(const Trial& trial, const TrialInfo& info) {
         {"wall_time_s", info.wall_time_s},
         {"stepping_wall_time_s", info.stepping_wall_time_s},
         {"team_size", w.robots.size()},
+        // Enough geometry to draw the final state without the world file.
+        {"arena", {{"width_m", w.arena.width_m}, {"height_m", w.arena.height_m}}},
+        {"home", {{"x_min_m", w.home.x_min_m}, {"x_max_m", w.home.x_max_m}, {"y_min_m", w.home.y_min_m}, {"y_max_m", w.home.y_max_m}}},
+        {"walls", walls},
+        {"robot_radius_m", w.robot_model.radius_m},
+        {"puck_radius_m", w.puck_model.radius_m},
         {"util", m.util()},
         {"util_final", m.util_final()},
         {"util_at", util_at},

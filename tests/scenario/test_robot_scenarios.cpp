@@ -35,12 +35,12 @@ std::string env1_with_limit(const Scene& s, double time_limit_s) {
     return s.write_world("env1.yaml", text);
 }
 
-std::vector<std::string> server(const Scene& s, const std::string& world, const std::string& results, int seed = 3) {
+std::vector<std::string> server(const Scene& s, const std::string& world, const std::string& results, std::uint64_t seed = 3) {
     return {kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path(results), "--seed",
             std::to_string(seed), "--start-wait-ms", "5000"};
 }
 
-std::vector<std::string> robot(const Scene& s, const std::string& name, const std::string& algorithm, int seed = 3,
+std::vector<std::string> robot(const Scene& s, const std::string& name, const std::string& algorithm, std::uint64_t seed = 3,
                                std::vector<std::string> extra = {}) {
     std::vector<std::string> a{kBin + "/troupe-robot", "--robot", name, "--algorithm", algorithm, "--lcm-url", s.url(),
                                "--seed", std::to_string(seed)};
@@ -50,7 +50,7 @@ std::vector<std::string> robot(const Scene& s, const std::string& name, const st
 
 // Runs one trial of env1 with four robot processes; returns the results.
 json run_trial(const Scene& s, const std::string& world, const std::string& algorithm, const std::string& results,
-               int seed = 3, std::vector<std::string> robot_extra = {}) {
+               std::uint64_t seed = 3, std::vector<std::string> robot_extra = {}) {
     Process srv(server(s, world, results, seed), s.log());
     std::vector<std::unique_ptr<Process>> robots;
     for (int i = 0; i < 4; ++i)
@@ -193,4 +193,28 @@ TEST(RobotScenario, OverLcmAndInProcessTheSameSeedGivesTheSameTrial) {
     EXPECT_EQ(r["state_hash"], troupe::hex16(trial.sim().state_hash()));
     EXPECT_EQ(r["steps"], trial.sim().step_index());
     EXPECT_DOUBLE_EQ(r["util_final"].get<double>(), trial.sim().metric().util_final());
+}
+
+TEST(RobotScenario, TrialsThatOnceFrozeInAJamBringEveryPuckHomeOverLcm) {
+    // Four of the trials of the study's experiment (base seed 2007) that stopped
+    // depositing for good under the literal reading of Obstacle Detected
+    // (docs/CONTROLLERS.md, "The jam"), run as a user would: to the end.
+    Scene s;
+    const std::string worlds = std::string(TROUPE_SOURCE_DIR) + "/worlds/";
+    const struct { const char* world; const char* algorithm; std::uint64_t seed; } jams[] = {
+        {"env1.yaml", "standard", 5479367222201256685ULL},
+        {"env1.yaml", "timer", 8171893902473673097ULL},
+        {"env2.yaml", "timer", 203503636578616054ULL},
+        {"env3.yaml", "standard", 772644709974870529ULL},
+    };
+    for (const auto& j : jams) {
+        const std::string name = std::string(j.world) + "-" + j.algorithm + ".json";
+        const json r = run_trial(s, worlds + j.world, j.algorithm, name, j.seed);
+        EXPECT_EQ(r["status"], "done") << name;
+        EXPECT_FALSE(r["longest_without_deposit"]["flagged"].get<bool>())
+            << name << ": " << r["longest_without_deposit"]["s"] << " s without a deposit";
+        int home = 0;
+        for (const auto& p : r["pucks"]) home += p["status"] == "home";
+        EXPECT_EQ(home, 24) << name;
+    }
 }

@@ -151,7 +151,7 @@ TEST(CollisionAvoidance, TurnsAwayFromTheObstaclesSideFor15Steps) {
         SCOPED_TRACE(side);
         auto c = make("standard");
         Readings blocked = open_field();
-        blocked.laser.ranges_m[side > 0 ? 120 : 60] = 0.4f;  // 30 deg left or right
+        blocked.laser.ranges_m[side > 0 ? 110 : 70] = 0.4f;  // 20 deg left or right: in the way
         int turning = 0;
         const Decision& first = c->step(blocked);
         ASSERT_EQ(first.behaviour, B::CollisionAvoidance);

@@ -24,6 +24,8 @@ TEST(ControllerParams, DefaultsAreTheStudysValues) {
     EXPECT_DOUBLE_EQ(p.random_walk.turn_rate_max_dps, 20.0);
     EXPECT_EQ(p.random_walk.redraw_steps, 20);
     EXPECT_DOUBLE_EQ(p.collision_avoidance.obstacle_range_m, 0.6);
+    EXPECT_EQ(p.collision_avoidance.obstacle_in, ObstacleZone::Path);
+    EXPECT_DOUBLE_EQ(p.collision_avoidance.path_half_width_m, 0.2);
     EXPECT_EQ(p.collision_avoidance.steps, 15);
     EXPECT_DOUBLE_EQ(p.visual_servo.detect_range_m, 1.2);
 }
@@ -42,4 +44,9 @@ TEST(ControllerParams, Errors) {
     EXPECT_NE(error_of("random_walk: {forward_mps: fast}\n").find("must be a number"), std::string::npos);
     EXPECT_NE(error_of("collision_avoidance: {turn_rate_min_dps: 50}\n").find("turn_rate_max_dps must be >="), std::string::npos);
     EXPECT_NE(error_of("timer: {alarm_steps: {red: -1}}\n").find("must be >= 0"), std::string::npos);
+    EXPECT_NE(error_of("collision_avoidance: {obstacle_in: everywhere}\n")
+                  .find("collision_avoidance.obstacle_in: must be path or field_of_view (got 'everywhere')"),
+              std::string::npos);
+    EXPECT_EQ(load_params_text("collision_avoidance: {obstacle_in: field_of_view}\n", "p.yaml").collision_avoidance.obstacle_in,
+              ObstacleZone::FieldOfView);
 }

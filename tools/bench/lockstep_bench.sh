@@ -25,15 +25,15 @@ for i in 0 1 2 3; do
   fi
 done
 wait $server
-python3 - "$dir/r.json" "$kind" <<'PY'
+/usr/bin/python3 - "$dir/r.json" "$kind" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
 k = "lockstep_" + sys.argv[2]
 wall = r["stepping_wall_time_s"]
-print(f"{k}_robots: {r['robots']}")
+print(f"{k}_robots: {r['team_size']}")
 print(f"{k}_steps: {r['steps']}")
 print(f"{k}_steps_per_s: {r['steps'] / wall:.0f}")
-print(f"{k}_robot_steps_per_s: {r['steps'] * r['robots'] / wall:.0f}")
+print(f"{k}_robot_steps_per_s: {r['steps'] * r['team_size'] / wall:.0f}")
 print(f"{k}_realtime_factor: {r['sim_time_s'] / wall:.0f}")
 print(f"{k}_deadline_detaches: {r['counters']['detaches_deadline']}")
 if sys.argv[2] != "scripted":

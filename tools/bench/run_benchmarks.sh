@@ -29,3 +29,22 @@ done
 for a in standard timer probabilistic; do
   "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 3000 : 18000 )) $a
 done
+
+# 5. The study's whole experiment (60 trials, each to its end) through the
+#    in-process engine, two trials side by side: what a sweep of seeds costs.
+out=$(mktemp -d)
+t0=$(date +%s.%N)
+"$bin/troupe-run" --no-plots experiment "$root/tools/experiments/paper.yaml" --engine inprocess --jobs 2 --out "$out" >/dev/null 2>&1
+t1=$(date +%s.%N)
+/usr/bin/python3 - "$out/trials.csv" "$t0" "$t1" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+wall = float(sys.argv[3]) - float(sys.argv[2])
+steps = sum(int(r["steps"]) for r in rows)
+print(f"paper_inprocess_trials: {len(rows)}")
+print(f"paper_inprocess_truncated: {sum(r['status'] == 'truncated' for r in rows)}")
+print(f"paper_inprocess_wall_s: {wall:.1f}")
+print(f"paper_inprocess_steps: {steps}")
+print(f"paper_inprocess_steps_per_s: {steps / wall:.0f}")
+PY
+rm -rf "$out"
