@@ -94,7 +94,10 @@ def grouped_bars(trials, worlds, algorithms, which, path, ylabel, title):
     ax.set_xticklabels([w.replace(" (", "\n(") for w in worlds])
     ax.set_ylabel(ylabel)
     ax.set_title(title)
-    ax.legend()
+    if which == "mean":
+        ax.set_ylim(0, 105)
+    # Below the axes: inside, it would hide the first group's bars.
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1 if len(worlds) < 6 else -0.18), ncol=len(algorithms))
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)

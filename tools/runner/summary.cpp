@@ -283,7 +283,8 @@ std::string summary_markdown(const std::string& title, const std::vector<CellSum
              "Each trial's `results.json` says, per robot, what it did (steps and episodes of every behaviour,\n"
              "grasps, drops outside home, deposits), and where every puck ended.\n\n";
         for (const TrialRecord* r : stalled)
-            o << "- `" << r->key << "` (" << r->world_name << " " << r->algorithm << " trial " << r->trial << "): "
+            o << "- `" << r->key << "` (" << r->world_name << " " << r->algorithm
+              << (r->params == "default" ? "" : " " + r->params) << " trial " << r->trial << "): "
               << fixed(r->longest_gap_s, 0) << " s without a deposit; " << r->status() << " with " << r->pucks_home
               << " pucks home at " << fixed(r->sim_time_s, 0) << " s\n";
     }
