@@ -11,7 +11,8 @@ add_library(troupe_control STATIC
   control/behaviours.cpp
   control/network.cpp
   control/algorithms.cpp
-  control/controller.cpp)
+  control/controller.cpp
+  control/state_message.cpp)
 add_library(troupe::control ALIAS troupe_control)
 target_include_directories(troupe_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/control)
 target_link_libraries(troupe_control PUBLIC troupe::client troupe::common PRIVATE troupe::strict_yaml)

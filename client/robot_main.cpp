@@ -1,12 +1,12 @@
 // troupe-robot: runs the behaviour-based controller of one or more robots,
 // each seeing only its own devices over LCM.
 #include "control/controller.hpp"
+#include "control/state_message.hpp"
 #include "robot_link.hpp"
 
 #include "exit_status.hpp"
 
 #include <CLI/CLI.hpp>
-#include <troupe_lcm/robot_state_t.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -31,26 +31,9 @@ struct Robot {
     bool done = false;
 };
 
-std::int32_t rgb_or_zero(std::optional<PuckColour> c) { return c ? rgb_of(*c) : 0; }
-
 void publish_state(lcm::LCM& lcm, const Robot& r, const troupe_lcm::robot_data_t& data) {
-    const Decision& d = r.controller->last();
-    const Algorithm& a = r.controller->algorithm();
     troupe_lcm::robot_state_t s;
-    s.header = data.header;
-    s.algorithm = a.name();
-    s.behaviour = std::string(name_of(d.behaviour));
-    s.network_row = d.network_row;
-    s.obstacle = d.conditions.obstacle;
-    s.puck = d.conditions.puck;
-    s.puck_color = rgb_or_zero(d.conditions.det);
-    s.grasping = d.conditions.grasping;
-    s.break_beam = d.conditions.break_beam;
-    s.inside_home = d.conditions.inside_home;
-    s.carried_color = rgb_or_zero(d.carried);
-    s.timer = a.timer();
-    s.ignore_draw = a.ignore_draw();
-    s.drop_draw = a.drop_draw();
+    encode_state(*r.controller, data.header, s);
     lcm.publish(r.state_channel, &s);
 }
 

@@ -5,18 +5,24 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <fstream>
 
 namespace troupe {
 
 template <class Msg>
-bool decode_message(const lcm::ReceiveBuffer* rbuf, Msg& msg) {
+bool decode_message(const void* data, std::size_t size, Msg& msg) {
     try {
-        return msg.decode(rbuf->data, 0, rbuf->data_size) >= 0;
+        return msg.decode(data, 0, static_cast<int>(size)) >= 0;
     } catch (...) {
         return false;
     }
+}
+
+template <class Msg>
+bool decode_message(const lcm::ReceiveBuffer* rbuf, Msg& msg) {
+    return decode_message(rbuf->data, rbuf->data_size, msg);
 }
 
 // A positive 63-bit nonce from the kernel (trial ids, client nonces): never

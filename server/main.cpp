@@ -1,5 +1,6 @@
 // troupe-server: loads a world file and serves the trial over LCM.
 #include "arena_server.hpp"
+#include "exit_status.hpp"
 #include "world_loader.hpp"
 
 #include <CLI/CLI.hpp>
@@ -26,9 +27,15 @@ int main(int argc, char** argv) {
     app.add_flag("--lockstep", lockstep, "Lock-step clock (the default)");
     app.add_option("--realtime", realtime, "Real-time clock at SPEEDUP x wall-clock pace")
         ->expected(0, 1)->default_str("1")->check(CLI::PositiveNumber);
+    app.add_option("--pace", opt.pace, "Lock-step: at most PACE simulated seconds per wall second, for watching (default: as fast as the robots answer)")
+        ->check(CLI::PositiveNumber);
     app.add_option("--lcm-url", opt.lcm_url, "LCM URL, e.g. udpm://239.255.76.67:7667?ttl=0 (default: LCM's own)");
+    app.add_option("--monitor-url", opt.monitor_url,
+                   "Also publish GEOMETRY, WORLD and STATUS on this LCM URL and hear SUPERVISOR there: for viewers that must not load the trial's own traffic");
     app.add_option("--channel-prefix", opt.channel_prefix, "Prefix of every channel name")->capture_default_str();
     app.add_option("--results", opt.results_path, "Write the results JSON here at trial end (atomically)");
+    app.add_option("--record", opt.record_path,
+                   "Record every message the server sends and receives (the robots' STATE too) to this LCM event log");
     app.add_option("--deadline-ms", opt.deadline_ms, "Lock-step: time a robot has to answer one step before it is detached")
         ->capture_default_str()->check(CLI::PositiveNumber);
     app.add_option("--resend-ms", opt.resend_ms, "Lock-step: re-publish readings to a robot that has not answered after this long (lost datagrams)")
@@ -40,6 +47,8 @@ int main(int argc, char** argv) {
     app.add_option("--status-every", opt.status_every, "Publish STATUS every N steps (0: only on changes and at the end)")
         ->capture_default_str()->check(CLI::NonNegativeNumber);
     app.add_option("--snapshot-every", opt.snapshot_every, "Publish the WORLD snapshot every N steps (0: never)")
+        ->capture_default_str()->check(CLI::NonNegativeNumber);
+    app.add_option("--snapshot-hz", opt.snapshot_hz, "Also publish WORLD at most this often per wall second (for watching a fast trial; 0: off)")
         ->capture_default_str()->check(CLI::NonNegativeNumber);
     app.add_flag("--quiet", opt.quiet, "Print only errors");
     app.set_version_flag("--version", TROUPE_VERSION);
@@ -64,6 +73,11 @@ int main(int argc, char** argv) {
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    troupe::ArenaServer server(world, opt);
-    return server.run(g_stop);
+    try {
+        troupe::ArenaServer server(world, opt);
+        return server.run(g_stop);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "troupe-server: %s\n", e.what());
+        return troupe::kExitFailure;
+    }
 }

@@ -1,6 +1,7 @@
 #include "arena_server.hpp"
 
 #include "atomic_file.hpp"
+#include "event_log.hpp"
 #include "exit_status.hpp"
 #include "lcm_codec.hpp"
 #include "receive.hpp"
@@ -13,10 +14,13 @@
 #include <troupe_lcm/supervisor_cmd_t.hpp>
 #include <troupe_lcm/trial_status_t.hpp>
 
+#include <poll.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -52,16 +56,48 @@ struct ArenaServer::Impl {
     bool paused = false;
     std::int64_t step_budget = 0;  // steps to take while paused
     troupe_lcm::robot_data_t data_msg;
+    troupe_lcm::world_snapshot_t snapshot_msg;
+    std::unique_ptr<EventLogWriter> recording;
+    std::unique_ptr<lcm::LCM> monitor;  // --monitor-url: observers' own LCM, out of the trial's traffic
+    SnapshotEncoder snapshots;
+    std::vector<std::uint8_t> attached_flags;
+    std::int64_t last_snapshot_step = -1;
+    Clock::time_point next_snapshot_at{};
+    Clock::time_point paced_from{};  // lock-step with a pace: when the current run of paced steps began
+    std::int64_t paced_steps = 0;
+    // The geometry is also repeated now and then, for a viewer or a log that joins late.
+    static constexpr std::int64_t kGeometryEverySteps = 1000;
     Clock::time_point started = Clock::now();
     Clock::time_point stepping_started = Clock::now();  // after the wait for robots
 
     Impl(const WorldDef& world, ServerOptions o)
         : trial(world, o.seed), sim(trial.sim()), opt(std::move(o)), lcm(opt.lcm_url) {
+        if (!opt.record_path.empty()) recording = std::make_unique<EventLogWriter>(opt.record_path);
+        if (!opt.monitor_url.empty()) {
+            monitor = std::make_unique<lcm::LCM>(opt.monitor_url);
+            if (!monitor->good()) throw std::runtime_error("cannot open the monitor LCM at '" + opt.monitor_url + "'");
+        }
         links.resize(static_cast<std::size_t>(sim.robot_count()));
         for (const RobotDef& r : world.robots) data_channels.push_back(opt.channel_prefix + "/" + r.name + "/DATA");
     }
 
     std::string channel(const char* name) const { return opt.channel_prefix + "/" + name; }
+
+    // Every message the server sends goes out here, and into the recording when there is one.
+    template <class Msg>
+    void publish(const std::string& chan, const Msg& msg) {
+        lcm.publish(chan, &msg);
+        if (recording) recording->write(chan, msg, EventLogWriter::now_us());
+    }
+    // What observers need (geometry, snapshots, status) goes to the monitor too.
+    template <class Msg>
+    void publish_for_observers(const std::string& chan, const Msg& msg) {
+        publish(chan, msg);
+        if (monitor) monitor->publish(chan, &msg);
+    }
+    void record_received(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+        if (recording) recording->write_raw(chan, rbuf->data, rbuf->data_size, rbuf->recv_utime);
+    }
     int attached_count() const {
         return static_cast<int>(std::count_if(links.begin(), links.end(), [](const Link& l) { return l.attached; }));
     }
@@ -74,11 +110,15 @@ struct ArenaServer::Impl {
         lcm.subscribe(opt.channel_prefix + "/[^/]+/CMD", &Impl::on_command, this);
         lcm.subscribe(channel("DETACH"), &Impl::on_detach, this);
         lcm.subscribe(channel("SUPERVISOR"), &Impl::on_supervisor, this);
+        // The robots' STATE is only for watching: the server hears it when it records.
+        if (recording) lcm.subscribe(opt.channel_prefix + "/[^/]+/STATE", &Impl::record_received, this);
+        if (monitor) monitor->subscribe(channel("SUPERVISOR"), &Impl::on_supervisor, this);
     }
 
     // ---- incoming ----------------------------------------------------------
 
-    void on_attach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    void on_attach(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+        record_received(rbuf, chan);
         troupe_lcm::attach_request_t req;
         if (!decode_message(rbuf, req)) { ++counters.garbled; return; }
         troupe_lcm::attach_reply_t reply;
@@ -116,10 +156,11 @@ struct ArenaServer::Impl {
             link.last_command = Clock::now();
             reply.accepted = true;
         }
-        lcm.publish(channel("ATTACH_REPLY"), &reply);
+        publish(channel("ATTACH_REPLY"), reply);
     }
 
     void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+        record_received(rbuf, chan);
         troupe_lcm::robot_cmd_t cmd;
         if (!decode_message(rbuf, cmd)) { ++counters.garbled; return; }
         if (cmd.header.trial_id != trial_id) { ++counters.foreign_trial; return; }
@@ -136,7 +177,8 @@ struct ArenaServer::Impl {
         link.last_command = Clock::now();
     }
 
-    void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+        record_received(rbuf, chan);
         troupe_lcm::detach_t msg;
         if (!decode_message(rbuf, msg)) { ++counters.garbled; return; }
         if (msg.from_server) return;  // our own
@@ -148,17 +190,21 @@ struct ArenaServer::Impl {
         detach(i, "robot asked: " + msg.reason, false);
     }
 
-    void on_supervisor(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    void on_supervisor(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+        record_received(rbuf, chan);
         troupe_lcm::supervisor_cmd_t cmd;
         if (!decode_message(rbuf, cmd)) { ++counters.garbled; return; }
-        if (cmd.trial_id != trial_id) { ++counters.foreign_trial; return; }
         using S = troupe_lcm::supervisor_cmd_t;
+        // Asking for the geometry changes nothing: a viewer may ask before it knows the trial id.
+        if (cmd.action == S::SEND_GEOMETRY && cmd.trial_id == 0) { publish_geometry(); return; }
+        if (cmd.trial_id != trial_id) { ++counters.foreign_trial; return; }
         switch (cmd.action) {
             case S::PAUSE: paused = true; step_budget = 0; break;
             case S::RESUME: paused = false; break;
             case S::STEP: step_budget += std::max(0, cmd.steps); break;
             case S::END_TRIAL: trial.end(TrialEnd::Supervisor); break;
             case S::SET_POSE: set_pose(cmd); break;
+            case S::SEND_GEOMETRY: publish_geometry(); return;
             default: ++counters.garbled; return;
         }
         publish_status();
@@ -196,7 +242,7 @@ struct ArenaServer::Impl {
         msg.header = {trial_id, sim.step_index(), name};
         msg.from_server = true;
         msg.reason = reason;
-        lcm.publish(channel("DETACH"), &msg);
+        publish(channel("DETACH"), msg);
     }
 
     void publish_data(int i) {
@@ -205,49 +251,77 @@ struct ArenaServer::Impl {
         data_msg.header.robot = sim.world().robots[static_cast<std::size_t>(i)].name;
         data_msg.sim_time_s = sim.sim_time_s();
         encode_readings(sim.readings(i), data_msg);
-        lcm.publish(data_channels[static_cast<std::size_t>(i)], &data_msg);
+        publish(data_channels[static_cast<std::size_t>(i)], data_msg);
     }
 
 
     void publish_status(std::int8_t state_override = -1, const std::string& end_reason = "") {
         using T = troupe_lcm::trial_status_t;
         T s;
-        s.header = {trial_id, sim.step_index(), ""};
-        s.state = state_override >= 0 ? state_override : paused ? T::PAUSED : T::RUNNING;
-        s.sim_time_s = sim.sim_time_s();
-        s.util = sim.metric().util();
-        s.util_final = sim.metric().util_final();
-        for (Colour c : kColours) {
-            s.home[index_of(c)] = sim.metric().home(c);
-            s.total[index_of(c)] = sim.metric().total(c);
-        }
-        s.robots_attached = attached_count();
-        s.robots_total = sim.robot_count();
-        s.end_reason = end_reason;
+        encode_status(trial, state_override >= 0 ? state_override : paused ? T::PAUSED : T::RUNNING, attached_count(),
+                      end_reason, s);
+        s.header.trial_id = trial_id;
         s.rejected_messages = counters.rejected();
         s.clamped_commands = counters.clamped;
-        lcm.publish(channel("STATUS"), &s);
+        publish_for_observers(channel("STATUS"), s);
+    }
+
+    void encode_snapshot() {
+        snapshot_msg.header = {trial_id, sim.step_index(), ""};
+        attached_flags.resize(links.size());
+        for (std::size_t i = 0; i < links.size(); ++i) attached_flags[i] = links[i].attached ? 1 : 0;
+        snapshots.encode(trial, attached_flags, snapshot_msg);
+    }
+
+    // A recording has a snapshot of every step, whatever goes out on the network
+    // (a snapshot per step there would cost every process of the trial a datagram more).
+    void record_snapshot() {
+        if (!recording || last_snapshot_step == sim.step_index()) return;
+        encode_snapshot();
+        recording->write(channel("WORLD"), snapshot_msg, EventLogWriter::now_us());
+        last_snapshot_step = sim.step_index();
     }
 
     void publish_snapshot() {
-        troupe_lcm::world_snapshot_t snap;
-        snap.header = {trial_id, sim.step_index(), ""};
-        std::vector<std::uint8_t> attached;
-        for (const Link& l : links) attached.push_back(l.attached ? 1 : 0);
-        encode_snapshot(sim, attached, snap);
-        lcm.publish(channel("WORLD"), &snap);
+        encode_snapshot();
+        publish_for_observers(channel("WORLD"), snapshot_msg);
+        last_snapshot_step = sim.step_index();
+        if (opt.snapshot_hz > 0.0)
+            next_snapshot_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / opt.snapshot_hz));
+    }
+
+    void publish_geometry() {
+        troupe_lcm::world_geometry_t g;
+        encode_geometry(sim.world(), g);
+        g.header = {trial_id, sim.step_index(), ""};
+        publish_for_observers(channel("GEOMETRY"), g);
     }
 
     void after_step() {
         const std::int64_t k = sim.step_index();
+        if (k % kGeometryEverySteps == 0) publish_geometry();
         if (opt.status_every > 0 && k % opt.status_every == 0) publish_status();
         if (opt.snapshot_every > 0 && k % opt.snapshot_every == 0) publish_snapshot();
+        else if (opt.snapshot_hz > 0.0 && Clock::now() >= next_snapshot_at) publish_snapshot();
+        record_snapshot();
     }
 
     // ---- loops -------------------------------------------------------------
 
+    // Waits up to timeout_ms for traffic on the trial's LCM (and the monitor's, when there is
+    // one) and handles what came; returns how many messages were handled.
+    int handle(int timeout_ms) {
+        if (!monitor) return lcm.handleTimeout(timeout_ms) > 0 ? 1 : 0;
+        pollfd fds[2] = {{lcm.getFileno(), POLLIN, 0}, {monitor->getFileno(), POLLIN, 0}};
+        if (::poll(fds, 2, timeout_ms) <= 0) return 0;
+        int handled = 0;
+        if (fds[0].revents & POLLIN) handled += lcm.handle() == 0;
+        if (fds[1].revents & POLLIN) handled += monitor->handle() == 0;
+        return handled;
+    }
+
     void drain() {
-        while (lcm.handleTimeout(0) > 0) {}
+        while (handle(0) > 0) {}
     }
 
     // Returns false when stopped while paused.
@@ -258,7 +332,7 @@ struct ArenaServer::Impl {
                 publish_status();
                 next_status = Clock::now() + std::chrono::milliseconds(500);
             }
-            lcm.handleTimeout(50);
+            handle(50);
         }
         return !stop && !trial.finished();
     }
@@ -271,7 +345,7 @@ struct ArenaServer::Impl {
                 publish_status(troupe_lcm::trial_status_t::WAITING);
                 next_status = Clock::now() + std::chrono::milliseconds(200);
             }
-            lcm.handleTimeout(std::max(1, std::min(50, ms_until(give_up))));
+            handle(std::max(1, std::min(50, ms_until(give_up))));
         }
         if (attached_count() < sim.robot_count())
             log("starting with " + std::to_string(attached_count()) + " of " + std::to_string(sim.robot_count()) +
@@ -281,6 +355,8 @@ struct ArenaServer::Impl {
     void run_lockstep(const std::atomic<bool>& stop) {
         wait_for_robots(stop);
         stepping_started = Clock::now();
+        if (opt.snapshot_every > 0 || opt.snapshot_hz > 0.0) publish_snapshot();
+        record_snapshot();
         while (!stop && !trial.finished()) {
             if (!wait_while_paused(stop)) break;
             drain();  // late attaches, supervisor commands
@@ -305,7 +381,7 @@ struct ArenaServer::Impl {
                         }
                     resend_at = Clock::now() + std::chrono::milliseconds(opt.resend_ms);
                 }
-                lcm.handleTimeout(std::max(1, std::min(ms_until(deadline), ms_until(resend_at))));
+                handle(std::max(1, std::min(ms_until(deadline), ms_until(resend_at))));
             }
             if (stop) break;
             for (std::size_t i = 0; i < links.size(); ++i)
@@ -317,7 +393,17 @@ struct ArenaServer::Impl {
             trial.step();
             if (step_budget > 0) --step_budget;
             after_step();
+            if (opt.pace > 0.0) keep_pace(stop);
         }
+    }
+
+    // Lock-step for watching: no faster than pace x real time (still every command, still deterministic).
+    void keep_pace(const std::atomic<bool>& stop) {
+        const auto period = std::chrono::duration<double>(sim.world().time_step_s / opt.pace);
+        if (paced_from == Clock::time_point{} || paused) paced_from = Clock::now(), paced_steps = 0;
+        ++paced_steps;
+        const auto due = paced_from + std::chrono::duration_cast<Clock::duration>(period * static_cast<double>(paced_steps));
+        while (!stop && Clock::now() < due) handle(std::max(1, ms_until(due)));
     }
 
     void run_realtime(const std::atomic<bool>& stop) {
@@ -325,13 +411,15 @@ struct ArenaServer::Impl {
             std::chrono::duration<double>(sim.world().time_step_s / std::max(1e-6, opt.speedup)));
         auto next = Clock::now();
         stepping_started = next;
+        if (opt.snapshot_every > 0 || opt.snapshot_hz > 0.0) publish_snapshot();
+        record_snapshot();
         while (!stop && !trial.finished()) {
             if (!wait_while_paused(stop)) break;
             for (std::size_t i = 0; i < links.size(); ++i)
                 if (links[i].attached) publish_data(static_cast<int>(i));
             next += period;
             if (paused) next = Clock::now() + period;  // single steps do not race to catch up
-            while (!stop && Clock::now() < next) lcm.handleTimeout(std::max(1, ms_until(next)));
+            while (!stop && Clock::now() < next) handle(std::max(1, ms_until(next)));
             const auto now = Clock::now();
             for (std::size_t i = 0; i < links.size(); ++i)
                 if (links[i].attached && now - links[i].last_command > std::chrono::milliseconds(opt.watchdog_ms)) {
@@ -362,6 +450,7 @@ int ArenaServer::run(const std::atomic<bool>& stop) {
     }
     s.subscribe();
     s.started = Clock::now();
+    s.publish_geometry();
     s.log("trial " + std::to_string(s.trial_id) + " of world " + s.sim.world().name + ", seed " + std::to_string(s.opt.seed) +
           ", " + (s.opt.mode == ClockMode::LockStep ? "lock-step" : "real time"));
     if (s.opt.mode == ClockMode::LockStep) s.run_lockstep(stop);
@@ -377,10 +466,13 @@ int ArenaServer::run(const std::atomic<bool>& stop) {
     info.counters = s.counters.by_name();
     const std::string end_reason(name_of(s.trial.end_reason()));
 
-    // Said three times, a little apart, so that one lost datagram does not
-    // leave a robot waiting for a server that has gone.
+    // The end, said three times a little apart (the final state with it, when
+    // snapshots are on), so that one lost datagram does not leave a robot
+    // waiting for a server that has gone, nor a viewer one step short.
     for (int k = 0; k < 3; ++k) {
         if (k > 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (s.opt.snapshot_every > 0 || s.opt.snapshot_hz > 0.0) s.publish_snapshot();
+        else s.record_snapshot();
         s.publish_status(troupe_lcm::trial_status_t::FINISHED, end_reason);
     }
     s.log("trial ended (" + end_reason + ") at step " + std::to_string(s.sim.step_index()) + ", Util_Final " +

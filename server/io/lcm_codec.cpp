@@ -17,9 +17,9 @@ static_assert(static_cast<int>(PaddleState::Open) == GD::PADDLES_OPEN &&
               static_cast<int>(PaddleState::Moving) == GD::PADDLES_MOVING);
 static_assert(static_cast<int>(LiftState::Down) == GD::LIFT_DOWN && static_cast<int>(LiftState::Up) == GD::LIFT_UP &&
               static_cast<int>(LiftState::Moving) == GD::LIFT_MOVING);
-// object_pose_t.status for pucks: 0 in the arena, 1 carried, 2 home.
-static_assert(static_cast<int>(PuckStatus::InArena) == 0 && static_cast<int>(PuckStatus::Carried) == 1 &&
-              static_cast<int>(PuckStatus::Home) == 2);
+using WS = troupe_lcm::world_snapshot_t;
+static_assert(static_cast<int>(PuckStatus::InArena) == WS::PUCK_IN_ARENA && static_cast<int>(PuckStatus::Carried) == WS::PUCK_CARRIED &&
+              static_cast<int>(PuckStatus::Home) == WS::PUCK_HOME);
 }  // namespace
 
 void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out) {
@@ -81,32 +81,107 @@ RobotCommand decode_command(const troupe_lcm::robot_cmd_t& in) {
     return c;
 }
 
-void encode_snapshot(const Simulation& sim, const std::vector<std::uint8_t>& attached, troupe_lcm::world_snapshot_t& out) {
-    out.arena_width_m = sim.world().arena.width_m;
-    out.arena_height_m = sim.world().arena.height_m;
-    out.robots_count = sim.robot_count();
-    out.robots.resize(static_cast<std::size_t>(sim.robot_count()));
-    for (int i = 0; i < sim.robot_count(); ++i) {
-        auto& o = out.robots[static_cast<std::size_t>(i)];
-        const Pose2 pose = sim.robot_pose(i);
-        o.name = sim.world().robots[static_cast<std::size_t>(i)].name;
-        o.color = 0;
-        o.x_m = pose.x_m;
-        o.y_m = pose.y_m;
-        o.yaw_rad = pose.yaw_rad;
-        o.status = attached[static_cast<std::size_t>(i)] ? 1 : 0;
+void encode_geometry(const WorldDef& w, troupe_lcm::world_geometry_t& out) {
+    out.world = w.name;
+    out.time_step_s = w.time_step_s;
+    out.time_limit_s = w.time_limit_s;
+    out.arena_width_m = w.arena.width_m;
+    out.arena_height_m = w.arena.height_m;
+    out.walls_count = static_cast<std::int32_t>(w.walls.size());
+    out.wall_x0_m.clear();
+    out.wall_y0_m.clear();
+    out.wall_x1_m.clear();
+    out.wall_y1_m.clear();
+    for (const WallDef& wall : w.walls) {
+        out.wall_x0_m.push_back(static_cast<float>(wall.from.x()));
+        out.wall_y0_m.push_back(static_cast<float>(wall.from.y()));
+        out.wall_x1_m.push_back(static_cast<float>(wall.to.x()));
+        out.wall_y1_m.push_back(static_cast<float>(wall.to.y()));
     }
-    out.pucks_count = sim.puck_count();
-    out.pucks.resize(static_cast<std::size_t>(sim.puck_count()));
-    for (int i = 0; i < sim.puck_count(); ++i) {
-        auto& o = out.pucks[static_cast<std::size_t>(i)];
-        const Pose2 pose = sim.puck_pose(i);
-        o.name = "puck:" + std::to_string(i);
-        o.color = rgb_of(sim.puck_colour(i));
-        o.x_m = pose.x_m;
-        o.y_m = pose.y_m;
-        o.yaw_rad = 0.0;
-        o.status = static_cast<std::int8_t>(sim.puck_status(i));
+    out.home_x_min_m = w.home.x_min_m;
+    out.home_x_max_m = w.home.x_max_m;
+    out.home_y_min_m = w.home.y_min_m;
+    out.home_y_max_m = w.home.y_max_m;
+    out.robot_radius_m = w.robot_model.radius_m;
+    out.puck_radius_m = w.puck_model.radius_m;
+    out.laser_samples = w.laser.samples;
+    out.laser_fov_rad = deg_to_rad(w.laser.fov_deg);
+    out.laser_max_range_m = w.laser.max_range_m;
+    out.laser_offset_m = w.laser.offset_m;
+    out.camera_fov_rad = deg_to_rad(w.camera.fov_deg);
+    out.camera_max_range_m = w.camera.max_range_m;
+    out.gripper_reach_m = w.gripper.reach_m;
+    out.gripper_width_m = w.gripper.width_m;
+    out.robots_count = static_cast<std::int32_t>(w.robots.size());
+    out.robot_names.clear();
+    for (const RobotDef& r : w.robots) out.robot_names.push_back(r.name);
+    out.pucks_count = static_cast<std::int32_t>(w.pucks.size());
+    out.puck_colors.clear();
+    for (const PuckDef& p : w.pucks) out.puck_colors.push_back(rgb_of(p.colour));
+}
+
+void encode_status(const Trial& trial, std::int8_t state, int robots_attached, const std::string& end_reason,
+                   troupe_lcm::trial_status_t& out) {
+    const Simulation& sim = trial.sim();
+    out.header.step = sim.step_index();
+    out.header.robot = "";
+    out.state = state;
+    out.sim_time_s = sim.sim_time_s();
+    out.util = sim.metric().util();
+    out.util_final = sim.metric().util_final();
+    for (Colour c : kColours) {
+        out.home[index_of(c)] = sim.metric().home(c);
+        out.total[index_of(c)] = sim.metric().total(c);
+    }
+    out.robots_attached = robots_attached;
+    out.robots_total = sim.robot_count();
+    out.end_reason = end_reason;
+}
+
+int SnapshotEncoder::behaviour_index(const std::string& name) {
+    if (name.empty()) return -1;
+    for (std::size_t i = 0; i < names_.size(); ++i)
+        if (names_[i] == name) return static_cast<int>(i);
+    names_.push_back(name);
+    return static_cast<int>(names_.size() - 1);
+}
+
+void SnapshotEncoder::encode(const Trial& trial, const std::vector<std::uint8_t>& attached, troupe_lcm::world_snapshot_t& out) {
+    const Simulation& sim = trial.sim();
+    out.sim_time_s = sim.sim_time_s();
+    out.state_hash = static_cast<std::int64_t>(sim.state_hash());
+    out.util_final = sim.metric().util_final();
+    for (Colour c : kColours) out.home[index_of(c)] = sim.metric().home(c);
+    const auto n = static_cast<std::size_t>(sim.robot_count());
+    out.robots_count = static_cast<std::int32_t>(n);
+    out.robot_x_m.resize(n);
+    out.robot_y_m.resize(n);
+    out.robot_yaw_rad.resize(n);
+    out.robot_status.resize(n);
+    out.robot_behaviour.resize(n);
+    out.robot_carrying.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const int robot = static_cast<int>(i);
+        const Pose2 pose = sim.robot_pose(robot);
+        out.robot_x_m[i] = static_cast<float>(pose.x_m);
+        out.robot_y_m[i] = static_cast<float>(pose.y_m);
+        out.robot_yaw_rad[i] = static_cast<float>(pose.yaw_rad);
+        out.robot_status[i] = attached[i] ? troupe_lcm::world_snapshot_t::ROBOT_ATTACHED : troupe_lcm::world_snapshot_t::ROBOT_DETACHED;
+        out.robot_behaviour[i] = static_cast<std::int8_t>(behaviour_index(trial.behaviour(robot)));
+        out.robot_carrying[i] = static_cast<std::int16_t>(sim.held_puck(robot));
+    }
+    out.behaviours_count = static_cast<std::int32_t>(names_.size());
+    out.behaviour_names = names_;
+    const auto m = static_cast<std::size_t>(sim.puck_count());
+    out.pucks_count = static_cast<std::int32_t>(m);
+    out.puck_x_m.resize(m);
+    out.puck_y_m.resize(m);
+    out.puck_status.resize(m);
+    for (std::size_t p = 0; p < m; ++p) {
+        const Pose2 pose = sim.puck_pose(static_cast<int>(p));
+        out.puck_x_m[p] = static_cast<float>(pose.x_m);
+        out.puck_y_m[p] = static_cast<float>(pose.y_m);
+        out.puck_status[p] = static_cast<std::int8_t>(sim.puck_status(static_cast<int>(p)));
     }
 }
 

@@ -1,12 +1,15 @@
-// Maps the simulation core's readings and commands to and from the LCM wire
-// types of proto_lcm. Pure functions: no sockets, no state.
+// Maps the simulation core's readings and commands, the world's geometry and
+// the trial's state to and from the LCM wire types of proto_lcm. No sockets;
+// the only state is the snapshot encoder's list of behaviour names.
 #pragma once
 
 #include "readings.hpp"
-#include "simulation.hpp"
+#include "trial.hpp"
 
 #include <troupe_lcm/robot_cmd_t.hpp>
 #include <troupe_lcm/robot_data_t.hpp>
+#include <troupe_lcm/trial_status_t.hpp>
+#include <troupe_lcm/world_geometry_t.hpp>
 #include <troupe_lcm/world_snapshot_t.hpp>
 
 #include <cstdint>
@@ -19,6 +22,22 @@ void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out);
 // Converts without validation; Simulation::set_command clamps what is out of range.
 RobotCommand decode_command(const troupe_lcm::robot_cmd_t& in);
 
-void encode_snapshot(const Simulation& sim, const std::vector<std::uint8_t>& attached, troupe_lcm::world_snapshot_t& out);
+void encode_geometry(const WorldDef& world, troupe_lcm::world_geometry_t& out);
+
+// The trial's clock, Util and counts (header.trial_id and the message counters are the caller's).
+void encode_status(const Trial& trial, std::int8_t state, int robots_attached, const std::string& end_reason,
+                   troupe_lcm::trial_status_t& out);
+
+// Snapshots name each robot's reported behaviour by an index into a list of
+// the names seen so far; the encoder keeps that list for the trial.
+class SnapshotEncoder {
+public:
+    // attached: per robot, whether it is attached (1) or not (0).
+    void encode(const Trial& trial, const std::vector<std::uint8_t>& attached, troupe_lcm::world_snapshot_t& out);
+
+private:
+    int behaviour_index(const std::string& name);
+    std::vector<std::string> names_;
+};
 
 }  // namespace troupe

@@ -1,0 +1,26 @@
+#include "event_log.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace troupe {
+
+EventLogWriter::EventLogWriter(const std::string& path) : log_(path, "w") {
+    if (!log_.good()) throw std::runtime_error(path + ": cannot write the log");
+}
+
+void EventLogWriter::write_raw(const std::string& channel, const void* data, std::size_t size, std::int64_t timestamp_us) {
+    lcm::LogEvent e;
+    e.eventnum = 0;  // LogFile numbers the events itself
+    e.timestamp = timestamp_us;
+    e.channel = channel;
+    e.datalen = static_cast<std::int32_t>(size);
+    e.data = const_cast<void*>(data);
+    log_.writeEvent(&e);
+}
+
+std::int64_t EventLogWriter::now_us() {
+    return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace troupe
