@@ -18,19 +18,31 @@ InProcessTrial::InProcessTrial(const WorldDef& world, const std::string& algorit
             std::make_unique<client::Controller>(r.name, client::make_algorithm(algorithm, params), params, home, seed));
 }
 
+void InProcessTrial::record(TrialRecorder& recorder) {
+    recorder_ = &recorder;
+    trial_.add_hook(recorder);
+}
+
 void InProcessTrial::step(const DecisionObserver& observe) {
     trial_.start();
     if (trial_.finished()) return;
     const Simulation& sim = trial_.sim();
     for (int i = 0; i < sim.robot_count(); ++i) {
-        data_.header.step = sim.step_index();
+        const std::string& name = trial_.world().robots[static_cast<std::size_t>(i)].name;
+        data_.header = {recorder_ ? recorder_->trial_id() : 0, sim.step_index(), name};
+        data_.sim_time_s = sim.sim_time_s();
         encode_readings(sim.readings(i), data_);
         const client::Decision& d = controllers_[static_cast<std::size_t>(i)]->step(client::readings_from(data_));
         if (observe) observe(i, d, trial_);
         cmd_.position2d.vx_mps = d.command.forward_mps;
         cmd_.position2d.va_radps = d.command.turn_radps;
         cmd_.gripper.action = client::wire_action(d.command.gripper);
-        trial_.set_command(i, decode_command(cmd_), client::name_of(d.behaviour));
+        cmd_.behaviour = client::name_of(d.behaviour);
+        if (recorder_) {
+            cmd_.header = data_.header;
+            recorder_->robot_step(trial_, i, data_, cmd_, *controllers_[static_cast<std::size_t>(i)]);
+        }
+        trial_.set_command(i, decode_command(cmd_), cmd_.behaviour);
     }
     trial_.step();
 }

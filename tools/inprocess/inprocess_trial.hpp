@@ -9,6 +9,7 @@
 
 #include "controller.hpp"
 #include "trial.hpp"
+#include "trial_recorder.hpp"
 
 #include <troupe_lcm/robot_cmd_t.hpp>
 #include <troupe_lcm/robot_data_t.hpp>
@@ -31,6 +32,8 @@ public:
 
     // Hooks must be added before the first step.
     void add_hook(TrialHook& hook) { trial_.add_hook(hook); }
+    // Records the trial (an LCM event log, as one over LCM would be); before the first step.
+    void record(TrialRecorder& recorder);
     // One step: every robot decides on its readings, then the trial steps.
     void step(const DecisionObserver& observe = {});
     // Steps until the trial ends, or until max_steps steps have been taken in all (max_steps >= 0).
@@ -46,6 +49,7 @@ private:
     std::vector<std::unique_ptr<client::Controller>> controllers_;
     troupe_lcm::robot_data_t data_;
     troupe_lcm::robot_cmd_t cmd_;
+    TrialRecorder* recorder_ = nullptr;
 };
 
 }  // namespace troupe

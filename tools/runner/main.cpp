@@ -81,8 +81,8 @@ void write_outputs(const std::string& root, const std::string& title, const std:
 }
 
 int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& engine, const std::string& url,
-              double timeout_s) {
-    const RunOptions opt{engine, bin_dir(), url, timeout_s};
+              double timeout_s, bool record) {
+    const RunOptions opt{engine, bin_dir(), url, timeout_s, record};
     const TrialOutcome o = run_trial(spec, out, opt, g_stop);
     if (!o.ok) std::fprintf(stderr, "troupe-run: trial %s failed: %s\n", spec.key.c_str(), o.reason.c_str());
     else std::fprintf(stderr, "troupe-run: trial done: %s/results.json\n", out.c_str());
@@ -90,7 +90,7 @@ int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& 
 }
 
 int cmd_experiment(const std::string& file, const std::string& engine, int jobs, const std::string& shard_text,
-                   std::string out, double timeout_s, bool plots, int port_base) {
+                   std::string out, double timeout_s, bool plots, int port_base, bool record) {
     ExperimentDef e;
     try {
         e = load_experiment_file(file);
@@ -266,6 +266,8 @@ int main(int argc, char** argv) {
     trial->add_option("--index", spec.index, "Position in the experiment (set by 'experiment')");
     trial->add_option("--trial-number", spec.trial, "Trial number in its cell (set by 'experiment')");
     trial->add_option("--world-name", spec.world_name, "Name of the world in summaries (default: the file's stem)");
+    bool record = false;
+    trial->add_flag("--record", record, "Also write the trial's traffic to OUT/trial.lcmlog (an LCM event log; troupe-view --replay)");
 
     auto* experiment = app.add_subcommand("experiment", "Run every trial of an experiment file, resuming what is done");
     std::string file, shard_text, exp_out;
@@ -279,6 +281,7 @@ int main(int argc, char** argv) {
     experiment->add_option("--out", exp_out, "Results folder (default: results/<experiment name>)");
     experiment->add_option("--timeout-s", timeout_s, "Wall-clock limit per trial")->capture_default_str();
     experiment->add_option("--port-base", port_base, "First LCM port; trial slot i uses port-base + i")->capture_default_str();
+    experiment->add_flag("--record", record, "Write each trial's traffic to its folder's trial.lcmlog");
 
     auto* merge = app.add_subcommand("merge", "Combine result folders (e.g. shards) into one summary");
     std::vector<std::string> dirs;
@@ -297,9 +300,9 @@ int main(int argc, char** argv) {
             if (spec.world_name.empty()) spec.world_name = fs::path(spec.world).stem().string();
             if (spec.key.empty()) spec.key = spec.world_name + "-" + spec.algorithm + "-s" + std::to_string(spec.seed);
             if (trial_out.empty()) trial_out = (fs::path("results") / ("trial-" + spec.key)).string();
-            return cmd_trial(spec, trial_out, engine, url, timeout_s);
+            return cmd_trial(spec, trial_out, engine, url, timeout_s, record);
         }
-        if (*experiment) return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base);
+        if (*experiment) return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record);
         return cmd_merge(dirs, merge_out, !no_plots);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "troupe-run: %s\n", e.what());

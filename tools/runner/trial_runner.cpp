@@ -3,6 +3,7 @@
 #include "atomic_file.hpp"
 #include "child_process.hpp"
 #include "exit_status.hpp"
+#include "hash.hpp"
 #include "inprocess_trial.hpp"
 #include "params.hpp"
 #include "results_writer.hpp"
@@ -91,13 +92,18 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
     const std::string log = (fs::path(dir) / "trial.log").string();
     const std::string results = (fs::path(dir) / "results.json").string();
     EngineResult out;
-    Process server({opt.bin_dir + "/troupe-server", world, "--seed", std::to_string(spec.seed), "--results", results,
-                    "--lcm-url", opt.lcm_url, "--quiet", "--status-every", "50", "--snapshot-every", "0"},
-                   log);
+    const std::string log_file = (fs::path(dir) / kTrialLogFile).string();
+    std::vector<std::string> server_args{opt.bin_dir + "/troupe-server", world, "--seed", std::to_string(spec.seed),
+                                         "--results", results, "--lcm-url", opt.lcm_url, "--quiet", "--status-every", "50",
+                                         "--snapshot-every", "0"};
+    // Recording: the server writes what it sends and receives, so no datagram is missing from the log.
+    if (opt.record) server_args.insert(server_args.end(), {"--record", log_file});
+    Process server(server_args, log);
     std::vector<std::unique_ptr<Process>> robots;
     for (const std::string& name : names) {
         std::vector<std::string> args{opt.bin_dir + "/troupe-robot", "--robot", name, "--algorithm", spec.algorithm,
-                                      "--seed", std::to_string(spec.seed), "--lcm-url", opt.lcm_url, "--no-state"};
+                                      "--seed", std::to_string(spec.seed), "--lcm-url", opt.lcm_url};
+        if (!opt.record) args.push_back("--no-state");  // STATE is for watching and recording
         if (!spec.params.empty()) args.insert(args.end(), {"--params", spec.params});
         robots.push_back(std::make_unique<Process>(args, log));
     }
@@ -139,6 +145,13 @@ EngineResult run_in_process(const TrialSpec& spec, const std::string& world_path
         const WorldDef world = load_world_file(world_path);
         const client::ControllerParams params = spec.params.empty() ? client::ControllerParams{} : client::load_params_file(spec.params);
         InProcessTrial trial(world, spec.algorithm, spec.seed, params);
+        // In process there is no server to choose a nonce: the recording's trial id follows from the seed.
+        std::unique_ptr<TrialRecorder> recorder;
+        if (opt.record) {
+            const auto id = static_cast<std::int64_t>(fnv1a64("trial-id/" + std::to_string(spec.seed)) >> 1) | 1;
+            recorder = std::make_unique<TrialRecorder>((fs::path(dir) / kTrialLogFile).string(), "TROUPE", id);
+            trial.record(*recorder);
+        }
         const auto started = std::chrono::steady_clock::now();
         const auto deadline = started + std::chrono::duration<double>(opt.timeout_s);
         while (!trial.trial().finished()) {

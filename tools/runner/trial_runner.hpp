@@ -3,7 +3,10 @@
 // LCM (the default, the system under study), and "inprocess", the same
 // world and controllers in this process (troupe::InProcessTrial), much
 // faster. Writes DIR/results.json (the trial's), DIR/trial.json (what ran,
-// with which engine, and how it ended) and DIR/trial.log.
+// with which engine, and how it ended), DIR/trial.log, and with record
+// DIR/trial.lcmlog: an LCM event log of the trial (over LCM: everything the
+// server sent and received, with a world snapshot every step and every
+// robot's STATE; in process: the same channels, stamped with simulated time).
 #pragma once
 
 #include "experiment.hpp"
@@ -21,7 +24,11 @@ struct RunOptions {
     std::string bin_dir;     // lcm: where troupe-server and troupe-robot are
     std::string lcm_url;     // lcm: the trial's LCM URL
     double timeout_s = 900;  // wall-clock limit for the whole trial
+    bool record = false;     // write the trial's traffic to DIR/trial.lcmlog (lcm-logger's format)
 };
+
+// The log a recorded trial leaves beside its results.
+inline const char* kTrialLogFile = "trial.lcmlog";
 
 struct TrialOutcome {
     bool ok = false;
