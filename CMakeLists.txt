@@ -33,12 +33,15 @@ foreach(script in_netns.sh plot_results.py)
   configure_file(tools/${script} ${TROUPE_SHARE_DIR}/${script} COPYONLY)
 endforeach()
 
+include(GNUInstallDirs)
+
 add_subdirectory(proto_lcm)
 add_subdirectory(common)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(tools/inprocess)
 add_subdirectory(tools/runner)
+add_subdirectory(tools/viewer)
 
 if(TROUPE_BUILD_TESTS)
   enable_testing()
@@ -48,7 +51,6 @@ if(TROUPE_BUILD_BENCHMARKS)
   add_subdirectory(tools/bench)
 endif()
 
-include(GNUInstallDirs)
 install(TARGETS troupe-server troupe-robot troupe-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS tools/in_netns.sh tools/plot_results.py DESTINATION ${CMAKE_INSTALL_DATADIR}/troupe)
 install(DIRECTORY worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/troupe/worlds)

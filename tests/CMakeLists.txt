@@ -47,3 +47,22 @@ if(TROUPE_BUILD_JAVA AND TARGET troupe_lcm_jar)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenario/spy_finds_types.sh ${PROJECT_SOURCE_DIR}/tools/troupe ${CMAKE_BINARY_DIR})
   set_tests_properties(lcm_spy_finds_every_troupe_type PROPERTIES TIMEOUT 90 LABELS scenario)
 endif()
+
+# The viewer, as a person would check it: a real trial, troupe-view, and a
+# headless Chromium over its DevTools protocol (tests/viewer). One ctest per
+# case, each in a network namespace of its own.
+if(TARGET troupe-view)
+  foreach(case
+      Live.test_the_page_follows_a_lock_step_trial_and_pause_stops_the_server
+      Live.test_clicking_a_robot_shows_its_readings_conditions_and_network_row
+      Live.test_on_the_monitor_url_the_page_watches_pauses_and_inspects_without_joining_the_trial
+      Recorded.test_a_recorded_log_ends_in_the_state_results_json_records_and_drives_a_live_viewer
+      Recorded.test_an_in_process_recording_is_the_same_trial
+      Recorded.test_replay_seek_shows_the_recorded_frame_of_that_step
+      Recorded.test_render_writes_a_clip_ffprobe_confirms_and_a_still_of_a_known_world_state)
+    add_test(NAME Viewer.${case}
+             COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer.py
+                     ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
+    set_tests_properties(Viewer.${case} PROPERTIES TIMEOUT 180 LABELS "scenario;viewer")
+  endforeach()
+endif()

@@ -48,3 +48,8 @@ print(f"paper_inprocess_steps: {steps}")
 print(f"paper_inprocess_steps_per_s: {steps / wall:.0f}")
 PY
 rm -rf "$out"
+
+# 6. The viewer: what watching costs a full-speed lock-step trial (through the
+#    server's monitor URL), and how fluid the page is with 256 robots.
+"$root/tools/bench/viewer_bench.sh" "$build" $(( quick ? 10000 : 30000 )) $(( quick ? 2 : 8 )) | grep -v '^viewer_pair_'
+"$root/tools/in_netns.sh" /usr/bin/python3 "$root/tools/bench/viewer_fps.py" "$build" 256 $(( quick ? 2 : 5 ))

@@ -1,0 +1,90 @@
+#include "live_source.hpp"
+
+#include <troupe_lcm/supervisor_cmd_t.hpp>
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+namespace troupe::view {
+
+namespace {
+constexpr int kBatchMs = 15;
+double wall_s() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+LiveSource::LiveSource(const std::string& url, const std::string& inspect_url, const std::string& channel_prefix,
+                       Scene& scene, std::mutex& scene_mutex)
+    : lcm_(url), inspect_url_(inspect_url), prefix_(channel_prefix), scene_(scene), scene_mutex_(scene_mutex) {
+    if (!lcm_.good()) throw std::runtime_error("cannot open LCM at '" + url + "' (is there a multicast route?)");
+    // Only what the page shows: not the robots' commands, nor attach traffic.
+    lcm_.subscribe(prefix_ + "/(GEOMETRY|WORLD|STATUS)", &LiveSource::on_message, this);
+    if (inspect_url_.empty()) lcm_.subscribe(prefix_ + "/[^/]+/(DATA|STATE)", &LiveSource::on_message, this);
+}
+
+void LiveSource::on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    std::lock_guard<std::mutex> lock(scene_mutex_);
+    scene_.take(channel, rbuf->data, rbuf->data_size, wall_s());
+}
+
+void LiveSource::run(const std::atomic<bool>& stop) {
+    auto next_request = std::chrono::steady_clock::now();
+    while (!stop) {
+        // Read in batches, not each datagram as it comes: a fast lock-step trial sends tens of
+        // thousands a second and a viewer needs the latest of each, 30 times a second. Waking for
+        // each would take CPU from the trial; what the socket cannot hold meanwhile is dropped
+        // by the kernel, and the next snapshot replaces it.
+        std::this_thread::sleep_for(std::chrono::milliseconds(kBatchMs));
+        while (!stop && lcm_.handleTimeout(0) > 0) {}
+        if (!inspect_url_.empty()) {
+            if (detail_wanted_ && !inspect_) {
+                inspect_ = std::make_unique<lcm::LCM>(inspect_url_);
+                if (inspect_->good()) inspect_->subscribe(prefix_ + "/[^/]+/(DATA|STATE)", &LiveSource::on_message, this);
+                else inspect_.reset();
+            } else if (!detail_wanted_ && inspect_) {
+                inspect_.reset();  // leave the trial's traffic: watching costs it nothing again
+            }
+            while (!stop && inspect_ && inspect_->handleTimeout(0) > 0) {}
+        }
+        bool known = false;
+        {
+            std::lock_guard<std::mutex> lock(scene_mutex_);
+            known = scene_.has_geometry();
+        }
+        // A viewer started after the server missed the geometry: ask for it (trial id 0 is allowed here).
+        if (!known && std::chrono::steady_clock::now() >= next_request) {
+            publish_supervisor(troupe_lcm::supervisor_cmd_t::SEND_GEOMETRY, 0, 0);
+            next_request = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+        }
+    }
+}
+
+void LiveSource::publish_supervisor(std::int8_t action, std::int32_t steps, std::int64_t trial_id) {
+    troupe_lcm::supervisor_cmd_t cmd;
+    cmd.trial_id = trial_id;
+    cmd.action = action;
+    cmd.steps = steps;
+    std::lock_guard<std::mutex> lock(publish_mutex_);
+    lcm_.publish(prefix_ + "/SUPERVISOR", &cmd);
+}
+
+bool LiveSource::command(const nlohmann::json& cmd) {
+    using S = troupe_lcm::supervisor_cmd_t;
+    const std::string what = cmd.value("cmd", "");
+    std::int64_t trial = 0;
+    {
+        std::lock_guard<std::mutex> lock(scene_mutex_);
+        trial = scene_.trial_id();
+    }
+    if (trial == 0) return false;  // no trial heard yet
+    if (what == "pause") publish_supervisor(S::PAUSE, 0, trial);
+    else if (what == "resume") publish_supervisor(S::RESUME, 0, trial);
+    else if (what == "step") publish_supervisor(S::STEP, std::max(1, cmd.value("steps", 1)), trial);
+    else if (what == "end") publish_supervisor(S::END_TRIAL, 0, trial);
+    else return false;
+    return true;
+}
+
+}  // namespace troupe::view

@@ -1,0 +1,56 @@
+// An LCM event log of one trial (lcm-logger's format, as `troupe-run
+// --record` writes it), indexed by step: where each world snapshot is in the
+// file, its simulated time and Util, and the trial's geometry. Replay and
+// render read a step's state through it without holding the log in memory.
+#pragma once
+
+#include "scene.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace troupe::view {
+
+class LogIndex {
+public:
+    struct Snapshot {
+        std::int64_t step = 0;
+        double sim_time_s = 0.0;
+        double util_final = 0.0;
+        long long offset = 0;  // where its event starts in the file
+    };
+
+    // Reads the whole log once. Throws std::runtime_error when it cannot be
+    // read or holds no world snapshot of prefix (of its first trial, when it holds several).
+    LogIndex(const std::string& path, const std::string& channel_prefix);
+
+    const std::vector<Snapshot>& snapshots() const { return snapshots_; }
+    std::int64_t first_step() const { return snapshots_.front().step; }
+    std::int64_t last_step() const { return snapshots_.back().step; }
+    // The last snapshot at or before step (the first when step is earlier).
+    std::size_t at_or_before(std::int64_t step) const;
+    // The snapshot nearest to a simulated time.
+    std::size_t at_time(double sim_time_s) const;
+
+    // Puts the scene in the state of snapshot i: the geometry, that snapshot,
+    // and everything logged after it up to the next one (the robots' readings
+    // and states of that step, the latest status).
+    void load(std::size_t i, Scene& scene);
+    // Util_Final against simulated time, one point per snapshot.
+    std::vector<std::array<double, 2>> util_history() const;
+
+private:
+    void feed_until_next_snapshot(Scene& scene);
+
+    std::string prefix_;
+    lcm::LogFile log_;
+    std::int64_t trial_id_ = 0;
+    std::vector<std::uint8_t> geometry_;  // the trial's first world_geometry_t, raw
+    std::vector<Snapshot> snapshots_;
+};
+
+}  // namespace troupe::view

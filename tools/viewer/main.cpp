@@ -1,0 +1,101 @@
+// troupe-view: watch a trial in the browser, live or from a recording, and
+// render a recording to a still or a clip (docs/VIEWER.md).
+//   troupe-view [--lcm-url URL] [--channel-prefix P] [--port N]     live: join a trial's LCM traffic
+//   troupe-view --replay LOG [--speed X]                             replay a recorded trial, with a time slider
+//   troupe-view render LOG --out trial.mp4|trial.gif|frame.png [--from S --to S --fps N --speed X]
+#include "exit_status.hpp"
+#include "live_source.hpp"
+#include "log_index.hpp"
+#include "render.hpp"
+#include "replay_source.hpp"
+#include "web_server.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+std::string page_dir() {
+    const auto bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
+    return (bin.parent_path() / "share" / "troupe" / "viewer").string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace troupe::view;
+    CLI::App app{"troupe-view: a live viewer of a troupe trial in the browser, replay of a recorded one, and rendering to video"};
+    std::string url, inspect_url, prefix = "TROUPE", replay;
+    WebOptions web;
+    double speed = 10.0;
+    app.add_option("--lcm-url", url, "LCM URL of the trial to watch (default: LCM's own)");
+    app.add_option("--inspect-url", inspect_url,
+                   "When --lcm-url is the server's --monitor-url: the trial's own URL, joined only while a page shows a robot's readings or the lasers");
+    app.add_option("--channel-prefix", prefix, "Channel prefix of the trial")->capture_default_str();
+    app.add_option("--port", web.port, "HTTP port of the page")->capture_default_str()->check(CLI::Range(1, 65535));
+    app.add_option("--bind", web.bind, "Address to serve on (0.0.0.0: every interface)")->capture_default_str();
+    app.add_option("--fps", web.fps, "Frames per second sent to each page")->capture_default_str()->check(CLI::Range(1.0, 120.0));
+    app.add_option("--replay", replay, "Replay this LCM log (troupe-run --record, lcm-logger) instead of watching live")
+        ->check(CLI::ExistingFile);
+    app.add_option("--speed", speed, "Replay: simulated seconds per wall second")->capture_default_str()->check(CLI::PositiveNumber);
+
+    auto* render_cmd = app.add_subcommand("render", "Draw a recorded trial to a PNG still, or an MP4 or GIF clip (headless)");
+    std::string log_path;
+    RenderOptions ro;
+    render_cmd->add_option("log", log_path, "LCM log of the trial")->required()->check(CLI::ExistingFile);
+    render_cmd->add_option("--out", ro.out, "trial.mp4, trial.gif or frame.png")->required();
+    render_cmd->add_option("--from", ro.from_s, "Simulated time of the first frame (of the still), s")->capture_default_str();
+    render_cmd->add_option("--to", ro.to_s, "Simulated time of the last frame, s (default: the end)");
+    render_cmd->add_option("--fps", ro.fps, "Frames per second of the clip")->capture_default_str()->check(CLI::Range(1.0, 120.0));
+    render_cmd->add_option("--speed", ro.speed, "Simulated seconds per second of the clip")->capture_default_str()->check(CLI::PositiveNumber);
+    render_cmd->add_option("--width", ro.width_px, "Image width, pixels")->capture_default_str()->check(CLI::Range(64, 4096));
+    CLI11_PARSE(app, argc, argv);
+
+    try {
+        if (*render_cmd) {
+            LogIndex log(log_path, prefix);
+            return render(log, prefix, ro);
+        }
+        std::signal(SIGINT, on_signal);
+        std::signal(SIGTERM, on_signal);
+        web.document_root = page_dir();
+        if (!std::filesystem::exists(std::filesystem::path(web.document_root) / "index.html")) {
+            std::fprintf(stderr, "troupe-view: the page is missing (%s/index.html)\n", web.document_root.c_str());
+            return troupe::kExitFailure;
+        }
+        Scene scene(prefix);
+        std::mutex scene_mutex;
+        if (!replay.empty()) {
+            LogIndex log(replay, prefix);
+            ReplaySource source(log, scene, scene_mutex, speed);
+            WebServer server(web, scene, scene_mutex, source, true);
+            std::printf("troupe-view: replaying %s (steps %lld to %lld); open %s\n", replay.c_str(),
+                        static_cast<long long>(log.first_step()), static_cast<long long>(log.last_step()), server.url().c_str());
+            std::fflush(stdout);
+            std::thread clock([&] { source.run(g_stop); });
+            server.run(g_stop);
+            clock.join();
+            return troupe::kExitOk;
+        }
+        LiveSource source(url, inspect_url, prefix, scene, scene_mutex);
+        WebServer server(web, scene, scene_mutex, source, false);
+        std::printf("troupe-view: watching %s on %s; open %s\n", prefix.c_str(), url.empty() ? "LCM's default URL" : url.c_str(),
+                    server.url().c_str());
+        std::fflush(stdout);
+        std::thread lcm_thread([&] { source.run(g_stop); });
+        server.run(g_stop);
+        lcm_thread.join();
+        return troupe::kExitOk;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "troupe-view: %s\n", e.what());
+        return troupe::kExitFailure;
+    }
+}

@@ -1,0 +1,69 @@
+#include "replay_source.hpp"
+
+#include <chrono>
+#include <thread>
+
+namespace troupe::view {
+
+ReplaySource::ReplaySource(LogIndex& log, Scene& scene, std::mutex& scene_mutex, double speed)
+    : log_(log), scene_(scene), scene_mutex_(scene_mutex), speed_(speed) {
+    std::lock_guard<std::mutex> lock(scene_mutex_);
+    scene_.set_util_history(log_.util_history());
+    time_s_ = log_.snapshots().front().sim_time_s;
+}
+
+void ReplaySource::show(std::size_t index) {
+    if (index == shown_) return;
+    std::lock_guard<std::mutex> lock(scene_mutex_);
+    log_.load(index, scene_);
+    shown_ = index;
+}
+
+void ReplaySource::run(const std::atomic<bool>& stop) {
+    using Clock = std::chrono::steady_clock;
+    auto last = Clock::now();
+    while (!stop) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(15));
+        const auto now = Clock::now();
+        const double dt = std::chrono::duration<double>(now - last).count();
+        last = now;
+        std::lock_guard<std::mutex> lock(clock_mutex_);
+        const double end = log_.snapshots().back().sim_time_s;
+        if (playing_) time_s_ = std::min(end, time_s_ + dt * speed_);
+        if (time_s_ >= end) playing_ = false;
+        show(log_.at_or_before(log_.snapshots()[log_.at_time(time_s_)].step));
+    }
+}
+
+bool ReplaySource::command(const nlohmann::json& cmd) {
+    const std::string what = cmd.value("cmd", "");
+    std::lock_guard<std::mutex> lock(clock_mutex_);
+    if (what == "play" || what == "resume") {
+        if (time_s_ >= log_.snapshots().back().sim_time_s) time_s_ = log_.snapshots().front().sim_time_s;
+        playing_ = true;
+    } else if (what == "pause") {
+        playing_ = false;
+    } else if (what == "seek") {
+        const std::size_t i = log_.at_or_before(cmd.value("step", static_cast<std::int64_t>(0)));
+        time_s_ = log_.snapshots()[i].sim_time_s;
+        show(i);
+    } else if (what == "step") {
+        playing_ = false;
+        const std::size_t i = std::min(log_.snapshots().size() - 1, (shown_ == static_cast<std::size_t>(-1) ? 0 : shown_ + 1));
+        time_s_ = log_.snapshots()[i].sim_time_s;
+        show(i);
+    } else if (what == "speed") {
+        speed_ = std::clamp(cmd.value("x", speed_), 0.01, 1e6);
+    } else {
+        return false;
+    }
+    return true;
+}
+
+nlohmann::json ReplaySource::frame_extra() const {
+    std::lock_guard<std::mutex> lock(clock_mutex_);
+    return {{"first_step", log_.first_step()}, {"last_step", log_.last_step()}, {"playing", playing_}, {"speed", speed_},
+            {"snapshots", log_.snapshots().size()}};
+}
+
+}  // namespace troupe::view

@@ -1,0 +1,275 @@
+#include "scene.hpp"
+
+#include "palette.hpp"
+#include "receive.hpp"
+
+#include <troupe_lcm/robot_data_t.hpp>
+#include <troupe_lcm/robot_state_t.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+namespace troupe::view {
+
+namespace {
+
+using nlohmann::json;
+
+// Millimetres are plenty on screen, and keep a frame of 256 robots small.
+double mm(double v) { return std::round(v * 1000.0) / 1000.0; }
+
+template <class T>
+json rounded(const std::vector<T>& v) {
+    json out = json::array();
+    for (const T& x : v) out.push_back(mm(static_cast<double>(x)));
+    return out;
+}
+
+const char* state_name(std::int8_t s) {
+    using T = troupe_lcm::trial_status_t;
+    switch (s) {
+        case T::WAITING: return "waiting";
+        case T::RUNNING: return "running";
+        case T::PAUSED: return "paused";
+        case T::FINISHED: return "finished";
+        default: return "unknown";
+    }
+}
+
+std::string css(std::int32_t rgb) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "#%06x", static_cast<unsigned>(rgb) & 0xFFFFFFu);
+    return buf;
+}
+
+json palette_json() {
+    json behaviours = json::object();
+    for (const auto& [name, rgb] : kBehaviourRgb) behaviours[std::string(name)] = css(rgb);
+    return {{"home", css(kHomeRgb)}, {"wall", css(kWallRgb)}, {"trail", css(kTrailRgb)}, {"robot", css(kRobotRgb)},
+            {"detached", css(kDetachedRobotRgb)}, {"behaviours", behaviours}, {"other", css(kOtherBehaviourRgb)}};
+}
+
+const char* paddles_name(std::int8_t p) { return p == 1 ? "open" : p == 2 ? "closed" : "moving"; }
+const char* lift_name(std::int8_t l) { return l == 1 ? "down" : l == 2 ? "up" : "moving"; }
+
+}  // namespace
+
+std::optional<std::string> Scene::robot_of(const std::string& channel, const std::string& suffix) const {
+    // <prefix>/<robot>/<suffix>
+    if (channel.size() <= prefix_.size() + suffix.size() + 2 || channel.compare(0, prefix_.size(), prefix_) != 0 ||
+        channel[prefix_.size()] != '/' || channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) != 0 ||
+        channel[channel.size() - suffix.size() - 1] != '/')
+        return std::nullopt;
+    std::string robot = channel.substr(prefix_.size() + 1, channel.size() - prefix_.size() - suffix.size() - 2);
+    if (robot.empty() || robot.find('/') != std::string::npos) return std::nullopt;
+    return robot;
+}
+
+bool Scene::take(const std::string& channel, const void* data, std::size_t size, double wall_time_s) {
+    const std::string p = prefix_ + "/";
+    if (channel == p + "GEOMETRY") {
+        troupe_lcm::world_geometry_t g;
+        if (!decode_message(data, size, g)) return false;
+        if (geometry_ && geometry_->header.trial_id != g.header.trial_id) clear();
+        geometry_ = std::move(g);
+        return true;
+    }
+    if (channel == p + "WORLD") {
+        // Only the header now. On LCM's wire a message is its 8-byte type fingerprint, then its
+        // fields in order, big-endian, a nested struct without a fingerprint of its own: the
+        // header's trial_id and step are the int64s at bytes 8 and 16.
+        struct { std::int64_t trial_id = 0, step = 0; } h;
+        std::int64_t fingerprint = 0;
+        if (size < 24 || __int64_t_decode_array(data, 0, 8, &fingerprint, 1) < 0 ||
+            fingerprint != troupe_lcm::world_snapshot_t::getHash() ||
+            __int64_t_decode_array(data, 8, 8, &h.trial_id, 1) < 0 || __int64_t_decode_array(data, 16, 8, &h.step, 1) < 0)
+            return false;
+        if (has_snapshot() && h.trial_id != trial_id()) {
+            const auto g = geometry_;
+            clear();
+            if (g && g->header.trial_id == h.trial_id) geometry_ = g;
+        }
+        if (rate_wall_s_ < 0 || wall_time_s - rate_wall_s_ >= 1.0 || h.step < rate_step_) {
+            if (rate_wall_s_ >= 0 && wall_time_s > rate_wall_s_ && h.step >= rate_step_)
+                steps_per_s_ = static_cast<double>(h.step - rate_step_) / (wall_time_s - rate_wall_s_);
+            rate_wall_s_ = wall_time_s;
+            rate_step_ = h.step;
+        }
+        snapshot_raw_.assign(static_cast<const std::uint8_t*>(data), static_cast<const std::uint8_t*>(data) + size);
+        raw_trial_id_ = h.trial_id;
+        raw_step_ = h.step;
+        return true;
+    }
+    if (channel == p + "STATUS") {
+        troupe_lcm::trial_status_t s;
+        if (!decode_message(data, size, s)) return false;
+        status_ = std::move(s);
+        return true;
+    }
+    if (const auto robot = robot_of(channel, "DATA")) {
+        data_[*robot].assign(static_cast<const std::uint8_t*>(data), static_cast<const std::uint8_t*>(data) + size);
+        return true;
+    }
+    if (const auto robot = robot_of(channel, "STATE")) {
+        states_[*robot].assign(static_cast<const std::uint8_t*>(data), static_cast<const std::uint8_t*>(data) + size);
+        return true;
+    }
+    return false;
+}
+
+const std::optional<troupe_lcm::world_snapshot_t>& Scene::snapshot() const {
+    decode_snapshot();
+    return snapshot_;
+}
+
+void Scene::decode_snapshot() const {
+    if (snapshot_raw_.empty()) return;
+    troupe_lcm::world_snapshot_t s;
+    if (decode_message(snapshot_raw_.data(), snapshot_raw_.size(), s)) {
+        if (!history_fixed_ && (util_history_.empty() || util_history_.back()[0] < s.sim_time_s))
+            util_history_.push_back({s.sim_time_s, s.util_final});
+        snapshot_ = std::move(s);
+    }
+    snapshot_raw_.clear();
+}
+
+void Scene::clear() {
+    geometry_.reset();
+    snapshot_.reset();
+    snapshot_raw_.clear();
+    raw_step_ = -1;
+    status_.reset();
+    data_.clear();
+    states_.clear();
+    if (!history_fixed_) util_history_.clear();
+    rate_wall_s_ = -1.0;
+    steps_per_s_ = 0.0;
+}
+
+std::int64_t Scene::trial_id() const {
+    if (status_) return status_->header.trial_id;
+    if (!snapshot_raw_.empty()) return raw_trial_id_;
+    if (snapshot_) return snapshot_->header.trial_id;
+    return geometry_ ? geometry_->header.trial_id : 0;
+}
+
+std::int64_t Scene::step() const {
+    if (!snapshot_raw_.empty()) return raw_step_;
+    return snapshot_ ? snapshot_->header.step : status_ ? status_->header.step : 0;
+}
+
+json Scene::geometry_json() const {
+    if (!geometry_) return {{"type", "geometry"}, {"known", false}};
+    const auto& g = *geometry_;
+    json walls = json::array();
+    for (int i = 0; i < g.walls_count; ++i) walls.push_back({g.wall_x0_m[i], g.wall_y0_m[i], g.wall_x1_m[i], g.wall_y1_m[i]});
+    return {{"type", "geometry"}, {"known", true}, {"trial_id", std::to_string(g.header.trial_id)},
+            {"world", g.world}, {"time_step_s", g.time_step_s}, {"time_limit_s", g.time_limit_s},
+            {"arena", {g.arena_width_m, g.arena_height_m}}, {"walls", walls},
+            {"home", {g.home_x_min_m, g.home_x_max_m, g.home_y_min_m, g.home_y_max_m}},
+            {"robot_radius_m", g.robot_radius_m}, {"puck_radius_m", g.puck_radius_m},
+            {"laser", {{"samples", g.laser_samples}, {"fov_rad", g.laser_fov_rad}, {"max_range_m", g.laser_max_range_m},
+                       {"offset_m", g.laser_offset_m}}},
+            {"camera", {{"fov_rad", g.camera_fov_rad}, {"max_range_m", g.camera_max_range_m}}},
+            {"gripper", {{"reach_m", g.gripper_reach_m}, {"width_m", g.gripper_width_m}}},
+            {"robots", g.robot_names}, {"puck_colors", g.puck_colors}, {"palette", palette_json()}};
+}
+
+json Scene::util_json() const {
+    decode_snapshot();
+    json t = json::array(), u = json::array();
+    // At most about 2000 points: a chart is not wider than that.
+    const std::size_t every = std::max<std::size_t>(1, util_history_.size() / 2000);
+    for (std::size_t i = 0; i < util_history_.size(); i += every) {
+        t.push_back(mm(util_history_[i][0]));
+        u.push_back(mm(util_history_[i][1]));
+    }
+    if (!util_history_.empty() && (util_history_.size() - 1) % every != 0) {
+        t.push_back(mm(util_history_.back()[0]));
+        u.push_back(mm(util_history_.back()[1]));
+    }
+    return {{"type", "util"}, {"t", t}, {"util", u}};
+}
+
+json Scene::frame_json(const FrameOptions& options, bool replay) const {
+    json f = {{"type", "frame"}, {"replay", replay}, {"steps_per_s", std::round(steps_per_s_)}};
+    if (status_) {
+        f["state"] = state_name(status_->state);
+        f["end_reason"] = status_->end_reason;
+        f["total"] = {status_->total[0], status_->total[1], status_->total[2]};
+        f["attached"] = status_->robots_attached;
+        f["status_step"] = status_->header.step;
+    }
+    decode_snapshot();
+    if (!snapshot_) return f;
+    const auto& s = *snapshot_;
+    f["step"] = s.header.step;
+    f["t"] = mm(s.sim_time_s);
+    f["util"] = mm(s.util_final);
+    f["home"] = {s.home[0], s.home[1], s.home[2]};
+    f["state_hash"] = std::to_string(static_cast<std::uint64_t>(s.state_hash));
+    if (geometry_) f["realtime_factor"] = std::round(steps_per_s_ * geometry_->time_step_s * 10) / 10;
+    f["robots"] = {{"x", rounded(s.robot_x_m)}, {"y", rounded(s.robot_y_m)}, {"yaw", rounded(s.robot_yaw_rad)},
+                   {"status", s.robot_status}, {"behaviour", s.robot_behaviour}, {"carrying", s.robot_carrying}};
+    f["behaviours"] = s.behaviour_names;
+    f["pucks"] = {{"x", rounded(s.puck_x_m)}, {"y", rounded(s.puck_y_m)}, {"status", s.puck_status}};
+    if (options.lasers && geometry_) {
+        // Every 5th beam of each robot's latest scan: enough to see what it sees.
+        json lasers = json::array();
+        for (const std::string& name : geometry_->robot_names) {
+            const auto it = data_.find(name);
+            troupe_lcm::robot_data_t d;
+            if (it == data_.end() || !decode_message(it->second.data(), it->second.size(), d)) { lasers.push_back(nullptr); continue; }
+            json r = json::array();
+            for (std::size_t i = 0; i < d.laser.ranges_m.size(); i += 5) r.push_back(mm(d.laser.ranges_m[i]));
+            lasers.push_back(r);
+        }
+        f["lasers"] = lasers;
+        f["laser_every"] = 5;
+    }
+    if (options.selected >= 0) f["selected"] = selected_json(options.selected);
+    return f;
+}
+
+json Scene::selected_json(int robot) const {
+    if (!geometry_ || robot >= geometry_->robots_count) return nullptr;
+    const std::string& name = geometry_->robot_names[static_cast<std::size_t>(robot)];
+    json out = {{"index", robot}, {"name", name}};
+    if (const auto it = states_.find(name); it != states_.end()) {
+        troupe_lcm::robot_state_t st;
+        if (decode_message(it->second.data(), it->second.size(), st))
+            out["state"] = {{"step", st.header.step}, {"algorithm", st.algorithm}, {"behaviour", st.behaviour},
+                            {"network_row", st.network_row},
+                            {"conditions", {{"obstacle", st.obstacle}, {"puck", st.puck}, {"grasping", st.grasping},
+                                            {"break_beam", st.break_beam}, {"inside_home", st.inside_home}}},
+                            {"puck_color", st.puck_color}, {"carried_color", st.carried_color}, {"timer", st.timer},
+                            {"ignore_draw", st.ignore_draw}, {"drop_draw", st.drop_draw}};
+    }
+    if (const auto it = data_.find(name); it != data_.end()) {
+        troupe_lcm::robot_data_t d;
+        if (decode_message(it->second.data(), it->second.size(), d)) {
+            float nearest = d.laser.max_range_m;
+            int at = -1;
+            for (std::size_t i = 0; i < d.laser.ranges_m.size(); ++i)
+                if (d.laser.ranges_m[i] < nearest) { nearest = d.laser.ranges_m[i]; at = static_cast<int>(i); }
+            json blobs = json::array();
+            for (const auto& b : d.blobfinder.blobs)
+                blobs.push_back({{"color", b.color}, {"range_m", mm(b.range_m)}, {"bearing_rad", mm(b.bearing_rad)}, {"area", b.area}});
+            out["readings"] = {
+                {"step", d.header.step},
+                {"gps", {mm(d.gps.x_m), mm(d.gps.y_m), mm(d.gps.heading_rad)}},
+                {"odometry", {mm(d.position2d.px_m), mm(d.position2d.py_m), mm(d.position2d.pa_rad)}},
+                {"speed_mps", mm(d.position2d.vx_mps)}, {"turn_radps", mm(d.position2d.va_radps)}, {"stall", d.position2d.stall},
+                {"laser_nearest_m", mm(nearest)},
+                {"laser_nearest_bearing_rad", at < 0 ? json(nullptr) : json(mm(d.laser.min_angle_rad + d.laser.resolution_rad * static_cast<float>(at)))},
+                {"laser", rounded(d.laser.ranges_m)}, {"laser_min_angle_rad", d.laser.min_angle_rad},
+                {"laser_resolution_rad", d.laser.resolution_rad},
+                {"blobs", blobs},
+                {"gripper", {{"paddles", paddles_name(d.gripper.paddles)}, {"lift", lift_name(d.gripper.lift)},
+                             {"break_beam", (d.gripper.beams & 1) != 0}, {"stored", d.gripper.stored}}}};
+        }
+    }
+    return out;
+}
+
+}  // namespace troupe::view
