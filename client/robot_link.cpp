@@ -36,7 +36,7 @@ void RobotLink::start_attach() {
 }
 
 void RobotLink::send_request() {
-    troupe_lcm::attach_request_t req;
+    troupe_lcm::attach_request_t req{};
     req.robot = opt_.robot;
     req.client_nonce = client_nonce_;
     lcm_.publish(opt_.channel_prefix + "/ATTACH", &req);
@@ -57,7 +57,7 @@ std::int64_t RobotLink::silent_ms() const {
 }
 
 void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    troupe_lcm::attach_reply_t reply;
+    troupe_lcm::attach_reply_t reply{};
     if (!decode_message(rbuf, reply) || reply.robot != opt_.robot || reply.client_nonce != client_nonce_) return;
     if (state_ != LinkState::Attaching) return;
     if (!reply.accepted) {
@@ -75,7 +75,7 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 
 void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     if (state_ != LinkState::Attached) return;
-    troupe_lcm::robot_data_t msg;
+    troupe_lcm::robot_data_t msg{};
     if (!decode_message(rbuf, msg) || msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) return;
     if (msg.header.step == answered_step_) {  // our command was lost: say it again
         lcm_.publish(cmd_channel_, &cmd_);
@@ -89,7 +89,7 @@ void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 }
 
 void RobotLink::on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    troupe_lcm::detach_t msg;
+    troupe_lcm::detach_t msg{};
     if (!decode_message(rbuf, msg) || !msg.from_server || msg.header.robot != opt_.robot || msg.header.trial_id != trial_id_) return;
     if (state_ == LinkState::Attached) {
         state_ = LinkState::Detached;
@@ -98,7 +98,7 @@ void RobotLink::on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 }
 
 void RobotLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    troupe_lcm::trial_status_t s;
+    troupe_lcm::trial_status_t s{};
     if (!decode_message(rbuf, s)) return;
     if (state_ == LinkState::Attached && s.header.trial_id != trial_id_) {
         state_ = LinkState::Detached;  // a new trial: the server restarted
@@ -146,7 +146,7 @@ void RobotLink::send(const Command& command, const std::string& behaviour) {
 
 void RobotLink::detach(const std::string& reason) {
     if (state_ != LinkState::Attached) return;
-    troupe_lcm::detach_t msg;
+    troupe_lcm::detach_t msg{};
     msg.header = {trial_id_, data_.header.step, opt_.robot};
     msg.from_server = false;
     msg.reason = reason;

@@ -81,13 +81,13 @@ private:
     bool lockstep_ = true;
     double time_step_s_ = 0.1;
     Home home_;
-    troupe_lcm::robot_data_t data_;
+    troupe_lcm::robot_data_t data_{};
     std::int64_t last_step_ = -1;
     std::int64_t answered_step_ = -1;  // step of the last command sent
     bool fresh_ = false;
     std::chrono::steady_clock::time_point last_heard_{}, last_request_{};
     std::string cmd_channel_;
-    troupe_lcm::robot_cmd_t cmd_;
+    troupe_lcm::robot_cmd_t cmd_{};
 };
 
 // The wire's gripper_cmd_t action for a proxy command.

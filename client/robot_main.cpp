@@ -32,7 +32,7 @@ struct Robot {
 };
 
 void publish_state(lcm::LCM& lcm, const Robot& r, const troupe_lcm::robot_data_t& data) {
-    troupe_lcm::robot_state_t s;
+    troupe_lcm::robot_state_t s{};
     encode_state(*r.controller, data.header, s);
     lcm.publish(r.state_channel, &s);
 }

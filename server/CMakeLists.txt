@@ -1,6 +1,7 @@
 # The simulation core: Box2D world, device models, metric. No LCM, YAML or CLI.
 add_library(troupe_core STATIC
   core/world_def.cpp
+  core/world_event.cpp
   core/metric.cpp
   core/gripper_model.cpp
   core/laser_model.cpp
@@ -13,7 +14,8 @@ target_link_libraries(troupe_core PUBLIC Eigen3::Eigen troupe::common PRIVATE bo
 # A whole trial around the core: hooks, the record that explains it (server/trial/trial.hpp).
 add_library(troupe_trial STATIC
   trial/trial.cpp
-  trial/trial_stats.cpp)
+  trial/trial_stats.cpp
+  trial/world_events.cpp)
 add_library(troupe::trial ALIAS troupe_trial)
 target_include_directories(troupe_trial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/trial)
 target_link_libraries(troupe_trial PUBLIC troupe::core)

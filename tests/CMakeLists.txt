@@ -19,7 +19,8 @@ add_executable(troupe_unit_tests
   unit/test_params.cpp
   unit/test_runner.cpp
   unit/test_trial.cpp
-  unit/test_obstacle.cpp)
+  unit/test_obstacle.cpp
+  unit/test_world_events.cpp)
 target_include_directories(troupe_unit_tests PRIVATE support)
 target_link_libraries(troupe_unit_tests PRIVATE troupe::inprocess troupe::runner GTest::gtest_main)
 target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

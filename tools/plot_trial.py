@@ -42,7 +42,7 @@ def main():
     for x0, y0, x1, y1 in r.get("walls", []):
         ax.plot([x0, x1], [y0, y1], color="black", lw=2)
     for p in r["pucks"]:
-        if p["status"] == "home":
+        if p["status"] in ("home", "removed"):
             continue
         ax.add_patch(patches.Circle((p["x_m"], p["y_m"]), pr, color=PUCK_COLOURS[p["colour"]], zorder=3))
     for robot in r["robots"]:

@@ -28,6 +28,11 @@ public:
     int total(Colour c) const { return totals_[index_of(c)]; }
     bool all_home() const { return home_ == totals_; }
 
+    // The world changed during the trial (a puck added, or taken away before it
+    // came home): the colour's total follows, and so do the proportions from then on.
+    void add_to_total(Colour c) { ++totals_[index_of(c)]; }
+    void remove_from_total(Colour c) { --totals_[index_of(c)]; }
+
 private:
     std::array<int, kColourCount> totals_;
     std::array<int, kColourCount> home_{};

@@ -21,6 +21,7 @@ std::string_view name_of(PuckStatus status) {
         case PuckStatus::InArena: return "arena";
         case PuckStatus::Carried: return "carried";
         case PuckStatus::Home: return "home";
+        case PuckStatus::Removed: return "removed";
     }
     return "arena";
 }
@@ -53,6 +54,7 @@ struct Simulation::Impl {
         std::optional<Stream> laser_noise;
         std::optional<Stream> camera_noise;
         RobotReadings readings;
+        bool enabled = true;  // false: failed, motors off, commands ignored
     };
     struct Puck {
         b2Body* body = nullptr;
@@ -68,42 +70,54 @@ struct Simulation::Impl {
     SequentialUtility metric;
     std::vector<Deposit> deposits;
     std::vector<Colour> step_deposit_colours;
-    SimStepEvents step_events;
+    SimStepEvents step_events;     // of the step being taken, or of the last one
+    SimStepEvents pending_events;  // made between steps (world events): they belong to the next one
+    bool stepping = false;
+    std::uint64_t seed;
     std::int64_t step = 0;
     EndReason end = EndReason::Running;
 
-    Impl(const WorldDef& w, std::uint64_t seed)
+    Impl(const WorldDef& w, std::uint64_t trial_seed)
         : world(w),
           scene(w.arena.width_m, w.arena.height_m, std::max(1.0, w.laser.max_range_m / 4), std::max(0.5, w.camera.max_range_m)),
-          metric(w.puck_totals()) {
+          metric(w.puck_totals()), seed(trial_seed) {
         build_walls();
-        const int paddle_steps = steps_for(w.gripper.paddle_time_s, w.time_step_s);
-        const int lift_steps = steps_for(w.gripper.lift_time_s, w.time_step_s);
-        robots.reserve(w.robots.size());
-        for (const RobotDef& def : w.robots) {
-            Robot r{nullptr, def.start, {}, GripperModel(paddle_steps, lift_steps), -1, {}, {}, {}};
-            r.body = make_disc(def.start, w.robot_model.radius_m, w.robot_model.mass_kg, 0.0f, 0.3f);
-            if (w.laser.noise_sd_m > 0.0) r.laser_noise.emplace(seed, "laser/" + def.name);
-            if (w.camera.range_noise_sd_m > 0.0) r.camera_noise.emplace(seed, "camera/" + def.name);
-            robots.push_back(std::move(r));
-        }
-        pucks.reserve(w.pucks.size());
-        for (const PuckDef& def : w.pucks) {
-            Puck p;
-            p.colour = def.colour;
-            p.body = make_disc({def.x_m, def.y_m, 0.0}, w.puck_model.radius_m, w.puck_model.mass_kg,
-                               static_cast<float>(w.puck_model.floor_damping_per_s), 0.1f);
-            pucks.push_back(p);
-        }
         scene.robot_radius_m = w.robot_model.radius_m;
         scene.puck_radius_m = w.puck_model.radius_m;
-        scene.robot_present.assign(robots.size(), 1);
-        scene.robot_positions.resize(robots.size());
-        scene.puck_positions.resize(pucks.size());
-        scene.puck_visible.resize(pucks.size());
-        for (const Puck& p : pucks) scene.puck_colours.push_back(p.colour);
         for (const WallDef& wall : w.walls) scene.interior_walls.push_back({wall.from, wall.to});
+        world.robots.clear();
+        world.pucks.clear();
+        robots.reserve(w.robots.size());
+        for (const RobotDef& def : w.robots) add_robot_body(def);
+        pucks.reserve(w.pucks.size());
+        for (const PuckDef& def : w.pucks) add_puck_body(def);
         sense();
+    }
+
+    // A robot (at start, or joining during the trial): its body, gripper and noise streams.
+    void add_robot_body(const RobotDef& def) {
+        const int paddle_steps = steps_for(world.gripper.paddle_time_s, world.time_step_s);
+        const int lift_steps = steps_for(world.gripper.lift_time_s, world.time_step_s);
+        Robot r{nullptr, def.start, {}, GripperModel(paddle_steps, lift_steps), -1, {}, {}, {}};
+        r.body = make_disc(def.start, world.robot_model.radius_m, world.robot_model.mass_kg, 0.0f, 0.3f);
+        if (world.laser.noise_sd_m > 0.0) r.laser_noise.emplace(seed, "laser/" + def.name);
+        if (world.camera.range_noise_sd_m > 0.0) r.camera_noise.emplace(seed, "camera/" + def.name);
+        robots.push_back(std::move(r));
+        world.robots.push_back(def);
+        scene.robot_present.push_back(1);
+        scene.robot_positions.push_back(def.start.position());
+    }
+
+    void add_puck_body(const PuckDef& def) {
+        Puck p;
+        p.colour = def.colour;
+        p.body = make_disc({def.x_m, def.y_m, 0.0}, world.puck_model.radius_m, world.puck_model.mass_kg,
+                           static_cast<float>(world.puck_model.floor_damping_per_s), 0.1f);
+        pucks.push_back(p);
+        world.pucks.push_back(def);
+        scene.puck_positions.push_back({def.x_m, def.y_m});
+        scene.puck_visible.push_back(1);
+        scene.puck_colours.push_back(def.colour);
     }
 
     void build_walls() {
@@ -190,7 +204,7 @@ struct Simulation::Impl {
         Robot& r = robots[static_cast<std::size_t>(robot)];
         Puck& p = pucks[static_cast<std::size_t>(puck)];
         r.held_puck = puck;
-        step_events.grasps.push_back({robot, puck});
+        events_now().grasps.push_back({robot, puck});
         p.status = PuckStatus::Carried;
         p.body->SetEnabled(false);
         place_carried(r);
@@ -206,7 +220,7 @@ struct Simulation::Impl {
         p.body->SetLinearVelocity(b2Vec2(0, 0));
         p.body->SetAngularVelocity(0);
         const bool home = world.home.contains(at.x(), at.y());
-        step_events.releases.push_back({robot, puck, home});
+        events_now().releases.push_back({robot, puck, home});
         if (home) {
             p.status = PuckStatus::Home;  // removed from the arena, counted
             deposits.push_back({step, p.colour, robot, puck, 0.0});
@@ -224,11 +238,17 @@ struct Simulation::Impl {
             b2Vec2(static_cast<float>(at.x()), static_cast<float>(at.y())), 0.0f);
     }
 
+    SimStepEvents& events_now() { return stepping ? step_events : pending_events; }
+
     void actuate() {
-        step_events.grasps.clear();
-        step_events.releases.clear();
         for (std::size_t i = 0; i < robots.size(); ++i) {
             Robot& r = robots[i];
+            if (!r.enabled) {  // failed: motors off, gripper still
+                r.body->SetLinearVelocity(b2Vec2(0, 0));
+                r.body->SetAngularVelocity(0);
+                r.command.gripper = GripperAction::None;
+                continue;
+            }
             const double yaw = r.body->GetAngle();
             r.body->SetLinearVelocity(b2Vec2(static_cast<float>(r.command.forward_mps * std::cos(yaw)),
                                              static_cast<float>(r.command.forward_mps * std::sin(yaw))));
@@ -267,7 +287,7 @@ struct Simulation::Impl {
     void sense() {
         for (std::size_t i = 0; i < robots.size(); ++i) scene.robot_positions[i] = pose_of(robots[i].body).position();
         for (std::size_t p = 0; p < pucks.size(); ++p) {
-            scene.puck_visible[p] = pucks[p].status == PuckStatus::InArena;
+            scene.puck_visible[p] = pucks[p].status == PuckStatus::InArena ? 1 : 0;
             scene.puck_positions[p] = position_of(static_cast<int>(p));
         }
         scene.robot_grid.rebuild(scene.robot_positions, scene.robot_present);
@@ -337,9 +357,13 @@ bool Simulation::set_command(int robot, const RobotCommand& command) {
 
 void Simulation::step() {
     if (finished()) return;
+    impl_->step_events = std::move(impl_->pending_events);
+    impl_->pending_events = {};
+    impl_->stepping = true;
     impl_->actuate();
     impl_->advance_physics();
     impl_->update_metric_and_clock();
+    impl_->stepping = false;
     impl_->sense();
 }
 
@@ -376,7 +400,7 @@ bool Simulation::set_puck_pose(int puck, const Pose2& pose) {
     Impl& s = *impl_;
     if (puck < 0 || puck >= puck_count() || !s.inside_arena(pose, s.world.puck_model.radius_m)) return false;
     Impl::Puck& p = s.pucks[static_cast<std::size_t>(puck)];
-    if (p.status == PuckStatus::Home) return false;
+    if (p.status == PuckStatus::Home || p.status == PuckStatus::Removed) return false;
     if (p.status == PuckStatus::Carried)
         for (Impl::Robot& r : s.robots)
             if (r.held_puck == puck) r.held_puck = -1;  // taken out of the gripper: it stays closed and empty
@@ -386,6 +410,70 @@ bool Simulation::set_puck_pose(int puck, const Pose2& pose) {
     p.body->SetLinearVelocity(b2Vec2(0, 0));
     p.body->SetAwake(true);
     s.sense();
+    return true;
+}
+
+int Simulation::add_robot(const RobotDef& robot) {
+    Impl& s = *impl_;
+    if (!s.inside_arena(robot.start, s.world.robot_model.radius_m)) return -1;
+    s.add_robot_body(robot);
+    s.sense();
+    return robot_count() - 1;
+}
+
+int Simulation::add_puck(const PuckDef& puck) {
+    Impl& s = *impl_;
+    if (!s.inside_arena({puck.x_m, puck.y_m, 0.0}, s.world.puck_model.radius_m)) return -1;
+    s.add_puck_body(puck);
+    s.metric.add_to_total(puck.colour);
+    s.sense();
+    return puck_count() - 1;
+}
+
+bool Simulation::remove_puck(int puck) {
+    Impl& s = *impl_;
+    if (puck < 0 || puck >= puck_count()) return false;
+    Impl::Puck& p = s.pucks[static_cast<std::size_t>(puck)];
+    if (p.status == PuckStatus::Home || p.status == PuckStatus::Removed) return false;
+    for (Impl::Robot& r : s.robots)
+        if (r.held_puck == puck) r.held_puck = -1;  // taken out of the gripper: it stays closed and empty
+    p.status = PuckStatus::Removed;
+    p.body->SetEnabled(false);
+    s.metric.remove_from_total(p.colour);
+    s.sense();
+    return true;
+}
+
+void Simulation::set_robot_enabled(int robot, bool enabled) {
+    Impl::Robot& r = impl_->robots[static_cast<std::size_t>(robot)];
+    r.enabled = enabled;
+    if (!enabled) r.command = RobotCommand{};
+}
+
+bool Simulation::robot_enabled(int robot) const { return impl_->robots[static_cast<std::size_t>(robot)].enabled; }
+
+bool Simulation::drop_held_puck(int robot) {
+    Impl& s = *impl_;
+    if (s.robots[static_cast<std::size_t>(robot)].held_puck < 0) return false;
+    s.release(robot);
+    s.sense();
+    return true;
+}
+
+bool Simulation::is_free(const Vec2& p, double radius) const {
+    const Impl& s = *impl_;
+    if (!s.inside_arena({p.x(), p.y(), 0.0}, radius)) return false;
+    for (const WallDef& wall : s.world.walls) {
+        const Vec2 d = wall.to - wall.from;
+        const double t = std::clamp((p - wall.from).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        if ((wall.from + t * d - p).norm() < radius) return false;
+    }
+    for (int i = 0; i < robot_count(); ++i)
+        if ((robot_pose(i).position() - p).norm() < radius + s.world.robot_model.radius_m) return false;
+    for (int i = 0; i < puck_count(); ++i)
+        if (s.pucks[static_cast<std::size_t>(i)].status == PuckStatus::InArena &&
+            (s.position_of(i) - p).norm() < radius + s.world.puck_model.radius_m)
+            return false;
     return true;
 }
 

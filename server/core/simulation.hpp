@@ -27,10 +27,10 @@
 
 namespace troupe {
 
-enum class PuckStatus : std::uint8_t { InArena = 0, Carried = 1, Home = 2 };
+enum class PuckStatus : std::uint8_t { InArena = 0, Carried = 1, Home = 2, Removed = 3 };
 enum class EndReason : std::uint8_t { Running = 0, AllPucksHome, TimeLimit };
 
-std::string_view name_of(PuckStatus status);  // "arena", "carried", "home"
+std::string_view name_of(PuckStatus status);  // "arena", "carried", "home", "removed"
 
 // What one step() did to the pucks, in robot index order: the puck each
 // gripper closed on, and each puck released (inside home: deposited).
@@ -95,6 +95,22 @@ public:
     // Returns false for a pose outside the arena or a puck already home.
     bool set_robot_pose(int robot, const Pose2& pose);
     bool set_puck_pose(int puck, const Pose2& pose);
+
+    // A world that changes during the trial (world events). Made between steps,
+    // their grasps and releases count with the next step's events. world()
+    // grows with what is added.
+    // A robot or puck added at a pose inside the arena; its index, or -1 for a pose outside it.
+    int add_robot(const RobotDef& robot);
+    int add_puck(const PuckDef& puck);
+    // Takes a puck out of the task (from the floor or a gripper): its colour's total drops. False when home or gone.
+    bool remove_puck(int puck);
+    // A disabled robot has failed: its motors are off, its gripper does not move, commands are ignored.
+    void set_robot_enabled(int robot, bool enabled);
+    bool robot_enabled(int robot) const;
+    // Opens the robot's gripper on its puck where it stands (inside home that is a deposit). False when it holds none.
+    bool drop_held_puck(int robot);
+    // Whether a disc of radius_m at p lies inside the arena, clear of its walls, of every robot and of every puck on the floor.
+    bool is_free(const Vec2& p, double radius_m) const;
 
     // FNV-1a over every robot's and puck's pose bits and every puck's status.
     std::uint64_t state_hash() const;

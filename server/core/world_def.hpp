@@ -5,6 +5,7 @@
 
 #include "colour.hpp"
 #include "geometry.hpp"
+#include "world_event.hpp"
 
 #include <array>
 #include <cstdint>
@@ -101,6 +102,7 @@ struct WorldDef {
     LaserDef laser;
     CameraDef camera;
     GripperDef gripper;
+    std::vector<WorldEvent> events;  // changes during the trial, in the file's order (applied by step, then that order)
 
     std::int64_t time_limit_steps() const {
         return static_cast<std::int64_t>(time_limit_s / time_step_s + 0.5);

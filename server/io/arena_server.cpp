@@ -55,8 +55,8 @@ struct ArenaServer::Impl {
     ServerCounters counters;
     bool paused = false;
     std::int64_t step_budget = 0;  // steps to take while paused
-    troupe_lcm::robot_data_t data_msg;
-    troupe_lcm::world_snapshot_t snapshot_msg;
+    troupe_lcm::robot_data_t data_msg{};
+    troupe_lcm::world_snapshot_t snapshot_msg{};
     std::unique_ptr<EventLogWriter> recording;
     std::unique_ptr<lcm::LCM> monitor;  // --monitor-url: observers' own LCM, out of the trial's traffic
     SnapshotEncoder snapshots;
@@ -119,9 +119,9 @@ struct ArenaServer::Impl {
 
     void on_attach(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
         record_received(rbuf, chan);
-        troupe_lcm::attach_request_t req;
+        troupe_lcm::attach_request_t req{};
         if (!decode_message(rbuf, req)) { ++counters.garbled; return; }
-        troupe_lcm::attach_reply_t reply;
+        troupe_lcm::attach_reply_t reply{};
         reply.robot = req.robot;
         reply.client_nonce = req.client_nonce;
         reply.trial_id = trial_id;
@@ -161,7 +161,7 @@ struct ArenaServer::Impl {
 
     void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
         record_received(rbuf, chan);
-        troupe_lcm::robot_cmd_t cmd;
+        troupe_lcm::robot_cmd_t cmd{};
         if (!decode_message(rbuf, cmd)) { ++counters.garbled; return; }
         if (cmd.header.trial_id != trial_id) { ++counters.foreign_trial; return; }
         const int i = sim.robot_index(cmd.header.robot);
@@ -179,7 +179,7 @@ struct ArenaServer::Impl {
 
     void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
         record_received(rbuf, chan);
-        troupe_lcm::detach_t msg;
+        troupe_lcm::detach_t msg{};
         if (!decode_message(rbuf, msg)) { ++counters.garbled; return; }
         if (msg.from_server) return;  // our own
         if (msg.header.trial_id != trial_id) { ++counters.foreign_trial; return; }
@@ -192,7 +192,7 @@ struct ArenaServer::Impl {
 
     void on_supervisor(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
         record_received(rbuf, chan);
-        troupe_lcm::supervisor_cmd_t cmd;
+        troupe_lcm::supervisor_cmd_t cmd{};
         if (!decode_message(rbuf, cmd)) { ++counters.garbled; return; }
         using S = troupe_lcm::supervisor_cmd_t;
         // Asking for the geometry changes nothing: a viewer may ask before it knows the trial id.
@@ -205,9 +205,21 @@ struct ArenaServer::Impl {
             case S::END_TRIAL: trial.end(TrialEnd::Supervisor); break;
             case S::SET_POSE: set_pose(cmd); break;
             case S::SEND_GEOMETRY: publish_geometry(); return;
+            case S::EVENT: schedule_event(cmd.event); break;
             default: ++counters.garbled; return;
         }
         publish_status();
+    }
+
+    void schedule_event(const troupe_lcm::world_event_t& wire) {
+        WorldEvent e;
+        std::string why;
+        if (!decode_event(wire, e, why)) {
+            ++counters.refused_events;
+            log("supervisor EVENT refused: " + why);
+            return;
+        }
+        trial.schedule(std::move(e));
     }
 
     void set_pose(const troupe_lcm::supervisor_cmd_t& cmd) {
@@ -238,7 +250,7 @@ struct ArenaServer::Impl {
         const std::string& name = sim.world().robots[static_cast<std::size_t>(i)].name;
         log("robot " + name + " detached at step " + std::to_string(sim.step_index()) + ": " + reason);
         if (!tell_robot) return;
-        troupe_lcm::detach_t msg;
+        troupe_lcm::detach_t msg{};
         msg.header = {trial_id, sim.step_index(), name};
         msg.from_server = true;
         msg.reason = reason;
@@ -291,7 +303,7 @@ struct ArenaServer::Impl {
     }
 
     void publish_geometry() {
-        troupe_lcm::world_geometry_t g;
+        troupe_lcm::world_geometry_t g{};
         encode_geometry(sim.world(), g);
         g.header = {trial_id, sim.step_index(), ""};
         publish_for_observers(channel("GEOMETRY"), g);
@@ -352,8 +364,51 @@ struct ArenaServer::Impl {
                 " robots attached; the rest may attach late");
     }
 
+    // Waits (as at the start) for one robot that joined, or that recovers from a kill, to attach:
+    // in lock-step it takes part from the step it entered at, so the trial stays the same.
+    void wait_for_robot(int i, const std::atomic<bool>& stop) {
+        const auto give_up = Clock::now() + std::chrono::milliseconds(opt.start_wait_ms);
+        auto next_status = Clock::now();
+        while (!stop && !links[static_cast<std::size_t>(i)].attached && Clock::now() < give_up) {
+            if (Clock::now() >= next_status) {
+                publish_status(troupe_lcm::trial_status_t::WAITING);
+                next_status = Clock::now() + std::chrono::milliseconds(200);
+            }
+            handle(std::max(1, std::min(50, ms_until(give_up))));
+        }
+        if (!links[static_cast<std::size_t>(i)].attached)
+            log("robot " + sim.world().robots[static_cast<std::size_t>(i)].name + " did not attach within " +
+                std::to_string(opt.start_wait_ms) + " ms; going on without it (it may attach late)");
+    }
+
+    // The world events applied at the start of the current step: each announced on
+    // P/EVENT, and what needs a robot's process done (the process itself is its
+    // launcher's: troupe-run starts and kills it when it hears the event).
+    void act_on_events(const std::atomic<bool>& stop) {
+        for (const AppliedEvent& a : trial.events_applied_now()) {
+            troupe_lcm::world_event_t msg{};
+            encode_event(a, trial_id, msg);
+            publish_for_observers(channel("EVENT"), msg);
+            log(std::string(name_of(a.event.kind)) + " at step " + std::to_string(a.step) + ": " + a.outcome);
+            if (!a.applied) continue;
+            if (a.event.kind == EventKind::RobotJoin) {
+                links.resize(static_cast<std::size_t>(sim.robot_count()));
+                while (data_channels.size() < links.size())
+                    data_channels.push_back(opt.channel_prefix + "/" + sim.world().robots[data_channels.size()].name + "/DATA");
+                if (opt.mode == ClockMode::LockStep) wait_for_robot(a.robot, stop);
+            } else if (a.event.kind == EventKind::RobotFail && a.event.mode == FailMode::Kill) {
+                if (links[static_cast<std::size_t>(a.robot)].attached)
+                    detach(a.robot, "robot_fail (kill) at step " + std::to_string(a.step), true);
+            } else if (a.event.kind == EventKind::RobotRecover && a.event.mode == FailMode::Kill) {
+                if (opt.mode == ClockMode::LockStep) wait_for_robot(a.robot, stop);
+            }
+        }
+    }
+
     void run_lockstep(const std::atomic<bool>& stop) {
         wait_for_robots(stop);
+        trial.start();
+        act_on_events(stop);
         stepping_started = Clock::now();
         if (opt.snapshot_every > 0 || opt.snapshot_hz > 0.0) publish_snapshot();
         record_snapshot();
@@ -393,6 +448,7 @@ struct ArenaServer::Impl {
             trial.step();
             if (step_budget > 0) --step_budget;
             after_step();
+            act_on_events(stop);
             if (opt.pace > 0.0) keep_pace(stop);
         }
     }
@@ -409,6 +465,8 @@ struct ArenaServer::Impl {
     void run_realtime(const std::atomic<bool>& stop) {
         const auto period = std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double>(sim.world().time_step_s / std::max(1e-6, opt.speedup)));
+        trial.start();
+        act_on_events(stop);
         auto next = Clock::now();
         stepping_started = next;
         if (opt.snapshot_every > 0 || opt.snapshot_hz > 0.0) publish_snapshot();
@@ -432,6 +490,7 @@ struct ArenaServer::Impl {
             trial.step();
             if (step_budget > 0) --step_budget;
             after_step();
+            act_on_events(stop);
         }
     }
 };

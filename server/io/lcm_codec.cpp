@@ -1,5 +1,8 @@
 #include "lcm_codec.hpp"
 
+#include <cmath>
+#include <iterator>
+
 #include <troupe_lcm/gripper_cmd_t.hpp>
 #include <troupe_lcm/gripper_data_t.hpp>
 
@@ -19,7 +22,25 @@ static_assert(static_cast<int>(LiftState::Down) == GD::LIFT_DOWN && static_cast<
               static_cast<int>(LiftState::Moving) == GD::LIFT_MOVING);
 using WS = troupe_lcm::world_snapshot_t;
 static_assert(static_cast<int>(PuckStatus::InArena) == WS::PUCK_IN_ARENA && static_cast<int>(PuckStatus::Carried) == WS::PUCK_CARRIED &&
-              static_cast<int>(PuckStatus::Home) == WS::PUCK_HOME);
+              static_cast<int>(PuckStatus::Home) == WS::PUCK_HOME && static_cast<int>(PuckStatus::Removed) == WS::PUCK_REMOVED);
+
+using WE = troupe_lcm::world_event_t;
+// The wire's event constants, in the order of the core's enums.
+constexpr std::int8_t kWireKinds[] = {WE::ROBOT_FAIL, WE::ROBOT_RECOVER, WE::ROBOT_JOIN, WE::PUCK_MOVE, WE::PUCK_ADD, WE::PUCK_REMOVE};
+constexpr std::int8_t kWireModes[] = {WE::MODE_STOP, WE::MODE_KILL};
+constexpr std::int8_t kWirePucks[] = {WE::PUCKS_ONE, WE::PUCKS_COLOUR, WE::PUCKS_ALL};
+constexpr std::int8_t kWirePlacements[] = {WE::TO_POSE, WE::TO_RANDOM, WE::TO_START_LINE};
+static_assert(std::size(kWireKinds) == kEventKinds.size());
+
+template <class Enum, std::size_t N>
+bool from_wire(const std::int8_t (&table)[N], std::int8_t wire, Enum& out) {
+    for (std::size_t i = 0; i < N; ++i)
+        if (table[i] == wire) {
+            out = static_cast<Enum>(i);
+            return true;
+        }
+    return false;
+}
 }  // namespace
 
 void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out) {
@@ -118,6 +139,48 @@ void encode_geometry(const WorldDef& w, troupe_lcm::world_geometry_t& out) {
     out.pucks_count = static_cast<std::int32_t>(w.pucks.size());
     out.puck_colors.clear();
     for (const PuckDef& p : w.pucks) out.puck_colors.push_back(rgb_of(p.colour));
+}
+
+void encode_event(const AppliedEvent& a, std::int64_t trial_id, troupe_lcm::world_event_t& out) {
+    const WorldEvent& e = a.event;
+    out.header = {trial_id, a.step, e.robot};
+    out.kind = kWireKinds[static_cast<int>(e.kind)];
+    out.mode = kWireModes[static_cast<int>(e.mode)];
+    out.pucks = kWirePucks[static_cast<int>(e.pucks)];
+    out.puck = e.puck;
+    out.color = rgb_of(e.colour);
+    out.to = kWirePlacements[static_cast<int>(e.placement)];
+    out.x_m = e.pose.x_m;
+    out.y_m = e.pose.y_m;
+    out.yaw_rad = e.pose.yaw_rad;
+    out.source = e.source;
+    out.applied = a.applied;
+    out.outcome = a.outcome;
+    out.pucks_count = static_cast<std::int32_t>(a.pucks.size());
+    out.puck_indices.assign(a.pucks.begin(), a.pucks.end());
+}
+
+bool decode_event(const troupe_lcm::world_event_t& in, WorldEvent& out, std::string& why) {
+    WorldEvent e;
+    e.step = in.header.step;
+    e.robot = in.header.robot;
+    e.source = "supervisor";
+    if (!from_wire(kWireKinds, in.kind, e.kind)) return why = "unknown event kind " + std::to_string(in.kind), false;
+    if (!from_wire(kWireModes, in.mode, e.mode)) return why = "unknown fail mode " + std::to_string(in.mode), false;
+    if (!from_wire(kWirePucks, in.pucks, e.pucks)) return why = "unknown puck set " + std::to_string(in.pucks), false;
+    if (!from_wire(kWirePlacements, in.to, e.placement)) return why = "unknown placement " + std::to_string(in.to), false;
+    e.puck = in.puck;
+    const auto colour = colour_from_rgb(in.color);
+    const bool needs_colour = e.kind == EventKind::PuckAdd || e.pucks == PuckSet::Colour;
+    if (needs_colour && !colour) return why = "a colour that is not red, green or blue", false;
+    if (colour) e.colour = *colour;
+    e.pose = {in.x_m, in.y_m, in.yaw_rad};
+    if (!std::isfinite(e.pose.x_m) || !std::isfinite(e.pose.y_m) || !std::isfinite(e.pose.yaw_rad)) return why = "a pose that is not finite", false;
+    const bool about_a_robot = e.kind == EventKind::RobotFail || e.kind == EventKind::RobotRecover || e.kind == EventKind::RobotJoin;
+    if (about_a_robot && e.robot.empty()) return why = "no robot named in header.robot", false;
+    if (e.placement == Placement::StartLine && e.kind != EventKind::RobotJoin) return why = "only a joining robot goes to the start line", false;
+    out = std::move(e);
+    return true;
 }
 
 void encode_status(const Trial& trial, std::int8_t state, int robots_attached, const std::string& end_reason,

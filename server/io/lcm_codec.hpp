@@ -9,6 +9,7 @@
 #include <troupe_lcm/robot_cmd_t.hpp>
 #include <troupe_lcm/robot_data_t.hpp>
 #include <troupe_lcm/trial_status_t.hpp>
+#include <troupe_lcm/world_event_t.hpp>
 #include <troupe_lcm/world_geometry_t.hpp>
 #include <troupe_lcm/world_snapshot_t.hpp>
 
@@ -23,6 +24,11 @@ void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out);
 RobotCommand decode_command(const troupe_lcm::robot_cmd_t& in);
 
 void encode_geometry(const WorldDef& world, troupe_lcm::world_geometry_t& out);
+
+// An applied world event as <prefix>/EVENT announces it.
+void encode_event(const AppliedEvent& applied, std::int64_t trial_id, troupe_lcm::world_event_t& out);
+// A supervisor's world event; false (and why) for one that makes no sense.
+bool decode_event(const troupe_lcm::world_event_t& in, WorldEvent& out, std::string& why);
 
 // The trial's clock, Util and counts (header.trial_id and the message counters are the caller's).
 void encode_status(const Trial& trial, std::int8_t state, int robots_attached, const std::string& end_reason,

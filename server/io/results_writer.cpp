@@ -53,6 +53,21 @@ json robots_of(const Trial& trial) {
     return robots;
 }
 
+json events_of(const Trial& trial) {
+    const double dt = trial.world().time_step_s;
+    json events = json::array();
+    for (const AppliedEvent& a : trial.events_applied()) {
+        const WorldEvent& e = a.event;
+        json j = {{"step", a.step}, {"time_s", static_cast<double>(a.step) * dt}, {"event", name_of(e.kind)},
+                  {"source", e.source}, {"applied", a.applied}, {"outcome", a.outcome}};
+        if (!e.robot.empty()) j["robot"] = e.robot;
+        if (e.kind == EventKind::RobotFail || e.kind == EventKind::RobotRecover) j["mode"] = name_of(e.mode);
+        if (!a.pucks.empty()) j["pucks"] = a.pucks;
+        events.push_back(j);
+    }
+    return events;
+}
+
 json pucks_of(const Trial& trial) {
     const Simulation& sim = trial.sim();
     json pucks = json::array();
@@ -123,6 +138,7 @@ std::string results_json(const Trial& trial, const TrialInfo& info) {
         {"deposits", deposits},
         {"robots", robots_of(trial)},
         {"pucks", pucks_of(trial)},
+        {"events", events_of(trial)},
         {"counters", info.counters},
         {"robot_detaches", detaches},
         {"state_hash", hex16(sim.state_hash())},

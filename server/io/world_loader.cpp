@@ -1,5 +1,6 @@
 #include "world_loader.hpp"
 
+#include "event_loader.hpp"
 #include "strict_yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -148,7 +149,7 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
     WorldDef w;
     if (!root.IsMap()) r.fail(root, "(top level)", "a world file is a mapping of keys (see docs/WORLDS.md)");
     r.only_keys(root, "", {"name", "time_step_s", "time_limit_s", "physics_substeps", "arena", "walls", "home", "pucks",
-                           "robot", "robots", "laser", "camera", "gripper"});
+                           "robot", "robots", "laser", "camera", "gripper", "events"});
     w.name = r.get<std::string>(root, "", "name", w.name);
     w.time_step_s = r.positive(root, "", "time_step_s", w.time_step_s);
     w.time_limit_s = r.positive(root, "", "time_limit_s", w.time_limit_s);
@@ -213,6 +214,7 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
         w.gripper.width_m = r.positive(n, "gripper", "width_m", w.gripper.width_m);
     }
     check_placement(r, w, puck_marks, robot_marks);
+    w.events = read_events(r, root["events"], w, "world");
     return w;
 }
 

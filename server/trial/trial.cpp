@@ -25,9 +25,18 @@ std::string_view status_of(TrialEnd end) {
 }
 
 Trial::Trial(const WorldDef& world, std::uint64_t seed, TrialOptions options)
-    : sim_(world, seed), seed_(seed), stats_(std::move(options)),
+    : sim_(world, seed), seed_(seed), stats_(std::move(options)), events_(world.events, seed),
       behaviours_(static_cast<std::size_t>(sim_.robot_count())) {
     hooks_.push_back(&stats_);
+    hooks_.push_back(&events_);
+}
+
+void Trial::schedule(WorldEvent event) { events_.schedule(std::move(event), started_ ? step_index() + 1 : 0); }
+
+const std::string& Trial::behaviour(int robot) const {
+    static const std::string failed = "failed", none;
+    if (static_cast<std::size_t>(robot) >= behaviours_.size()) return none;
+    return sim_.robot_enabled(robot) ? behaviours_[static_cast<std::size_t>(robot)] : failed;
 }
 
 void Trial::add_hook(TrialHook& hook) { hooks_.push_back(&hook); }
@@ -39,15 +48,17 @@ void Trial::start() {
 }
 
 bool Trial::set_command(int robot, const RobotCommand& command, std::string_view behaviour) {
+    if (behaviours_.size() < static_cast<std::size_t>(sim_.robot_count())) behaviours_.resize(static_cast<std::size_t>(sim_.robot_count()));
     std::string& name = behaviours_[static_cast<std::size_t>(robot)];
     if (name != behaviour) name.assign(behaviour);
     return sim_.set_command(robot, command);
 }
 
 void Trial::note_detach(int robot, std::string_view reason) {
+    if (behaviours_.size() < static_cast<std::size_t>(sim_.robot_count())) behaviours_.resize(static_cast<std::size_t>(sim_.robot_count()));
     sim_.set_command(robot, RobotCommand{});
     behaviours_[static_cast<std::size_t>(robot)].clear();
-    events_.detaches.push_back({robot, std::string(reason)});
+    step_events_.detaches.push_back({robot, std::string(reason)});
 }
 
 void Trial::step() {
@@ -57,12 +68,13 @@ void Trial::step() {
     const std::size_t deposits_before = sim_.deposits().size();
     sim_.step();
     const SimStepEvents& e = sim_.last_step_events();
-    events_.step = k;
-    events_.grasps = e.grasps;
-    events_.releases = e.releases;
-    events_.deposits = std::span<const Deposit>(sim_.deposits()).subspan(deposits_before);
-    for (TrialHook* h : hooks_) h->post_step(*this, events_);
-    events_.detaches.clear();
+    step_events_.step = k;
+    step_events_.grasps = e.grasps;
+    step_events_.releases = e.releases;
+    step_events_.deposits = std::span<const Deposit>(sim_.deposits()).subspan(deposits_before);
+    step_events_.world_events = events_.applied_at(k);
+    for (TrialHook* h : hooks_) h->post_step(*this, step_events_);
+    step_events_.detaches.clear();
     if (sim_.finished())
         end_ = sim_.end_reason() == EndReason::AllPucksHome ? TrialEnd::AllPucksHome : TrialEnd::TimeLimit;
     if (finished()) run_finished_hooks();

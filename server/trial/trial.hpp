@@ -9,13 +9,15 @@
 // produced each one, for the record.
 //
 // The tick order, here and nowhere else (docs/ARCHITECTURE.md):
-//   start()       pre_step hooks for step 0; the readings of step 0 are final.
+//   start()       pre_step hooks for step 0 (the built-in WorldEvents first,
+//                 after TrialStats); the readings of step 0 are final.
 //   then, for each step k while !finished():
 //     the driver reads readings(i) and calls set_command(i, ...) per robot;
 //     step():  1. the Simulation steps k -> k+1 (actuate, physics, metric,
 //                 clock, sense; see simulation.hpp);
-//              2. post_step hooks see the step's events (grasps, releases,
-//                 deposits, detaches), the built-in TrialStats first;
+//              2. post_step hooks see the step's events (world events applied
+//                 at its start, grasps, releases, deposits, detaches), the
+//                 built-in TrialStats first;
 //              3. if the trial is over: finished hooks, once;
 //                 else pre_step hooks for step k+1 (a hook that changes the
 //                 world re-senses it, so the readings of k+1 show the change).
@@ -26,6 +28,7 @@
 #include "simulation.hpp"
 #include "trial_hooks.hpp"
 #include "trial_stats.hpp"
+#include "world_events.hpp"
 
 #include <memory>
 #include <string>
@@ -70,10 +73,19 @@ public:
     void step();
     void end(TrialEnd reason);
 
+    // A world event to apply at its step (at the next step when that has passed):
+    // from the supervisor, or added before start().
+    void schedule(WorldEvent event);
+    // The world events applied at the start of the current step: what a driver
+    // acts on (a robot process to kill, start or restart) before handing out its readings.
+    std::span<const AppliedEvent> events_applied_now() const { return events_.applied_at(step_index()); }
+    const std::vector<AppliedEvent>& events_applied() const { return events_.applied(); }
+
     bool finished() const { return end_ != TrialEnd::Running; }
     TrialEnd end_reason() const { return end_; }
     std::int64_t step_index() const { return sim_.step_index(); }
-    const std::string& behaviour(int robot) const { return behaviours_[static_cast<std::size_t>(robot)]; }
+    // What the robot reported with its command; "failed" while it has failed; "" when it said nothing.
+    const std::string& behaviour(int robot) const;
 
     Simulation& sim() { return sim_; }
     const Simulation& sim() const { return sim_; }
@@ -87,9 +99,10 @@ private:
     Simulation sim_;
     std::uint64_t seed_;
     TrialStats stats_;
+    WorldEvents events_;
     std::vector<TrialHook*> hooks_;
     std::vector<std::string> behaviours_;
-    StepEvents events_;
+    StepEvents step_events_;
     TrialEnd end_ = TrialEnd::Running;
     bool started_ = false;
     bool finished_hooks_run_ = false;

@@ -15,6 +15,7 @@
 namespace troupe {
 
 class Trial;
+struct AppliedEvent;
 
 // A robot that stopped answering during the step (detached by the server, or
 // failed), in the order they were noted.
@@ -31,6 +32,7 @@ struct StepEvents {
     std::span<const ReleaseEvent> releases;  // pucks let go (home = deposited)
     std::span<const Deposit> deposits;    // this step's deposits, with their Util gains
     std::vector<DetachEvent> detaches;
+    std::span<const AppliedEvent> world_events;  // world events applied at the start of this step
 };
 
 class TrialHook {

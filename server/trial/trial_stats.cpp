@@ -27,6 +27,9 @@ void TrialStats::note_gap(std::int64_t from, std::int64_t to) {
 
 void TrialStats::post_step(Trial& trial, const StepEvents& events) {
     if (!started_) start(trial);
+    // Robots that joined during the trial.
+    robots_.resize(static_cast<std::size_t>(trial.sim().robot_count()));
+    runs_.resize(robots_.size());
     for (std::size_t i = 0; i < robots_.size(); ++i) {
         RobotTally& robot = robots_[i];
         Run& run = runs_[i];
@@ -62,6 +65,7 @@ void TrialStats::post_step(Trial& trial, const StepEvents& events) {
 
 void TrialStats::finished(Trial& trial) {
     if (!started_) start(trial);
+    robots_.resize(static_cast<std::size_t>(trial.sim().robot_count()));
     const SequentialUtility& metric = trial.sim().metric();
     if (!metric.all_home()) note_gap(last_deposit_step_, trial.step_index());
     // Done early: Util can no longer change, so it holds at every later horizon.

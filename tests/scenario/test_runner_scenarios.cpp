@@ -200,6 +200,45 @@ TEST(RunnerScenario, TheInProcessEngineEndsEveryTrialInExactlyTheStateOfTheTrial
     EXPECT_EQ(compared, 4);
 }
 
+TEST(RunnerScenario, WorldEventsGiveTheSameTrialOverLcmAndInProcess) {
+    // Every kind of event, robots killed and started by troupe-run as the server announces them.
+    Scene s;
+    std::ofstream(s.path("events.yaml")) << R"(events:
+  - {at_s: 20, event: robot_fail, robot: robot1, mode: kill}
+  - {at_s: 30, event: robot_join, robot: robot4, to: start_line}
+  - {at_s: 40, event: robot_recover, robot: robot1}
+  - {at_s: 50, event: puck_move, pucks: red, to: random}
+  - {at_s: 60, event: puck_add, colour: green, to: random}
+  - {at_s: 70, event: puck_remove, pucks: 3}
+  - {at_s: 80, event: robot_fail, robot: robot2, mode: stop}
+  - {at_s: 120, event: robot_recover, robot: robot2}
+)";
+    json results[2];
+    const char* engines[] = {"lcm", "inprocess"};
+    for (int k = 0; k < 2; ++k) {
+        Process p({kBin + "/troupe-run", "trial", std::string(TROUPE_SOURCE_DIR) + "/worlds/env1.yaml", "--engine", engines[k],
+                   "--algorithm", "timer", "--seed", "5", "--time-limit-s", "200", "--events", s.path("events.yaml"),
+                   "--out", s.path(engines[k]), "--lcm-url", s.url()},
+                  s.log());
+        ASSERT_EQ(p.wait_for(120s), 0) << s.log_text();
+        std::ifstream in(s.path(std::string(engines[k]) + "/results.json"));
+        results[k] = json::parse(in);
+        for (const char* key : {"mode", "wall_time_s", "stepping_wall_time_s", "counters", "world_file"}) results[k].erase(key);
+    }
+    EXPECT_EQ(results[0].dump(1), results[1].dump(1));
+    ASSERT_EQ(results[0]["events"].size(), 8u);
+    for (const auto& e : results[0]["events"]) EXPECT_TRUE(e["applied"].get<bool>()) << e;
+    EXPECT_EQ(results[0]["team_size"], 5);
+    EXPECT_EQ(results[0]["robot_detaches"]["robot1"], 1) << "killed at 20 s";
+    EXPECT_GT(results[0]["robots"][4]["steps_reported"].get<int>(), 1000) << "robot4 took part from 30 s";
+    std::ifstream meta(s.path("lcm/trial.json"));
+    const json m = json::parse(meta);
+    int killed = 0;
+    for (const auto& e : m["exits"]["robots"]) killed += e["killed_by_event"].get<bool>();
+    EXPECT_EQ(killed, 1) << "troupe-run killed robot1's process";
+    EXPECT_EQ(m["exits"]["robots"].size(), 6u) << "4 robots, robot4 joining, robot1 restarted";
+}
+
 TEST(RunnerScenario, ShardsMergeIntoTheWholeExperiment) {
     Scene s;
     const std::string file = small_experiment(s, 60);

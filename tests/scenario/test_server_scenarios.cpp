@@ -7,7 +7,9 @@
 #include <lcm/lcm-cpp.hpp>
 #include <nlohmann/json.hpp>
 #include <troupe_lcm/robot_cmd_t.hpp>
+#include <troupe_lcm/supervisor_cmd_t.hpp>
 #include <troupe_lcm/trial_status_t.hpp>
+#include <troupe_lcm/world_event_t.hpp>
 
 #include <gtest/gtest.h>
 
@@ -159,7 +161,7 @@ TEST(Scenario, GarbageOnEveryChannelIsCountedAndNeverCrashesTheServer) {
         for (auto& b : junk) b = static_cast<std::uint8_t>(bytes());
         lcm.publish(channels[k % 5], junk.data(), static_cast<unsigned>(junk.size()));
         if (k % 4 == 0) {  // well-formed but wrong: foreign trial, NaN speeds
-            troupe_lcm::robot_cmd_t cmd;
+            troupe_lcm::robot_cmd_t cmd{};
             cmd.header = {12345, k, "robot0"};
             cmd.position2d.vx_mps = std::nan("");
             cmd.position2d.va_radps = 1e9;
@@ -231,4 +233,53 @@ TEST(Scenario, RealTimeModeKeepsWallClockPaceAndStopsASilentRobot) {
     const double x = r["robots"][0]["x_m"].get<double>();
     EXPECT_GT(x, 3.0 - 0.3 * 8.6) << x;
     EXPECT_LT(x, 3.0 - 0.3 * 5.0) << x;
+}
+
+TEST(Scenario, ASupervisorEventAppliesAtTheStepItNamesAndIsRecordedLikeAScriptedOne) {
+    Scene s;
+    const std::string world = s.write_world(
+        "w.yaml", one_robot_world(600, "pucks: {list: [{x_m: 4, y_m: 4, colour: red}, {x_m: 4, y_m: 2, colour: blue}]}\n"));
+    std::vector<std::string> args = server_args(s, world, "r.json");
+    args.insert(args.end(), {"--pace", "100"});  // 1000 steps a second: time to send the event before step 300
+    Process server(args, s.log());
+    Process robot(robot_args(s, "robot0", {"--mode", "wander"}), s.log());
+    lcm::LCM lcm(s.url());
+    ASSERT_TRUE(lcm.good());
+    struct Heard {
+        std::int64_t trial_id = 0, step = 0;
+        std::vector<troupe_lcm::world_event_t> events;
+        void status(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::trial_status_t* m) {
+            trial_id = m->header.trial_id;
+            step = m->header.step;
+        }
+        void event(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::world_event_t* m) { events.push_back(*m); }
+    } heard;
+    lcm.subscribe("TROUPE/STATUS", &Heard::status, &heard);
+    lcm.subscribe("TROUPE/EVENT", &Heard::event, &heard);
+    for (int k = 0; k < 100 && heard.step < 10; ++k) lcm.handleTimeout(50);
+    ASSERT_GT(heard.trial_id, 0);
+    ASSERT_LT(heard.step, 250) << "the trial got too far before the event was sent";
+    troupe_lcm::supervisor_cmd_t cmd{};
+    cmd.trial_id = heard.trial_id;
+    cmd.action = troupe_lcm::supervisor_cmd_t::EVENT;
+    cmd.event.header = {heard.trial_id, 300, ""};
+    cmd.event.kind = troupe_lcm::world_event_t::PUCK_REMOVE;
+    cmd.event.pucks = troupe_lcm::world_event_t::PUCKS_ALL;
+    lcm.publish("TROUPE/SUPERVISOR", &cmd);
+    cmd.event.kind = 99;  // no such event: refused and counted
+    lcm.publish("TROUPE/SUPERVISOR", &cmd);
+    for (int k = 0; k < 1500 && server.running(); ++k) lcm.handleTimeout(20);  // listening until the trial ends
+    ASSERT_EQ(server.wait_for(30s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["status"], "done") << "no puck left to forage";
+    EXPECT_EQ(r["steps"], 301);
+    ASSERT_EQ(r["events"].size(), 1u);
+    EXPECT_EQ(r["events"][0]["step"], 300);
+    EXPECT_EQ(r["events"][0]["event"], "puck_remove");
+    EXPECT_EQ(r["events"][0]["source"], "supervisor");
+    EXPECT_EQ(r["events"][0]["pucks"], json::array({0, 1}));
+    EXPECT_EQ(r["counters"]["refused_events"], 1);
+    ASSERT_EQ(heard.events.size(), 1u) << "announced on TROUPE/EVENT";
+    EXPECT_TRUE(heard.events[0].applied);
+    EXPECT_EQ(heard.events[0].header.step, 300);
 }

@@ -14,12 +14,12 @@ TEST(LcmCodec, ReadingsRoundTripThroughTheWireFormat) {
     test::add_robot(w, "r0", 5, 5, 0);
     test::add_puck(w, 6, 5, Colour::Blue);
     Simulation sim(w, 1);
-    troupe_lcm::robot_data_t msg;
+    troupe_lcm::robot_data_t msg{};
     msg.header = {77, 0, "r0"};
     encode_readings(sim.readings(0), msg);
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
     ASSERT_GT(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())), 0);
-    troupe_lcm::robot_data_t back;
+    troupe_lcm::robot_data_t back{};
     ASSERT_GT(back.decode(bytes.data(), 0, static_cast<int>(bytes.size())), 0);
     EXPECT_EQ(back.header.robot, "r0");
     EXPECT_EQ(back.laser.count, 181);
@@ -32,12 +32,12 @@ TEST(LcmCodec, ReadingsRoundTripThroughTheWireFormat) {
 
 TEST(LcmCodec, GarbageDoesNotDecodeAsACommand) {
     std::vector<std::uint8_t> junk(64, 0xAB);
-    troupe_lcm::robot_cmd_t cmd;
+    troupe_lcm::robot_cmd_t cmd{};
     EXPECT_LT(cmd.decode(junk.data(), 0, static_cast<int>(junk.size())), 0);
 }
 
 TEST(LcmCodec, UnknownGripperActionBecomesInvalidAndIsClamped) {
-    troupe_lcm::robot_cmd_t cmd;
+    troupe_lcm::robot_cmd_t cmd{};
     cmd.gripper.action = 42;
     const RobotCommand c = decode_command(cmd);
     WorldDef w = test::bare_world();

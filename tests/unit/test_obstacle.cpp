@@ -37,7 +37,7 @@ bool obstacle(const client::Readings& r, ObstacleZone zone) {
 client::Readings seen_at(Simulation& sim, double heading_rad) {
     const Pose2 at = sim.robot_pose(0);
     EXPECT_TRUE(sim.set_robot_pose(0, {at.x_m, at.y_m, heading_rad}));
-    troupe_lcm::robot_data_t msg;
+    troupe_lcm::robot_data_t msg{};
     encode_readings(sim.readings(0), msg);
     return client::readings_from(msg);
 }

@@ -211,7 +211,7 @@ TEST(Summary, ReadsATrialFolderAndCountsOutOfOrderDeposits) {
     EXPECT_EQ(r.status(), "done");
     EXPECT_EQ(r.grasps, 3);
     EXPECT_EQ(r.drops_outside_home, 1);
-    EXPECT_NE(trials_csv({r}).find("env1,timer,default,1,5,4,done,50.0000,50.0000,1,1,1,3,3.0,1.0,0,1,3,1,100,10.0,0.500,"
+    EXPECT_NE(trials_csv({r}).find("env1,timer,default,,1,5,4,done,50.0000,50.0000,1,1,1,3,3.0,1.0,0,1,3,1,100,10.0,0.500,"
                                    "inprocess,k,"),
               std::string::npos)
         << trials_csv({r});

@@ -20,7 +20,7 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 std::vector<troupe::client::Readings> sample_readings(const troupe::WorldDef& world, const std::string& algorithm, int steps) {
     troupe::InProcessTrial trial(world, algorithm, 99);
     std::vector<troupe::client::Readings> out;
-    troupe_lcm::robot_data_t msg;
+    troupe_lcm::robot_data_t msg{};
     trial.run(steps, [&](int i, const troupe::client::Decision&, const troupe::Trial& t) {
         troupe::encode_readings(t.sim().readings(i), msg);
         out.push_back(troupe::client::readings_from(msg));

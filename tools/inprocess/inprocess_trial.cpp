@@ -7,15 +7,38 @@ namespace troupe {
 
 InProcessTrial::InProcessTrial(const WorldDef& world, const std::string& algorithm, std::uint64_t seed,
                                const client::ControllerParams& params, TrialOptions options)
-    : trial_(world, seed, std::move(options)) {
+    : trial_(world, seed, std::move(options)), algorithm_(algorithm), params_(params), seed_(seed) {
+    for (const RobotDef& r : world.robots) controllers_.push_back(make_controller(r.name));
+}
+
+std::unique_ptr<client::Controller> InProcessTrial::make_controller(const std::string& robot) const {
     // As troupe-robot does: the home region from the server (the attach reply), unless the parameter file gives one.
-    const client::HomeRegion home = params.home_override
-                                        ? params.home
-                                        : client::HomeRegion{world.home.x_min_m, world.home.x_max_m, world.home.y_min_m,
-                                                             world.home.y_max_m};
-    for (const RobotDef& r : world.robots)
-        controllers_.push_back(
-            std::make_unique<client::Controller>(r.name, client::make_algorithm(algorithm, params), params, home, seed));
+    const WorldDef& w = trial_.world();
+    const client::HomeRegion home = params_.home_override
+                                        ? params_.home
+                                        : client::HomeRegion{w.home.x_min_m, w.home.x_max_m, w.home.y_min_m, w.home.y_max_m};
+    return std::make_unique<client::Controller>(robot, client::make_algorithm(algorithm_, params_), params_, home, seed_);
+}
+
+// What troupe-run does to robot processes when the server announces an event:
+// a killed robot has no controller; one that joins, or recovers from a kill,
+// gets a fresh one (a new process), from the step it entered at.
+void InProcessTrial::act_on_events() {
+    if (acted_step_ == trial_.step_index()) return;
+    acted_step_ = trial_.step_index();
+    for (const AppliedEvent& a : trial_.events_applied_now()) {
+        if (!a.applied) continue;
+        const auto i = static_cast<std::size_t>(a.robot);
+        if (a.event.kind == EventKind::RobotJoin) {
+            controllers_.resize(static_cast<std::size_t>(trial_.sim().robot_count()));
+            controllers_[i] = make_controller(a.event.robot);
+        } else if (a.event.kind == EventKind::RobotFail && a.event.mode == FailMode::Kill) {
+            controllers_[i].reset();
+            trial_.note_detach(a.robot, "robot_fail (kill) at step " + std::to_string(a.step));
+        } else if (a.event.kind == EventKind::RobotRecover && a.event.mode == FailMode::Kill) {
+            controllers_[i] = make_controller(a.event.robot);
+        }
+    }
 }
 
 void InProcessTrial::record(TrialRecorder& recorder) {
@@ -25,9 +48,11 @@ void InProcessTrial::record(TrialRecorder& recorder) {
 
 void InProcessTrial::step(const DecisionObserver& observe) {
     trial_.start();
+    act_on_events();
     if (trial_.finished()) return;
     const Simulation& sim = trial_.sim();
     for (int i = 0; i < sim.robot_count(); ++i) {
+        if (!controllers_[static_cast<std::size_t>(i)]) continue;  // killed: no process answers for it
         const std::string& name = trial_.world().robots[static_cast<std::size_t>(i)].name;
         data_.header = {recorder_ ? recorder_->trial_id() : 0, sim.step_index(), name};
         data_.sim_time_s = sim.sim_time_s();
@@ -45,6 +70,7 @@ void InProcessTrial::step(const DecisionObserver& observe) {
         trial_.set_command(i, decode_command(cmd_), cmd_.behaviour);
     }
     trial_.step();
+    act_on_events();
 }
 
 void InProcessTrial::run(std::int64_t max_steps, const DecisionObserver& observe) {

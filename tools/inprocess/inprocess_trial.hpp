@@ -42,13 +42,20 @@ public:
     Trial& trial() { return trial_; }
     const Trial& trial() const { return trial_; }
     const Simulation& sim() const { return trial_.sim(); }
-    client::Controller& controller(int robot) { return *controllers_[static_cast<std::size_t>(robot)]; }
+    client::Controller& controller(int robot) { return *controllers_.at(static_cast<std::size_t>(robot)); }
 
 private:
+    std::unique_ptr<client::Controller> make_controller(const std::string& robot) const;
+    void act_on_events();
+
     Trial trial_;
-    std::vector<std::unique_ptr<client::Controller>> controllers_;
-    troupe_lcm::robot_data_t data_;
-    troupe_lcm::robot_cmd_t cmd_;
+    std::string algorithm_;
+    client::ControllerParams params_;
+    std::uint64_t seed_;
+    std::vector<std::unique_ptr<client::Controller>> controllers_;  // null while a robot's process is dead
+    std::int64_t acted_step_ = -1;
+    troupe_lcm::robot_data_t data_{};
+    troupe_lcm::robot_cmd_t cmd_{};
     TrialRecorder* recorder_ = nullptr;
 };
 

@@ -1,12 +1,15 @@
 #include "experiment.hpp"
 
 #include "algorithms.hpp"
+#include "event_loader.hpp"
 #include "hash.hpp"
+#include "world_loader.hpp"
 #include "rng.hpp"
 #include "strict_yaml.hpp"
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 namespace troupe::run {
@@ -43,13 +46,82 @@ std::uint64_t hash_file(const std::string& path) {
     return path.empty() ? 0 : fnv1a64(read_config_file<ExperimentFileError>(path, "file"));
 }
 
+// The world a trial of the experiment sees: the file's, with the team and time
+// limit the experiment sets (robots named robot0..N-1 on the start line).
+WorldDef world_as_run(const std::string& path, int robots, double time_limit_s) {
+    WorldDef w = load_world_file(path);
+    if (robots > 0) {
+        w.robots.clear();
+        for (int i = 0; i < robots; ++i) w.robots.push_back({"robot" + std::to_string(i), {}});
+    }
+    if (time_limit_s > 0) w.time_limit_s = time_limit_s;
+    return w;
+}
+
+// events: (for every trial) and conditions: [{name, events}], each list
+// checked against every world and team size of the experiment, so an error
+// names this file's line.
+void read_conditions(const Reader& r, const YAML::Node& root, ExperimentDef& e) {
+    auto checked = [&](const YAML::Node& list) {
+        if (!list.IsDefined() || list.IsNull()) return std::string();
+        for (const std::string& world : e.worlds)
+            for (int robots : e.robots) {
+                WorldDef w;
+                try {
+                    w = world_as_run(world, robots, e.time_limit_s);
+                } catch (const WorldFileError& err) {
+                    throw ExperimentFileError(std::string(err.what()));
+                }
+                read_events(r, list, w, "experiment");
+            }
+        YAML::Node copy = YAML::Clone(list);
+        for (std::size_t i = 0; i < copy.size(); ++i) copy[i]["source"] = "experiment";
+        YAML::Emitter out;
+        out << copy;
+        return std::string(out.c_str());
+    };
+    const std::string common = checked(root["events"]);
+    e.conditions.clear();
+    const YAML::Node list = root["conditions"];
+    if (!list.IsDefined()) {
+        e.conditions.push_back({"", common});
+        return;
+    }
+    if (!list.IsSequence() || list.size() == 0) r.fail(list, "conditions", "must be a non-empty list of {name, events}");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string path = "conditions[" + std::to_string(i) + "]";
+        r.only_keys(list[i], path, {"name", "events"});
+        ConditionDef c;
+        c.name = r.get<std::string>(list[i], path, "name", "");
+        if (c.name.empty()) r.fail(list[i], path + ".name", "missing");
+        for (char ch : c.name)
+            if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+                r.fail(list[i]["name"], path + ".name", "may hold only letters, digits, '_' and '-'");
+        if (!names.insert(c.name).second) r.fail(list[i]["name"], path + ".name", "'" + c.name + "' is used twice");
+        if (list[i]["events"].IsDefined() && !root["events"].IsDefined()) {
+            c.events_yaml = checked(list[i]["events"]);
+        } else if (list[i]["events"].IsDefined()) {
+            // The experiment's events, then the condition's, as one list in time order.
+            YAML::Node both(YAML::NodeType::Sequence);
+            for (const auto& ev : root["events"]) both.push_back(ev);
+            for (const auto& ev : list[i]["events"]) both.push_back(ev);
+            c.events_yaml = checked(both);
+        } else {
+            c.events_yaml = common;
+        }
+        e.conditions.push_back(c);
+    }
+}
+
 }  // namespace
 
 ExperimentDef load_experiment_text(const std::string& yaml_text, const std::string& name, const std::string& base_dir) {
     const Reader r(name);
     const YAML::Node root = parse_strict_yaml<ExperimentFileError>(yaml_text, name);
     if (!root.IsMap()) r.fail(root, "(top level)", "an experiment file is a mapping (see docs/EXPERIMENTS.md)");
-    r.only_keys(root, "", {"name", "worlds", "algorithms", "params", "trials", "base_seed", "robots", "time_limit_s"});
+    r.only_keys(root, "", {"name", "worlds", "algorithms", "params", "trials", "base_seed", "robots", "time_limit_s",
+                           "events", "conditions"});
     ExperimentDef e;
     e.name = r.get<std::string>(root, "", "name", "");
     if (e.name.empty()) r.fail(root, "name", "missing (it names the results folder)");
@@ -87,6 +159,7 @@ ExperimentDef load_experiment_text(const std::string& yaml_text, const std::stri
             if (count < 0) r.fail(n, "robots", "must be >= 0 (0: the world's own robots)");
     }
     e.time_limit_s = r.non_negative(root, "", "time_limit_s", 0.0);
+    read_conditions(r, root, e);
     return e;
 }
 
@@ -103,31 +176,38 @@ std::vector<TrialSpec> expand(const ExperimentDef& e, const std::string& version
         const int world_robots = world_robot_count(world);
         for (const std::string& algorithm : e.algorithms)
             for (const std::string& params : e.params)
-                for (const int robots : e.robots) {
-                    const std::uint64_t params_hash = hash_file(params);
-                    for (int t = 0; t < e.trials; ++t) {
-                        TrialSpec s;
-                        s.index = out.size();
-                        s.world = world;
-                        s.world_name = world_name;
-                        s.algorithm = algorithm;
-                        s.params = params;
-                        s.trial = t;
-                        s.robots = robots;
-                        s.team_size = robots > 0 ? robots : world_robots;
-                        s.time_limit_s = e.time_limit_s;
-                        // The seed names the cell by its content, not its position in the file.
-                        const std::string cell = world_name + "|" + algorithm + "|" + fs::path(params).filename().string() +
-                                                 (robots > 0 ? "|r" + std::to_string(robots) : "") + "|" + std::to_string(t);
-                        s.seed = Stream(e.base_seed, "trial-seed/" + cell).next_u64() >> 1;
-                        std::ostringstream what;
-                        what << hex16(world_hash) << '|' << algorithm << '|' << hex16(params_hash) << '|' << s.seed << '|'
-                             << s.robots << '|' << s.time_limit_s << '|' << version;
-                        s.key = world_name + "-" + algorithm + (robots > 0 ? "-r" + std::to_string(robots) : "") + "-t" +
-                                std::to_string(t) + "-" + hex16(fnv1a64(what.str()));
-                        out.push_back(s);
+                for (const int robots : e.robots)
+                    for (const ConditionDef& condition : e.conditions) {
+                        const std::uint64_t params_hash = hash_file(params);
+                        for (int t = 0; t < e.trials; ++t) {
+                            TrialSpec s;
+                            s.index = out.size();
+                            s.world = world;
+                            s.world_name = world_name;
+                            s.algorithm = algorithm;
+                            s.params = params;
+                            s.trial = t;
+                            s.robots = robots;
+                            s.team_size = robots > 0 ? robots : world_robots;
+                            s.time_limit_s = e.time_limit_s;
+                            s.condition = condition.name;
+                            s.events_yaml = condition.events_yaml;
+                            // The seed names the cell by its content, not its position in the file; not the
+                            // condition, so that conditions are compared on the same random draws.
+                            const std::string cell = world_name + "|" + algorithm + "|" + fs::path(params).filename().string() +
+                                                     (robots > 0 ? "|r" + std::to_string(robots) : "") + "|" + std::to_string(t);
+                            s.seed = Stream(e.base_seed, "trial-seed/" + cell).next_u64() >> 1;
+                            std::ostringstream what;
+                            what << hex16(world_hash) << '|' << algorithm << '|' << hex16(params_hash) << '|' << s.seed << '|'
+                                 << s.robots << '|' << s.time_limit_s << '|' << version;
+                            if (!condition.name.empty() || !condition.events_yaml.empty())
+                                what << '|' << condition.name << '|' << condition.events_yaml;
+                            s.key = world_name + "-" + algorithm + (robots > 0 ? "-r" + std::to_string(robots) : "") +
+                                    (condition.name.empty() ? "" : "-" + condition.name) + "-t" + std::to_string(t) + "-" +
+                                    hex16(fnv1a64(what.str()));
+                            out.push_back(s);
+                        }
                     }
-                }
     }
     return out;
 }
@@ -141,12 +221,14 @@ int world_robot_count(const std::string& world_path) {
     }
 }
 
-std::string cell_name(const std::string& world, const std::string& algorithm, const std::string& params, int team_size) {
-    return world + "/" + algorithm + "/" + params + "/" + std::to_string(team_size);
+std::string cell_name(const std::string& world, const std::string& algorithm, const std::string& params, int team_size,
+                      const std::string& condition) {
+    return world + "/" + algorithm + "/" + params + "/" + std::to_string(team_size) + (condition.empty() ? "" : "/" + condition);
 }
 
 std::string TrialSpec::cell() const {
-    return cell_name(world_name, algorithm, params.empty() ? "default" : fs::path(params).filename().string(), team_size);
+    return cell_name(world_name, algorithm, params.empty() ? "default" : fs::path(params).filename().string(), team_size,
+                     condition);
 }
 
 std::vector<TrialSpec> shard(const std::vector<TrialSpec>& trials, int k, int n) {

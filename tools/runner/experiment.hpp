@@ -16,6 +16,14 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// One way the world changes during a trial (another axis of the matrix):
+// the experiment's own events plus the condition's, as the YAML list of
+// `events:` (docs/WORLDS.md, "Events"), each marked source: experiment.
+struct ConditionDef {
+    std::string name;         // "" when the experiment names no conditions
+    std::string events_yaml;  // "" for none
+};
+
 struct ExperimentDef {
     std::string name;
     std::vector<std::string> worlds;      // paths (resolved against the experiment file's folder)
@@ -25,6 +33,7 @@ struct ExperimentDef {
     std::uint64_t base_seed = 1;
     std::vector<int> robots{0};           // team sizes: 0 = the world's own robots; N = N robots on the start line
     double time_limit_s = 0.0;            // 0 = the world's own
+    std::vector<ConditionDef> conditions{ConditionDef{}};  // at least one
 };
 
 struct TrialSpec {
@@ -38,24 +47,29 @@ struct TrialSpec {
     int robots = 0;          // requested: 0 = the world's own
     int team_size = 0;       // robots that will run (the world's count when robots is 0)
     double time_limit_s = 0.0;
+    std::string condition;   // "" when the experiment names none
+    std::string events_yaml; // the condition's events (docs/WORLDS.md, "Events"); "" for none
     std::string key;         // resume key: hex digest of everything that makes the trial
-    // The cell as summaries name it: world/algorithm/params/team size.
+    // The cell as summaries name it: world/algorithm/params/team size[/condition].
     std::string cell() const;
 };
 
 ExperimentDef load_experiment_file(const std::string& path);
 ExperimentDef load_experiment_text(const std::string& yaml_text, const std::string& name, const std::string& base_dir);
 
-// Every trial, in world, algorithm, params, trial order. The seed of a trial
-// depends only on the base seed, its cell and its trial number; the key also
-// on the bytes of the world and parameter files and the troupe version.
+// Every trial, in world, algorithm, params, team size, condition, trial order.
+// The seed of a trial depends only on the base seed, its cell and its trial
+// number, and not on its condition (so conditions compare on the same draws);
+// the key also on the condition's events, the bytes of the world and
+// parameter files and the troupe version.
 std::vector<TrialSpec> expand(const ExperimentDef& experiment, const std::string& version);
 
 // How many robots a world file places (0 when it names none).
 int world_robot_count(const std::string& world_path);
 
 // The summaries' name of a cell; params is a file name or "default".
-std::string cell_name(const std::string& world, const std::string& algorithm, const std::string& params, int team_size);
+std::string cell_name(const std::string& world, const std::string& algorithm, const std::string& params, int team_size,
+                      const std::string& condition = "");
 
 // Shard k of n (1-based k): the trials whose index % n == k - 1.
 std::vector<TrialSpec> shard(const std::vector<TrialSpec>& trials, int k, int n);

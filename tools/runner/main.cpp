@@ -12,6 +12,7 @@
 #include "exit_status.hpp"
 
 #include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <atomic>
 #include <chrono>
@@ -193,6 +194,15 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
             // Over LCM each trial gets a network namespace of its own (its traffic stays in it).
             if (engine == "lcm") args.insert(args.begin(), share_file("in_netns.sh"));
             if (!t.params.empty()) args.insert(args.end(), {"--params", t.params});
+            if (record) args.push_back("--record");
+            if (!t.condition.empty()) args.insert(args.end(), {"--condition", t.condition});
+            if (!t.events_yaml.empty()) {
+                const std::string events = (partial / "events.yaml").string();
+                YAML::Node doc;
+                doc["events"] = YAML::Load(t.events_yaml);
+                std::ofstream(events) << doc << "\n";
+                args.insert(args.end(), {"--events", events});
+            }
             running.push_back({t, std::make_unique<troupe::Process>(args, (partial / "runner.log").string()), slot, partial});
             changed = true;
         }
@@ -266,6 +276,10 @@ int main(int argc, char** argv) {
     trial->add_option("--index", spec.index, "Position in the experiment (set by 'experiment')");
     trial->add_option("--trial-number", spec.trial, "Trial number in its cell (set by 'experiment')");
     trial->add_option("--world-name", spec.world_name, "Name of the world in summaries (default: the file's stem)");
+    std::string events_file;
+    trial->add_option("--events", events_file, "World events to add to the world's (a YAML file: events: [...]; docs/WORLDS.md)")
+        ->check(CLI::ExistingFile);
+    trial->add_option("--condition", spec.condition, "Name of the trial's condition in summaries (set by 'experiment')");
     bool record = false;
     trial->add_flag("--record", record, "Also write the trial's traffic to OUT/trial.lcmlog (an LCM event log; troupe-view --replay)");
 
@@ -300,6 +314,13 @@ int main(int argc, char** argv) {
             if (spec.world_name.empty()) spec.world_name = fs::path(spec.world).stem().string();
             if (spec.key.empty()) spec.key = spec.world_name + "-" + spec.algorithm + "-s" + std::to_string(spec.seed);
             if (trial_out.empty()) trial_out = (fs::path("results") / ("trial-" + spec.key)).string();
+            if (!events_file.empty()) {
+                const YAML::Node n = YAML::LoadFile(events_file);
+                const YAML::Node list = n.IsMap() ? n["events"] : n;
+                YAML::Emitter out;
+                out << list;
+                spec.events_yaml = out.c_str();
+            }
             return cmd_trial(spec, trial_out, engine, url, timeout_s, record);
         }
         if (*experiment) return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record);

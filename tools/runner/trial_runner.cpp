@@ -6,10 +6,13 @@
 #include "hash.hpp"
 #include "inprocess_trial.hpp"
 #include "params.hpp"
+#include "receive.hpp"
 #include "results_writer.hpp"
 #include "world_loader.hpp"
 
+#include <lcm/lcm-cpp.hpp>
 #include <nlohmann/json.hpp>
+#include <troupe_lcm/world_event_t.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -63,10 +66,28 @@ std::string prepare_world(const TrialSpec& spec, const std::string& dir, std::ve
         world["robots"] = robots;
     }
     if (spec.time_limit_s > 0) world["time_limit_s"] = spec.time_limit_s;
+    if (!spec.events_yaml.empty()) {
+        // The world's events and the experiment's, as one list in time order (by step; a tie keeps the world's first).
+        const double dt = world["time_step_s"] ? world["time_step_s"].as<double>() : 0.1;
+        auto step_of = [dt](const YAML::Node& e) {
+            return e["at_step"] ? e["at_step"].as<double>() : std::round(e["at_s"].as<double>() / dt);
+        };
+        std::vector<YAML::Node> all;
+        if (world["events"] && world["events"].IsSequence())
+            for (const auto& e : world["events"]) all.push_back(e);
+        for (const auto& e : YAML::Load(spec.events_yaml)) all.push_back(e);
+        // Sorted by index: a YAML::Node is a handle, and assigning one (as a sort would) rewrites what it points to.
+        std::vector<std::size_t> order(all.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return step_of(all[a]) < step_of(all[b]); });
+        YAML::Node merged(YAML::NodeType::Sequence);
+        for (std::size_t i : order) merged.push_back(all[i]);
+        world["events"] = merged;
+    }
     for (const auto& r : world["robots"]) robot_names.push_back(r["name"].as<std::string>());
-    if (spec.robots == 0 && spec.time_limit_s <= 0) return spec.world;
+    if (spec.robots == 0 && spec.time_limit_s <= 0 && spec.events_yaml.empty()) return spec.world;
     const std::string path = (fs::path(dir) / "world.yaml").string();
-    std::ofstream(path) << "# " << spec.world << " with " << spec.robots << " robots / time limit overridden by troupe-run\n"
+    std::ofstream(path) << "# " << spec.world << " as troupe-run ran it (team, time limit or events set by the experiment)\n"
                         << world << "\n";
     return path;
 }
@@ -87,11 +108,92 @@ struct EngineResult {
     nlohmann::json exits = nlohmann::json::object();  // process exit statuses (lcm)
 };
 
+// The robot processes of one trial over LCM, started and killed as the
+// trial's world events say (the server announces each on <prefix>/EVENT).
+class RobotProcesses {
+public:
+    RobotProcesses(const TrialSpec& spec, const RunOptions& opt, std::string log) : spec_(spec), opt_(opt), log_(std::move(log)) {}
+
+    void start(const std::string& name) {
+        std::vector<std::string> args{opt_.bin_dir + "/troupe-robot", "--robot", name, "--algorithm", spec_.algorithm,
+                                      "--seed", std::to_string(spec_.seed), "--lcm-url", opt_.lcm_url};
+        if (!opt_.record) args.push_back("--no-state");  // STATE is for watching and recording
+        if (!spec_.params.empty()) args.insert(args.end(), {"--params", spec_.params});
+        processes_.push_back({name, std::make_unique<Process>(args, log_), false, -1});
+    }
+
+    void on_event(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+        troupe_lcm::world_event_t e{};
+        if (!decode_message(rbuf, e) || !e.applied) return;
+        using WE = troupe_lcm::world_event_t;
+        const bool killed = e.kind == WE::ROBOT_FAIL && e.mode == WE::MODE_KILL;
+        const bool starts = e.kind == WE::ROBOT_JOIN || (e.kind == WE::ROBOT_RECOVER && e.mode == WE::MODE_KILL);
+        if (killed)
+            for (Entry& p : processes_)
+                if (p.name == e.header.robot && !p.killed) {
+                    p.killed = true;  // its death is the event's: its exit is no failure
+                    p.process->kill_group(SIGKILL);
+                }
+        if (starts) start(e.header.robot);
+    }
+
+    // Waits for every process; the reasons of those that failed.
+    std::string finish(const std::string& results_path, nlohmann::json& exits) {
+        std::string reason;
+        exits = nlohmann::json::array();
+        for (Entry& p : processes_) {
+            p.code = p.process->wait_for(3s);
+            if (p.code < 0) { p.process->kill_group(SIGKILL); p.code = p.process->wait_for(2s); }
+            exits.push_back({{"robot", p.name}, {"status", p.code}, {"killed_by_event", p.killed}});
+            if (p.killed || p.code == kExitOk || (p.code == kExitServerSilent && !was_detached(results_path, p.name))) continue;
+            reason += (reason.empty() ? "" : "; ") + std::string("troupe-robot ") + p.name +
+                      (p.code > 128 ? " died of signal " + std::to_string(p.code - 128) : " exited with status " + std::to_string(p.code));
+        }
+        return reason;
+    }
+
+private:
+    struct Entry {
+        std::string name;
+        std::unique_ptr<Process> process;
+        bool killed;
+        int code;
+    };
+    const TrialSpec& spec_;
+    const RunOptions& opt_;
+    std::string log_;
+    std::vector<Entry> processes_;
+};
+
+// Whether the world's events start or kill robot processes (a robot that joins, or is killed).
+bool needs_processes(const std::string& world_path) {
+    try {
+        for (const WorldEvent& e : load_world_file(world_path).events)
+            if (e.kind == EventKind::RobotJoin || (e.kind == EventKind::RobotFail && e.mode == FailMode::Kill)) return true;
+    } catch (const std::exception&) {
+        // The server reports a bad world file itself.
+    }
+    return false;
+}
+
 EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const std::vector<std::string>& names,
                           const std::string& dir, const RunOptions& opt, const std::atomic<bool>& stop) {
     const std::string log = (fs::path(dir) / "trial.log").string();
     const std::string results = (fs::path(dir) / "results.json").string();
     EngineResult out;
+    RobotProcesses robots(spec, opt, log);
+    // Listening for the trial's world events (before anything can happen) only when some need a
+    // process started or killed: a listener in the trial's multicast group receives all its
+    // traffic, which costs the trial several per cent (docs/PERFORMANCE.md, "Watching costs").
+    std::unique_ptr<lcm::LCM> lcm;
+    if (needs_processes(world)) {
+        lcm = std::make_unique<lcm::LCM>(opt.lcm_url);
+        if (!lcm->good()) {
+            out.reason = "cannot open LCM at '" + opt.lcm_url + "'";
+            return out;
+        }
+        lcm->subscribe("TROUPE/EVENT", &RobotProcesses::on_event, &robots);
+    }
     const std::string log_file = (fs::path(dir) / kTrialLogFile).string();
     std::vector<std::string> server_args{opt.bin_dir + "/troupe-server", world, "--seed", std::to_string(spec.seed),
                                          "--results", results, "--lcm-url", opt.lcm_url, "--quiet", "--status-every", "50",
@@ -99,42 +201,27 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
     // Recording: the server writes what it sends and receives, so no datagram is missing from the log.
     if (opt.record) server_args.insert(server_args.end(), {"--record", log_file});
     Process server(server_args, log);
-    std::vector<std::unique_ptr<Process>> robots;
-    for (const std::string& name : names) {
-        std::vector<std::string> args{opt.bin_dir + "/troupe-robot", "--robot", name, "--algorithm", spec.algorithm,
-                                      "--seed", std::to_string(spec.seed), "--lcm-url", opt.lcm_url};
-        if (!opt.record) args.push_back("--no-state");  // STATE is for watching and recording
-        if (!spec.params.empty()) args.insert(args.end(), {"--params", spec.params});
-        robots.push_back(std::make_unique<Process>(args, log));
-    }
+    for (const std::string& name : names) robots.start(name);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(opt.timeout_s);
     bool timed_out = false;
     while (server.running()) {
         if (stop) break;
         if (std::chrono::steady_clock::now() > deadline) { timed_out = true; break; }
-        std::this_thread::sleep_for(20ms);
+        if (lcm) lcm->handleTimeout(20);
+        else std::this_thread::sleep_for(20ms);
     }
     if (server.running()) {
         server.kill(SIGTERM);  // writes its results, marked interrupted
         if (server.wait_for(5s) < 0) server.kill_group(SIGKILL);
     }
     const int server_code = server.wait_for(5s);
-    std::vector<int> robot_codes;
-    for (auto& r : robots) {
-        int code = r->wait_for(3s);
-        if (code < 0) { r->kill_group(SIGKILL); code = r->wait_for(2s); }
-        robot_codes.push_back(code);
-    }
-    out.exits = {{"server", server_code}, {"robots", robot_codes}};
+    nlohmann::json robot_exits;
+    const std::string robot_failures = robots.finish(results, robot_exits);
+    out.exits = {{"server", server_code}, {"robots", robot_exits}};
     if (stop) out.reason = "interrupted";
     else if (timed_out) out.reason = "timed out after " + std::to_string(static_cast<int>(opt.timeout_s)) + " s";
     else if (server_code != kExitOk) out.reason = "troupe-server exited with status " + std::to_string(server_code);
-    else
-        for (std::size_t i = 0; i < robot_codes.size(); ++i)
-            if (robot_codes[i] != kExitOk && !(robot_codes[i] == kExitServerSilent && !was_detached(results, names[i])))
-                out.reason += (out.reason.empty() ? "" : "; ") + std::string("troupe-robot ") + names[i] +
-                              (robot_codes[i] > 128 ? " died of signal " + std::to_string(robot_codes[i] - 128)
-                                                    : " exited with status " + std::to_string(robot_codes[i]));
+    else out.reason = robot_failures;
     return out;
 }
 
@@ -182,6 +269,7 @@ void write_record(const TrialSpec& spec, const std::string& dir, const std::stri
     const nlohmann::json meta = {{"key", spec.key},       {"index", spec.index},   {"world", spec.world},
                                  {"world_name", spec.world_name}, {"algorithm", spec.algorithm},
                                  {"params", spec.params}, {"trial", spec.trial},   {"seed", spec.seed},
+                                 {"condition", spec.condition},
                                  {"robots", robots},      {"engine", engine},
                                  {"status", outcome.ok ? "ok" : "failed"}, {"reason", outcome.reason},
                                  {"exits", exits}};

@@ -62,7 +62,7 @@ void LiveSource::run(const std::atomic<bool>& stop) {
 }
 
 void LiveSource::publish_supervisor(std::int8_t action, std::int32_t steps, std::int64_t trial_id) {
-    troupe_lcm::supervisor_cmd_t cmd;
+    troupe_lcm::supervisor_cmd_t cmd{};
     cmd.trial_id = trial_id;
     cmd.action = action;
     cmd.steps = steps;

@@ -19,13 +19,13 @@ LogIndex::LogIndex(const std::string& path, const std::string& channel_prefix)
         const lcm::LogEvent* e = log_.readNextEvent();
         if (e == nullptr) break;
         if (e->channel == geometry && geometry_.empty()) {
-            troupe_lcm::world_geometry_t g;
+            troupe_lcm::world_geometry_t g{};
             if (decode_message(e->data, static_cast<std::size_t>(e->datalen), g) && (trial_id_ == 0 || g.header.trial_id == trial_id_)) {
                 trial_id_ = g.header.trial_id;
                 geometry_.assign(static_cast<const std::uint8_t*>(e->data), static_cast<const std::uint8_t*>(e->data) + e->datalen);
             }
         } else if (e->channel == world) {
-            troupe_lcm::world_snapshot_t s;
+            troupe_lcm::world_snapshot_t s{};
             if (!decode_message(e->data, static_cast<std::size_t>(e->datalen), s)) continue;
             if (trial_id_ == 0) trial_id_ = s.header.trial_id;
             if (s.header.trial_id != trial_id_) continue;

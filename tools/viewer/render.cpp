@@ -71,7 +71,7 @@ void draw(cairo_t* cr, const Scene& scene, const Transform& t, int width, int he
     // Pucks not home (a carried one is where its robot's gripper holds it).
     const double puck_px = std::max(2.0, t.scale * g.puck_radius_m);
     for (int p = 0; p < s.pucks_count && p < g.pucks_count; ++p) {
-        if (s.puck_status[p] == troupe_lcm::world_snapshot_t::PUCK_HOME) continue;
+        if (s.puck_status[p] >= troupe_lcm::world_snapshot_t::PUCK_HOME) continue;  // home, or taken away
         set_rgb(cr, g.puck_colors[p]);
         disc(cr, t.px(s.puck_x_m[p]), t.py(s.puck_y_m[p]), puck_px);
         cairo_fill(cr);

@@ -68,7 +68,7 @@ std::optional<std::string> Scene::robot_of(const std::string& channel, const std
 bool Scene::take(const std::string& channel, const void* data, std::size_t size, double wall_time_s) {
     const std::string p = prefix_ + "/";
     if (channel == p + "GEOMETRY") {
-        troupe_lcm::world_geometry_t g;
+        troupe_lcm::world_geometry_t g{};
         if (!decode_message(data, size, g)) return false;
         if (geometry_ && geometry_->header.trial_id != g.header.trial_id) clear();
         geometry_ = std::move(g);
@@ -101,7 +101,7 @@ bool Scene::take(const std::string& channel, const void* data, std::size_t size,
         return true;
     }
     if (channel == p + "STATUS") {
-        troupe_lcm::trial_status_t s;
+        troupe_lcm::trial_status_t s{};
         if (!decode_message(data, size, s)) return false;
         status_ = std::move(s);
         return true;
@@ -124,7 +124,7 @@ const std::optional<troupe_lcm::world_snapshot_t>& Scene::snapshot() const {
 
 void Scene::decode_snapshot() const {
     if (snapshot_raw_.empty()) return;
-    troupe_lcm::world_snapshot_t s;
+    troupe_lcm::world_snapshot_t s{};
     if (decode_message(snapshot_raw_.data(), snapshot_raw_.size(), s)) {
         if (!history_fixed_ && (util_history_.empty() || util_history_.back()[0] < s.sim_time_s))
             util_history_.push_back({s.sim_time_s, s.util_final});
@@ -218,7 +218,7 @@ json Scene::frame_json(const FrameOptions& options, bool replay) const {
         json lasers = json::array();
         for (const std::string& name : geometry_->robot_names) {
             const auto it = data_.find(name);
-            troupe_lcm::robot_data_t d;
+            troupe_lcm::robot_data_t d{};
             if (it == data_.end() || !decode_message(it->second.data(), it->second.size(), d)) { lasers.push_back(nullptr); continue; }
             json r = json::array();
             for (std::size_t i = 0; i < d.laser.ranges_m.size(); i += 5) r.push_back(mm(d.laser.ranges_m[i]));
@@ -236,7 +236,7 @@ json Scene::selected_json(int robot) const {
     const std::string& name = geometry_->robot_names[static_cast<std::size_t>(robot)];
     json out = {{"index", robot}, {"name", name}};
     if (const auto it = states_.find(name); it != states_.end()) {
-        troupe_lcm::robot_state_t st;
+        troupe_lcm::robot_state_t st{};
         if (decode_message(it->second.data(), it->second.size(), st))
             out["state"] = {{"step", st.header.step}, {"algorithm", st.algorithm}, {"behaviour", st.behaviour},
                             {"network_row", st.network_row},
@@ -246,7 +246,7 @@ json Scene::selected_json(int robot) const {
                             {"ignore_draw", st.ignore_draw}, {"drop_draw", st.drop_draw}};
     }
     if (const auto it = data_.find(name); it != data_.end()) {
-        troupe_lcm::robot_data_t d;
+        troupe_lcm::robot_data_t d{};
         if (decode_message(it->second.data(), it->second.size(), d)) {
             float nearest = d.laser.max_range_m;
             int at = -1;

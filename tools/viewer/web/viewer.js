@@ -230,7 +230,7 @@ function drawArena() {
   // Pucks not home.
   const pr = Math.max(2, s * g.puck_radius_m);
   for (let p = 0; p < f.pucks.x.length; p++) {
-    if (f.pucks.status[p] === 2) continue;
+    if (f.pucks.status[p] >= 2) continue;  // home, or removed by an event
     ctx.fillStyle = RGB(g.puck_colors[p]);
     circle(ctx, ...P(f.pucks.x[p], f.pucks.y[p]), pr); ctx.fill();
   }
