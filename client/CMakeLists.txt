@@ -7,6 +7,7 @@ target_link_libraries(troupe_client PUBLIC troupe::proto)
 
 add_library(troupe_control STATIC
   control/params.cpp
+  control/param_keys.cpp
   control/conditions.cpp
   control/behaviours.cpp
   control/network.cpp

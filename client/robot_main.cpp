@@ -1,6 +1,7 @@
 // troupe-robot: runs the behaviour-based controller of one or more robots,
 // each seeing only its own devices over LCM.
 #include "control/controller.hpp"
+#include "control/param_keys.hpp"
 #include "control/state_message.hpp"
 #include "robot_link.hpp"
 
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
     auto* one = app.add_option("--robot", robot, "Robot name (from the world file)");
     auto* many = app.add_option("--robots", robots_csv, "Several robots in this process, comma-separated (independent state and streams)");
     one->excludes(many);
-    app.add_option("--algorithm", algorithm, "standard | timer | probabilistic")->required()
+    app.add_option("--algorithm", algorithm, "standard | timer | probabilistic (required)")
         ->check(CLI::IsMember(algorithm_names()));
     app.add_option("--params", params_path, "Controller parameter file (YAML, docs/CONTROLLERS.md); defaults otherwise")
         ->check(CLI::ExistingFile);
@@ -61,8 +62,18 @@ int main(int argc, char** argv) {
     app.add_option("--silence-ms", silence_ms, "Stop and leave when the server is silent this long")->capture_default_str();
     app.add_flag("--wait", wait, "Keep waiting for a server and re-attach when it goes silent or restarts");
     app.add_flag("--no-state", no_state, "Do not publish <prefix>/<robot>/STATE");
+    bool print_keys = false;
+    app.add_flag("--param-keys", print_keys, "Print the table of the parameter file's numeric keys (docs/CONTROLLERS.md) and exit");
     CLI11_PARSE(app, argc, argv);
+    if (print_keys) {
+        std::fputs(param_keys_markdown().c_str(), stdout);
+        return troupe::kExitOk;
+    }
 
+    if (algorithm.empty()) {
+        std::fprintf(stderr, "troupe-robot: --algorithm is required (see --help)\n");
+        return troupe::kExitUsage;
+    }
     std::vector<std::string> names;
     if (!robot.empty()) names.push_back(robot);
     std::stringstream csv(robots_csv);

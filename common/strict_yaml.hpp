@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace troupe {
 
@@ -29,14 +30,17 @@ public:
     }
 
     void only_keys(const YAML::Node& map, const std::string& path, std::initializer_list<const char*> allowed) const {
+        only_keys(map, path, std::vector<std::string>(allowed.begin(), allowed.end()));
+    }
+    void only_keys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed) const {
         if (!map.IsMap()) fail(map, path, "must be a mapping");
         for (const auto& kv : map) {
             const std::string key = kv.first.as<std::string>();
             bool known = false;
             std::string list;
-            for (const char* a : allowed) {
+            for (const std::string& a : allowed) {
                 known = known || key == a;
-                list += list.empty() ? a : std::string(", ") + a;
+                list += list.empty() ? a : ", " + a;
             }
             if (!known) fail(kv.first, join(path, key), "unknown key (expected one of: " + list + ")");
         }

@@ -23,6 +23,7 @@ target_link_libraries(troupe_trial PUBLIC troupe::core)
 # The server's I/O around the core: world files, results files, the LCM adapter and loop.
 add_library(troupe_server_io STATIC
   io/world_loader.cpp
+  io/world_keys.cpp
   io/results_writer.cpp
   io/lcm_codec.cpp
   io/event_log.cpp

@@ -1,6 +1,7 @@
 // troupe-server: loads a world file and serves the trial over LCM.
 #include "arena_server.hpp"
 #include "exit_status.hpp"
+#include "world_keys.hpp"
 #include "world_loader.hpp"
 
 #include <CLI/CLI.hpp>
@@ -22,7 +23,9 @@ int main(int argc, char** argv) {
     troupe::ServerOptions opt;
     bool lockstep = false;
     double realtime = 0.0;
-    app.add_option("world", world_path, "World file (YAML, docs/WORLDS.md)")->required()->check(CLI::ExistingFile);
+    bool print_keys = false;
+    app.add_flag("--world-keys", print_keys, "Print the table of the world file's numeric keys (docs/WORLDS.md) and exit");
+    app.add_option("world", world_path, "World file (YAML, docs/WORLDS.md)")->check(CLI::ExistingFile);
     app.add_option("--seed", opt.seed, "Trial seed: every random stream derives from it")->capture_default_str();
     app.add_flag("--lockstep", lockstep, "Lock-step clock (the default)");
     app.add_option("--realtime", realtime, "Real-time clock at SPEEDUP x wall-clock pace")
@@ -53,6 +56,14 @@ int main(int argc, char** argv) {
     app.add_flag("--quiet", opt.quiet, "Print only errors");
     app.set_version_flag("--version", TROUPE_VERSION);
     CLI11_PARSE(app, argc, argv);
+    if (print_keys) {
+        std::fputs(troupe::world_keys_markdown().c_str(), stdout);
+        return troupe::kExitOk;
+    }
+    if (world_path.empty()) {
+        std::fprintf(stderr, "troupe-server: a world file is required (see --help)\n");
+        return troupe::kExitUsage;
+    }
 
     if (lockstep && app.count("--realtime") > 0) {
         std::fprintf(stderr, "troupe-server: --lockstep and --realtime exclude each other\n");

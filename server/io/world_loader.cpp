@@ -1,6 +1,7 @@
 #include "world_loader.hpp"
 
 #include "event_loader.hpp"
+#include "world_keys.hpp"
 #include "strict_yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -41,18 +42,15 @@ void require_inside(const Reader& r, const YAML::Node& n, const std::string& pat
 
 void read_pucks(const Reader& r, const YAML::Node& n, WorldDef& w, std::vector<YAML::Node>& marks) {
     const std::string path = "pucks";
-    r.only_keys(n, path, {"radius_m", "height_m", "mass_kg", "floor_damping_per_s", "grid", "counts", "shuffle_seed", "list"});
-    PuckModelDef& m = w.puck_model;
-    m.radius_m = r.positive(n, path, "radius_m", m.radius_m);
-    m.height_m = r.positive(n, path, "height_m", m.height_m);
-    m.mass_kg = r.positive(n, path, "mass_kg", m.mass_kg);
-    m.floor_damping_per_s = r.non_negative(n, path, "floor_damping_per_s", m.floor_damping_per_s);
+    r.only_keys(n, path, keys_of(world_number_keys(), "pucks", {"grid", "counts", "shuffle_seed", "list"}));
+    read_number_keys(r, n, "pucks", world_number_keys(), w);
 
     if (n["list"].IsDefined() && n["grid"].IsDefined()) r.fail(n, path, "give either grid (with counts) or list, not both");
     if (const YAML::Node grid = n["grid"]; grid.IsDefined()) {
         const RectDef region = read_rect(r, grid, "pucks.grid");
         const int columns = r.positive_int(grid, "pucks.grid", "columns", 6);
         const int rows = r.positive_int(grid, "pucks.grid", "rows", 4);
+        if (columns > 1000 || rows > 1000) r.fail(grid, "pucks.grid", "columns and rows must be from 1 to 1000");
         const YAML::Node counts = n["counts"];
         if (!counts.IsDefined()) r.fail(n, path, "a grid needs counts: {red: N, green: N, blue: N}");
         r.only_keys(counts, "pucks.counts", {"red", "green", "blue"});
@@ -91,13 +89,8 @@ void read_pucks(const Reader& r, const YAML::Node& n, WorldDef& w, std::vector<Y
 
 void read_robots(const Reader& r, const YAML::Node& root, WorldDef& w, std::vector<YAML::Node>& marks) {
     if (const YAML::Node m = root["robot"]; m.IsDefined()) {
-        r.only_keys(m, "robot", {"radius_m", "mass_kg", "max_speed_mps", "max_turn_rate_dps", "stall_ratio"});
-        RobotModelDef& d = w.robot_model;
-        d.radius_m = r.positive(m, "robot", "radius_m", d.radius_m);
-        d.mass_kg = r.positive(m, "robot", "mass_kg", d.mass_kg);
-        d.max_speed_mps = r.positive(m, "robot", "max_speed_mps", d.max_speed_mps);
-        d.max_turn_rate_dps = r.positive(m, "robot", "max_turn_rate_dps", d.max_turn_rate_dps);
-        d.stall_ratio = r.non_negative(m, "robot", "stall_ratio", d.stall_ratio);
+        r.only_keys(m, "robot", keys_of(world_number_keys(), "robot"));
+        read_number_keys(r, m, "robot", world_number_keys(), w);
     }
     const YAML::Node list = root["robots"];
     if (!list.IsDefined()) return;
@@ -151,15 +144,14 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
     r.only_keys(root, "", {"name", "time_step_s", "time_limit_s", "physics_substeps", "arena", "walls", "home", "pucks",
                            "robot", "robots", "laser", "camera", "gripper", "events"});
     w.name = r.get<std::string>(root, "", "name", w.name);
-    w.time_step_s = r.positive(root, "", "time_step_s", w.time_step_s);
-    w.time_limit_s = r.positive(root, "", "time_limit_s", w.time_limit_s);
-    w.physics_substeps = r.positive_int(root, "", "physics_substeps", w.physics_substeps);
+    read_number_keys(r, root, "", world_number_keys(), w);
 
     const YAML::Node arena = root["arena"];
     if (!arena.IsDefined()) r.fail(root, "arena", "missing (arena: {width_m: W, height_m: H})");
-    r.only_keys(arena, "arena", {"width_m", "height_m"});
-    w.arena.width_m = r.positive(arena, "arena", "width_m", 0.0);
-    w.arena.height_m = r.positive(arena, "arena", "height_m", 0.0);
+    r.only_keys(arena, "arena", keys_of(world_number_keys(), "arena"));
+    for (const char* k : {"width_m", "height_m"})
+        if (!arena[k].IsDefined()) r.fail(arena, std::string("arena.") + k, "missing");
+    read_number_keys(r, arena, "arena", world_number_keys(), w);
 
     if (const YAML::Node walls = root["walls"]; walls.IsDefined()) {
         if (!walls.IsSequence()) r.fail(walls, "walls", "must be a list of {from: [x, y], to: [x, y]}");
@@ -187,31 +179,17 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
     read_robots(r, root, w, robot_marks);
 
     if (const YAML::Node n = root["laser"]; n.IsDefined()) {
-        r.only_keys(n, "laser", {"samples", "fov_deg", "max_range_m", "noise_sd_m", "offset_m"});
-        w.laser.samples = r.positive_int(n, "laser", "samples", w.laser.samples);
-        w.laser.fov_deg = r.positive(n, "laser", "fov_deg", w.laser.fov_deg);
-        if (w.laser.fov_deg >= 360.0) r.fail(n["fov_deg"], "laser.fov_deg", "must be < 360");
-        w.laser.max_range_m = r.positive(n, "laser", "max_range_m", w.laser.max_range_m);
-        w.laser.noise_sd_m = r.non_negative(n, "laser", "noise_sd_m", w.laser.noise_sd_m);
-        w.laser.offset_m = r.non_negative(n, "laser", "offset_m", w.laser.offset_m);
+        r.only_keys(n, "laser", keys_of(world_number_keys(), "laser"));
+        read_number_keys(r, n, "laser", world_number_keys(), w);
     }
     if (const YAML::Node n = root["camera"]; n.IsDefined()) {
-        r.only_keys(n, "camera", {"fov_deg", "max_range_m", "image_width_px", "image_height_px", "height_m", "occlusion", "range_noise_sd_m"});
-        w.camera.fov_deg = r.positive(n, "camera", "fov_deg", w.camera.fov_deg);
-        if (w.camera.fov_deg >= 180.0) r.fail(n["fov_deg"], "camera.fov_deg", "must be < 180");
-        w.camera.max_range_m = r.positive(n, "camera", "max_range_m", w.camera.max_range_m);
-        w.camera.image_width_px = r.positive_int(n, "camera", "image_width_px", w.camera.image_width_px);
-        w.camera.image_height_px = r.positive_int(n, "camera", "image_height_px", w.camera.image_height_px);
-        w.camera.height_m = r.positive(n, "camera", "height_m", w.camera.height_m);
+        r.only_keys(n, "camera", keys_of(world_number_keys(), "camera", {"occlusion"}));
+        read_number_keys(r, n, "camera", world_number_keys(), w);
         w.camera.occlusion = r.get<bool>(n, "camera", "occlusion", w.camera.occlusion);
-        w.camera.range_noise_sd_m = r.non_negative(n, "camera", "range_noise_sd_m", w.camera.range_noise_sd_m);
     }
     if (const YAML::Node n = root["gripper"]; n.IsDefined()) {
-        r.only_keys(n, "gripper", {"paddle_time_s", "lift_time_s", "reach_m", "width_m"});
-        w.gripper.paddle_time_s = r.positive(n, "gripper", "paddle_time_s", w.gripper.paddle_time_s);
-        w.gripper.lift_time_s = r.positive(n, "gripper", "lift_time_s", w.gripper.lift_time_s);
-        w.gripper.reach_m = r.positive(n, "gripper", "reach_m", w.gripper.reach_m);
-        w.gripper.width_m = r.positive(n, "gripper", "width_m", w.gripper.width_m);
+        r.only_keys(n, "gripper", keys_of(world_number_keys(), "gripper"));
+        read_number_keys(r, n, "gripper", world_number_keys(), w);
     }
     check_placement(r, w, puck_marks, robot_marks);
     w.events = read_events(r, root["events"], w, "world");

@@ -1,7 +1,11 @@
 // The controller parameter file: defaults, overrides, and its errors.
+#include "param_keys.hpp"
 #include "params.hpp"
 
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
 
 using namespace troupe::client;
 
@@ -39,14 +43,36 @@ TEST(ControllerParams, FileOverridesSomeKeys) {
 
 TEST(ControllerParams, Errors) {
     EXPECT_NE(error_of("timer: {alarm: {}}\n").find("p.yaml:1:9: timer.alarm: unknown key"), std::string::npos) << error_of("timer: {alarm: {}}\n");
-    EXPECT_NE(error_of("probabilistic: {p_ignore: {red: 1.5}}\n").find("must be a probability"), std::string::npos);
-    EXPECT_NE(error_of("collision_avoidance: {steps: 0}\n").find("collision_avoidance.steps: must be > 0"), std::string::npos);
+    EXPECT_NE(error_of("probabilistic: {p_ignore: {red: 1.5}}\n").find("probabilistic.p_ignore.red: must be from 0 to 1 (got 1.5)"),
+              std::string::npos) << error_of("probabilistic: {p_ignore: {red: 1.5}}\n");
+    EXPECT_NE(error_of("collision_avoidance: {steps: 0}\n").find("collision_avoidance.steps: must be from 1 to 10000 steps (got 0)"),
+              std::string::npos);
+    EXPECT_NE(error_of("random_walk: {forward_mps: 300}\n").find("p.yaml:1:28: random_walk.forward_mps: must be from 0 to 2 m/s"),
+              std::string::npos) << error_of("random_walk: {forward_mps: 300}\n");
     EXPECT_NE(error_of("random_walk: {forward_mps: fast}\n").find("must be a number"), std::string::npos);
     EXPECT_NE(error_of("collision_avoidance: {turn_rate_min_dps: 50}\n").find("turn_rate_max_dps must be >="), std::string::npos);
-    EXPECT_NE(error_of("timer: {alarm_steps: {red: -1}}\n").find("must be >= 0"), std::string::npos);
+    EXPECT_NE(error_of("timer: {alarm_steps: {red: -1}}\n").find("timer.alarm_steps.red: must be from 0 to 1e+07 steps"), std::string::npos);
+    EXPECT_NE(error_of("timer: {alarm_steps: {red: 2.5}}\n").find("must be an integer"), std::string::npos);
+    EXPECT_NE(error_of("probabilistic: {p_drop: {purple: 0.1}}\n").find("probabilistic.p_drop.purple: unknown key"), std::string::npos);
     EXPECT_NE(error_of("collision_avoidance: {obstacle_in: everywhere}\n")
                   .find("collision_avoidance.obstacle_in: must be path or field_of_view (got 'everywhere')"),
               std::string::npos);
     EXPECT_EQ(load_params_text("collision_avoidance: {obstacle_in: field_of_view}\n", "p.yaml").collision_avoidance.obstacle_in,
               ObstacleZone::FieldOfView);
+}
+
+TEST(ParamKeys, TheDocsListEveryTunableAsTheTableHasIt) {
+    std::ifstream in(std::string(TROUPE_SOURCE_DIR) + "/docs/CONTROLLERS.md");
+    const std::string docs(std::istreambuf_iterator<char>(in), {});
+    std::istringstream rows(param_keys_markdown());
+    int n = 0;
+    for (std::string row; std::getline(rows, row); ++n)
+        EXPECT_NE(docs.find(row), std::string::npos) << "docs/CONTROLLERS.md lacks (or differs from) the row\n" << row
+                                                     << "\n(print them with troupe-robot --param-keys)";
+    EXPECT_EQ(n, static_cast<int>(param_keys().size()));
+    ASSERT_NE(find_param_key("probabilistic.p_drop.blue"), nullptr);
+    ControllerParams p;
+    find_param_key("probabilistic.p_drop.blue")->set(p, 0.3);
+    EXPECT_DOUBLE_EQ(p.probabilistic.p_drop[2], 0.3);
+    EXPECT_EQ(find_param_key("no.such.key"), nullptr);
 }

@@ -123,7 +123,7 @@ TEST(Expansion, TeamSizesAreAnotherAxisAndTheDefaultKeepsItsSeeds) {
     EXPECT_EQ(sizes[0].key, plain[0].key);
     EXPECT_NE(sizes[3].seed, sizes[0].seed);
     EXPECT_NE(sizes[3].cell(), sizes[0].cell());
-    EXPECT_NE(error_of(experiment_text("[timer]", "robots: [4, -1]\n")).find("robots: must be >= 0"), std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[timer]", "robots: [4, -1]\n")).find("robots: must be from 0 to 100000"), std::string::npos);
 }
 
 TEST(Shards, EveryTrialRunsInExactlyOneShard) {

@@ -1,9 +1,12 @@
 // The world loader: the study's worlds load as SPEC section 6 says, and each
 // class of bad input is refused with a message naming file, line and key.
+#include "world_keys.hpp"
 #include "world_loader.hpp"
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 using namespace troupe;
@@ -89,11 +92,32 @@ TEST(WorldLoaderErrors, WrongType) {
     expect_error(kMinimal + "time_limit_s: [1, 2]\n", "time_limit_s", "must be a number");
 }
 
-TEST(WorldLoaderErrors, NonPositiveSizes) {
+TEST(WorldLoaderErrors, ValuesOutsideTheirRangeNameTheRange) {
     expect_error("arena: {width_m: 0, height_m: 4}\nhome: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 4}\n",
-                 "arena.width_m", "must be > 0");
-    expect_error(kMinimal + "robot: {radius_m: -0.1}\n", "robot.radius_m", "must be > 0");
-    expect_error(kMinimal + "time_step_s: 0\n", "time_step_s", "must be > 0");
+                 "bad.yaml:1:18: arena.width_m", "must be from 0.5 to 1000 m (got 0)");
+    expect_error(kMinimal + "robot: {radius_m: -0.1}\n", "robot.radius_m", "must be from 0.02 to 5 m (got -0.1)");
+    expect_error(kMinimal + "time_step_s: 0\n", "time_step_s", "must be from 0.001 to 1 s (got 0)");
+    // The absurd values that used to load: a nanosecond step, a 1e11 m arena.
+    expect_error(kMinimal + "time_step_s: 1e-9\n", "bad.yaml:4:14: time_step_s", "must be from 0.001 to 1 s (got 1e-09)");
+    expect_error("arena: {width_m: 1e11, height_m: 4}\nhome: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 4}\n",
+                 "arena.width_m", "must be from 0.5 to 1000 m (got 1e+11)");
+    expect_error(kMinimal + "laser: {fov_deg: 360}\n", "laser.fov_deg", "must be from 1 to 359 deg");
+    expect_error(kMinimal + "laser: {samples: 100000}\n", "laser.samples", "must be from 1 to 4096");
+    expect_error(kMinimal + "laser: {samples: 2.5}\n", "laser.samples", "must be an integer");
+    expect_error(kMinimal + "camera: {fov_deg: 180}\n", "camera.fov_deg", "must be from 1 to 179 deg");
+    expect_error(kMinimal + "robot: {stall_ratio: 1.5}\n", "robot.stall_ratio", "must be from 0 to 1");
+    expect_error(kMinimal + "time_limit_s: .nan\n", "time_limit_s", "must be a finite number");
+}
+
+TEST(WorldKeys, TheDocsListEveryKeyAsTheTableHasIt) {
+    std::ifstream in(std::string(TROUPE_SOURCE_DIR) + "/docs/WORLDS.md");
+    const std::string docs(std::istreambuf_iterator<char>(in), {});
+    std::istringstream rows(world_keys_markdown());
+    int n = 0;
+    for (std::string row; std::getline(rows, row); ++n)
+        EXPECT_NE(docs.find(row), std::string::npos) << "docs/WORLDS.md lacks (or differs from) the row\n" << row
+                                                     << "\n(print them with troupe-server --world-keys)";
+    EXPECT_EQ(n, static_cast<int>(world_number_keys().size()));
 }
 
 TEST(WorldLoaderErrors, PuckOutsideTheArena) {

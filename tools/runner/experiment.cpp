@@ -145,6 +145,7 @@ ExperimentDef load_experiment_text(const std::string& yaml_text, const std::stri
     }
     if (e.params.empty()) e.params.push_back("");
     e.trials = r.positive_int(root, "", "trials", e.trials);
+    if (e.trials > 1000000) r.fail(root["trials"], "trials", "must be from 1 to 1000000 (got " + std::to_string(e.trials) + ")");
     e.base_seed = r.get<std::uint64_t>(root, "", "base_seed", e.base_seed);
     if (const YAML::Node n = root["robots"]; n.IsDefined()) {
         // One team size, or a list of them (another axis of the matrix).
@@ -156,9 +157,10 @@ ExperimentDef load_experiment_text(const std::string& yaml_text, const std::stri
             e.robots.push_back(r.as<int>(n, "robots"));
         }
         for (int count : e.robots)
-            if (count < 0) r.fail(n, "robots", "must be >= 0 (0: the world's own robots)");
+            if (count < 0 || count > 100000) r.fail(n, "robots", "must be from 0 to 100000 (0: the world's own robots)");
     }
     e.time_limit_s = r.non_negative(root, "", "time_limit_s", 0.0);
+    if (e.time_limit_s > 1e7) r.fail(root["time_limit_s"], "time_limit_s", "must be from 0 to 1e+07 s (0: the world's own)");
     read_conditions(r, root, e);
     return e;
 }

@@ -1,0 +1,87 @@
+// One table per kind of file for its numeric keys: name, unit, range,
+// default and meaning of each, with how to read and set it. The strict
+// loaders read through it (an out-of-range value is an error naming file,
+// line, key and range), the docs' tables are printed from it (and a test
+// keeps them equal), and the tuner finds a tunable by its name in it.
+#pragma once
+
+#include "strict_yaml.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace troupe {
+
+template <class Def>
+struct NumberKey {
+    std::string_view path;     // dotted, as in the file: "laser.max_range_m"
+    std::string_view unit;     // "m", "s", "deg", "1/s", ... ("" for a count or a ratio)
+    double min, max;           // the accepted range, inclusive
+    bool integer;
+    double (*get)(const Def&);
+    void (*set)(Def&, double);
+    std::string_view meaning;
+
+    std::string_view section() const {
+        const auto dot = path.rfind('.');
+        return dot == std::string_view::npos ? std::string_view() : path.substr(0, dot);
+    }
+    std::string_view key() const {
+        const auto dot = path.rfind('.');
+        return dot == std::string_view::npos ? path : path.substr(dot + 1);
+    }
+};
+
+inline std::string number_text(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+template <class Def>
+std::string range_text(const NumberKey<Def>& k) {
+    return number_text(k.min) + " to " + number_text(k.max) + (k.unit.empty() ? "" : " " + std::string(k.unit));
+}
+
+// The names of a section's keys in the table (for only_keys), after extra ones.
+template <class Def>
+std::vector<std::string> keys_of(std::span<const NumberKey<Def>> keys, std::string_view section, std::vector<std::string> extra = {}) {
+    for (const auto& k : keys)
+        if (k.section() == section) extra.emplace_back(k.key());
+    return extra;
+}
+
+// Reads every key of the table that belongs to section, from the mapping n.
+template <class Error, class Def>
+void read_number_keys(const StrictYamlReader<Error>& r, const YAML::Node& n, std::string_view section,
+                      std::span<const NumberKey<Def>> keys, Def& def) {
+    for (const auto& k : keys) {
+        if (k.section() != section) continue;
+        const std::string key(k.key()), path(k.path);
+        const YAML::Node v = n[key];
+        if (!v.IsDefined() || v.IsNull()) continue;
+        double x = 0;
+        if (k.integer) x = static_cast<double>(r.template as<long long>(v, path));
+        else x = r.template as<double>(v, path);
+        if (!(x >= k.min && x <= k.max)) r.fail(v, path, "must be from " + range_text(k) + " (got " + number_text(x) + ")");
+        k.set(def, x);
+    }
+}
+
+// The table as Markdown rows: | `key` | unit | default | range | meaning |
+// (a default that is NaN is shown as "–": the key is required).
+template <class Def>
+std::string markdown_rows(std::span<const NumberKey<Def>> keys, const Def& defaults) {
+    std::string out;
+    for (const auto& k : keys)
+        out += "| `" + std::string(k.path) + "` | " + std::string(k.unit) + " | " +
+               (std::isnan(k.get(defaults)) ? std::string("–") : number_text(k.get(defaults))) + " | " +
+               number_text(k.min) + " to " + number_text(k.max) + " | " + std::string(k.meaning) + " |\n";
+    return out;
+}
+
+}  // namespace troupe
