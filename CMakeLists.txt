@@ -4,6 +4,8 @@ project(troupe VERSION 0.1.0 DESCRIPTION "Client-server simulator for minimalist
 option(TROUPE_BUILD_TESTS "Build the GoogleTest unit tests and ctest scenarios" ON)
 option(TROUPE_BUILD_BENCHMARKS "Build the benchmarks behind 'tools/troupe bench'" ON)
 option(TROUPE_BUILD_JAVA "Build the Java jar of the LCM types (for lcm-spy)" ON)
+option(TROUPE_WARNINGS_AS_ERRORS "Make compiler warnings errors (CI does)" OFF)
+option(TROUPE_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; tests/fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -43,6 +45,10 @@ add_subdirectory(tools/inprocess)
 add_subdirectory(tools/runner)
 add_subdirectory(tools/viewer)
 
+if(TROUPE_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
+
 if(TROUPE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -55,3 +61,25 @@ install(TARGETS troupe-server troupe-robot troupe-run RUNTIME DESTINATION ${CMAK
 install(PROGRAMS tools/in_netns.sh tools/plot_results.py DESTINATION ${CMAKE_INSTALL_DATADIR}/troupe)
 install(DIRECTORY worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/troupe/worlds)
 install(DIRECTORY tools/experiments/ DESTINATION ${CMAKE_INSTALL_DATADIR}/troupe/experiments)
+
+# Warnings, target by target (the LCM types' generated headers come in as
+# system headers, so their warnings are not ours).
+set(TROUPE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12's -Wrestrict misfires inside std::string at -O2 and above (GCC bug 105329);
+  # -Wmaybe-uninitialized fires inside LCM's generated decode functions where they
+  # are inlined into our code: shown, but not an error.
+  # Its -Wmissing-field-initializers also flags C++20 designated initializers that
+  # leave members to their defaults, which is what they are for (fixed in GCC 13).
+  list(APPEND TROUPE_WARNINGS -Wno-restrict -Wno-error=maybe-uninitialized -Wno-missing-field-initializers)
+endif()
+if(TROUPE_WARNINGS_AS_ERRORS)
+  list(APPEND TROUPE_WARNINGS -Werror)
+endif()
+foreach(target troupe_core troupe_trial troupe_server_io troupe-server troupe_client troupe_control troupe-robot
+               troupe_inprocess troupe_runner troupe-run troupe_viewer troupe-view
+               troupe-bench-core troupe-bench-controllers troupe-scripted-robot troupe_unit_tests troupe_scenario_tests)
+  if(TARGET ${target})
+    target_compile_options(${target} PRIVATE ${TROUPE_WARNINGS})
+  endif()
+endforeach()

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -35,7 +36,8 @@ public:
     void only_keys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed) const {
         if (!map.IsMap()) fail(map, path, "must be a mapping");
         for (const auto& kv : map) {
-            const std::string key = kv.first.as<std::string>();
+            if (!kv.first.IsScalar()) fail(kv.first, path.empty() ? "(top level)" : path, "a key must be a plain name");
+            const std::string key = kv.first.Scalar();
             bool known = false;
             std::string list;
             for (const std::string& a : allowed) {
@@ -118,14 +120,31 @@ YAML::Node parse_strict_yaml(const std::string& text, const std::string& name) {
     }
 }
 
+// Runs a loader, turning any YAML exception it did not foresee into
+// Error("name:line:col: ..."): a loader fails with a message, never a crash.
+template <class Error, class F>
+auto guard_yaml(const std::string& name, F&& load) -> decltype(load()) {
+    try {
+        return load();
+    } catch (const YAML::Exception& e) {
+        throw Error(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
+    }
+}
+
 // The whole file as text, or Error("path: cannot open the <what>").
 template <class Error>
 std::string read_config_file(const std::string& path, const std::string& what) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": cannot open the " + what + " (not a file)");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path + ": cannot open the " + what);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
+    try {
+        std::ostringstream text;
+        text << in.rdbuf();
+        return text.str();
+    } catch (const std::exception& e) {
+        throw Error(path + ": cannot read the " + what + ": " + e.what());
+    }
 }
 
 }  // namespace troupe

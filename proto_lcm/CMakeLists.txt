@@ -13,10 +13,12 @@ foreach(f ${TROUPE_LCM_FILES})
   list(APPEND java_sources ${gen}/java/troupe_lcm/${n}.java)
 endforeach()
 
+# The C++ decoders are hardened against garbled counts and lengths before use (harden_decoders.py).
 add_custom_command(
   OUTPUT ${cpp_headers}
   COMMAND ${LCM_GEN} --cpp --cpp-std c++11 --cpp-hpath ${gen}/cpp ${TROUPE_LCM_FILES}
-  DEPENDS ${TROUPE_LCM_FILES}
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/harden_decoders.py ${gen}/cpp/troupe_lcm
+  DEPENDS ${TROUPE_LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/harden_decoders.py
   COMMENT "lcm-gen: C++ headers")
 add_custom_command(
   OUTPUT ${py_modules}

@@ -61,7 +61,7 @@ ControllerParams read(const YAML::Node& root, const Reader& r) {
 }  // namespace
 
 ControllerParams load_params_text(const std::string& yaml_text, const std::string& name) {
-    return read(parse_strict_yaml<ParamsFileError>(yaml_text, name), Reader(name));
+    return guard_yaml<ParamsFileError>(name, [&] { return read(parse_strict_yaml<ParamsFileError>(yaml_text, name), Reader(name)); });
 }
 
 ControllerParams load_params_file(const std::string& path) {

@@ -389,7 +389,9 @@ bool Simulation::set_robot_pose(int robot, const Pose2& pose) {
     Impl& s = *impl_;
     if (robot < 0 || robot >= robot_count() || !s.inside_arena(pose, s.world.robot_model.radius_m)) return false;
     Impl::Robot& r = s.robots[static_cast<std::size_t>(robot)];
-    r.body->SetTransform(b2Vec2(static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)), static_cast<float>(pose.yaw_rad));
+    // Any finite heading, wrapped: a huge one would reach Box2D as an infinite float.
+    r.body->SetTransform(b2Vec2(static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)),
+                         static_cast<float>(wrap_angle(pose.yaw_rad)));
     r.body->SetAwake(true);
     s.place_carried(r);
     s.sense();
@@ -416,7 +418,9 @@ bool Simulation::set_puck_pose(int puck, const Pose2& pose) {
 int Simulation::add_robot(const RobotDef& robot) {
     Impl& s = *impl_;
     if (!s.inside_arena(robot.start, s.world.robot_model.radius_m)) return -1;
-    s.add_robot_body(robot);
+    RobotDef def = robot;
+    def.start.yaw_rad = wrap_angle(def.start.yaw_rad);
+    s.add_robot_body(def);
     s.sense();
     return robot_count() - 1;
 }

@@ -17,6 +17,7 @@
 #include <poll.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -29,6 +30,15 @@ namespace troupe {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// A behaviour name as the record keeps it: a robot may send anything, but the
+// record holds short plain names (at most 32 of letters, digits, '_', '-').
+std::string_view behaviour_name(const std::string& name) {
+    if (name.size() > 32) return "(unnamed)";
+    for (unsigned char ch : name)
+        if (!(std::isalnum(ch) || ch == '_' || ch == '-')) return "(unnamed)";
+    return name;
+}
 
 int ms_until(Clock::time_point t) {
     const auto us = std::chrono::duration_cast<std::chrono::microseconds>(t - Clock::now()).count();
@@ -172,7 +182,7 @@ struct ArenaServer::Impl {
             ++counters.stale_step;
             return;
         }
-        if (trial.set_command(i, decode_command(cmd), cmd.behaviour)) ++counters.clamped;
+        if (trial.set_command(i, decode_command(cmd), behaviour_name(cmd.behaviour))) ++counters.clamped;
         link.answered = true;
         link.last_command = Clock::now();
     }

@@ -143,7 +143,7 @@ std::string results_json(const Trial& trial, const TrialInfo& info) {
         {"robot_detaches", detaches},
         {"state_hash", hex16(sim.state_hash())},
     };
-    return out.dump(2) + "\n";
+    return out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 std::string world_file_hash(const std::string& path) {

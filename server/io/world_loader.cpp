@@ -199,7 +199,7 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
 }  // namespace
 
 WorldDef load_world_text(const std::string& yaml_text, const std::string& name) {
-    return read_world(parse_strict_yaml<WorldFileError>(yaml_text, name), Reader(name));
+    return guard_yaml<WorldFileError>(name, [&] { return read_world(parse_strict_yaml<WorldFileError>(yaml_text, name), Reader(name)); });
 }
 
 WorldDef load_world_file(const std::string& path) {

@@ -7,6 +7,11 @@
 
 namespace troupe {
 
+namespace {
+constexpr std::size_t kMaxBehaviours = 32;
+const std::string kOtherBehaviours = "(other)";
+}  // namespace
+
 void TrialStats::start(const Trial& trial) {
     started_ = true;
     robots_.assign(static_cast<std::size_t>(trial.sim().robot_count()), {});
@@ -40,7 +45,10 @@ void TrialStats::post_step(Trial& trial, const StepEvents& events) {
         }
         ++robot.steps_reported;
         if (run.tally == nullptr || *run.name != name) {
-            const auto at = robot.behaviours.try_emplace(name).first;
+            // However many names a robot reports, the record keeps at most kMaxBehaviours of them.
+            const bool known = robot.behaviours.count(name) > 0;
+            const std::string& key = known || robot.behaviours.size() < kMaxBehaviours ? name : kOtherBehaviours;
+            const auto at = robot.behaviours.try_emplace(key).first;
             run = {&at->first, &at->second, 0};
             ++run.tally->episodes;
         }

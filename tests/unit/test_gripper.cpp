@@ -160,3 +160,18 @@ TEST(Motion, OdometryIsRelativeToTheStartPoseAndStallIsReportedAtAWall) {
     EXPECT_TRUE(sim.readings(0).position2d.stall);
     EXPECT_NEAR(sim.readings(0).gps.x_m, 10.0 - 0.15, 0.02);
 }
+
+// Found by the fuzzers (tests/fuzz/corpus/fuzz_server_messages/set-pose-huge-yaw): a finite
+// but huge heading reached Box2D as an infinite float, and every reading turned NaN.
+TEST(Motion, AnyFiniteHeadingIsWrappedBeforeTheBodyTakesIt) {
+    WorldDef w = test::bare_world();
+    test::add_robot(w, "r0", 5, 5, 0);
+    Simulation sim(w, 1);
+    ASSERT_TRUE(sim.set_robot_pose(0, {5, 5, 1e300}));
+    EXPECT_TRUE(std::isfinite(sim.robot_pose(0).yaw_rad));
+    EXPECT_LE(std::abs(sim.robot_pose(0).yaw_rad), kPi + 1e-6);
+    for (float r : sim.readings(0).laser.ranges_m) ASSERT_TRUE(std::isfinite(r));
+    EXPECT_EQ(sim.add_robot({"r1", {3, 3, -1e300}}), 1);
+    sim.step();
+    EXPECT_TRUE(std::isfinite(sim.robot_pose(1).yaw_rad));
+}

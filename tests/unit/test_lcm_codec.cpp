@@ -45,3 +45,41 @@ TEST(LcmCodec, UnknownGripperActionBecomesInvalidAndIsClamped) {
     Simulation sim(w, 1);
     EXPECT_TRUE(sim.set_command(0, c));
 }
+
+// Found by the fuzzers (tests/fuzz): LCM's generated decoders, hardened at
+// build time by proto_lcm/harden_decoders.py, refuse these instead of
+// allocating what they claim or overflowing.
+TEST(GeneratedDecoders, AnArrayCountLargerThanTheMessageIsRefusedWithoutAllocatingIt) {
+    troupe_lcm::robot_data_t msg{};
+    msg.laser.count = 3;
+    msg.laser.ranges_m = {1.0f, 2.0f, 3.0f};
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(msg.getEncodedSize()));
+    ASSERT_GT(msg.encode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+    // Claim 2^30 ranges: where the count sits, rewrite it (big-endian int32, after the laser's four floats).
+    troupe_lcm::robot_data_t probe{};
+    const int before_laser = 8 + msg.header._getEncodedSizeNoHash() + 8 + msg.position2d._getEncodedSizeNoHash();
+    const std::size_t count_at = static_cast<std::size_t>(before_laser + 4 * 4);
+    ASSERT_EQ(buf[count_at + 3], 3);
+    buf[count_at] = 0x40;
+    buf[count_at + 3] = 0;
+    EXPECT_LT(probe.decode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+    EXPECT_LT(probe.laser.ranges_m.capacity(), 1000u) << "refused before sizing the array";
+    buf[count_at] = 0x80;  // and a negative one
+    EXPECT_LT(probe.decode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+}
+
+TEST(GeneratedDecoders, AStringLengthOfIntMinIsRefused) {
+    troupe_lcm::robot_cmd_t cmd{};
+    cmd.header = {1, 2, "robot0"};
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(cmd.getEncodedSize()));
+    ASSERT_GT(cmd.encode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+    const std::size_t len_at = 8 + 8 + 8;  // fingerprint, trial_id, step
+    ASSERT_EQ(buf[len_at + 3], 7);        // "robot0" and its NUL
+    buf[len_at] = 0x80;
+    buf[len_at + 1] = buf[len_at + 2] = buf[len_at + 3] = 0;
+    troupe_lcm::robot_cmd_t back{};
+    EXPECT_LT(back.decode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+    buf[len_at + 3] = 0;  // zero: not even the NUL
+    buf[len_at] = 0;
+    EXPECT_LT(back.decode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+}

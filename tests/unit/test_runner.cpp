@@ -217,3 +217,10 @@ TEST(Summary, ReadsATrialFolderAndCountsOutOfOrderDeposits) {
         << trials_csv({r});
     fs::remove_all(dir);
 }
+
+// Found by the fuzzers (tests/fuzz/corpus/fuzz_experiment_file/world-is-a-directory): a world
+// path naming a folder threw from the file reader instead of an error naming it.
+TEST(ExperimentFile, AWorldThatIsAFolderIsAnError) {
+    EXPECT_NE(error_of("name: x\nworlds: [.]\nalgorithms: [timer]\n").find("no such world file"), std::string::npos)
+        << error_of("name: x\nworlds: [.]\nalgorithms: [timer]\n");
+}

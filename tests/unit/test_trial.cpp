@@ -1,6 +1,7 @@
 // The trial library: the order in which hooks are called, the step's event
 // arrays, and the record that explains a trial (behaviour runs, grasps, drops,
 // deposits, the longest interval without a deposit, Util at horizons).
+#include "results_writer.hpp"
 #include "test_worlds.hpp"
 #include "trial.hpp"
 
@@ -196,4 +197,19 @@ TEST(TrialStats, AHorizonNotReachedByATruncatedTrialIsEmpty) {
     EXPECT_TRUE(t.stats().util_at()[0].util_final.has_value());
     EXPECT_FALSE(t.stats().util_at()[1].util_final.has_value());
     EXPECT_FALSE(t.stats().stalled(0.1));
+}
+
+// Found by the fuzzers (tests/fuzz/corpus/fuzz_viewer_messages/name-not-utf8): a name that is
+// not UTF-8 made the JSON writer throw, so a server would have lost its results at the end.
+TEST(Results, NamesThatAreNotUtf8AreWrittenNotThrownOn) {
+    WorldDef w = test::bare_world();
+    w.name = "w\xff\xfe";
+    test::add_robot(w, "r0", 5, 5, 0);
+    Trial t(w, 1);
+    t.set_command(0, {}, "walk\xc3");
+    t.step();
+    t.end(TrialEnd::Supervisor);
+    std::string text;
+    EXPECT_NO_THROW(text = results_json(t, {}));
+    EXPECT_NE(text.find("\"status\": \"ended\""), std::string::npos);
 }

@@ -170,3 +170,11 @@ TEST(WorldLoaderErrors, MissingArenaOrHome) {
     expect_error("name: x\n", "arena", "missing");
     expect_error("arena: {width_m: 4, height_m: 4}\n", "home", "missing");
 }
+
+// Found by the fuzzers (tests/fuzz/corpus/fuzz_world_file/complex-key, fuzz_events/tagged-map-key):
+// a mapping key that is not a plain name threw a YAML exception past the loader.
+TEST(WorldLoaderErrors, AKeyThatIsNotAPlainNameIsAnErrorNotACrash) {
+    expect_error("? :\n", "bad.yaml:1:", "a key must be a plain name");
+    expect_error(kMinimal + "laser: {? [1, 2] : 3}\n", "laser", "a key must be a plain name");
+    expect_error(kMinimal + "events:\n  - !!u{!1vv: 1}\n", "bad.yaml:", "");
+}

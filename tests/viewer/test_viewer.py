@@ -253,12 +253,21 @@ class Recorded(ViewerTest):
         # lcm-logplayer drives a live viewer as if the trial ran again.
         self.s.viewer(8813, "--lcm-url", self.s.url)
         player = self.s.start("/usr/bin/lcm-logplayer", "-l", self.s.url, log)
-        self.assertEqual(player.wait(timeout=60), 0)
+        # What the page would show, as the log plays (the viewer keeps the latest of each message).
+        last = {}
+        while player.poll() is None or not last:
+            shown = http_json("http://127.0.0.1:8813/frame.json")
+            if shown["frame"].get("step", -1) >= last.get("step", -1) and "step" in shown["frame"]:
+                last = dict(shown["frame"], known=shown["geometry"]["known"])
+            time.sleep(0.02)
+        self.assertEqual(player.returncode, 0)
         time.sleep(0.5)
         shown = http_json("http://127.0.0.1:8813/frame.json")
-        self.assertTrue(shown["geometry"]["known"])
-        self.assertEqual(shown["frame"]["step"], r["steps"])
-        self.assertEqual(int(shown["frame"]["state_hash"]), snaps[-1].state_hash & (2**64 - 1))
+        if shown["frame"].get("step", -1) >= last.get("step", -1):
+            last = dict(shown["frame"], known=shown["geometry"]["known"])
+        self.assertTrue(last["known"])
+        self.assertEqual(last["step"], r["steps"])
+        self.assertEqual(int(last["state_hash"]), snaps[-1].state_hash & (2**64 - 1))
 
     def test_an_in_process_recording_is_the_same_trial(self):
         log_lcm, r_lcm = self.record("lcm", seed=9, limit_s=20)

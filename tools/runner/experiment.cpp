@@ -116,7 +116,14 @@ void read_conditions(const Reader& r, const YAML::Node& root, ExperimentDef& e) 
 
 }  // namespace
 
+// The loader proper; load_experiment_text guards it.
+static ExperimentDef read_experiment(const std::string& yaml_text, const std::string& name, const std::string& base_dir);
+
 ExperimentDef load_experiment_text(const std::string& yaml_text, const std::string& name, const std::string& base_dir) {
+    return guard_yaml<ExperimentFileError>(name, [&] { return read_experiment(yaml_text, name, base_dir); });
+}
+
+static ExperimentDef read_experiment(const std::string& yaml_text, const std::string& name, const std::string& base_dir) {
     const Reader r(name);
     const YAML::Node root = parse_strict_yaml<ExperimentFileError>(yaml_text, name);
     if (!root.IsMap()) r.fail(root, "(top level)", "an experiment file is a mapping (see docs/EXPERIMENTS.md)");
@@ -130,7 +137,7 @@ ExperimentDef load_experiment_text(const std::string& yaml_text, const std::stri
             r.fail(root["name"], "name", "may hold only letters, digits, '_' and '-'");
     auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).lexically_normal().string(); };
     for (const std::string& w : string_list(r, root, "worlds", true)) {
-        if (!fs::exists(resolve(w))) r.fail(root["worlds"], "worlds", "no such world file: " + resolve(w));
+        if (!fs::is_regular_file(resolve(w))) r.fail(root["worlds"], "worlds", "no such world file: " + resolve(w));
         e.worlds.push_back(resolve(w));
     }
     e.algorithms = string_list(r, root, "algorithms", true);
@@ -140,7 +147,7 @@ ExperimentDef load_experiment_text(const std::string& yaml_text, const std::stri
                    "unknown algorithm '" + e.algorithms[i] + "' (expected " + algorithm_list() + ")");
     for (const std::string& p : string_list(r, root, "params", false)) {
         if (p == "default") { e.params.push_back(""); continue; }
-        if (!fs::exists(resolve(p))) r.fail(root["params"], "params", "no such parameter file: " + resolve(p));
+        if (!fs::is_regular_file(resolve(p))) r.fail(root["params"], "params", "no such parameter file: " + resolve(p));
         e.params.push_back(resolve(p));
     }
     if (e.params.empty()) e.params.push_back("");

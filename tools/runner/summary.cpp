@@ -150,7 +150,13 @@ std::vector<CellSummary> summarise(const std::vector<TrialRecord>& records, cons
         const std::string c = cell_of(r);
         if (!at.count(c)) {
             at[c] = cells.size();
-            cells.push_back({r.world_name, r.algorithm, r.params, r.robots, r.condition});
+            CellSummary cell;
+            cell.world_name = r.world_name;
+            cell.algorithm = r.algorithm;
+            cell.params = r.params;
+            cell.robots = r.robots;
+            cell.condition = r.condition;
+            cells.push_back(cell);
         }
         CellSummary& s = cells[at[c]];
         if (r.ok()) { ++s.ok; ok[c].push_back(&r); }

@@ -273,7 +273,7 @@ void write_record(const TrialSpec& spec, const std::string& dir, const std::stri
                                  {"robots", robots},      {"engine", engine},
                                  {"status", outcome.ok ? "ok" : "failed"}, {"reason", outcome.reason},
                                  {"exits", exits}};
-    write_file_atomically((fs::path(dir) / "trial.json").string(), meta.dump(2) + "\n");
+    write_file_atomically((fs::path(dir) / "trial.json").string(), meta.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace

@@ -11,6 +11,9 @@ namespace troupe::view {
 
 namespace {
 
+// Names come off the wire: a byte that is not UTF-8 is replaced, not thrown on.
+std::string to_text(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
 int on_connect_c(const mg_connection*, void*) { return 0; }  // accept every page
 void on_ready_c(mg_connection* conn, void* self) { static_cast<WebServer*>(self)->on_ready(conn); }
 int on_data_c(mg_connection* conn, int bits, char* data, std::size_t size, void* self) {
@@ -45,7 +48,7 @@ int WebServer::on_frame_request(mg_connection* conn) {
         frame = {{"geometry", scene_.geometry_json()}, {"frame", scene_.frame_json({}, replay_)}};
         if (!extra.is_null()) frame["frame"]["clock"] = extra;
     }
-    const std::string body = frame.dump();
+    const std::string body = to_text(frame);
     mg_printf(conn, "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: %zu\r\nCache-Control: no-store\r\n\r\n",
               body.size());
     mg_write(conn, body.data(), body.size());
@@ -126,17 +129,17 @@ void WebServer::run(const std::atomic<bool>& stop) {
             std::lock_guard<std::mutex> scene_lock(scene_mutex_);
             for (auto& [conn, page] : pages_) {
                 if (scene_.has_geometry() && page.geometry_trial != scene_.trial_id()) {
-                    out.emplace_back(conn, scene_.geometry_json().dump());
+                    out.emplace_back(conn, to_text(scene_.geometry_json()));
                     page.geometry_trial = scene_.trial_id();
                     page.needs_util = true;
                 }
                 if (page.needs_util && scene_.has_snapshot()) {
-                    out.emplace_back(conn, scene_.util_json().dump());
+                    out.emplace_back(conn, to_text(scene_.util_json()));
                     page.needs_util = false;
                 }
                 nlohmann::json frame = scene_.frame_json(page.options, replay_);
                 if (!extra.is_null()) frame["clock"] = extra;
-                out.emplace_back(conn, frame.dump());
+                out.emplace_back(conn, to_text(frame));
             }
         }
         // Sent outside the scene's lock (a slow page must not hold up the LCM side), but under the

@@ -1,0 +1,10 @@
+  - {at_s: 1, event: robot_fail, robot: robot1, mode: kill}
+  - {at_s: 2, event: robot_join, robot: robot2, to: start_line}
+  - {at_s: 3, event: robot_recover, robot: robot1}
+  - {at_s: 4, event: puck_move, pucks: red, to: random}
+  - {at_s: 5, event: puck_add, colour: green, to: random}
+  - {at_step: 55, event: puck_move, pucks: 3, to: {x_m: 2, y_m: 2}}
+  - {at_s: 6, event: puck_remove, pucks: 1}
+  - {at_s: 7, event: robot_fail, robot: robot0, mode: stop}
+  - {at_s: 8, event: robot_recover, robot: robot0}
+  - {at_s: 9, event: robot_join, robot: robot3, to: {x_m: 4, y_m: 5, heading_deg: 90}}

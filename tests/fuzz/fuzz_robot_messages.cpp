@@ -1,0 +1,53 @@
+// libFuzzer: every message troupe-robot accepts, decoded and handled as the
+// robot handles it: an attach reply's home region, a readings message turned
+// into the controller's readings and decided on by each algorithm, a detach,
+// a status. The first byte picks the type.
+#include "controller.hpp"
+#include "receive.hpp"
+
+#include <troupe_lcm/attach_reply_t.hpp>
+#include <troupe_lcm/detach_t.hpp>
+#include <troupe_lcm/robot_data_t.hpp>
+#include <troupe_lcm/trial_status_t.hpp>
+
+#include <cstddef>
+#include <cstdint>
+
+using namespace troupe::client;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    if (size < 1) return 0;
+    const std::uint8_t* body = data + 1;
+    const std::size_t n = size - 1;
+    switch (data[0] % 4) {
+        case 0: {
+            troupe_lcm::attach_reply_t m{};
+            if (!troupe::decode_message(body, n, m)) break;
+            const HomeRegion home{m.home_x_min_m, m.home_x_max_m, m.home_y_min_m, m.home_y_max_m};
+            (void)home.contains(m.home_x_min_m, m.home_y_max_m);
+            break;
+        }
+        case 1: {
+            troupe_lcm::robot_data_t m{};
+            if (!troupe::decode_message(body, n, m)) break;
+            const Readings r = readings_from(m);
+            for (const std::string& algorithm : algorithm_names()) {
+                ControllerParams p;
+                Controller c("robot0", make_algorithm(algorithm, p), p, {0.0, 1.0, 0.0, 8.0}, 1);
+                for (int k = 0; k < 40; ++k) (void)c.step(r);  // long enough for every multi-step behaviour
+            }
+            break;
+        }
+        case 2: {
+            troupe_lcm::detach_t m{};
+            (void)troupe::decode_message(body, n, m);
+            break;
+        }
+        case 3: {
+            troupe_lcm::trial_status_t m{};
+            (void)troupe::decode_message(body, n, m);
+            break;
+        }
+    }
+    return 0;
+}

@@ -1,0 +1,86 @@
+// libFuzzer: every message troupe-server accepts, as bytes off the wire, decoded
+// and then handled as the server handles it (a command applied and stepped, a
+// supervisor event scheduled and applied, a pose set). The first byte picks
+// the channel's type. Nothing here may crash, hang or trip a sanitizer.
+#include "lcm_codec.hpp"
+#include "receive.hpp"
+#include "trial.hpp"
+
+#include <troupe_lcm/attach_request_t.hpp>
+#include <troupe_lcm/detach_t.hpp>
+#include <troupe_lcm/robot_cmd_t.hpp>
+#include <troupe_lcm/robot_state_t.hpp>
+#include <troupe_lcm/supervisor_cmd_t.hpp>
+
+#include <cstddef>
+#include <cstdint>
+
+namespace {
+
+troupe::WorldDef small_world() {
+    troupe::WorldDef w;
+    w.arena = {6.0, 6.0};
+    w.home = {0.0, 1.0, 0.0, 6.0};
+    w.time_limit_s = 2.0;
+    w.robots = {{"robot0", {3.0, 2.0, 0.0}}, {"robot1", {3.0, 4.0, 3.14}}};
+    w.pucks = {{4.0, 2.0, troupe::Colour::Red}, {4.0, 4.0, troupe::Colour::Blue}, {2.0, 3.0, troupe::Colour::Green}};
+    return w;
+}
+
+void run(troupe::Trial& trial, int steps) {
+    trial.start();
+    for (int k = 0; k < steps && !trial.finished(); ++k) trial.step();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    if (size < 1) return 0;
+    static const troupe::WorldDef world = small_world();
+    const std::uint8_t* body = data + 1;
+    const std::size_t n = size - 1;
+    troupe::Trial trial(world, 1);
+    switch (data[0] % 5) {
+        case 0: {
+            troupe_lcm::attach_request_t m{};
+            if (troupe::decode_message(body, n, m)) (void)trial.sim().robot_index(m.robot);
+            break;
+        }
+        case 1: {
+            troupe_lcm::robot_cmd_t m{};
+            if (!troupe::decode_message(body, n, m)) break;
+            const int robot = trial.sim().robot_index(m.header.robot);
+            trial.set_command(robot >= 0 ? robot : 0, troupe::decode_command(m), m.behaviour);
+            run(trial, 5);
+            break;
+        }
+        case 2: {
+            troupe_lcm::detach_t m{};
+            if (troupe::decode_message(body, n, m)) (void)trial.sim().robot_index(m.header.robot);
+            break;
+        }
+        case 3: {
+            troupe_lcm::supervisor_cmd_t m{};
+            if (!troupe::decode_message(body, n, m)) break;
+            if (m.action == troupe_lcm::supervisor_cmd_t::EVENT) {
+                troupe::WorldEvent e;
+                std::string why;
+                if (troupe::decode_event(m.event, e, why)) {
+                    e.step = e.step < 0 ? 0 : e.step % 20;  // within the trial
+                    trial.schedule(e);
+                }
+            } else if (m.action == troupe_lcm::supervisor_cmd_t::SET_POSE) {
+                trial.sim().set_robot_pose(trial.sim().robot_index(m.object), {m.x_m, m.y_m, m.yaw_rad});
+                trial.sim().set_puck_pose(static_cast<int>(m.steps % 4) - 1, {m.x_m, m.y_m, m.yaw_rad});
+            }
+            run(trial, 25);
+            break;
+        }
+        case 4: {
+            troupe_lcm::robot_state_t m{};
+            (void)troupe::decode_message(body, n, m);
+            break;
+        }
+    }
+    return 0;
+}

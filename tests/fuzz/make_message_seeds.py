@@ -1,0 +1,120 @@
+#!/usr/bin/python3
+"""Writes the seed corpora of the message fuzzers (tests/fuzz/corpus/fuzz_*_messages/):
+well-formed messages of every type each process accepts, encoded with the
+Python types lcm-gen made, behind the byte that picks the type.
+
+    make_message_seeds.py BUILD_DIR
+"""
+import os
+import sys
+
+sys.path.insert(0, os.path.join(sys.argv[1], "proto_lcm", "gen", "python"))
+from troupe_lcm import (attach_reply_t, attach_request_t, detach_t, header_t, robot_cmd_t, robot_data_t,  # noqa: E402
+                        robot_state_t, supervisor_cmd_t, trial_status_t, world_event_t, world_geometry_t,
+                        world_snapshot_t, blobfinder_blob_t)
+
+here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus")
+
+
+def header(step=5, robot="robot0"):
+    h = header_t()
+    h.trial_id, h.step, h.robot = 42, step, robot
+    return h
+
+
+def write(harness, name, selector, message):
+    path = os.path.join(here, harness, name)
+    with open(path, "wb") as f:
+        f.write(bytes([selector]) + message.encode())
+
+
+def event(kind, **fields):
+    e = world_event_t()
+    e.header = header(step=3, robot=fields.pop("robot", ""))
+    e.kind = kind
+    for k, v in fields.items():
+        setattr(e, k, v)
+    e.pucks_count = len(e.puck_indices)
+    return e
+
+
+def main():
+    req = attach_request_t()
+    req.robot, req.client_nonce = "robot0", 7
+    write("fuzz_server_messages", "attach_request", 0, req)
+    cmd = robot_cmd_t()
+    cmd.header = header()
+    cmd.position2d.vx_mps, cmd.position2d.va_radps = 0.3, 0.2
+    cmd.gripper.action = cmd.gripper.CLOSE
+    cmd.behaviour = "random_walk"
+    write("fuzz_server_messages", "robot_cmd", 1, cmd)
+    d = detach_t()
+    d.header, d.from_server, d.reason = header(), False, "leaving"
+    write("fuzz_server_messages", "detach", 2, d)
+    W = world_event_t
+    events = {
+        "fail_kill": event(W.ROBOT_FAIL, robot="robot1", mode=W.MODE_KILL),
+        "join_start_line": event(W.ROBOT_JOIN, robot="robot9", to=W.TO_START_LINE),
+        "move_all_random": event(W.PUCK_MOVE, pucks=W.PUCKS_ALL, to=W.TO_RANDOM),
+        "add_green": event(W.PUCK_ADD, color=0x00FF00, to=W.TO_POSE, x_m=2.0, y_m=2.0),
+        "remove_one": event(W.PUCK_REMOVE, pucks=W.PUCKS_ONE, puck=1),
+    }
+    for name, e in events.items():
+        s = supervisor_cmd_t()
+        s.trial_id, s.action, s.event = 42, s.EVENT, e
+        write("fuzz_server_messages", "supervisor_" + name, 3, s)
+    s = supervisor_cmd_t()
+    s.trial_id, s.action, s.object, s.x_m, s.y_m, s.yaw_rad = 42, s.SET_POSE, "robot0", 2.0, 2.0, 1.0
+    write("fuzz_server_messages", "supervisor_set_pose", 3, s)
+    st = robot_state_t()
+    st.header, st.algorithm, st.behaviour, st.network_row = header(), "timer", "homing", 4
+    st.timer, st.ignore_draw, st.drop_draw = 800, -1.0, -1.0
+    write("fuzz_server_messages", "robot_state", 4, st)
+
+    rep = attach_reply_t()
+    rep.robot, rep.client_nonce, rep.trial_id, rep.accepted, rep.reason = "robot0", 7, 42, True, ""
+    rep.step, rep.mode, rep.time_step_s = 0, rep.MODE_LOCKSTEP, 0.1
+    rep.home_x_min_m, rep.home_x_max_m, rep.home_y_min_m, rep.home_y_max_m = 0.0, 1.25, 0.0, 8.75
+    write("fuzz_robot_messages", "attach_reply", 0, rep)
+    data = robot_data_t()
+    data.header, data.sim_time_s = header(), 0.5
+    data.laser.min_angle_rad, data.laser.max_angle_rad, data.laser.resolution_rad = -1.5708, 1.5708, 0.017453
+    data.laser.max_range_m, data.laser.count = 8.0, 181
+    data.laser.ranges_m = [0.4 if 80 < i < 100 else 3.0 for i in range(181)]
+    data.blobfinder.width, data.blobfinder.height = 320, 240
+    for colour, rng in ((0x00FF00, 0.8), (0xFF0000, 1.1)):
+        b = blobfinder_blob_t()
+        b.color, b.area, b.x, b.y, b.range_m, b.bearing_rad = colour, 120, 150, 200, rng, 0.1
+        data.blobfinder.blobs.append(b)
+    data.blobfinder.blobs_count = 2
+    data.gps.x_m, data.gps.y_m, data.gps.heading_rad = 5.0, 4.0, 3.1
+    data.gripper.paddles, data.gripper.lift, data.gripper.beams = 1, 1, 1
+    write("fuzz_robot_messages", "robot_data_beam_on", 1, data)
+    d.from_server = True
+    write("fuzz_robot_messages", "detach_from_server", 2, d)
+    ts = trial_status_t()
+    ts.header, ts.state, ts.end_reason = header(robot=""), ts.FINISHED, "all_pucks_home"
+    write("fuzz_robot_messages", "status_finished", 3, ts)
+
+    g = world_geometry_t()
+    g.header, g.world = header(robot=""), "w"
+    g.arena_width_m = g.arena_height_m = 6.0
+    g.robots_count, g.robot_names = 1, ["robot0"]
+    g.pucks_count, g.puck_colors = 2, [0xFF0000, 0x0000FF]
+    g.walls_count = 0
+    snap = world_snapshot_t()
+    snap.header, snap.robots_count, snap.pucks_count = header(robot=""), 1, 2
+    snap.robot_x_m, snap.robot_y_m, snap.robot_yaw_rad = [3.0], [3.0], [0.0]
+    snap.robot_status, snap.robot_behaviour, snap.robot_carrying = [1], [0], [-1]
+    snap.behaviours_count, snap.behaviour_names = 1, ["homing"]
+    snap.puck_x_m, snap.puck_y_m, snap.puck_status = [2.0, 4.0], [2.0, 4.0], [0, 1]
+    seq = b""
+    for channel, msg in ((0, g), (1, snap), (2, ts), (3, data), (4, st)):
+        body = msg.encode()
+        seq += bytes([(len(body) + 7) // 8, channel]) + body + b"\0" * ((8 - len(body) % 8) % 8)
+    with open(os.path.join(here, "fuzz_viewer_messages", "one_of_each"), "wb") as f:
+        f.write(seq)
+
+
+if __name__ == "__main__":
+    main()
