@@ -46,14 +46,21 @@ def load_trials(root):
 
 
 def label_groups(trials):
-    """Names each trial's group: its world, and its team size where a world was run with several."""
-    sizes, order = {}, {}
-    for t in trials:
+    """Names each trial's group: its world, with its team size where a world was run with
+    several, and its condition where the experiment names conditions."""
+    sizes, order, conditions = {}, {}, []
+    for t in sorted(trials, key=lambda t: t["index"]):
         sizes.setdefault(t["world_name"], set()).add(t["robots"])
+        if t.get("condition", "") not in conditions:
+            conditions.append(t.get("condition", ""))
     for t in trials:
         several = len(sizes[t["world_name"]]) > 1
-        t["group"] = f"{t['world_name']} ({t['robots']} robots)" if several else t["world_name"]
-        order[t["group"]] = (t["world_name"], t["robots"])
+        group = f"{t['world_name']} ({t['robots']} robots)" if several else t["world_name"]
+        condition = t.get("condition", "")
+        if condition:
+            group += f" / {condition}"
+        t["group"] = group
+        order[group] = (t["world_name"], t["robots"], conditions.index(condition))
     return order
 
 
@@ -91,7 +98,7 @@ def grouped_bars(trials, worlds, algorithms, which, path, ylabel, title):
         else:
             ax.bar(xs, sds, width, label=a)
     ax.set_xticks(range(len(worlds)))
-    ax.set_xticklabels([w.replace(" (", "\n(") for w in worlds])
+    ax.set_xticklabels([w.replace(" (", "\n(").replace(" / ", "\n") for w in worlds], fontsize=8 if len(worlds) > 6 else 10)
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     if which == "mean":
@@ -154,7 +161,7 @@ def main(root):
         ax.set_title(f"Mean Util(t) in {w} (dashed: the 1800 s and 3600 s horizons)")
         ax.legend()
         fig.tight_layout()
-        path = "figures/util_curve_" + w.replace(" (", "_").replace(" robots)", "robots") + ".png"
+        path = "figures/util_curve_" + w.replace(" (", "_").replace(" robots)", "robots").replace(" / ", "_") + ".png"
         fig.savefig(os.path.join(root, path), dpi=100)
         plt.close(fig)
         figures.append(path)

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <map>
+#include <random>
 #include <sstream>
 #include <thread>
 
@@ -237,6 +238,50 @@ TEST(RunnerScenario, WorldEventsGiveTheSameTrialOverLcmAndInProcess) {
     for (const auto& e : m["exits"]["robots"]) killed += e["killed_by_event"].get<bool>();
     EXPECT_EQ(killed, 1) << "troupe-run killed robot1's process";
     EXPECT_EQ(m["exits"]["robots"].size(), 6u) << "4 robots, robot4 joining, robot1 restarted";
+}
+
+TEST(RunnerScenario, ChaosRobotsAndAServerKilledAtRandomThenResumeCompletesEveryTrialAndChangesNothingFinished) {
+    Scene s;
+    const std::string file = small_experiment(s, 60, 10);  // 20 trials
+    std::map<std::string, std::string> finished;          // key -> its results.json, after the chaotic run
+    {
+        Process p({kBin + "/troupe-run", "--no-plots", "experiment", file, "--out", s.path("out"), "--jobs", "2",
+                   "--port-base", std::to_string(s.port)},
+                  s.log());
+        // Kill robot processes of this test's trials (their LCM ports) at random, and once a server.
+        std::mt19937 chaos(11);  // test input, not simulation randomness
+        const std::string ports = "(" + std::to_string(s.port) + "|" + std::to_string(s.port + 1) + ")[?]ttl";
+        bool server_killed = false;
+        int robots_killed = 0;
+        for (int k = 0; k < 400 && p.running(); ++k) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(150 + chaos() % 350));
+            if (!server_killed && k >= 6) {
+                server_killed = std::system(("pkill -KILL -f -- 'troupe-server .*:" + ports + "' >/dev/null 2>&1").c_str()) == 0;
+                continue;
+            }
+            const std::string robot = "robot" + std::to_string(chaos() % 4);
+            if (chaos() % 3 == 0 &&
+                std::system(("pkill -KILL -f -- 'troupe-robot --robot " + robot + " .*:" + ports + "' >/dev/null 2>&1").c_str()) == 0)
+                ++robots_killed;
+        }
+        EXPECT_EQ(p.wait_for(300s), 1) << "some trials failed under the chaos\n" << s.log_text();
+        EXPECT_TRUE(server_killed);
+        EXPECT_GT(robots_killed, 0);
+        for (const auto& e : fs::directory_iterator(s.path("out/trials")))
+            if (e.path().extension() != ".failed" && fs::exists(e.path() / "results.json")) {
+                std::ifstream in(e.path() / "results.json");
+                finished[e.path().filename().string()] = std::string(std::istreambuf_iterator<char>(in), {});
+            }
+    }
+    ASSERT_LT(finished.size(), 20u) << "the chaos failed no trial";
+    ASSERT_EQ(run_experiment(s, file, "out"), 0) << "the resumed run completes\n" << s.log_text();
+    const auto rows = read_csv(s.path("out/trials.csv"));
+    ASSERT_EQ(rows.size(), 21u);
+    for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i][column(rows, "status")], "failed") << rows[i][column(rows, "key")];
+    for (const auto& [key, text] : finished) {
+        std::ifstream in(fs::path(s.path("out/trials")) / key / "results.json");
+        EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), text) << key << " changed";
+    }
 }
 
 TEST(RunnerScenario, ShardsMergeIntoTheWholeExperiment) {

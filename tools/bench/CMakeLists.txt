@@ -5,3 +5,6 @@ target_link_libraries(troupe-bench-core PRIVATE troupe::server_io CLI11::CLI11)
 
 add_executable(troupe-bench-controllers controller_bench.cpp)
 target_link_libraries(troupe-bench-controllers PRIVATE troupe::inprocess CLI11::CLI11)
+
+add_executable(troupe-bench-soak soak_bench.cpp)
+target_link_libraries(troupe-bench-soak PRIVATE troupe::inprocess CLI11::CLI11)

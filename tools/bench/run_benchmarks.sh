@@ -49,7 +49,10 @@ print(f"paper_inprocess_steps_per_s: {steps / wall:.0f}")
 PY
 rm -rf "$out"
 
-# 6. The viewer: what watching costs a full-speed lock-step trial (through the
+# 6. A long in-process sweep with random world events: no leak, no slowing down.
+"$bin/troupe-bench-soak" --world "$root/worlds/env1.yaml" --trials $(( quick ? 100 : 1000 ))
+
+# 7. The viewer: what watching costs a full-speed lock-step trial (through the
 #    server's monitor URL), and how fluid the page is with 256 robots.
 "$root/tools/bench/viewer_bench.sh" "$build" $(( quick ? 10000 : 30000 )) $(( quick ? 2 : 8 )) | grep -v '^viewer_pair_'
 "$root/tools/in_netns.sh" /usr/bin/python3 "$root/tools/bench/viewer_fps.py" "$build" 256 $(( quick ? 2 : 5 ))
