@@ -14,14 +14,20 @@ namespace troupe::client {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr int kReplyQueue = 4096;
 
 }  // namespace
 
-RobotLink::RobotLink(lcm::LCM& lcm, LinkOptions options)
-    : lcm_(lcm), opt_(std::move(options)), client_nonce_(random_nonce()),
-      cmd_channel_(opt_.channel_prefix + "/" + opt_.robot + "/CMD") {
-    lcm_.subscribe(opt_.channel_prefix + "/ATTACH_REPLY", &RobotLink::on_reply, this);
-    lcm_.subscribe(opt_.channel_prefix + "/" + opt_.robot + "/DATA", &RobotLink::on_data, this);
+RobotLink::RobotLink(ClientLanes& lanes, LinkOptions options)
+    : lanes_(lanes), lcm_(lanes.control()), command_lcm_(&lanes.control()), opt_(std::move(options)),
+      client_nonce_(random_nonce()), cmd_channel_(opt_.channel_prefix + "/" + opt_.robot + "/CMD") {
+    // Every robot of the trial attaches at about the same time, and each reply goes to every
+    // process: a deeper queue than LCM's 30 messages, or a reply may be dropped (and asked for again).
+    lcm_.subscribe(opt_.channel_prefix + "/ATTACH_REPLY", &RobotLink::on_reply, this)->setQueueCapacity(kReplyQueue);
+    // DATA on the base too: a server without lanes answers a lane request with the base URL.
+    const std::string data_channel = opt_.channel_prefix + "/" + opt_.robot + "/DATA";
+    lcm_.subscribe(data_channel, &RobotLink::on_data, this);
+    if (lanes_.data()) lanes_.data()->subscribe(data_channel, &RobotLink::on_data, this);
     lcm_.subscribe(opt_.channel_prefix + "/DETACH", &RobotLink::on_detach, this);
     lcm_.subscribe(opt_.channel_prefix + "/STATUS", &RobotLink::on_status, this);
 }
@@ -39,6 +45,7 @@ void RobotLink::send_request() {
     troupe_lcm::attach_request_t req{};
     req.robot = opt_.robot;
     req.client_nonce = client_nonce_;
+    req.data_url = lanes_.data_url();
     lcm_.publish(opt_.channel_prefix + "/ATTACH", &req);
     last_request_ = Clock::now();
 }
@@ -69,6 +76,7 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     trial_id_ = reply.trial_id;
     lockstep_ = reply.mode == troupe_lcm::attach_reply_t::MODE_LOCKSTEP;
     time_step_s_ = reply.time_step_s;
+    command_lcm_ = &lanes_.command(reply.command_url);
     home_ = {reply.home_x_min_m, reply.home_x_max_m, reply.home_y_min_m, reply.home_y_max_m};
     last_heard_ = Clock::now();
 }
@@ -78,7 +86,7 @@ void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     troupe_lcm::robot_data_t msg{};
     if (!decode_message(rbuf, msg) || msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) return;
     if (msg.header.step == answered_step_) {  // our command was lost: say it again
-        lcm_.publish(cmd_channel_, &cmd_);
+        command_lcm_->publish(cmd_channel_, &cmd_);
         return;
     }
     if (msg.header.step <= last_step_) return;  // old, or a repeat of a step still being decided
@@ -141,7 +149,7 @@ void RobotLink::send(const Command& command, const std::string& behaviour) {
     cmd_.gripper.action = wire_action(command.gripper);
     cmd_.behaviour = behaviour;
     answered_step_ = cmd_.header.step;
-    lcm_.publish(cmd_channel_, &cmd_);
+    command_lcm_->publish(cmd_channel_, &cmd_);
 }
 
 void RobotLink::detach(const std::string& reason) {

@@ -2,12 +2,13 @@
 // libplayerc: attach to a named robot, receive each step's complete device
 // readings, send the step's command, detach.
 //
-// A RobotLink shares one lcm::LCM with any other links of the same process;
-// whoever owns the LCM calls handle() (or lcm.handleTimeout) and then asks
-// each link whether fresh readings arrived. Readings are what the robot's own
+// A RobotLink shares the process's LCM instances (ClientLanes) with any other
+// links of the same process; whoever owns them calls ClientLanes::handle()
+// and then asks each link whether fresh readings arrived. Readings are what the robot's own
 // devices give (laser, blobfinder, GPS, gripper, odometry); nothing else.
 #pragma once
 
+#include "client_lanes.hpp"
 #include "device_proxies.hpp"
 
 #include <lcm/lcm-cpp.hpp>
@@ -36,7 +37,7 @@ enum class LinkState {
 
 class RobotLink {
 public:
-    RobotLink(lcm::LCM& lcm, LinkOptions options);
+    RobotLink(ClientLanes& lanes, LinkOptions options);
     RobotLink(const RobotLink&) = delete;
     RobotLink& operator=(const RobotLink&) = delete;
 
@@ -64,6 +65,8 @@ public:
     // produced it, for the trial's record ("" to say nothing).
     void send(const Command& command, const std::string& behaviour = "");
     void detach(const std::string& reason);
+    // Where this robot's CMD and STATE go: the command lane of the attach reply, or the base URL.
+    lcm::LCM& command_lcm() { return *command_lcm_; }
 
 private:
     void on_reply(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
@@ -72,7 +75,9 @@ private:
     void on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void send_request();
 
-    lcm::LCM& lcm_;
+    ClientLanes& lanes_;
+    lcm::LCM& lcm_;  // the base URL's
+    lcm::LCM* command_lcm_;
     LinkOptions opt_;
     LinkState state_ = LinkState::Detached;
     std::string error_;

@@ -6,6 +6,7 @@
 #include "robot_link.hpp"
 
 #include "exit_status.hpp"
+#include "lcm_lanes.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -32,10 +33,10 @@ struct Robot {
     bool done = false;
 };
 
-void publish_state(lcm::LCM& lcm, const Robot& r, const troupe_lcm::robot_data_t& data) {
+void publish_state(Robot& r, const troupe_lcm::robot_data_t& data) {
     troupe_lcm::robot_state_t s{};
     encode_state(*r.controller, data.header, s);
-    lcm.publish(r.state_channel, &s);
+    r.link->command_lcm().publish(r.state_channel, &s);
 }
 
 }  // namespace
@@ -57,6 +58,12 @@ int main(int argc, char** argv) {
     app.add_option("--seed", seed, "Trial seed; each robot's stream derives from it and the robot's name")->capture_default_str();
     app.add_option("--lcm-url", url, "LCM URL (default: LCM's own)");
     app.add_option("--channel-prefix", prefix, "Channel prefix")->capture_default_str();
+    int data_lane = -1;
+    std::string data_url;
+    auto* lane_opt = app.add_option("--data-lane", data_lane,
+                                    "Hear this process's DATA on data lane K of the LCM URL (port + 2 + K; docs/PROTOCOL.md, \"Lanes\")")
+                         ->check(CLI::Range(0, troupe::kMaxDataLanes - 1));
+    app.add_option("--data-url", data_url, "Hear this process's DATA on this data lane URL")->excludes(lane_opt);
     app.add_option("--attach-timeout-ms", attach_timeout_ms, "Give up when no server answers the attach within this")
         ->capture_default_str();
     app.add_option("--silence-ms", silence_ms, "Stop and leave when the server is silent this long")->capture_default_str();
@@ -95,6 +102,16 @@ int main(int argc, char** argv) {
 
     lcm::LCM lcm(url);
     if (!lcm_ok(lcm, url, "troupe-robot")) return 1;
+    if (data_lane >= 0) data_url = troupe::data_lane_url(url, data_lane);
+    if (data_lane >= 0 && data_url.empty()) {
+        std::fprintf(stderr, "troupe-robot: --data-lane needs a udpm:// LCM URL with room for the lane's port\n");
+        return troupe::kExitUsage;
+    }
+    ClientLanes lanes(lcm, url, data_url);
+    if (std::string why; !lanes.good(why)) {
+        std::fprintf(stderr, "troupe-robot: %s\n", why.c_str());
+        return troupe::kExitUsage;
+    }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
 
@@ -102,7 +119,7 @@ int main(int argc, char** argv) {
     for (const std::string& n : names) {
         Robot r;
         r.name = n;
-        r.link = std::make_unique<RobotLink>(lcm, LinkOptions{prefix, n, silence_ms});
+        r.link = std::make_unique<RobotLink>(lanes, LinkOptions{prefix, n, silence_ms});
         r.state_channel = prefix + "/" + n + "/STATE";
         r.attach_started = std::chrono::steady_clock::now();
         r.link->start_attach();
@@ -112,7 +129,13 @@ int main(int argc, char** argv) {
     int exit_code = 0;
     std::size_t done = 0;
     while (!g_stop && done < robots.size()) {
-        lcm.handleTimeout(20);
+        // Everything that has come (a step's DATA for each robot of the process), then decide.
+        int heard = lanes.handle(20);
+        while (heard > 0 && heard < 2 * static_cast<int>(robots.size())) {
+            const int more = lanes.handle(0);
+            if (more == 0) break;
+            heard += more;
+        }
         for (Robot& r : robots) {
             if (r.done) continue;
             r.link->tick();
@@ -144,7 +167,7 @@ int main(int argc, char** argv) {
             }
             const Decision& d = r.controller->step(readings_from(r.link->readings()));
             r.link->send(d.command, std::string(name_of(d.behaviour)));
-            if (!no_state) publish_state(lcm, r, r.link->readings());
+            if (!no_state) publish_state(r, r.link->readings());
         }
     }
     for (Robot& r : robots) r.link->detach(g_stop ? "stopped by a signal" : "leaving");

@@ -27,6 +27,7 @@ add_library(troupe_server_io STATIC
   io/results_writer.cpp
   io/lcm_codec.cpp
   io/event_log.cpp
+  io/robot_links.cpp
   io/arena_server.cpp)
 add_library(troupe::server_io ALIAS troupe_server_io)
 target_include_directories(troupe_server_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)

@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
     app.add_option("--lcm-url", opt.lcm_url, "LCM URL, e.g. udpm://239.255.76.67:7667?ttl=0 (default: LCM's own)");
     app.add_option("--monitor-url", opt.monitor_url,
                    "Also publish GEOMETRY, WORLD and STATUS on this LCM URL and hear SUPERVISOR there: for viewers that must not load the trial's own traffic");
+    app.add_flag("--monitor-lanes", opt.monitor_lanes,
+                 "Also copy every robot's DATA, CMD and STATE to the monitor URL: lcm-spy or lcm-logger there sees the whole trial");
+    bool no_lanes = false;
+    app.add_flag("--no-lanes", no_lanes, "Serve every robot on the one LCM URL, whatever its attach asks (docs/PROTOCOL.md, \"Lanes\")");
     app.add_option("--channel-prefix", opt.channel_prefix, "Prefix of every channel name")->capture_default_str();
     app.add_option("--results", opt.results_path, "Write the results JSON here at trial end (atomically)");
     app.add_option("--record", opt.record_path,
@@ -74,6 +78,11 @@ int main(int argc, char** argv) {
         opt.speedup = realtime > 0.0 ? realtime : 1.0;
     }
     opt.world_file = world_path;
+    opt.lanes = !no_lanes;
+    if (opt.monitor_lanes && opt.monitor_url.empty()) {
+        std::fprintf(stderr, "troupe-server: --monitor-lanes needs --monitor-url\n");
+        return troupe::kExitUsage;
+    }
 
     troupe::WorldDef world;
     try {

@@ -20,7 +20,8 @@ add_executable(troupe_unit_tests
   unit/test_runner.cpp
   unit/test_trial.cpp
   unit/test_obstacle.cpp
-  unit/test_world_events.cpp)
+  unit/test_world_events.cpp
+  unit/test_lanes.cpp)
 target_include_directories(troupe_unit_tests PRIVATE support)
 target_link_libraries(troupe_unit_tests PRIVATE troupe::inprocess troupe::runner GTest::gtest_main)
 target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -33,7 +34,8 @@ gtest_discover_tests(troupe_unit_tests DISCOVERY_TIMEOUT 30)
 add_executable(troupe_scenario_tests
   scenario/test_server_scenarios.cpp
   scenario/test_robot_scenarios.cpp
-  scenario/test_runner_scenarios.cpp)
+  scenario/test_runner_scenarios.cpp
+  scenario/test_lane_scenarios.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::inprocess nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE

@@ -4,7 +4,9 @@
 #include "event_log.hpp"
 #include "exit_status.hpp"
 #include "lcm_codec.hpp"
+#include "lcm_lanes.hpp"
 #include "receive.hpp"
+#include "robot_links.hpp"
 #include "server_counters.hpp"
 
 #include <lcm/lcm-cpp.hpp>
@@ -48,20 +50,17 @@ int ms_until(Clock::time_point t) {
 }  // namespace
 
 struct ArenaServer::Impl {
-    struct Link {
-        bool attached = false;
-        bool answered = false;
-        std::int64_t client_nonce = 0;
-        Clock::time_point last_command{};
-    };
-
     Trial trial;
     Simulation& sim;
     ServerOptions opt;
     lcm::LCM lcm;
     std::int64_t trial_id = random_nonce();
-    std::vector<Link> links;
-    std::vector<std::string> data_channels;
+    RobotLinks links;
+    // Lanes (lcm_lanes.hpp): robots' CMD and STATE come in on the command lane; each
+    // robot process's DATA goes out on its own data lane, opened when it first asks.
+    std::string command_url;                       // "" = no lanes (the base URL is not udpm, or --no-lanes)
+    std::unique_ptr<lcm::LCM> command_lane;
+    std::vector<std::unique_ptr<lcm::LCM>> data_lanes;
     ServerCounters counters;
     bool paused = false;
     std::int64_t step_budget = 0;  // steps to take while paused
@@ -81,14 +80,49 @@ struct ArenaServer::Impl {
     Clock::time_point stepping_started = Clock::now();  // after the wait for robots
 
     Impl(const WorldDef& world, ServerOptions o)
-        : trial(world, o.seed), sim(trial.sim()), opt(std::move(o)), lcm(opt.lcm_url) {
+        : trial(world, o.seed), sim(trial.sim()), opt(std::move(o)), lcm(opt.lcm_url), links(opt.channel_prefix) {
         if (!opt.record_path.empty()) recording = std::make_unique<EventLogWriter>(opt.record_path);
         if (!opt.monitor_url.empty()) {
             monitor = std::make_unique<lcm::LCM>(opt.monitor_url);
             if (!monitor->good()) throw std::runtime_error("cannot open the monitor LCM at '" + opt.monitor_url + "'");
         }
-        links.resize(static_cast<std::size_t>(sim.robot_count()));
-        for (const RobotDef& r : world.robots) data_channels.push_back(opt.channel_prefix + "/" + r.name + "/DATA");
+        for (const RobotDef& r : world.robots) links.add(r.name);
+        if (opt.lanes) {
+            command_url = command_lane_url(opt.lcm_url);
+            if (!command_url.empty()) {
+                command_lane = std::make_unique<lcm::LCM>(with_receive_buffer(command_url, kLaneReceiveBufferBytes));
+                if (!command_lane->good()) throw std::runtime_error("cannot open the command lane at '" + command_url + "'");
+            }
+            data_lanes.resize(kMaxDataLanes);
+        }
+    }
+
+    // The LCM that carries robot i's DATA.
+    lcm::LCM& data_lcm(int i) {
+        const int lane = links[i].lane;
+        return lane < 0 ? lcm : *data_lanes[static_cast<std::size_t>(lane)];
+    }
+
+    // The data lane a robot asked for, opened on first use; -1 (the base URL) when the
+    // server has no lanes or the URL is not one of this trial's data lanes.
+    int open_data_lane(const std::string& url) {
+        if (url.empty() || !command_lane) return -1;
+        const int lane = data_lane_of(opt.lcm_url, url);
+        if (lane < 0) {
+            ++counters.refused_lanes;
+            return -1;
+        }
+        auto& slot = data_lanes[static_cast<std::size_t>(lane)];
+        if (!slot) {
+            // Publish-only: never subscribed, so the server does not hear its own DATA.
+            slot = std::make_unique<lcm::LCM>(url);
+            if (!slot->good()) {
+                slot.reset();
+                ++counters.refused_lanes;
+                return -1;
+            }
+        }
+        return lane;
     }
 
     std::string channel(const char* name) const { return opt.channel_prefix + "/" + name; }
@@ -108,20 +142,46 @@ struct ArenaServer::Impl {
     void record_received(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
         if (recording) recording->write_raw(chan, rbuf->data, rbuf->data_size, rbuf->recv_utime);
     }
-    int attached_count() const {
-        return static_cast<int>(std::count_if(links.begin(), links.end(), [](const Link& l) { return l.attached; }));
+    // --monitor-lanes: the robots' own traffic (DATA, CMD, STATE) is copied to the monitor, so that
+    // lcm-spy or lcm-logger there sees the whole trial, whatever lane each part travelled on.
+    bool mirror() const { return monitor && opt.monitor_lanes; }
+    void mirror_received(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+        if (mirror()) monitor->publish(chan, rbuf->data, rbuf->data_size);
     }
+    void on_state(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+        record_received(rbuf, chan);
+        mirror_received(rbuf, chan);
+    }
+    int attached_count() const { return links.attached_count(); }
     void log(const std::string& text) const {
         if (!opt.quiet) std::fprintf(stderr, "troupe-server: %s\n", text.c_str());
     }
 
+    // LCM queues at most 30 messages per subscription before it drops; a round's
+    // commands (and an attach burst) come all at once, so their queues hold a team's worth.
+    std::vector<lcm::Subscription*> team_queues;
+    int team_queue_capacity() const { return 4 * static_cast<int>(links.size()) + 64; }
+    void deepen(lcm::Subscription* s) {
+        if (!s) return;
+        s->setQueueCapacity(team_queue_capacity());
+        team_queues.push_back(s);
+    }
+    void team_grew() {
+        for (lcm::Subscription* s : team_queues) s->setQueueCapacity(team_queue_capacity());
+    }
+
     void subscribe() {
-        lcm.subscribe(channel("ATTACH"), &Impl::on_attach, this);
-        lcm.subscribe(opt.channel_prefix + "/[^/]+/CMD", &Impl::on_command, this);
+        deepen(lcm.subscribe(channel("ATTACH"), &Impl::on_attach, this));
+        deepen(lcm.subscribe(opt.channel_prefix + "/[^/]+/CMD", &Impl::on_command, this));
         lcm.subscribe(channel("DETACH"), &Impl::on_detach, this);
         lcm.subscribe(channel("SUPERVISOR"), &Impl::on_supervisor, this);
-        // The robots' STATE is only for watching: the server hears it when it records.
-        if (recording) lcm.subscribe(opt.channel_prefix + "/[^/]+/STATE", &Impl::record_received, this);
+        // The robots' STATE is only for watching: the server hears it when it records or mirrors.
+        const bool hear_state = recording || mirror();
+        if (hear_state) deepen(lcm.subscribe(opt.channel_prefix + "/[^/]+/STATE", &Impl::on_state, this));
+        if (command_lane) {
+            deepen(command_lane->subscribe(opt.channel_prefix + "/[^/]+/CMD", &Impl::on_command, this));
+            if (hear_state) deepen(command_lane->subscribe(opt.channel_prefix + "/[^/]+/STATE", &Impl::on_state, this));
+        }
         if (monitor) monitor->subscribe(channel("SUPERVISOR"), &Impl::on_supervisor, this);
     }
 
@@ -143,7 +203,7 @@ struct ArenaServer::Impl {
         reply.home_x_max_m = sim.world().home.x_max_m;
         reply.home_y_min_m = sim.world().home.y_min_m;
         reply.home_y_max_m = sim.world().home.y_max_m;
-        const int i = sim.robot_index(req.robot);
+        const int i = links.index_of(req.robot);
         if (i < 0) {
             ++counters.unknown_robot;
             reply.accepted = false;
@@ -152,18 +212,19 @@ struct ArenaServer::Impl {
             reply.accepted = false;
             reply.reason = "the trial is over";
         } else {
-            Link& link = links[static_cast<std::size_t>(i)];
-            if (!link.attached || link.client_nonce != req.client_nonce) {
+            const bool was_attached = links[i].attached;
+            const int lane = open_data_lane(req.data_url);
+            // A robot attaching mid-step owes nothing for this step; it
+            // takes part from the next published step on.
+            if (links.attach(i, req.client_nonce, lane, Clock::now())) {
                 ++counters.attaches;
-                log("robot " + req.robot + (link.attached ? " re-attached" : " attached") + " at step " +
-                    std::to_string(sim.step_index()));
-                // A robot attaching mid-step owes nothing for this step; it
-                // takes part from the next published step on.
-                link.answered = true;
+                log("robot " + req.robot + (was_attached ? " re-attached" : " attached") + " at step " +
+                    std::to_string(sim.step_index()) + (lane >= 0 ? " on data lane " + std::to_string(lane) : ""));
             }
-            link.attached = true;
-            link.client_nonce = req.client_nonce;
-            link.last_command = Clock::now();
+            if (lane >= 0) {
+                reply.data_url = req.data_url;
+                reply.command_url = command_url;
+            }
             reply.accepted = true;
         }
         publish(channel("ATTACH_REPLY"), reply);
@@ -174,17 +235,17 @@ struct ArenaServer::Impl {
         troupe_lcm::robot_cmd_t cmd{};
         if (!decode_message(rbuf, cmd)) { ++counters.garbled; return; }
         if (cmd.header.trial_id != trial_id) { ++counters.foreign_trial; return; }
-        const int i = sim.robot_index(cmd.header.robot);
-        if (i < 0 || chan != opt.channel_prefix + "/" + cmd.header.robot + "/CMD") { ++counters.unknown_robot; return; }
-        Link& link = links[static_cast<std::size_t>(i)];
+        mirror_received(rbuf, chan);
+        const int i = links.index_of_command_channel(chan);
+        if (i < 0 || cmd.header.robot != sim.world().robots[static_cast<std::size_t>(i)].name) { ++counters.unknown_robot; return; }
+        const RobotLinks::Link& link = links[i];
         if (!link.attached) { ++counters.not_attached; return; }
         if (opt.mode == ClockMode::LockStep && (cmd.header.step != sim.step_index() || link.answered)) {
             ++counters.stale_step;
             return;
         }
         if (trial.set_command(i, decode_command(cmd), behaviour_name(cmd.behaviour))) ++counters.clamped;
-        link.answered = true;
-        link.last_command = Clock::now();
+        links.answer(i, Clock::now());
     }
 
     void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
@@ -193,9 +254,9 @@ struct ArenaServer::Impl {
         if (!decode_message(rbuf, msg)) { ++counters.garbled; return; }
         if (msg.from_server) return;  // our own
         if (msg.header.trial_id != trial_id) { ++counters.foreign_trial; return; }
-        const int i = sim.robot_index(msg.header.robot);
+        const int i = links.index_of(msg.header.robot);
         if (i < 0) { ++counters.unknown_robot; return; }
-        if (!links[static_cast<std::size_t>(i)].attached) return;
+        if (!links[i].attached) return;
         ++counters.detaches_requested;
         detach(i, "robot asked: " + msg.reason, false);
     }
@@ -253,9 +314,7 @@ struct ArenaServer::Impl {
     // ---- outgoing ----------------------------------------------------------
 
     void detach(int i, const std::string& reason, bool tell_robot) {
-        Link& link = links[static_cast<std::size_t>(i)];
-        link.attached = false;
-        link.answered = false;
+        links.detach(i);
         trial.note_detach(i, reason);
         const std::string& name = sim.world().robots[static_cast<std::size_t>(i)].name;
         log("robot " + name + " detached at step " + std::to_string(sim.step_index()) + ": " + reason);
@@ -273,7 +332,10 @@ struct ArenaServer::Impl {
         data_msg.header.robot = sim.world().robots[static_cast<std::size_t>(i)].name;
         data_msg.sim_time_s = sim.sim_time_s();
         encode_readings(sim.readings(i), data_msg);
-        publish(data_channels[static_cast<std::size_t>(i)], data_msg);
+        const std::string& chan = links[i].data_channel;
+        data_lcm(i).publish(chan, &data_msg);
+        if (recording) recording->write(chan, data_msg, EventLogWriter::now_us());
+        if (mirror()) monitor->publish(chan, &data_msg);
     }
 
 
@@ -291,7 +353,7 @@ struct ArenaServer::Impl {
     void encode_snapshot() {
         snapshot_msg.header = {trial_id, sim.step_index(), ""};
         attached_flags.resize(links.size());
-        for (std::size_t i = 0; i < links.size(); ++i) attached_flags[i] = links[i].attached ? 1 : 0;
+        for (std::size_t i = 0; i < links.size(); ++i) attached_flags[i] = links[static_cast<int>(i)].attached ? 1 : 0;
         snapshots.encode(trial, attached_flags, snapshot_msg);
     }
 
@@ -333,12 +395,20 @@ struct ArenaServer::Impl {
     // Waits up to timeout_ms for traffic on the trial's LCM (and the monitor's, when there is
     // one) and handles what came; returns how many messages were handled.
     int handle(int timeout_ms) {
-        if (!monitor) return lcm.handleTimeout(timeout_ms) > 0 ? 1 : 0;
-        pollfd fds[2] = {{lcm.getFileno(), POLLIN, 0}, {monitor->getFileno(), POLLIN, 0}};
-        if (::poll(fds, 2, timeout_ms) <= 0) return 0;
+        if (!monitor && !command_lane) return lcm.handleTimeout(timeout_ms) > 0 ? 1 : 0;
+        lcm::LCM* heard[3] = {&lcm, command_lane.get(), monitor.get()};
+        pollfd fds[3];
+        lcm::LCM* polled[3];
+        nfds_t n = 0;
+        for (lcm::LCM* l : heard)
+            if (l) {
+                polled[n] = l;
+                fds[n++] = {l->getFileno(), POLLIN, 0};
+            }
+        if (::poll(fds, n, timeout_ms) <= 0) return 0;
         int handled = 0;
-        if (fds[0].revents & POLLIN) handled += lcm.handle() == 0;
-        if (fds[1].revents & POLLIN) handled += monitor->handle() == 0;
+        for (nfds_t k = 0; k < n; ++k)
+            if (fds[k].revents & POLLIN) handled += polled[k]->handle() == 0;
         return handled;
     }
 
@@ -379,14 +449,14 @@ struct ArenaServer::Impl {
     void wait_for_robot(int i, const std::atomic<bool>& stop) {
         const auto give_up = Clock::now() + std::chrono::milliseconds(opt.start_wait_ms);
         auto next_status = Clock::now();
-        while (!stop && !links[static_cast<std::size_t>(i)].attached && Clock::now() < give_up) {
+        while (!stop && !links[i].attached && Clock::now() < give_up) {
             if (Clock::now() >= next_status) {
                 publish_status(troupe_lcm::trial_status_t::WAITING);
                 next_status = Clock::now() + std::chrono::milliseconds(200);
             }
             handle(std::max(1, std::min(50, ms_until(give_up))));
         }
-        if (!links[static_cast<std::size_t>(i)].attached)
+        if (!links[i].attached)
             log("robot " + sim.world().robots[static_cast<std::size_t>(i)].name + " did not attach within " +
                 std::to_string(opt.start_wait_ms) + " ms; going on without it (it may attach late)");
     }
@@ -402,12 +472,12 @@ struct ArenaServer::Impl {
             log(std::string(name_of(a.event.kind)) + " at step " + std::to_string(a.step) + ": " + a.outcome);
             if (!a.applied) continue;
             if (a.event.kind == EventKind::RobotJoin) {
-                links.resize(static_cast<std::size_t>(sim.robot_count()));
-                while (data_channels.size() < links.size())
-                    data_channels.push_back(opt.channel_prefix + "/" + sim.world().robots[data_channels.size()].name + "/DATA");
+                while (static_cast<int>(links.size()) < sim.robot_count())
+                    links.add(sim.world().robots[links.size()].name);
+                team_grew();
                 if (opt.mode == ClockMode::LockStep) wait_for_robot(a.robot, stop);
             } else if (a.event.kind == EventKind::RobotFail && a.event.mode == FailMode::Kill) {
-                if (links[static_cast<std::size_t>(a.robot)].attached)
+                if (links[a.robot].attached)
                     detach(a.robot, "robot_fail (kill) at step " + std::to_string(a.step), true);
             } else if (a.event.kind == EventKind::RobotRecover && a.event.mode == FailMode::Kill) {
                 if (opt.mode == ClockMode::LockStep) wait_for_robot(a.robot, stop);
@@ -425,34 +495,31 @@ struct ArenaServer::Impl {
         while (!stop && !trial.finished()) {
             if (!wait_while_paused(stop)) break;
             drain();  // late attaches, supervisor commands
-            for (std::size_t i = 0; i < links.size(); ++i)
-                if (links[i].attached) {
-                    links[i].answered = false;
-                    publish_data(static_cast<int>(i));
-                }
+            links.begin_round();
+            const int team = static_cast<int>(links.size());
+            for (int i = 0; i < team; ++i)
+                if (links[i].attached) publish_data(i);
             const auto deadline = Clock::now() + std::chrono::milliseconds(opt.deadline_ms);
             auto resend_at = Clock::now() + std::chrono::milliseconds(opt.resend_ms);
-            while (!stop) {
-                const bool all = std::all_of(links.begin(), links.end(), [](const Link& l) { return !l.attached || l.answered; });
-                if (all) break;
+            while (!stop && links.awaiting() > 0) {
                 if (ms_until(deadline) <= 0) break;
                 if (Clock::now() >= resend_at) {
                     // UDP may lose a datagram either way; a robot that has
                     // answered this step repeats its command on a repeat.
-                    for (std::size_t i = 0; i < links.size(); ++i)
+                    for (int i = 0; i < team; ++i)
                         if (links[i].attached && !links[i].answered) {
                             ++counters.resent;
-                            publish_data(static_cast<int>(i));
+                            publish_data(i);
                         }
                     resend_at = Clock::now() + std::chrono::milliseconds(opt.resend_ms);
                 }
                 handle(std::max(1, std::min(ms_until(deadline), ms_until(resend_at))));
             }
             if (stop) break;
-            for (std::size_t i = 0; i < links.size(); ++i)
+            for (int i = 0; links.awaiting() > 0 && i < team; ++i)
                 if (links[i].attached && !links[i].answered) {
                     ++counters.detaches_deadline;
-                    detach(static_cast<int>(i), "no command for step " + std::to_string(sim.step_index()) + " within " +
+                    detach(i, "no command for step " + std::to_string(sim.step_index()) + " within " +
                                                     std::to_string(opt.deadline_ms) + " ms", true);
                 }
             trial.step();
@@ -483,16 +550,16 @@ struct ArenaServer::Impl {
         record_snapshot();
         while (!stop && !trial.finished()) {
             if (!wait_while_paused(stop)) break;
-            for (std::size_t i = 0; i < links.size(); ++i)
-                if (links[i].attached) publish_data(static_cast<int>(i));
+            for (int i = 0; i < static_cast<int>(links.size()); ++i)
+                if (links[i].attached) publish_data(i);
             next += period;
             if (paused) next = Clock::now() + period;  // single steps do not race to catch up
             while (!stop && Clock::now() < next) handle(std::max(1, ms_until(next)));
             const auto now = Clock::now();
-            for (std::size_t i = 0; i < links.size(); ++i)
+            for (int i = 0; i < static_cast<int>(links.size()); ++i)
                 if (links[i].attached && now - links[i].last_command > std::chrono::milliseconds(opt.watchdog_ms)) {
                     // Stale command: stop the motors but keep the robot attached.
-                    trial.set_command(static_cast<int>(i), RobotCommand{});
+                    trial.set_command(i, RobotCommand{});
                     if (links[i].last_command != Clock::time_point{}) ++counters.detaches_watchdog;
                     links[i].last_command = Clock::time_point{};
                 }

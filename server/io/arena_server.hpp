@@ -25,7 +25,9 @@ struct ServerOptions {
     std::string lcm_url;             // "" = LCM's default
     std::string monitor_url;         // "" = none; else GEOMETRY, WORLD and STATUS go there too, and SUPERVISOR is heard there:
                                      // a viewer on it watches without joining (and slowing) the trial's traffic
+    bool monitor_lanes = false;      // also copy the robots' DATA, CMD and STATE to the monitor: the whole trial on one URL
     std::string channel_prefix = "TROUPE";
+    bool lanes = true;               // hear CMD on the command lane and serve data lanes (lcm_lanes.hpp) when robots ask
     ClockMode mode = ClockMode::LockStep;
     double speedup = 1.0;            // real-time mode: simulated seconds per wall second
     double pace = 0.0;               // lock-step: at most this many simulated seconds per wall second (0: as fast as the robots answer)

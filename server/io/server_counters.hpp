@@ -20,6 +20,7 @@ struct ServerCounters {
     std::int64_t clamped = 0;           // a command with NaN or out-of-range values (applied, clamped)
     std::int64_t refused_set_pose = 0;  // a SET_POSE for no such object, a puck at home, or a pose outside the arena
     std::int64_t refused_events = 0;    // a supervisor EVENT that makes no sense (unknown kind, no robot named, ...)
+    std::int64_t refused_lanes = 0;     // an attach asking for a data URL that is not one of the trial's data lanes (served on the base URL)
     // What happened to the robots.
     std::int64_t attaches = 0;
     std::int64_t detaches_deadline = 0;   // lock-step: no command within the deadline
@@ -38,6 +39,7 @@ struct ServerCounters {
                 {"clamped", clamped},
                 {"refused_set_pose", refused_set_pose},
                 {"refused_events", refused_events},
+                {"refused_lanes", refused_lanes},
                 {"attaches", attaches},
                 {"detaches_deadline", detaches_deadline},
                 {"detaches_watchdog", detaches_watchdog},
@@ -46,6 +48,6 @@ struct ServerCounters {
     }
 };
 // A field added above must be named in by_name() too.
-static_assert(sizeof(ServerCounters) == 13 * sizeof(std::int64_t), "name every counter in by_name()");
+static_assert(sizeof(ServerCounters) == 14 * sizeof(std::int64_t), "name every counter in by_name()");
 
 }  // namespace troupe

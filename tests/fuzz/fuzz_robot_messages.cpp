@@ -3,6 +3,7 @@
 // into the controller's readings and decided on by each algorithm, a detach,
 // a status. The first byte picks the type.
 #include "controller.hpp"
+#include "lcm_lanes.hpp"
 #include "receive.hpp"
 
 #include <troupe_lcm/attach_reply_t.hpp>
@@ -25,6 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             if (!troupe::decode_message(body, n, m)) break;
             const HomeRegion home{m.home_x_min_m, m.home_x_max_m, m.home_y_min_m, m.home_y_max_m};
             (void)home.contains(m.home_x_min_m, m.home_y_max_m);
+            (void)(m.command_url == troupe::command_lane_url("udpm://239.255.76.67:7667?ttl=0"));
+            (void)troupe::parse_udpm_url(m.data_url);
             break;
         }
         case 1: {

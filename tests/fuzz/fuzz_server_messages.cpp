@@ -3,6 +3,7 @@
 // supervisor event scheduled and applied, a pose set). The first byte picks
 // the channel's type. Nothing here may crash, hang or trip a sanitizer.
 #include "lcm_codec.hpp"
+#include "lcm_lanes.hpp"
 #include "receive.hpp"
 #include "trial.hpp"
 
@@ -43,7 +44,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     switch (data[0] % 5) {
         case 0: {
             troupe_lcm::attach_request_t m{};
-            if (troupe::decode_message(body, n, m)) (void)trial.sim().robot_index(m.robot);
+            if (!troupe::decode_message(body, n, m)) break;
+            (void)trial.sim().robot_index(m.robot);
+            (void)troupe::data_lane_of("udpm://239.255.76.67:7667?ttl=0", m.data_url);  // what the server makes of a lane request
             break;
         }
         case 1: {

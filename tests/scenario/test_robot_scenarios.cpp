@@ -20,20 +20,11 @@ using nlohmann::json;
 using troupe::test::Process;
 using troupe::test::Scene;
 using troupe::test::kBin;
+using troupe::test::env1_with_limit;
+using troupe::test::kEnv1;
 using namespace std::chrono_literals;
 
 namespace {
-
-const std::string kEnv1 = std::string(TROUPE_SOURCE_DIR) + "/worlds/env1.yaml";
-
-// env1 with a shorter time limit, so a scenario stays within seconds.
-std::string env1_with_limit(const Scene& s, double time_limit_s) {
-    std::ifstream in(kEnv1);
-    std::string text(std::istreambuf_iterator<char>(in), {});
-    const auto at = text.find("time_limit_s:");
-    text.replace(at, text.find('\n', at) - at, "time_limit_s: " + std::to_string(time_limit_s));
-    return s.write_world("env1.yaml", text);
-}
 
 std::vector<std::string> server(const Scene& s, const std::string& world, const std::string& results, std::uint64_t seed = 3) {
     return {kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path(results), "--seed",

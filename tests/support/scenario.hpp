@@ -3,6 +3,7 @@
 #pragma once
 
 #include "child_process.hpp"
+#include "lcm_lanes.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -36,7 +37,7 @@ struct Scene {
 
     Scene() {
         std::size_t h = std::hash<std::string>{}(name);
-        port = 20000 + static_cast<int>(h % 20000);
+        port = 20000 + static_cast<int>(h % 40000);
         dir = fs::temp_directory_path() / ("troupe-scenario-" + name + "-" + std::to_string(::getpid()));
         fs::remove_all(dir);
         fs::create_directories(dir);
@@ -45,8 +46,9 @@ struct Scene {
         // Kept when the test failed, for its logs and results.
         if (!::testing::Test::HasFailure()) fs::remove_all(dir);
     }
-    std::string url(int offset = 0) const {
-        return "udpm://239.255.76.67:" + std::to_string(port + offset) + "?ttl=0";
+    // The base URL of the test's trial number `trial`: each trial's lanes take the ports above its base.
+    std::string url(int trial = 0) const {
+        return "udpm://239.255.76.67:" + std::to_string(port + trial * troupe::kPortsPerTrial) + "?ttl=0";
     }
     std::string path(const std::string& file) const { return (dir / file).string(); }
     std::string log() const { return path("log.txt"); }
@@ -82,5 +84,14 @@ struct Scene {
         return false;
     }
 };
+
+// env1 as shipped, and a copy of it in the scene with another time limit, so a scenario stays within seconds.
+inline const std::string kEnv1 = std::string(TROUPE_SOURCE_DIR) + "/worlds/env1.yaml";
+inline std::string env1_with_limit(const Scene& s, double time_limit_s) {
+    std::string text = Scene::text_of_file(kEnv1);
+    const auto at = text.find("time_limit_s:");
+    text.replace(at, text.find('\n', at) - at, "time_limit_s: " + std::to_string(time_limit_s));
+    return s.write_world("env1.yaml", text);
+}
 
 }  // namespace troupe::test

@@ -1,5 +1,6 @@
 // troupe-scripted-robot: a test robot process driven by a script, not by a
 // study algorithm. It attaches over LCM like any robot and answers every step.
+#include "lcm_lanes.hpp"
 #include "robot_link.hpp"
 #include "scripted_pilot.hpp"
 
@@ -30,19 +31,26 @@ int main(int argc, char** argv) {
     app.add_option("--die-at-step", die_at, "Exit abruptly (as if crashed) on receiving this step");
     app.add_option("--slow-ms", slow_ms, "Sleep this long before answering each step");
     app.add_option("--attach-timeout-ms", attach_timeout_ms, "Give up attaching after this long");
+    int data_lane = -1;
+    app.add_option("--data-lane", data_lane, "Hear DATA on data lane K of the LCM URL (docs/PROTOCOL.md, \"Lanes\")");
     app.add_flag("--wait", wait, "Keep waiting and re-attaching when the server goes silent");
     CLI11_PARSE(app, argc, argv);
 
     lcm::LCM lcm(url);
     if (!troupe::client::lcm_ok(lcm, url, "troupe-scripted-robot")) return 1;
-    troupe::client::RobotLink link(lcm, {prefix, robot, 2000});
+    troupe::client::ClientLanes lanes(lcm, url, data_lane >= 0 ? troupe::data_lane_url(url, data_lane) : "");
+    if (std::string why; !lanes.good(why)) {
+        std::fprintf(stderr, "troupe-scripted-robot: %s\n", why.c_str());
+        return 2;
+    }
+    troupe::client::RobotLink link(lanes, {prefix, robot, 2000});
     std::optional<troupe::test::FetchPilot> fetch;
     if (mode == "fetch") fetch.emplace(tx, ty, home_x);
 
     auto attach_started = std::chrono::steady_clock::now();
     link.start_attach();
     while (true) {
-        lcm.handleTimeout(50);
+        lanes.handle(50);
         link.tick();
         using S = troupe::client::LinkState;
         if (link.state() == S::Finished) return 0;
@@ -76,7 +84,7 @@ int main(int argc, char** argv) {
             using G = troupe::client::GripperCommand;
             constexpr G kByWire[] = {G::None, G::Open, G::Close, G::Lift, G::Lower, G::Stop};
             link.send({out.forward_mps, out.turn_radps, kByWire[out.gripper]}, "scripted_" + mode);
-            lcm.handleTimeout(0);
+            lanes.handle(0);
         }
     }
 }

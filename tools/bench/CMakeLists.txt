@@ -8,3 +8,6 @@ target_link_libraries(troupe-bench-controllers PRIVATE troupe::inprocess CLI11::
 
 add_executable(troupe-bench-soak soak_bench.cpp)
 target_link_libraries(troupe-bench-soak PRIVATE troupe::inprocess CLI11::CLI11)
+
+add_executable(troupe-bench-lcm-floor lcm_floor_bench.cpp)
+target_link_libraries(troupe-bench-lcm-floor PRIVATE troupe::proto troupe::common CLI11::CLI11)

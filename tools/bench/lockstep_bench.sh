@@ -2,10 +2,12 @@
 # The full client-server path: troupe-server in lock-step on env1 with four
 # robot processes over real LCM, in a private network namespace when allowed.
 # ROBOT is "scripted" (troupe-scripted-robot, wander) or an algorithm of
-# troupe-robot. Prints lockstep_<ROBOT>_* figures from the results file.
-#   lockstep_bench.sh BUILD STEPS [ROBOT]
+# troupe-robot. Each process hears its DATA on its own data lane; with LANES
+# "off" every process is on the one URL (the protocol without lanes).
+# Prints lockstep_<ROBOT>_* figures from the results file (lockstep_onegroup_* with LANES off).
+#   lockstep_bench.sh BUILD STEPS [ROBOT [LANES]]
 set -euo pipefail
-build=$1 steps=$2 kind=${3:-scripted}
+build=$1 steps=$2 kind=${3:-scripted} lanes=${4:-on}
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 if [[ ${TROUPE_IN_NETNS:-0} != 1 ]]; then
   TROUPE_IN_NETNS=1 exec "$root/tools/in_netns.sh" "$0" "$@"
@@ -18,17 +20,18 @@ url="udpm://239.255.76.67:7450?ttl=0"
 "$build/bin/troupe-server" "$dir/world.yaml" --lcm-url "$url" --results "$dir/r.json" --quiet --snapshot-every 0 --status-every 100 --seed 1 &
 server=$!
 for i in 0 1 2 3; do
+  lane=(); [[ $lanes == on ]] && lane=(--data-lane $i)
   if [[ $kind == scripted ]]; then
-    "$build/bin/troupe-scripted-robot" --robot robot$i --mode wander --turn 0.$i --lcm-url "$url" &
+    "$build/bin/troupe-scripted-robot" --robot robot$i --mode wander --turn 0.$i --lcm-url "$url" "${lane[@]}" &
   else
-    "$build/bin/troupe-robot" --robot robot$i --algorithm "$kind" --seed 1 --lcm-url "$url" &
+    "$build/bin/troupe-robot" --robot robot$i --algorithm "$kind" --seed 1 --lcm-url "$url" "${lane[@]}" &
   fi
 done
 wait $server
-/usr/bin/python3 - "$dir/r.json" "$kind" <<'PY'
+/usr/bin/python3 - "$dir/r.json" "$kind" "$lanes" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-k = "lockstep_" + sys.argv[2]
+k = "lockstep_" + sys.argv[2] + ("" if sys.argv[3] == "on" else "_onegroup")
 wall = r["stepping_wall_time_s"]
 print(f"{k}_robots: {r['team_size']}")
 print(f"{k}_steps: {r['steps']}")

@@ -10,6 +10,7 @@
 #include "atomic_file.hpp"
 #include "child_process.hpp"
 #include "exit_status.hpp"
+#include "lcm_lanes.hpp"
 
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
@@ -184,7 +185,8 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
             const fs::path partial = trials_dir / (t.key + ".partial");
             fs::remove_all(partial);
             fs::create_directories(partial);
-            const std::string url = "udpm://239.255.76.67:" + std::to_string(port_base + slot) + "?ttl=0";
+            // A trial's lanes take the ports above its base port (common/lcm_lanes.hpp).
+            const std::string url = "udpm://239.255.76.67:" + std::to_string(port_base + slot * troupe::kPortsPerTrial) + "?ttl=0";
             std::vector<std::string> args{self_path(), "trial", t.world, "--engine", engine,
                                           "--algorithm", t.algorithm, "--seed", std::to_string(t.seed), "--robots",
                                           std::to_string(t.robots), "--time-limit-s", std::to_string(t.time_limit_s),
@@ -294,7 +296,7 @@ int main(int argc, char** argv) {
     experiment->add_option("--shard", shard_text, "Run only shard K of N (K/N), e.g. for a job array");
     experiment->add_option("--out", exp_out, "Results folder (default: results/<experiment name>)");
     experiment->add_option("--timeout-s", timeout_s, "Wall-clock limit per trial")->capture_default_str();
-    experiment->add_option("--port-base", port_base, "First LCM port; trial slot i uses port-base + i")->capture_default_str();
+    experiment->add_option("--port-base", port_base, "First LCM port; trial slot i uses port-base + 258 i and the 257 ports above it (its lanes)")->capture_default_str();
     experiment->add_flag("--record", record, "Write each trial's traffic to its folder's trial.lcmlog");
 
     auto* merge = app.add_subcommand("merge", "Combine result folders (e.g. shards) into one summary");

@@ -4,6 +4,7 @@
 #include "child_process.hpp"
 #include "exit_status.hpp"
 #include "hash.hpp"
+#include "lcm_lanes.hpp"
 #include "inprocess_trial.hpp"
 #include "params.hpp"
 #include "receive.hpp"
@@ -115,8 +116,11 @@ public:
     RobotProcesses(const TrialSpec& spec, const RunOptions& opt, std::string log) : spec_(spec), opt_(opt), log_(std::move(log)) {}
 
     void start(const std::string& name) {
+        // Each process on its own data lane (common/lcm_lanes.hpp): it hears only its own readings.
+        const int lane = static_cast<int>(processes_.size()) % kMaxDataLanes;
         std::vector<std::string> args{opt_.bin_dir + "/troupe-robot", "--robot", name, "--algorithm", spec_.algorithm,
-                                      "--seed", std::to_string(spec_.seed), "--lcm-url", opt_.lcm_url};
+                                      "--seed", std::to_string(spec_.seed), "--lcm-url", opt_.lcm_url,
+                                      "--data-lane", std::to_string(lane)};
         if (!opt_.record) args.push_back("--no-state");  // STATE is for watching and recording
         if (!spec_.params.empty()) args.insert(args.end(), {"--params", spec_.params});
         processes_.push_back({name, std::make_unique<Process>(args, log_), false, -1});

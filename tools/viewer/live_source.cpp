@@ -10,6 +10,7 @@ namespace troupe::view {
 
 namespace {
 constexpr int kBatchMs = 15;
+constexpr int kBatchQueue = 4096;  // messages per subscription between two batches
 double wall_s() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -20,8 +21,11 @@ LiveSource::LiveSource(const std::string& url, const std::string& inspect_url, c
     : lcm_(url), inspect_url_(inspect_url), prefix_(channel_prefix), scene_(scene), scene_mutex_(scene_mutex) {
     if (!lcm_.good()) throw std::runtime_error("cannot open LCM at '" + url + "' (is there a multicast route?)");
     // Only what the page shows: not the robots' commands, nor attach traffic.
-    lcm_.subscribe(prefix_ + "/(GEOMETRY|WORLD|STATUS)", &LiveSource::on_message, this);
-    if (inspect_url_.empty()) lcm_.subscribe(prefix_ + "/[^/]+/(DATA|STATE)", &LiveSource::on_message, this);
+    // LCM keeps 30 messages per subscription and drops what comes after, so a batch (see run)
+    // could miss the newest snapshot, the one that matters: the queues hold a batch's worth.
+    lcm_.subscribe(prefix_ + "/(GEOMETRY|WORLD|STATUS)", &LiveSource::on_message, this)->setQueueCapacity(kBatchQueue);
+    if (inspect_url_.empty())
+        lcm_.subscribe(prefix_ + "/[^/]+/(DATA|STATE)", &LiveSource::on_message, this)->setQueueCapacity(kBatchQueue);
 }
 
 void LiveSource::on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -41,7 +45,8 @@ void LiveSource::run(const std::atomic<bool>& stop) {
         if (!inspect_url_.empty()) {
             if (detail_wanted_ && !inspect_) {
                 inspect_ = std::make_unique<lcm::LCM>(inspect_url_);
-                if (inspect_->good()) inspect_->subscribe(prefix_ + "/[^/]+/(DATA|STATE)", &LiveSource::on_message, this);
+                if (inspect_->good())
+                    inspect_->subscribe(prefix_ + "/[^/]+/(DATA|STATE)", &LiveSource::on_message, this)->setQueueCapacity(kBatchQueue);
                 else inspect_.reset();
             } else if (!detail_wanted_ && inspect_) {
                 inspect_.reset();  // leave the trial's traffic: watching costs it nothing again

@@ -1,0 +1,49 @@
+#include "client_lanes.hpp"
+
+#include "lcm_lanes.hpp"
+
+#include <poll.h>
+
+namespace troupe::client {
+
+ClientLanes::ClientLanes(lcm::LCM& base, std::string base_url, std::string data_url)
+    : base_(base), base_url_(std::move(base_url)), data_url_(std::move(data_url)) {
+    if (!data_url_.empty()) data_ = std::make_unique<lcm::LCM>(with_receive_buffer(data_url_, kLaneReceiveBufferBytes));
+}
+
+bool ClientLanes::good(std::string& why) const {
+    if (!data_url_.empty() && data_lane_of(base_url_, data_url_) < 0) {
+        why = "'" + data_url_ + "' is not a data lane of '" + effective_lcm_url(base_url_) + "'";
+        return false;
+    }
+    if (data_ && !data_->good()) {
+        why = "cannot open the data lane at '" + data_url_ + "'";
+        return false;
+    }
+    return true;
+}
+
+lcm::LCM& ClientLanes::command(const std::string& url) {
+    // Only the command lane of our own base URL: a reply cannot point commands elsewhere.
+    if (url.empty() || url != command_lane_url(base_url_)) return base_;
+    if (!command_) {
+        command_ = std::make_unique<lcm::LCM>(url);  // publish-only: never subscribed, never hears the team
+        if (!command_->good()) {
+            command_.reset();
+            return base_;
+        }
+    }
+    return *command_;
+}
+
+int ClientLanes::handle(int timeout_ms) {
+    if (!data_) return base_.handleTimeout(timeout_ms) > 0 ? 1 : 0;
+    pollfd fds[2] = {{base_.getFileno(), POLLIN, 0}, {data_->getFileno(), POLLIN, 0}};
+    if (::poll(fds, 2, timeout_ms) <= 0) return 0;
+    int handled = 0;
+    if (fds[1].revents & POLLIN) handled += data_->handle() == 0;
+    if (fds[0].revents & POLLIN) handled += base_.handle() == 0;
+    return handled;
+}
+
+}  // namespace troupe::client

@@ -1,0 +1,45 @@
+// A robot process's LCM instances: the trial's base URL (control: attach,
+// STATUS, DETACH), the data lane its robots' DATA arrives on, and the command
+// lane the server names in its attach reply for their CMD and STATE
+// (common/lcm_lanes.hpp). Without a data lane every part is the base URL,
+// the protocol of one URL. The robots of one process share these instances.
+#pragma once
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <memory>
+#include <string>
+
+namespace troupe::client {
+
+class ClientLanes {
+public:
+    // base: the trial's URL as given ("" = LCM's default); data_url: "" for none.
+    ClientLanes(lcm::LCM& base, std::string base_url, std::string data_url = "");
+    ClientLanes(const ClientLanes&) = delete;
+    ClientLanes& operator=(const ClientLanes&) = delete;
+
+    // False (and why) when the data lane could not be opened.
+    bool good(std::string& why) const;
+
+    lcm::LCM& control() { return base_; }
+    lcm::LCM* data() { return data_.get(); }
+    const std::string& data_url() const { return data_url_; }
+
+    // Where to send commands, given the command URL of an attach reply: the
+    // command lane when it is this trial's (opened on first use), else the base.
+    lcm::LCM& command(const std::string& url);
+
+    // Waits up to timeout_ms for traffic on the base and the data lane and
+    // handles what came; returns how many messages were handled.
+    int handle(int timeout_ms);
+
+private:
+    lcm::LCM& base_;
+    std::string base_url_;
+    std::string data_url_;
+    std::unique_ptr<lcm::LCM> data_;
+    std::unique_ptr<lcm::LCM> command_;
+};
+
+}  // namespace troupe::client

@@ -1,0 +1,70 @@
+// The server's side of every robot's link: attached or not, answered the
+// current lock-step round or not, its client's nonce, its channel names and
+// its data lane. A robot is found by name or by command channel in constant
+// time, and a countdown says how many attached robots the round still waits
+// for, so the server's work per round is linear in the team.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+namespace troupe {
+
+class RobotLinks {
+public:
+    using Clock = std::chrono::steady_clock;
+
+    struct Link {
+        bool attached = false;
+        bool answered = false;
+        std::int64_t client_nonce = 0;
+        Clock::time_point last_command{};
+        int lane = -1;             // data lane its DATA goes out on (-1: the base URL)
+        std::string data_channel;  // <prefix>/<robot>/DATA, built once
+    };
+
+    explicit RobotLinks(std::string channel_prefix) : prefix_(std::move(channel_prefix)) {}
+
+    // Robots are added in the world's order (and as they join): index i is the simulation's robot i.
+    void add(const std::string& robot);
+    std::size_t size() const { return links_.size(); }
+    Link& operator[](int i) { return links_[static_cast<std::size_t>(i)]; }
+    const Link& operator[](int i) const { return links_[static_cast<std::size_t>(i)]; }
+
+    int index_of(std::string_view robot) const;              // -1: no such robot
+    int index_of_command_channel(std::string_view channel) const;  // <prefix>/<robot>/CMD -> robot, else -1
+
+    // A robot attaching (or re-attaching with a new nonce) owes nothing for the
+    // round in progress. Returns whether it is a new attachment.
+    bool attach(int i, std::int64_t client_nonce, int lane, Clock::time_point now);
+    void detach(int i);
+    int attached_count() const { return attached_; }
+
+    // A new lock-step round: every attached robot owes a command.
+    void begin_round();
+    // A command for the round arrived from robot i (attached, not yet answered).
+    void answer(int i, Clock::time_point now);
+    // Attached robots that have not answered the round.
+    int awaiting() const { return awaiting_; }
+
+private:
+    struct Hash {
+        using is_transparent = void;
+        std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+    };
+    using Index = std::unordered_map<std::string, int, Hash, std::equal_to<>>;
+
+    std::string prefix_;
+    std::vector<Link> links_;
+    Index by_name_;
+    Index by_command_channel_;
+    int attached_ = 0;
+    int awaiting_ = 0;
+};
+
+}  // namespace troupe

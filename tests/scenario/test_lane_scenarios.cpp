@@ -1,0 +1,164 @@
+// Lanes over real LCM (docs/PROTOCOL.md, "Lanes"): a robot process on its own
+// data lane hears only its robots' readings, the trial is the same trial as
+// on one URL, a client without lanes still takes part, and the monitor can
+// still see everything.
+#include "lcm_lanes.hpp"
+#include "scenario.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+#include <troupe_lcm/attach_reply_t.hpp>
+#include <troupe_lcm/attach_request_t.hpp>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <thread>
+
+using nlohmann::json;
+using troupe::test::Process;
+using troupe::test::Scene;
+using troupe::test::kBin;
+using troupe::test::env1_with_limit;
+using troupe::test::kEnv1;
+using namespace std::chrono_literals;
+
+namespace {
+
+std::vector<std::string> server(const Scene& s, const std::string& world, const std::string& results,
+                                std::vector<std::string> extra = {}) {
+    std::vector<std::string> a{kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path(results), "--seed", "7"};
+    if (extra.empty()) extra = {"--start-wait-ms", "5000"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+}
+
+// One troupe-robot process for the robots named, on data lane `lane` (-1: the base URL).
+std::vector<std::string> robots(const Scene& s, const std::string& names, int lane) {
+    std::vector<std::string> a{kBin + "/troupe-robot", "--robots", names, "--algorithm", "timer", "--lcm-url", s.url(), "--seed", "7"};
+    if (lane >= 0) a.insert(a.end(), {"--data-lane", std::to_string(lane)});
+    return a;
+}
+
+// Runs env1 with its four robots in processes given as (names, lane); returns the results.
+json run(const Scene& s, const std::string& world, const std::string& results,
+         const std::vector<std::pair<std::string, int>>& processes, std::vector<std::string> server_extra = {}) {
+    Process srv(server(s, world, results, server_extra), s.log());
+    std::vector<std::unique_ptr<Process>> procs;
+    for (const auto& [names, lane] : processes) procs.push_back(std::make_unique<Process>(robots(s, names, lane), s.log()));
+    EXPECT_EQ(srv.wait_for(120s), 0) << s.log_text();
+    for (auto& p : procs) EXPECT_EQ(p->wait_for(5s), 0) << s.log_text();
+    json r = s.results(results);
+    r.erase("wall_time_s");
+    r.erase("stepping_wall_time_s");
+    r["counters"].erase("resent");
+    return r;
+}
+
+// Counts the channels heard on one URL, on a thread of its own.
+struct Listener {
+    lcm::LCM lcm;
+    std::map<std::string, int> heard;
+    std::atomic<bool> done{false};
+    std::thread thread;
+    explicit Listener(const std::string& url) : lcm(url) {
+        EXPECT_TRUE(lcm.good());
+        lcm.subscribe(".*", &Listener::on, this)->setQueueCapacity(100000);
+        thread = std::thread([this] { while (!done) lcm.handleTimeout(20); });
+    }
+    ~Listener() { stop(); }
+    void stop() {
+        done = true;
+        if (thread.joinable()) thread.join();
+    }
+    void on(const lcm::ReceiveBuffer*, const std::string& channel) {
+        if (channel != "LCM_SELF_TEST") ++heard[channel];  // LCM's own, sent by every instance that opens
+    }
+};
+
+}  // namespace
+
+TEST(LaneScenario, ATrialOnDataLanesIsTheSameTrialAsOnOneUrlBitForBit) {
+    Scene s;
+    const std::string world = env1_with_limit(s, 200);
+    const json one_url = run(s, world, "one.json", {{"robot0", -1}, {"robot1", -1}, {"robot2", -1}, {"robot3", -1}});
+    const json lanes = run(s, world, "lanes.json", {{"robot0", 0}, {"robot1", 1}, {"robot2", 2}, {"robot3", 3}});
+    // A client that knows nothing of lanes beside processes on lanes, and two robots sharing a lane.
+    const json mixed = run(s, world, "mixed.json", {{"robot0", -1}, {"robot1,robot2", 5}, {"robot3", 6}});
+    EXPECT_EQ(one_url.dump(), lanes.dump());
+    EXPECT_EQ(one_url.dump(), mixed.dump());
+    EXPECT_EQ(lanes["counters"]["attaches"], 4);
+    EXPECT_GT(lanes["steps"].get<int>(), 1000);
+}
+
+TEST(LaneScenario, AProcessOnItsDataLaneHearsOnlyItsOwnRobotsAndTheBaseCarriesNoReadings) {
+    Scene s;
+    const std::string world = env1_with_limit(s, 100);
+    Listener lane0(troupe::data_lane_url(s.url(), 0));
+    Listener base(s.url());
+    Listener commands(troupe::command_lane_url(s.url()));
+    run(s, world, "r.json", {{"robot0,robot1", 0}, {"robot2,robot3", 1}});
+    lane0.stop();
+    base.stop();
+    commands.stop();
+    std::string lane0_channels;
+    for (const auto& [channel, n] : lane0.heard) lane0_channels += channel + " ";
+    EXPECT_GT(lane0.heard["TROUPE/robot0/DATA"], 900);
+    EXPECT_GT(lane0.heard["TROUPE/robot1/DATA"], 900);
+    EXPECT_EQ(lane0.heard.size(), 2u) << "data lane 0 carries robot0's and robot1's readings and nothing else: " << lane0_channels;
+    for (const auto& [channel, n] : base.heard) {
+        EXPECT_EQ(channel.find("/DATA"), std::string::npos) << channel << " on the base URL";
+        EXPECT_EQ(channel.find("/CMD"), std::string::npos) << channel << " on the base URL";
+    }
+    EXPECT_GT(base.heard["TROUPE/STATUS"], 0);
+    EXPECT_GT(base.heard["TROUPE/ATTACH_REPLY"], 0);
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_GT(commands.heard["TROUPE/robot" + std::to_string(i) + "/CMD"], 900);
+        EXPECT_GT(commands.heard["TROUPE/robot" + std::to_string(i) + "/STATE"], 900);
+    }
+}
+
+TEST(LaneScenario, WithMonitorLanesTheMonitorUrlSeesEveryRobotsReadingsCommandsAndState) {
+    Scene s;
+    const std::string world = env1_with_limit(s, 60);
+    Listener monitor(s.url(1));
+    run(s, world, "r.json", {{"robot0", 0}, {"robot1", 1}, {"robot2", 2}, {"robot3", 3}},
+        {"--start-wait-ms", "5000", "--monitor-url", s.url(1), "--monitor-lanes"});
+    monitor.stop();
+    for (int i = 0; i < 4; ++i)
+        for (const char* part : {"DATA", "CMD", "STATE"})
+            EXPECT_GT(monitor.heard["TROUPE/robot" + std::to_string(i) + "/" + part], 500) << "robot" << i << " " << part;
+    EXPECT_GT(monitor.heard["TROUPE/STATUS"], 0);
+}
+
+TEST(LaneScenario, AnAttachAskingForAUrlThatIsNotADataLaneIsServedOnTheBaseAndCounted) {
+    Scene s;
+    std::string text = Scene::text_of_file(kEnv1);
+    text.erase(text.find("pucks:"), text.find("robots:") - text.find("pucks:"));
+    const std::string world = s.write_world("w.yaml", text);
+    Process srv(server(s, world, "r.json", {"--start-wait-ms", "1500"}), s.log());
+    lcm::LCM lcm(s.url());
+    ASSERT_TRUE(lcm.good());
+    struct Replies {
+        std::vector<troupe_lcm::attach_reply_t> got;
+        void on(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::attach_reply_t* r) { got.push_back(*r); }
+    } replies;
+    lcm.subscribe("TROUPE/ATTACH_REPLY", &Replies::on, &replies);
+    troupe_lcm::attach_request_t req{};
+    req.robot = "robot0";
+    req.client_nonce = 4242;
+    req.data_url = "udpm://239.255.76.67:9?ttl=0";  // not this trial's: a message must not make the server open sockets
+    const auto give_up = std::chrono::steady_clock::now() + 5s;
+    while (replies.got.empty() && std::chrono::steady_clock::now() < give_up) {
+        lcm.publish("TROUPE/ATTACH", &req);
+        lcm.handleTimeout(100);
+    }
+    ASSERT_FALSE(replies.got.empty()) << s.log_text();
+    EXPECT_TRUE(replies.got[0].accepted);
+    EXPECT_EQ(replies.got[0].data_url, "") << "served on the base URL";
+    EXPECT_EQ(replies.got[0].command_url, "");
+    srv.kill(SIGTERM);
+    srv.wait_for(10s);
+    EXPECT_GE(s.results("r.json")["counters"]["refused_lanes"].get<int>(), 1);
+}
