@@ -11,3 +11,8 @@ target_link_libraries(troupe-bench-soak PRIVATE troupe::inprocess CLI11::CLI11)
 
 add_executable(troupe-bench-lcm-floor lcm_floor_bench.cpp)
 target_link_libraries(troupe-bench-lcm-floor PRIVATE troupe::proto troupe::common CLI11::CLI11)
+
+# One lock-step round's server-side work (Google Benchmark).
+find_package(benchmark REQUIRED)
+add_executable(troupe-bench-round round_bench.cpp)
+target_link_libraries(troupe-bench-round PRIVATE troupe::server_io benchmark::benchmark)

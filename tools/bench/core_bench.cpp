@@ -3,6 +3,7 @@
 // Prints one "key: value" line per figure (keys in docs/PERFORMANCE.md).
 //   troupe-bench-core --world worlds/env1.yaml --steps 20000
 //   troupe-bench-core --robots 256 --steps 500     (a proportionally larger arena)
+#include "bench_worlds.hpp"
 #include "scripted_pilot.hpp"
 #include "simulation.hpp"
 #include "world_loader.hpp"
@@ -13,31 +14,6 @@
 #include <cmath>
 #include <cstdio>
 #include <sys/resource.h>
-
-namespace {
-
-// N robots in an arena with env1's area per robot and 6 pucks per robot,
-// robots on a lattice in the right half and pucks in the middle of the left.
-troupe::WorldDef scale_world(int robots) {
-    troupe::WorldDef w;
-    w.name = "scale" + std::to_string(robots);
-    const double side = 8.75 * std::sqrt(robots / 4.0);
-    w.arena = {side, side};
-    w.home = {0.0, side / 7, 0.0, side};
-    w.time_limit_s = 1e9;
-    const int per_row = static_cast<int>(std::ceil(std::sqrt(robots)));
-    const double spacing = side / 2 / per_row;
-    for (int i = 0; i < robots; ++i)
-        w.robots.push_back({"robot" + std::to_string(i),
-                            {side / 2 + (i % per_row + 0.5) * spacing, (i / per_row + 0.5) * spacing * 2, troupe::kPi}});
-    const int pucks = 6 * robots;
-    const int cols = static_cast<int>(std::ceil(std::sqrt(pucks)));
-    w.pucks = troupe::lay_out_puck_grid({side / 7 + 0.5, side / 2 - 0.5, 0.5, side - 0.5}, cols, cols,
-                                        {pucks / 3, pucks / 3, pucks - 2 * (pucks / 3)}, 1);
-    return w;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"troupe-bench-core: in-process simulation core throughput"};
@@ -52,7 +28,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "troupe-bench-core: give exactly one of --world or --robots\n");
         return 2;
     }
-    troupe::WorldDef w = robots > 0 ? scale_world(robots) : troupe::load_world_file(world_path);
+    troupe::WorldDef w = robots > 0 ? troupe::bench::scale_world(robots) : troupe::load_world_file(world_path);
     w.time_limit_s = 1e9;
     troupe::Simulation sim(w, 1);
     const int n = sim.robot_count();

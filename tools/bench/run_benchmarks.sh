@@ -24,13 +24,30 @@ done
 "$bin/troupe-bench-controllers" --world "$root/worlds/env1.yaml" --trials $(( quick ? 1 : 3 ))
 
 # 4. The full lock-step path over LCM: a troupe-server and 4 robot processes,
-#    scripted, then each study algorithm (a whole env1 trial, to its end).
+#    scripted, then each study algorithm (a whole env1 trial, to its end), each
+#    process on its own data lane; the scripted run again on one URL; and the
+#    floor: LCM's own round (one message out to each process, one reply back).
 "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 2000 : 20000 )) scripted
+"$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 2000 : 20000 )) scripted off
 for a in standard timer probabilistic; do
   "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 3000 : 18000 )) $a
 done
+for p in 4 16; do
+  for l in on off; do
+    "$root/tools/in_netns.sh" "$bin/troupe-bench-lcm-floor" --processes $p --rounds $(( quick ? 2000 : 20000 )) --lanes $l | grep -v lost_rounds
+  done
+done
 
-# 5. The study's whole experiment (60 trials, each to its end) through the
+# 5. Scale over LCM: Standard robots in several processes, each on its own data lane
+#    (tools/bench/scale_lcm_bench.sh), and the server's own work in one round (Google Benchmark).
+for rp in "16 16 5000" "64 8 3000" "256 16 1000" "1024 16 300"; do
+  read -r n p s <<<"$rp"
+  "$root/tools/bench/scale_lcm_bench.sh" "$build" $n $p $(( quick ? s / 5 : s )) | grep -v '_resent:'
+done
+"$bin/troupe-bench-round" --benchmark_min_time=$([[ $quick == 1 ]] && echo 0.1 || echo 1) 2>/dev/null |
+  awk '/^(LockStepRound|LinearLookup)\// { split($1, a, "/"); print "round_" tolower(a[1]) "_" a[2] "_us: " $2 }'
+
+# 6. The study's whole experiment (60 trials, each to its end) through the
 #    in-process engine, two trials side by side: what a sweep of seeds costs.
 out=$(mktemp -d)
 t0=$(date +%s.%N)
@@ -49,10 +66,10 @@ print(f"paper_inprocess_steps_per_s: {steps / wall:.0f}")
 PY
 rm -rf "$out"
 
-# 6. A long in-process sweep with random world events: no leak, no slowing down.
+# 7. A long in-process sweep with random world events: no leak, no slowing down.
 "$bin/troupe-bench-soak" --world "$root/worlds/env1.yaml" --trials $(( quick ? 100 : 1000 ))
 
-# 7. The viewer: what watching costs a full-speed lock-step trial (through the
+# 8. The viewer: what watching costs a full-speed lock-step trial (through the
 #    server's monitor URL), and how fluid the page is with 256 robots.
 "$root/tools/bench/viewer_bench.sh" "$build" $(( quick ? 10000 : 30000 )) $(( quick ? 2 : 8 )) | grep -v '^viewer_pair_'
 "$root/tools/in_netns.sh" /usr/bin/python3 "$root/tools/bench/viewer_fps.py" "$build" 256 $(( quick ? 2 : 5 ))
