@@ -129,9 +129,9 @@ int main(int argc, char** argv) {
     int exit_code = 0;
     std::size_t done = 0;
     while (!g_stop && done < robots.size()) {
-        // Everything that has come (a step's DATA for each robot of the process), then decide.
+        // What has come, up to a step's DATA for each robot of the process, then decide.
         int heard = lanes.handle(20);
-        while (heard > 0 && heard < 2 * static_cast<int>(robots.size())) {
+        while (heard > 0 && heard < static_cast<int>(robots.size())) {
             const int more = lanes.handle(0);
             if (more == 0) break;
             heard += more;
