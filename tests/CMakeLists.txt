@@ -45,6 +45,11 @@ set_target_properties(troupe_scenario_tests PROPERTIES
   CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tools/in_netns.sh)
 gtest_discover_tests(troupe_scenario_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS scenario)
 
+# Robots on another "host": two network namespaces joined by a veth pair (needs root, as CI has).
+add_test(NAME Scenario.RobotsOnAnotherHostThroughALauncherGiveTheSameTrial
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenario/two_hosts.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Scenario.RobotsOnAnotherHostThroughALauncherGiveTheSameTrial PROPERTIES TIMEOUT 180 LABELS scenario)
+
 if(TROUPE_BUILD_JAVA AND TARGET troupe_lcm_jar)
   add_test(NAME lcm_spy_finds_every_troupe_type
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenario/spy_finds_types.sh ${PROJECT_SOURCE_DIR}/tools/troupe ${CMAKE_BINARY_DIR})

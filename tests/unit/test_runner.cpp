@@ -2,6 +2,7 @@
 // matrix and seed expansion, resume keys, shards, and summaries.
 #include "experiment.hpp"
 #include "summary.hpp"
+#include "trial_runner.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -223,4 +224,22 @@ TEST(Summary, ReadsATrialFolderAndCountsOutOfOrderDeposits) {
 TEST(ExperimentFile, AWorldThatIsAFolderIsAnError) {
     EXPECT_NE(error_of("name: x\nworlds: [.]\nalgorithms: [timer]\n").find("no such world file"), std::string::npos)
         << error_of("name: x\nworlds: [.]\nalgorithms: [timer]\n");
+}
+
+TEST(Launcher, PutsTheHostAndTheQuotedCommandIntoTheTemplate) {
+    using troupe::run::launch_command;
+    EXPECT_EQ(launch_command("ssh {host} {command}", "node7", {"/opt/troupe/bin/troupe-robot", "--robot", "robot0"}),
+              "ssh node7 '/opt/troupe/bin/troupe-robot' '--robot' 'robot0'");
+    EXPECT_EQ(launch_command("srun -w {host} {command}", "n1", {"a b", "it's"}), "srun -w n1 'a b' 'it'\\''s'");
+    EXPECT_EQ(launch_command("{command} # on {host} and {host}", "h", {"x"}), "'x' # on h and h");
+}
+
+TEST(Launcher, ATemplateNeedsItsCommandAndHostsWhenItNamesOne) {
+    using troupe::run::check_launcher;
+    EXPECT_EQ(check_launcher("", {}), "");
+    EXPECT_EQ(check_launcher("ssh {host} {command}", {"a", "b"}), "");
+    EXPECT_EQ(check_launcher("nice {command}", {}), "");
+    EXPECT_NE(check_launcher("ssh {host}", {"a"}), "") << "no {command}";
+    EXPECT_NE(check_launcher("ssh {host} {command}", {}), "") << "{host} without hosts";
+    EXPECT_NE(check_launcher("", {"a"}), "") << "hosts without a launcher";
 }

@@ -83,8 +83,8 @@ void write_outputs(const std::string& root, const std::string& title, const std:
 }
 
 int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& engine, const std::string& url,
-              double timeout_s, bool record) {
-    const RunOptions opt{engine, bin_dir(), url, timeout_s, record};
+              double timeout_s, bool record, const std::string& launcher, const std::vector<std::string>& hosts) {
+    const RunOptions opt{engine, bin_dir(), url, timeout_s, record, launcher, hosts};
     const TrialOutcome o = run_trial(spec, out, opt, g_stop);
     if (!o.ok) std::fprintf(stderr, "troupe-run: trial %s failed: %s\n", spec.key.c_str(), o.reason.c_str());
     else std::fprintf(stderr, "troupe-run: trial done: %s/results.json\n", out.c_str());
@@ -92,7 +92,8 @@ int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& 
 }
 
 int cmd_experiment(const std::string& file, const std::string& engine, int jobs, const std::string& shard_text,
-                   std::string out, double timeout_s, bool plots, int port_base, bool record) {
+                   std::string out, double timeout_s, bool plots, int port_base, bool record, const std::string& launcher,
+                   const std::vector<std::string>& hosts) {
     ExperimentDef e;
     try {
         e = load_experiment_file(file);
@@ -186,7 +187,11 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
             fs::remove_all(partial);
             fs::create_directories(partial);
             // A trial's lanes take the ports above its base port (common/lcm_lanes.hpp).
-            const std::string url = "udpm://239.255.76.67:" + std::to_string(port_base + slot * troupe::kPortsPerTrial) + "?ttl=0";
+            // With robots on other hosts the trial's traffic must leave this one (ttl=1) and
+            // cannot live in a private network namespace: its ports and trial id keep it apart.
+            const bool remote = !launcher.empty();
+            const std::string url = "udpm://239.255.76.67:" + std::to_string(port_base + slot * troupe::kPortsPerTrial) +
+                                    (remote ? "?ttl=1" : "?ttl=0");
             std::vector<std::string> args{self_path(), "trial", t.world, "--engine", engine,
                                           "--algorithm", t.algorithm, "--seed", std::to_string(t.seed), "--robots",
                                           std::to_string(t.robots), "--time-limit-s", std::to_string(t.time_limit_s),
@@ -194,7 +199,13 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
                                           "--key", t.key, "--index", std::to_string(t.index), "--trial-number",
                                           std::to_string(t.trial), "--world-name", t.world_name};
             // Over LCM each trial gets a network namespace of its own (its traffic stays in it).
-            if (engine == "lcm") args.insert(args.begin(), share_file("in_netns.sh"));
+            if (engine == "lcm" && !remote) args.insert(args.begin(), share_file("in_netns.sh"));
+            if (remote) args.insert(args.end(), {"--launcher", launcher});
+            if (remote && !hosts.empty()) {
+                std::string list;
+                for (const std::string& h : hosts) list += (list.empty() ? "" : ",") + h;
+                args.insert(args.end(), {"--hosts", list});
+            }
             if (!t.params.empty()) args.insert(args.end(), {"--params", t.params});
             if (record) args.push_back("--record");
             if (!t.condition.empty()) args.insert(args.end(), {"--condition", t.condition});
@@ -282,6 +293,13 @@ int main(int argc, char** argv) {
     trial->add_option("--events", events_file, "World events to add to the world's (a YAML file: events: [...]; docs/WORLDS.md)")
         ->check(CLI::ExistingFile);
     trial->add_option("--condition", spec.condition, "Name of the trial's condition in summaries (set by 'experiment')");
+    std::string launcher;
+    std::vector<std::string> hosts;
+    const char* launcher_help = "Start each robot process through this shell command template: {command} is the troupe-robot "
+                                "command line, {host} a host of --hosts (e.g. 'ssh {host} {command}'; docs/DISTRIBUTED.md)";
+    trial->add_option("--launcher", launcher, launcher_help);
+    trial->add_option("--hosts", hosts, "Hosts for {host}, comma-separated: robot process k runs on host k mod their number")
+        ->delimiter(',');
     bool record = false;
     trial->add_flag("--record", record, "Also write the trial's traffic to OUT/trial.lcmlog (an LCM event log; troupe-view --replay)");
 
@@ -298,6 +316,8 @@ int main(int argc, char** argv) {
     experiment->add_option("--timeout-s", timeout_s, "Wall-clock limit per trial")->capture_default_str();
     experiment->add_option("--port-base", port_base, "First LCM port; trial slot i uses port-base + 258 i and the 257 ports above it (its lanes)")->capture_default_str();
     experiment->add_flag("--record", record, "Write each trial's traffic to its folder's trial.lcmlog");
+    experiment->add_option("--launcher", launcher, std::string(launcher_help) + "; trials then run with ttl=1 outside a private network namespace");
+    experiment->add_option("--hosts", hosts, "Hosts for {host}, comma-separated")->delimiter(',');
 
     auto* merge = app.add_subcommand("merge", "Combine result folders (e.g. shards) into one summary");
     std::vector<std::string> dirs;
@@ -311,6 +331,10 @@ int main(int argc, char** argv) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
+    if (const std::string why = check_launcher(launcher, hosts); !why.empty()) {
+        std::fprintf(stderr, "troupe-run: %s\n", why.c_str());
+        return troupe::kExitUsage;
+    }
     try {
         if (*trial) {
             if (spec.world_name.empty()) spec.world_name = fs::path(spec.world).stem().string();
@@ -323,9 +347,10 @@ int main(int argc, char** argv) {
                 out << list;
                 spec.events_yaml = out.c_str();
             }
-            return cmd_trial(spec, trial_out, engine, url, timeout_s, record);
+            return cmd_trial(spec, trial_out, engine, url, timeout_s, record, launcher, hosts);
         }
-        if (*experiment) return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record);
+        if (*experiment)
+            return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, launcher, hosts);
         return cmd_merge(dirs, merge_out, !no_plots);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "troupe-run: %s\n", e.what());

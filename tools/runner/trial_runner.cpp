@@ -123,6 +123,10 @@ public:
                                       "--data-lane", std::to_string(lane)};
         if (!opt_.record) args.push_back("--no-state");  // STATE is for watching and recording
         if (!spec_.params.empty()) args.insert(args.end(), {"--params", spec_.params});
+        if (!opt_.launcher.empty()) {
+            const std::string host = opt_.hosts.empty() ? "" : opt_.hosts[processes_.size() % opt_.hosts.size()];
+            args = {"/bin/sh", "-c", launch_command(opt_.launcher, host, args)};
+        }
         processes_.push_back({name, std::make_unique<Process>(args, log_), false, -1});
     }
 
@@ -281,6 +285,37 @@ void write_record(const TrialSpec& spec, const std::string& dir, const std::stri
 }
 
 }  // namespace
+
+namespace {
+
+std::string shell_quoted(const std::string& arg) {
+    std::string q = "'";
+    for (char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+void replace_all(std::string& text, const std::string& what, const std::string& with) {
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + with.size()))
+        text.replace(at, what.size(), with);
+}
+
+}  // namespace
+
+std::string launch_command(const std::string& launcher, const std::string& host, const std::vector<std::string>& command) {
+    std::string line;
+    for (const std::string& a : command) line += (line.empty() ? "" : " ") + shell_quoted(a);
+    std::string out = launcher;
+    replace_all(out, "{host}", host);
+    replace_all(out, "{command}", line);
+    return out;
+}
+
+std::string check_launcher(const std::string& launcher, const std::vector<std::string>& hosts) {
+    if (launcher.empty()) return hosts.empty() ? "" : "--hosts needs --launcher (how to start a process on a host)";
+    if (launcher.find("{command}") == std::string::npos) return "--launcher must contain {command}";
+    if (launcher.find("{host}") != std::string::npos && hosts.empty()) return "--launcher uses {host}: give --hosts";
+    return "";
+}
 
 void record_failed_trial(const TrialSpec& spec, const std::string& dir, const std::string& engine, const std::string& reason) {
     write_record(spec, dir, engine, static_cast<std::size_t>(spec.team_size), {false, reason}, nlohmann::json::object());

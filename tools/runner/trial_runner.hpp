@@ -25,7 +25,19 @@ struct RunOptions {
     std::string lcm_url;     // lcm: the trial's LCM URL
     double timeout_s = 900;  // wall-clock limit for the whole trial
     bool record = false;     // write the trial's traffic to DIR/trial.lcmlog (lcm-logger's format)
+    // lcm: how robot processes start elsewhere. A shell command template with
+    // {command} (the troupe-robot command line, quoted for a shell) and {host}
+    // (robot process k runs on hosts[k % hosts.size()]); "" = here, directly.
+    // E.g. "ssh {host} {command}", "srun -N1 -n1 -w {host} {command}".
+    std::string launcher;
+    std::vector<std::string> hosts;
 };
+
+// What the launcher template runs: the template with {host} and {command}
+// replaced (each argument of the command quoted for a POSIX shell).
+std::string launch_command(const std::string& launcher, const std::string& host, const std::vector<std::string>& command);
+// "" when the template can be used with these hosts, else why not.
+std::string check_launcher(const std::string& launcher, const std::vector<std::string>& hosts);
 
 // The log a recorded trial leaves beside its results.
 inline const char* kTrialLogFile = "trial.lcmlog";
