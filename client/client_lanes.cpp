@@ -23,18 +23,27 @@ bool ClientLanes::good(std::string& why) const {
     return true;
 }
 
-lcm::LCM& ClientLanes::command(const std::string& url) {
-    // Only the command lane of our own base URL: a reply cannot point commands elsewhere.
-    if (url.empty() || url != command_lane_url(base_url_)) return base_;
-    if (!command_) {
-        command_ = std::make_unique<lcm::LCM>(url);  // publish-only: never subscribed, never hears the team
-        if (!command_->good()) {
-            command_.reset();
-            return base_;
+namespace {
+
+// A lane this process only publishes on (never subscribed, so it never hears the team),
+// opened on first use; the base when the URL is not the lane our own base URL implies.
+lcm::LCM& publish_lane(std::unique_ptr<lcm::LCM>& lane, const std::string& url, const std::string& expected, lcm::LCM& base) {
+    if (url.empty() || url != expected) return base;  // a reply cannot point our messages elsewhere
+    if (!lane) {
+        lane = std::make_unique<lcm::LCM>(url);
+        if (!lane->good()) {
+            lane.reset();
+            return base;
         }
     }
-    return *command_;
+    return *lane;
 }
+
+}  // namespace
+
+lcm::LCM& ClientLanes::command(const std::string& url) { return publish_lane(command_, url, command_lane_url(base_url_), base_); }
+
+lcm::LCM& ClientLanes::state(const std::string& url) { return publish_lane(state_, url, state_lane_url(base_url_), base_); }
 
 int ClientLanes::handle(int timeout_ms) {
     if (!data_) return base_.handleTimeout(timeout_ms) > 0 ? 1 : 0;

@@ -1,7 +1,7 @@
 // A robot process's LCM instances: the trial's base URL (control: attach,
 // STATUS, DETACH), the data lane its robots' DATA arrives on, and the command
-// lane the server names in its attach reply for their CMD and STATE
-// (common/lcm_lanes.hpp). Without a data lane every part is the base URL,
+// and state lanes the server names in its attach reply for their CMD and
+// STATE (common/lcm_lanes.hpp). Without a data lane every part is the base URL,
 // the protocol of one URL. The robots of one process share these instances.
 #pragma once
 
@@ -29,6 +29,8 @@ public:
     // Where to send commands, given the command URL of an attach reply: the
     // command lane when it is this trial's (opened on first use), else the base.
     lcm::LCM& command(const std::string& url);
+    // Where to send STATE, given the state URL of an attach reply (likewise).
+    lcm::LCM& state(const std::string& url);
 
     // Waits up to timeout_ms for traffic on the base and the data lane and
     // handles what came; returns how many messages were handled.
@@ -40,6 +42,7 @@ private:
     std::string data_url_;
     std::unique_ptr<lcm::LCM> data_;
     std::unique_ptr<lcm::LCM> command_;
+    std::unique_ptr<lcm::LCM> state_;
 };
 
 }  // namespace troupe::client

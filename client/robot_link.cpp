@@ -19,7 +19,7 @@ constexpr int kReplyQueue = 4096;
 }  // namespace
 
 RobotLink::RobotLink(ClientLanes& lanes, LinkOptions options)
-    : lanes_(lanes), lcm_(lanes.control()), command_lcm_(&lanes.control()), opt_(std::move(options)),
+    : lanes_(lanes), lcm_(lanes.control()), command_lcm_(&lanes.control()), state_lcm_(&lanes.control()), opt_(std::move(options)),
       client_nonce_(random_nonce()), cmd_channel_(opt_.channel_prefix + "/" + opt_.robot + "/CMD") {
     // Every robot of the trial attaches at about the same time, and each reply goes to every
     // process: a deeper queue than LCM's 30 messages, or a reply may be dropped (and asked for again).
@@ -77,6 +77,7 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     lockstep_ = reply.mode == troupe_lcm::attach_reply_t::MODE_LOCKSTEP;
     time_step_s_ = reply.time_step_s;
     command_lcm_ = &lanes_.command(reply.command_url);
+    state_lcm_ = &lanes_.state(reply.state_url);
     home_ = {reply.home_x_min_m, reply.home_x_max_m, reply.home_y_min_m, reply.home_y_max_m};
     last_heard_ = Clock::now();
 }

@@ -65,8 +65,8 @@ public:
     // produced it, for the trial's record ("" to say nothing).
     void send(const Command& command, const std::string& behaviour = "");
     void detach(const std::string& reason);
-    // Where this robot's CMD and STATE go: the command lane of the attach reply, or the base URL.
-    lcm::LCM& command_lcm() { return *command_lcm_; }
+    // Where this robot's STATE goes: the state lane of the attach reply, or the base URL.
+    lcm::LCM& state_lcm() { return *state_lcm_; }
 
 private:
     void on_reply(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
@@ -77,7 +77,8 @@ private:
 
     ClientLanes& lanes_;
     lcm::LCM& lcm_;  // the base URL's
-    lcm::LCM* command_lcm_;
+    lcm::LCM* command_lcm_;  // where CMD goes: the reply's command lane, or the base
+    lcm::LCM* state_lcm_;
     LinkOptions opt_;
     LinkState state_ = LinkState::Detached;
     std::string error_;

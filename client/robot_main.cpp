@@ -36,7 +36,7 @@ struct Robot {
 void publish_state(Robot& r, const troupe_lcm::robot_data_t& data) {
     troupe_lcm::robot_state_t s{};
     encode_state(*r.controller, data.header, s);
-    r.link->command_lcm().publish(r.state_channel, &s);
+    r.link->state_lcm().publish(r.state_channel, &s);
 }
 
 }  // namespace
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
     int data_lane = -1;
     std::string data_url;
     auto* lane_opt = app.add_option("--data-lane", data_lane,
-                                    "Hear this process's DATA on data lane K of the LCM URL (port + 2 + K; docs/PROTOCOL.md, \"Lanes\")")
+                                    "Hear this process's DATA on data lane K of the LCM URL (port + 3 + K; docs/PROTOCOL.md, \"Lanes\")")
                          ->check(CLI::Range(0, troupe::kMaxDataLanes - 1));
     app.add_option("--data-url", data_url, "Hear this process's DATA on this data lane URL")->excludes(lane_opt);
     app.add_option("--attach-timeout-ms", attach_timeout_ms, "Give up when no server answers the attach within this")

@@ -9,8 +9,10 @@
 //
 //   base port P       control: ATTACH, ATTACH_REPLY, DETACH, STATUS, SUPERVISOR,
 //                     GEOMETRY, WORLD, EVENT (small, and rare per step)
-//   command lane P+1  every robot's CMD and STATE, heard by the server alone
-//   data lane k, P+2+k  DATA for the robots of one robot process
+//   command lane P+1  every robot's CMD, heard by the server alone
+//   state lane P+2    every robot's STATE, heard only by those who watch (the
+//                     server when it records or mirrors, a viewer told so)
+//   data lane k, P+3+k  DATA for the robots of one robot process
 //
 // Same multicast group and options (ttl, recv_buf_size) as the base URL, so
 // what reaches the base reaches the lanes. docs/PROTOCOL.md, "Lanes".
@@ -23,8 +25,8 @@
 
 namespace troupe {
 
-inline constexpr int kMaxDataLanes = 256;       // data lanes a trial may use: P+2 .. P+2+255
-inline constexpr int kPortsPerTrial = 2 + kMaxDataLanes;  // base, command lane, data lanes
+inline constexpr int kMaxDataLanes = 256;       // data lanes a trial may use: P+3 .. P+3+255
+inline constexpr int kPortsPerTrial = 3 + kMaxDataLanes;  // base, command lane, state lane, data lanes
 inline constexpr const char* kLcmDefaultUrl = "udpm://239.255.76.67:7667?ttl=0";  // LCM's own default
 
 // What "" means as an LCM URL: $LCM_DEFAULT_URL, else LCM's default.
@@ -75,10 +77,11 @@ inline std::string lane_at(const std::string& base, int offset) {
 
 // "" when the base URL is not udpm (memq, file, tcpq: no lanes) or the port would overflow.
 inline std::string command_lane_url(const std::string& base) { return detail::lane_at(base, 1); }
+inline std::string state_lane_url(const std::string& base) { return detail::lane_at(base, 2); }
 
 inline std::string data_lane_url(const std::string& base, int lane) {
     if (lane < 0 || lane >= kMaxDataLanes) return "";
-    return detail::lane_at(base, 2 + lane);
+    return detail::lane_at(base, 3 + lane);
 }
 
 // The same URL with a larger kernel receive buffer for the socket that opens it (LCM's
@@ -97,7 +100,7 @@ inline int data_lane_of(const std::string& base, const std::string& url) {
     const auto b = parse_udpm_url(effective_lcm_url(base));
     const auto u = parse_udpm_url(url);
     if (!b || !u) return -1;
-    const int lane = u->port - b->port - 2;
+    const int lane = u->port - b->port - 3;
     if (lane < 0 || lane >= kMaxDataLanes) return -1;
     return data_lane_url(base, lane) == url ? lane : -1;
 }

@@ -59,7 +59,9 @@ struct ArenaServer::Impl {
     // Lanes (lcm_lanes.hpp): robots' CMD and STATE come in on the command lane; each
     // robot process's DATA goes out on its own data lane, opened when it first asks.
     std::string command_url;                       // "" = no lanes (the base URL is not udpm, or --no-lanes)
+    std::string state_url;
     std::unique_ptr<lcm::LCM> command_lane;
+    std::unique_ptr<lcm::LCM> state_lane;          // only when STATE is recorded or mirrored: nobody else need wake for it
     std::vector<std::unique_ptr<lcm::LCM>> data_lanes;
     ServerCounters counters;
     bool paused = false;
@@ -92,6 +94,11 @@ struct ArenaServer::Impl {
             if (!command_url.empty()) {
                 command_lane = std::make_unique<lcm::LCM>(with_receive_buffer(command_url, kLaneReceiveBufferBytes));
                 if (!command_lane->good()) throw std::runtime_error("cannot open the command lane at '" + command_url + "'");
+                state_url = state_lane_url(opt.lcm_url);
+                if (recording || mirror()) {
+                    state_lane = std::make_unique<lcm::LCM>(with_receive_buffer(state_url, kLaneReceiveBufferBytes));
+                    if (!state_lane->good()) throw std::runtime_error("cannot open the state lane at '" + state_url + "'");
+                }
             }
             data_lanes.resize(kMaxDataLanes);
         }
@@ -178,10 +185,8 @@ struct ArenaServer::Impl {
         // The robots' STATE is only for watching: the server hears it when it records or mirrors.
         const bool hear_state = recording || mirror();
         if (hear_state) deepen(lcm.subscribe(opt.channel_prefix + "/[^/]+/STATE", &Impl::on_state, this));
-        if (command_lane) {
-            deepen(command_lane->subscribe(opt.channel_prefix + "/[^/]+/CMD", &Impl::on_command, this));
-            if (hear_state) deepen(command_lane->subscribe(opt.channel_prefix + "/[^/]+/STATE", &Impl::on_state, this));
-        }
+        if (command_lane) deepen(command_lane->subscribe(opt.channel_prefix + "/[^/]+/CMD", &Impl::on_command, this));
+        if (state_lane) deepen(state_lane->subscribe(opt.channel_prefix + "/[^/]+/STATE", &Impl::on_state, this));
         if (monitor) monitor->subscribe(channel("SUPERVISOR"), &Impl::on_supervisor, this);
     }
 
@@ -224,6 +229,7 @@ struct ArenaServer::Impl {
             if (lane >= 0) {
                 reply.data_url = req.data_url;
                 reply.command_url = command_url;
+                reply.state_url = state_url;
             }
             reply.accepted = true;
         }
@@ -396,9 +402,9 @@ struct ArenaServer::Impl {
     // one) and handles what came; returns how many messages were handled.
     int handle(int timeout_ms) {
         if (!monitor && !command_lane) return lcm.handleTimeout(timeout_ms) > 0 ? 1 : 0;
-        lcm::LCM* heard[3] = {&lcm, command_lane.get(), monitor.get()};
-        pollfd fds[3];
-        lcm::LCM* polled[3];
+        lcm::LCM* heard[4] = {&lcm, command_lane.get(), state_lane.get(), monitor.get()};
+        pollfd fds[4];
+        lcm::LCM* polled[4];
         nfds_t n = 0;
         for (lcm::LCM* l : heard)
             if (l) {

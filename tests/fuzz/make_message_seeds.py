@@ -42,7 +42,7 @@ def main():
     req = attach_request_t()
     req.robot, req.client_nonce = "robot0", 7
     write("fuzz_server_messages", "attach_request", 0, req)
-    req.data_url = "udpm://239.255.76.67:7669?ttl=0"
+    req.data_url = "udpm://239.255.76.67:7670?ttl=0"
     write("fuzz_server_messages", "attach_request_lane", 0, req)
     cmd = robot_cmd_t()
     cmd.header = header()
@@ -78,7 +78,8 @@ def main():
     rep.step, rep.mode, rep.time_step_s = 0, rep.MODE_LOCKSTEP, 0.1
     rep.home_x_min_m, rep.home_x_max_m, rep.home_y_min_m, rep.home_y_max_m = 0.0, 1.25, 0.0, 8.75
     write("fuzz_robot_messages", "attach_reply", 0, rep)
-    rep.data_url, rep.command_url = "udpm://239.255.76.67:7669?ttl=0", "udpm://239.255.76.67:7668?ttl=0"
+    rep.data_url, rep.command_url = "udpm://239.255.76.67:7670?ttl=0", "udpm://239.255.76.67:7668?ttl=0"
+    rep.state_url = "udpm://239.255.76.67:7669?ttl=0"
     write("fuzz_robot_messages", "attach_reply_lanes", 0, rep)
     data = robot_data_t()
     data.header, data.sim_time_s = header(), 0.5

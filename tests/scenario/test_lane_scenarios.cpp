@@ -98,10 +98,12 @@ TEST(LaneScenario, AProcessOnItsDataLaneHearsOnlyItsOwnRobotsAndTheBaseCarriesNo
     Listener lane0(troupe::data_lane_url(s.url(), 0));
     Listener base(s.url());
     Listener commands(troupe::command_lane_url(s.url()));
+    Listener states(troupe::state_lane_url(s.url()));
     run(s, world, "r.json", {{"robot0,robot1", 0}, {"robot2,robot3", 1}});
     lane0.stop();
     base.stop();
     commands.stop();
+    states.stop();
     std::string lane0_channels;
     for (const auto& [channel, n] : lane0.heard) lane0_channels += channel + " ";
     EXPECT_GT(lane0.heard["TROUPE/robot0/DATA"], 900);
@@ -115,8 +117,10 @@ TEST(LaneScenario, AProcessOnItsDataLaneHearsOnlyItsOwnRobotsAndTheBaseCarriesNo
     EXPECT_GT(base.heard["TROUPE/ATTACH_REPLY"], 0);
     for (int i = 0; i < 4; ++i) {
         EXPECT_GT(commands.heard["TROUPE/robot" + std::to_string(i) + "/CMD"], 900);
-        EXPECT_GT(commands.heard["TROUPE/robot" + std::to_string(i) + "/STATE"], 900);
+        EXPECT_GT(states.heard["TROUPE/robot" + std::to_string(i) + "/STATE"], 900);
     }
+    EXPECT_EQ(commands.heard.size(), 4u) << "the command lane carries the commands alone";
+    EXPECT_EQ(states.heard.size(), 4u) << "the state lane carries the robots' STATE alone";
 }
 
 TEST(LaneScenario, WithMonitorLanesTheMonitorUrlSeesEveryRobotsReadingsCommandsAndState) {

@@ -9,11 +9,12 @@ using troupe::RobotLinks;
 TEST(Lanes, AreDerivedFromTheBaseUrlByPortWithTheSameGroupAndOptions) {
     const std::string base = "udpm://239.255.76.67:7450?ttl=1";
     EXPECT_EQ(troupe::command_lane_url(base), "udpm://239.255.76.67:7451?ttl=1");
-    EXPECT_EQ(troupe::data_lane_url(base, 0), "udpm://239.255.76.67:7452?ttl=1");
-    EXPECT_EQ(troupe::data_lane_url(base, 255), "udpm://239.255.76.67:7707?ttl=1");
+    EXPECT_EQ(troupe::state_lane_url(base), "udpm://239.255.76.67:7452?ttl=1");
+    EXPECT_EQ(troupe::data_lane_url(base, 0), "udpm://239.255.76.67:7453?ttl=1");
+    EXPECT_EQ(troupe::data_lane_url(base, 255), "udpm://239.255.76.67:7708?ttl=1");
     EXPECT_EQ(troupe::data_lane_url(base, 256), "") << "past the last lane";
     EXPECT_EQ(troupe::data_lane_url(base, -1), "");
-    EXPECT_EQ(troupe::data_lane_url("udpm://239.255.76.67:7450", 3), "udpm://239.255.76.67:7455");
+    EXPECT_EQ(troupe::data_lane_url("udpm://239.255.76.67:7450", 3), "udpm://239.255.76.67:7456");
 }
 
 TEST(Lanes, NeedAUdpmBaseUrlAndRoomForTheirPorts) {
@@ -33,12 +34,13 @@ TEST(Lanes, TheDefaultUrlIsLcmsOwn) {
 
 TEST(Lanes, OnlyTheTrialsOwnDataLanesAreRecognised) {
     const std::string base = "udpm://239.255.76.67:7450?ttl=0";
-    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7452?ttl=0"), 0);
-    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7460?ttl=0"), 8);
+    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7453?ttl=0"), 0);
+    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7461?ttl=0"), 8);
     EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7451?ttl=0"), -1) << "the command lane";
+    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7452?ttl=0"), -1) << "the state lane";
     EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7450?ttl=0"), -1) << "the base";
-    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.68:7452?ttl=0"), -1) << "another group";
-    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7452?ttl=5"), -1) << "other options";
+    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.68:7453?ttl=0"), -1) << "another group";
+    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7453?ttl=5"), -1) << "other options";
     EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:9000?ttl=0"), -1) << "past the last lane";
     EXPECT_EQ(troupe::data_lane_of(base, "file:///etc/passwd"), -1);
 }

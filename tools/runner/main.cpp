@@ -314,7 +314,7 @@ int main(int argc, char** argv) {
     experiment->add_option("--shard", shard_text, "Run only shard K of N (K/N), e.g. for a job array");
     experiment->add_option("--out", exp_out, "Results folder (default: results/<experiment name>)");
     experiment->add_option("--timeout-s", timeout_s, "Wall-clock limit per trial")->capture_default_str();
-    experiment->add_option("--port-base", port_base, "First LCM port; trial slot i uses port-base + 258 i and the 257 ports above it (its lanes)")->capture_default_str();
+    experiment->add_option("--port-base", port_base, "First LCM port; trial slot i uses port-base + 259 i and the 258 ports above it (its lanes)")->capture_default_str();
     experiment->add_flag("--record", record, "Write each trial's traffic to its folder's trial.lcmlog");
     experiment->add_option("--launcher", launcher, std::string(launcher_help) + "; trials then run with ttl=1 outside a private network namespace");
     experiment->add_option("--hosts", hosts, "Hosts for {host}, comma-separated")->delimiter(',');
