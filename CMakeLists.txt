@@ -78,7 +78,8 @@ if(TROUPE_WARNINGS_AS_ERRORS)
 endif()
 foreach(target troupe_core troupe_trial troupe_server_io troupe-server troupe_client troupe_control troupe-robot
                troupe_inprocess troupe_runner troupe-run troupe_viewer troupe-view
-               troupe-bench-core troupe-bench-controllers troupe-bench-soak troupe-scripted-robot troupe_unit_tests troupe_scenario_tests)
+               troupe-bench-core troupe-bench-controllers troupe-bench-soak troupe-bench-lcm-floor troupe-bench-round
+               troupe-scripted-robot troupe_unit_tests troupe_scenario_tests)
   if(TARGET ${target})
     target_compile_options(${target} PRIVATE ${TROUPE_WARNINGS})
   endif()
