@@ -56,8 +56,9 @@ struct ArenaServer::Impl {
     lcm::LCM lcm;
     std::int64_t trial_id = random_nonce();
     RobotLinks links;
-    // Lanes (lcm_lanes.hpp): robots' CMD and STATE come in on the command lane; each
-    // robot process's DATA goes out on its own data lane, opened when it first asks.
+    // Lanes (lcm_lanes.hpp): robots' CMD comes in on the command lane, their STATE on the
+    // state lane (heard only when recorded or mirrored); each robot process's DATA goes
+    // out on its own data lane, opened when it first asks.
     std::string command_url;                       // "" = no lanes (the base URL is not udpm, or --no-lanes)
     std::string state_url;
     std::unique_ptr<lcm::LCM> command_lane;
