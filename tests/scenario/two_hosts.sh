@@ -7,46 +7,49 @@
 #   two_hosts.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
 bin=$1 root=$2
-a=troupe$$a b=troupe$$b
 dir=$(mktemp -d)
-cleanup() { ip netns del "$a" 2>/dev/null || true; ip netns del "$b" 2>/dev/null || true; rm -rf "$dir"; }
+# Each "host" is a network namespace held open by a sleeping process (no named
+# namespaces: those need mount operations a chroot does not allow).
+unshare -n sleep 600 & a=$!
+unshare -n sleep 600 & b=$!
+cleanup() { kill $a $b 2>/dev/null || true; rm -rf "$dir"; }
 trap cleanup EXIT
 fail() { echo "two_hosts: FAIL: $*" >&2; for f in "$dir"/*/trial.log; do [[ -f $f ]] && { echo "== $f"; tail -20 "$f"; } >&2; done; exit 1; }
-
-ip netns add "$a" || fail "cannot create a network namespace (needs root)"
-ip netns add "$b"
-ip link add va netns "$a" type veth peer name vb netns "$b"
-ip -n "$a" addr add 10.77.0.1/24 dev va
-ip -n "$b" addr add 10.77.0.2/24 dev vb
-for ns in "$a" "$b"; do ip -n "$ns" link set lo up; done
-ip -n "$a" link set va up
-ip -n "$b" link set vb up
-ip -n "$a" route add 224.0.0.0/4 dev va
-ip -n "$b" route add 224.0.0.0/4 dev vb
+in_ns() { local pid=$1; shift; nsenter -t "$pid" -n "$@"; }
+sleep 0.2
+in_ns $a ip link add va type veth peer name vb netns $b || fail "cannot create the veth pair (needs root)"
+in_ns $a ip addr add 10.77.0.1/24 dev va
+in_ns $b ip addr add 10.77.0.2/24 dev vb
+for ns in $a $b; do in_ns $ns ip link set lo up; done
+in_ns $a ip link set va up
+in_ns $b ip link set vb up
+in_ns $a ip route add 224.0.0.0/4 dev va
+in_ns $b ip route add 224.0.0.0/4 dev vb
 
 url="udpm://239.255.76.67:7800?ttl=1"
 trial=(trial "$root/worlds/env1.yaml" --algorithm timer --seed 5 --time-limit-s 600 --lcm-url "$url" --timeout-s 120)
 
 # The robots on "host" b, through the launcher; watch that they really run there.
-ip netns exec "$a" "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/two" \
-  --launcher 'ip netns exec {host} {command}' --hosts "$b" >"$dir/two.out" 2>&1 &
+in_ns $a "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/two" \
+  --launcher 'nsenter -t {host} -n {command}' --hosts "$b" >"$dir/two.out" 2>&1 &
 runner=$!
+b_net=$(readlink /proc/$b/ns/net)
 robots_in_b=0
 while kill -0 $runner 2>/dev/null; do
   n=0
-  for pid in $(ip netns pids "$b" 2>/dev/null); do
-    [[ $(cat /proc/$pid/comm 2>/dev/null) == troupe-robot ]] && n=$((n + 1))
+  for comm in /proc/[0-9]*/comm; do
+    [[ $(cat "$comm" 2>/dev/null) == troupe-robot ]] || continue
+    [[ $(readlink "${comm%/comm}/ns/net" 2>/dev/null) == "$b_net" ]] && n=$((n + 1))
   done
   (( n > robots_in_b )) && robots_in_b=$n
   sleep 0.05
 done
 wait $runner || fail "the trial with robots on the other host failed: $(cat "$dir/two.out")"
 (( robots_in_b == 4 )) || fail "expected 4 troupe-robot processes in the other namespace, saw at most $robots_in_b"
-# Nothing of the server's ran in b, and no robot in a.
 grep -q '"status": "ok"' "$dir/two/trial.json" || fail "trial.json does not say ok"
 
 # The same trial with every process on one host.
-ip netns exec "$a" "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/one" >"$dir/one.out" 2>&1 ||
+in_ns $a "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/one" >"$dir/one.out" 2>&1 ||
   fail "the single-host trial failed: $(cat "$dir/one.out")"
 
 /usr/bin/python3 - "$dir/one/results.json" "$dir/two/results.json" <<'PY' || fail "the results differ"
