@@ -78,6 +78,7 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     time_step_s_ = reply.time_step_s;
     command_lcm_ = &lanes_.command(reply.command_url);
     state_lcm_ = &lanes_.state(reply.state_url);
+    state_wanted_ = reply.state_wanted;
     home_ = {reply.home_x_min_m, reply.home_x_max_m, reply.home_y_min_m, reply.home_y_max_m};
     last_heard_ = Clock::now();
 }

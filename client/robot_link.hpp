@@ -67,6 +67,8 @@ public:
     void detach(const std::string& reason);
     // Where this robot's STATE goes: the state lane of the attach reply, or the base URL.
     lcm::LCM& state_lcm() { return *state_lcm_; }
+    // Whether the attach reply says anyone hears STATE (on lanes: only when the server records or mirrors).
+    bool state_wanted() const { return state_wanted_; }
 
 private:
     void on_reply(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
@@ -79,6 +81,7 @@ private:
     lcm::LCM& lcm_;  // the base URL's
     lcm::LCM* command_lcm_;  // where CMD goes: the reply's command lane, or the base
     lcm::LCM* state_lcm_;
+    bool state_wanted_ = true;
     LinkOptions opt_;
     LinkState state_ = LinkState::Detached;
     std::string error_;

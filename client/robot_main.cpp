@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--silence-ms", silence_ms, "Stop and leave when the server is silent this long")->capture_default_str();
     app.add_flag("--wait", wait, "Keep waiting for a server and re-attach when it goes silent or restarts");
-    app.add_flag("--no-state", no_state, "Do not publish <prefix>/<robot>/STATE");
+    app.add_flag("--no-state", no_state,
+                 "Do not publish <prefix>/<robot>/STATE (on lanes it goes out only when the server says someone hears it)");
     bool print_keys = false;
     app.add_flag("--param-keys", print_keys, "Print the table of the parameter file's numeric keys (docs/CONTROLLERS.md) and exit");
     CLI11_PARSE(app, argc, argv);
@@ -167,7 +168,8 @@ int main(int argc, char** argv) {
             }
             const Decision& d = r.controller->step(readings_from(r.link->readings()));
             r.link->send(d.command, std::string(name_of(d.behaviour)));
-            if (!no_state) publish_state(r, r.link->readings());
+            // STATE is for watching: not sent where, by the server's word, nobody hears it.
+            if (!no_state && r.link->state_wanted()) publish_state(r, r.link->readings());
         }
     }
     for (Robot& r : robots) r.link->detach(g_stop ? "stopped by a signal" : "leaving");

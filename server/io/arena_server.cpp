@@ -205,6 +205,7 @@ struct ArenaServer::Impl {
         reply.mode = opt.mode == ClockMode::LockStep ? troupe_lcm::attach_reply_t::MODE_LOCKSTEP
                                                      : troupe_lcm::attach_reply_t::MODE_REALTIME;
         reply.time_step_s = sim.world().time_step_s;
+        reply.state_wanted = true;
         reply.home_x_min_m = sim.world().home.x_min_m;
         reply.home_x_max_m = sim.world().home.x_max_m;
         reply.home_y_min_m = sim.world().home.y_min_m;
@@ -231,6 +232,7 @@ struct ArenaServer::Impl {
                 reply.data_url = req.data_url;
                 reply.command_url = command_url;
                 reply.state_url = state_url;
+                reply.state_wanted = state_lane != nullptr;
             }
             reply.accepted = true;
         }

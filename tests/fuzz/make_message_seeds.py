@@ -79,7 +79,7 @@ def main():
     rep.home_x_min_m, rep.home_x_max_m, rep.home_y_min_m, rep.home_y_max_m = 0.0, 1.25, 0.0, 8.75
     write("fuzz_robot_messages", "attach_reply", 0, rep)
     rep.data_url, rep.command_url = "udpm://239.255.76.67:7670?ttl=0", "udpm://239.255.76.67:7668?ttl=0"
-    rep.state_url = "udpm://239.255.76.67:7669?ttl=0"
+    rep.state_url, rep.state_wanted = "udpm://239.255.76.67:7669?ttl=0", True
     write("fuzz_robot_messages", "attach_reply_lanes", 0, rep)
     data = robot_data_t()
     data.header, data.sim_time_s = header(), 0.5

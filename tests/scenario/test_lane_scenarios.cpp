@@ -99,7 +99,8 @@ TEST(LaneScenario, AProcessOnItsDataLaneHearsOnlyItsOwnRobotsAndTheBaseCarriesNo
     Listener base(s.url());
     Listener commands(troupe::command_lane_url(s.url()));
     Listener states(troupe::state_lane_url(s.url()));
-    run(s, world, "r.json", {{"robot0,robot1", 0}, {"robot2,robot3", 1}});
+    // Recording, so that the server hears STATE and the robots send it.
+    run(s, world, "r.json", {{"robot0,robot1", 0}, {"robot2,robot3", 1}}, {"--start-wait-ms", "5000", "--record", s.path("t.lcmlog")});
     lane0.stop();
     base.stop();
     commands.stop();
@@ -121,6 +122,21 @@ TEST(LaneScenario, AProcessOnItsDataLaneHearsOnlyItsOwnRobotsAndTheBaseCarriesNo
     }
     EXPECT_EQ(commands.heard.size(), 4u) << "the command lane carries the commands alone";
     EXPECT_EQ(states.heard.size(), 4u) << "the state lane carries the robots' STATE alone";
+}
+
+TEST(LaneScenario, OnLanesRobotsSendNoStateWhenNobodyHearsIt) {
+    Scene s;
+    const std::string world = env1_with_limit(s, 60);
+    Listener states(troupe::state_lane_url(s.url()));
+    const json r = run(s, world, "r.json", {{"robot0", 0}, {"robot1", 1}, {"robot2", 2}, {"robot3", 3}});
+    states.stop();
+    EXPECT_TRUE(states.heard.empty()) << "the server neither records nor mirrors: STATE would be heard by no one in the trial";
+    EXPECT_TRUE(r["complete"].get<bool>());
+    // On one URL anyone may be watching: STATE goes out as before.
+    Listener base(s.url());
+    run(s, world, "one.json", {{"robot0", -1}, {"robot1", -1}, {"robot2", -1}, {"robot3", -1}});
+    base.stop();
+    EXPECT_GT(base.heard["TROUPE/robot0/STATE"], 500);
 }
 
 TEST(LaneScenario, WithMonitorLanesTheMonitorUrlSeesEveryRobotsReadingsCommandsAndState) {
