@@ -226,6 +226,17 @@ TEST(ExperimentFile, AWorldThatIsAFolderIsAnError) {
         << error_of("name: x\nworlds: [.]\nalgorithms: [timer]\n");
 }
 
+// Found by fuzz_experiment_file: a world path longer than the system allows made
+// std::filesystem throw out of the loader instead of a clear error.
+TEST(ExperimentFile, AWorldPathTooLongForTheSystemIsAMissingWorld) {
+    const std::string world(5000, 'w');
+    const std::string text = "name: x\nworlds: [" + world + "]\nalgorithms: [timer]\n";
+    EXPECT_NE(error_of(text).find("no such world file"), std::string::npos) << error_of(text);
+    const std::string params = "name: x\nworlds: [" + std::string(TROUPE_SOURCE_DIR) + "/worlds/env1.yaml]\n"
+                               "algorithms: [timer]\nparams: [" + std::string(5000, 'p') + "]\n";
+    EXPECT_NE(error_of(params).find("no such parameter file"), std::string::npos) << error_of(params);
+}
+
 TEST(Launcher, PutsTheHostAndTheQuotedCommandIntoTheTemplate) {
     using troupe::run::launch_command;
     EXPECT_EQ(launch_command("ssh {host} {command}", "node7", {"/opt/troupe/bin/troupe-robot", "--robot", "robot0"}),

@@ -136,8 +136,13 @@ static ExperimentDef read_experiment(const std::string& yaml_text, const std::st
         if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
             r.fail(root["name"], "name", "may hold only letters, digits, '_' and '-'");
     auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).lexically_normal().string(); };
+    // Without throwing: a path the system refuses (too long, say) is as missing as an absent file.
+    auto is_file = [](const std::string& p) {
+        std::error_code ec;
+        return fs::is_regular_file(p, ec) && !ec;
+    };
     for (const std::string& w : string_list(r, root, "worlds", true)) {
-        if (!fs::is_regular_file(resolve(w))) r.fail(root["worlds"], "worlds", "no such world file: " + resolve(w));
+        if (!is_file(resolve(w))) r.fail(root["worlds"], "worlds", "no such world file: " + resolve(w));
         e.worlds.push_back(resolve(w));
     }
     e.algorithms = string_list(r, root, "algorithms", true);
@@ -147,7 +152,7 @@ static ExperimentDef read_experiment(const std::string& yaml_text, const std::st
                    "unknown algorithm '" + e.algorithms[i] + "' (expected " + algorithm_list() + ")");
     for (const std::string& p : string_list(r, root, "params", false)) {
         if (p == "default") { e.params.push_back(""); continue; }
-        if (!fs::is_regular_file(resolve(p))) r.fail(root["params"], "params", "no such parameter file: " + resolve(p));
+        if (!is_file(resolve(p))) r.fail(root["params"], "params", "no such parameter file: " + resolve(p));
         e.params.push_back(resolve(p));
     }
     if (e.params.empty()) e.params.push_back("");
