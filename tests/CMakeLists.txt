@@ -25,6 +25,10 @@ add_executable(troupe_unit_tests
 target_include_directories(troupe_unit_tests PRIVATE support)
 target_link_libraries(troupe_unit_tests PRIVATE troupe::inprocess troupe::runner GTest::gtest_main)
 target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET troupe_viewer)
+  target_sources(troupe_unit_tests PRIVATE unit/test_viewer_scene.cpp)
+  target_link_libraries(troupe_unit_tests PRIVATE troupe_viewer)
+endif()
 gtest_discover_tests(troupe_unit_tests DISCOVERY_TIMEOUT 30)
 
 # Scenario tests start real troupe-server and robot processes over real LCM.

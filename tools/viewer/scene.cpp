@@ -82,7 +82,8 @@ bool Scene::take(const std::string& channel, const void* data, std::size_t size,
         std::int64_t fingerprint = 0;
         if (size < 24 || __int64_t_decode_array(data, 0, 8, &fingerprint, 1) < 0 ||
             fingerprint != troupe_lcm::world_snapshot_t::getHash() ||
-            __int64_t_decode_array(data, 8, 8, &h.trial_id, 1) < 0 || __int64_t_decode_array(data, 16, 8, &h.step, 1) < 0)
+            __int64_t_decode_array(data, 8, 8, &h.trial_id, 1) < 0 || __int64_t_decode_array(data, 16, 8, &h.step, 1) < 0 ||
+            h.step < 0)  // no trial has a step before 0
             return false;
         if (has_snapshot() && h.trial_id != trial_id()) {
             const auto g = geometry_;
@@ -91,7 +92,7 @@ bool Scene::take(const std::string& channel, const void* data, std::size_t size,
         }
         if (rate_wall_s_ < 0 || wall_time_s - rate_wall_s_ >= 1.0 || h.step < rate_step_) {
             if (rate_wall_s_ >= 0 && wall_time_s > rate_wall_s_ && h.step >= rate_step_)
-                steps_per_s_ = static_cast<double>(h.step - rate_step_) / (wall_time_s - rate_wall_s_);
+                steps_per_s_ = (static_cast<double>(h.step) - static_cast<double>(rate_step_)) / (wall_time_s - rate_wall_s_);
             rate_wall_s_ = wall_time_s;
             rate_step_ = h.step;
         }
