@@ -1,8 +1,7 @@
 #include "client_lanes.hpp"
 
 #include "lcm_lanes.hpp"
-
-#include <poll.h>
+#include "receive.hpp"
 
 namespace troupe::client {
 
@@ -45,14 +44,6 @@ lcm::LCM& ClientLanes::command(const std::string& url) { return publish_lane(com
 
 lcm::LCM& ClientLanes::state(const std::string& url) { return publish_lane(state_, url, state_lane_url(base_url_), base_); }
 
-int ClientLanes::handle(int timeout_ms) {
-    if (!data_) return base_.handleTimeout(timeout_ms) > 0 ? 1 : 0;
-    pollfd fds[2] = {{base_.getFileno(), POLLIN, 0}, {data_->getFileno(), POLLIN, 0}};
-    if (::poll(fds, 2, timeout_ms) <= 0) return 0;
-    int handled = 0;
-    if (fds[1].revents & POLLIN) handled += data_->handle() == 0;
-    if (fds[0].revents & POLLIN) handled += base_.handle() == 0;
-    return handled;
-}
+int ClientLanes::handle(int timeout_ms) { return handle_any({data_.get(), &base_}, timeout_ms); }
 
 }  // namespace troupe::client

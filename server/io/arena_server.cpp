@@ -16,7 +16,6 @@
 #include <troupe_lcm/supervisor_cmd_t.hpp>
 #include <troupe_lcm/trial_status_t.hpp>
 
-#include <poll.h>
 
 #include <algorithm>
 #include <cctype>
@@ -401,25 +400,9 @@ struct ArenaServer::Impl {
 
     // ---- loops -------------------------------------------------------------
 
-    // Waits up to timeout_ms for traffic on the trial's LCM (and the monitor's, when there is
-    // one) and handles what came; returns how many messages were handled.
-    int handle(int timeout_ms) {
-        if (!monitor && !command_lane) return lcm.handleTimeout(timeout_ms) > 0 ? 1 : 0;
-        lcm::LCM* heard[4] = {&lcm, command_lane.get(), state_lane.get(), monitor.get()};
-        pollfd fds[4];
-        lcm::LCM* polled[4];
-        nfds_t n = 0;
-        for (lcm::LCM* l : heard)
-            if (l) {
-                polled[n] = l;
-                fds[n++] = {l->getFileno(), POLLIN, 0};
-            }
-        if (::poll(fds, n, timeout_ms) <= 0) return 0;
-        int handled = 0;
-        for (nfds_t k = 0; k < n; ++k)
-            if (fds[k].revents & POLLIN) handled += polled[k]->handle() == 0;
-        return handled;
-    }
+    // Waits up to timeout_ms for traffic on the trial's LCM, its lanes and the monitor's (those
+    // there are) and handles what came; returns how many messages were handled.
+    int handle(int timeout_ms) { return handle_any({&lcm, command_lane.get(), state_lane.get(), monitor.get()}, timeout_ms); }
 
     void drain() {
         while (handle(0) > 0) {}
