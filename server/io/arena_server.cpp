@@ -134,10 +134,10 @@ struct ArenaServer::Impl {
 
     std::string channel(const char* name) const { return opt.channel_prefix + "/" + name; }
 
-    // Every message the server sends goes out here, and into the recording when there is one.
+    // Every message the server sends goes out here (on the trial's URL, or via a lane), and into the recording when there is one.
     template <class Msg>
-    void publish(const std::string& chan, const Msg& msg) {
-        lcm.publish(chan, &msg);
+    void publish(const std::string& chan, const Msg& msg, lcm::LCM* via = nullptr) {
+        (via ? *via : lcm).publish(chan, &msg);
         if (recording) recording->write(chan, msg, EventLogWriter::now_us());
     }
     // What observers need (geometry, snapshots, status) goes to the monitor too.
@@ -341,8 +341,7 @@ struct ArenaServer::Impl {
         data_msg.sim_time_s = sim.sim_time_s();
         encode_readings(sim.readings(i), data_msg);
         const std::string& chan = links[i].data_channel;
-        data_lcm(i).publish(chan, &data_msg);
-        if (recording) recording->write(chan, data_msg, EventLogWriter::now_us());
+        publish(chan, data_msg, &data_lcm(i));  // on its data lane, when it has one
         if (mirror()) monitor->publish(chan, &data_msg);
     }
 
