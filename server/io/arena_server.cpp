@@ -65,6 +65,9 @@ struct ArenaServer::Impl {
     std::vector<std::unique_ptr<lcm::LCM>> data_lanes;
     ServerCounters counters;
     bool paused = false;
+    // Whether the current step's DATA has gone out (and its commands are awaited): a robot
+    // attaching then gets its first DATA at the next step.
+    bool round_open = false;
     std::int64_t step_budget = 0;  // steps to take while paused
     troupe_lcm::robot_data_t data_msg{};
     troupe_lcm::world_snapshot_t snapshot_msg{};
@@ -234,26 +237,49 @@ struct ArenaServer::Impl {
                 reply.state_wanted = state_lane != nullptr;
             }
             reply.accepted = true;
+            // The step of the first DATA this attachment gets; none of an earlier step follows.
+            reply.step = sim.step_index() + (round_open && links[i].answered ? 1 : 0);
         }
         publish(channel("ATTACH_REPLY"), reply);
     }
 
     void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
         record_received(rbuf, chan);
-        troupe_lcm::robot_cmd_t cmd{};
-        if (!decode_message(rbuf, cmd)) { ++counters.garbled; return; }
-        if (cmd.header.trial_id != trial_id) { ++counters.foreign_trial; return; }
-        mirror_received(rbuf, chan);
+        // The channel names the robot; what is refused on it is noted there, so that a robot
+        // detached at its deadline is told why its commands did not count.
         const int i = links.index_of_command_channel(chan);
-        if (i < 0 || cmd.header.robot != sim.world().robots[static_cast<std::size_t>(i)].name) { ++counters.unknown_robot; return; }
-        const RobotLinks::Link& link = links[i];
-        if (!link.attached) { ++counters.not_attached; return; }
-        if (opt.mode == ClockMode::LockStep && (cmd.header.step != sim.step_index() || link.answered)) {
-            ++counters.stale_step;
+        troupe_lcm::robot_cmd_t cmd{};
+        if (!decode_message(rbuf, cmd)) {
+            ++counters.garbled;
+            links.refuse(i, "it did not decode as robot_cmd_t");
             return;
         }
+        if (cmd.header.trial_id != trial_id) {
+            ++counters.foreign_trial;
+            links.refuse(i, "it named trial " + std::to_string(cmd.header.trial_id) + ", not " + std::to_string(trial_id));
+            return;
+        }
+        mirror_received(rbuf, chan);
+        if (i < 0) { ++counters.unknown_robot; return; }
+        if (cmd.header.robot != sim.world().robots[static_cast<std::size_t>(i)].name) {
+            ++counters.unknown_robot;
+            links.refuse(i, "its header named robot '" + cmd.header.robot + "'");
+            return;
+        }
+        const RobotLinks::Link& link = links[i];
+        if (!link.attached) { ++counters.not_attached; return; }
+        if (opt.mode == ClockMode::LockStep) {
+            // A repeat of an answer already taken (its DATA was sent again and crossed the answer): no error.
+            if (cmd.header.step == link.answered_step) { ++counters.repeated; return; }
+            if (cmd.header.step != sim.step_index() || link.answered) {
+                ++counters.stale_step;
+                links.refuse(i, "it was for step " + std::to_string(cmd.header.step) + " while the server was at step " +
+                                    std::to_string(sim.step_index()));
+                return;
+            }
+        }
         if (trial.set_command(i, decode_command(cmd), behaviour_name(cmd.behaviour))) ++counters.clamped;
-        links.answer(i, Clock::now());
+        links.answer(i, cmd.header.step, Clock::now());
     }
 
     void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
@@ -423,7 +449,7 @@ struct ArenaServer::Impl {
     void wait_for_robots(const std::atomic<bool>& stop) {
         const auto give_up = Clock::now() + std::chrono::milliseconds(opt.start_wait_ms);
         auto next_status = Clock::now();
-        while (!stop && attached_count() < sim.robot_count() && Clock::now() < give_up) {
+        while (!stop && !trial.finished() && attached_count() < sim.robot_count() && Clock::now() < give_up) {
             if (Clock::now() >= next_status) {
                 publish_status(troupe_lcm::trial_status_t::WAITING);
                 next_status = Clock::now() + std::chrono::milliseconds(200);
@@ -490,9 +516,10 @@ struct ArenaServer::Impl {
             const int team = static_cast<int>(links.size());
             for (int i = 0; i < team; ++i)
                 if (links[i].attached) publish_data(i);
+            round_open = true;
             const auto deadline = Clock::now() + std::chrono::milliseconds(opt.deadline_ms);
             auto resend_at = Clock::now() + std::chrono::milliseconds(opt.resend_ms);
-            while (!stop && links.awaiting() > 0) {
+            while (!stop && !trial.finished() && links.awaiting() > 0) {  // END_TRIAL ends the round too
                 if (ms_until(deadline) <= 0) break;
                 if (Clock::now() >= resend_at) {
                     // UDP may lose a datagram either way; a robot that has
@@ -506,14 +533,19 @@ struct ArenaServer::Impl {
                 }
                 handle(std::max(1, std::min(ms_until(deadline), ms_until(resend_at))));
             }
-            if (stop) break;
+            if (stop || trial.finished()) break;
             for (int i = 0; links.awaiting() > 0 && i < team; ++i)
                 if (links[i].attached && !links[i].answered) {
                     ++counters.detaches_deadline;
-                    detach(i, "no command for step " + std::to_string(sim.step_index()) + " within " +
-                                                    std::to_string(opt.deadline_ms) + " ms", true);
+                    std::string why = "no command for step " + std::to_string(sim.step_index()) + " within " +
+                                      std::to_string(opt.deadline_ms) + " ms";
+                    if (links[i].refused_in_round > 0)
+                        why += "; " + std::to_string(links[i].refused_in_round) + " of its commands were refused, the last because " +
+                               links[i].last_refusal;
+                    detach(i, why, true);
                 }
             trial.step();
+            round_open = false;
             if (step_budget > 0) --step_budget;
             after_step();
             act_on_events(stop);
@@ -533,6 +565,8 @@ struct ArenaServer::Impl {
     void run_realtime(const std::atomic<bool>& stop) {
         const auto period = std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double>(sim.world().time_step_s / std::max(1e-6, opt.speedup)));
+        // As in lock-step, the trial starts when every robot is there (or the start wait is over).
+        wait_for_robots(stop);
         trial.start();
         act_on_events(stop);
         auto next = Clock::now();
@@ -543,6 +577,7 @@ struct ArenaServer::Impl {
             if (!wait_while_paused(stop)) break;
             for (int i = 0; i < static_cast<int>(links.size()); ++i)
                 if (links[i].attached) publish_data(i);
+            round_open = true;
             next += period;
             if (paused) next = Clock::now() + period;  // single steps do not race to catch up
             while (!stop && Clock::now() < next) handle(std::max(1, ms_until(next)));
@@ -551,11 +586,12 @@ struct ArenaServer::Impl {
                 if (links[i].attached && now - links[i].last_command > std::chrono::milliseconds(opt.watchdog_ms)) {
                     // Stale command: stop the motors but keep the robot attached.
                     trial.set_command(i, RobotCommand{});
-                    if (links[i].last_command != Clock::time_point{}) ++counters.detaches_watchdog;
+                    if (links[i].last_command != Clock::time_point{}) ++counters.watchdog_stops;
                     links[i].last_command = Clock::time_point{};
                 }
             if (stop) break;
             trial.step();
+            round_open = false;
             if (step_budget > 0) --step_budget;
             after_step();
             act_on_events(stop);

@@ -51,15 +51,25 @@ void RobotLinks::begin_round() {
     for (Link& link : links_)
         if (link.attached) {
             link.answered = false;
+            link.refused_in_round = 0;
+            link.last_refusal.clear();
             ++awaiting_;
         }
 }
 
-void RobotLinks::answer(int i, Clock::time_point now) {
+void RobotLinks::answer(int i, std::int64_t step, Clock::time_point now) {
     Link& link = (*this)[i];
     if (!link.answered) --awaiting_;
     link.answered = true;
+    link.answered_step = step;
     link.last_command = now;
+}
+
+void RobotLinks::refuse(int i, std::string why) {
+    if (i < 0) return;
+    Link& link = (*this)[i];
+    ++link.refused_in_round;
+    link.last_refusal = std::move(why);
 }
 
 }  // namespace troupe

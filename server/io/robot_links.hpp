@@ -24,6 +24,11 @@ public:
         bool answered = false;
         std::int64_t client_nonce = 0;
         Clock::time_point last_command{};
+        std::int64_t answered_step = -1;  // lock-step: the step of the last command accepted from it
+        // Lock-step: its commands refused in the round in progress (wrong trial, wrong step, ...),
+        // and why the last one was, so that a robot detached at its deadline is told why.
+        int refused_in_round = 0;
+        std::string last_refusal;
         int lane = -1;             // data lane its DATA goes out on (-1: the base URL)
         std::string data_channel;  // <prefix>/<robot>/DATA, built once
     };
@@ -47,8 +52,10 @@ public:
 
     // A new lock-step round: every attached robot owes a command.
     void begin_round();
-    // A command for the round arrived from robot i (attached, not yet answered).
-    void answer(int i, Clock::time_point now);
+    // A command for the round (step) arrived from robot i (attached, not yet answered).
+    void answer(int i, std::int64_t step, Clock::time_point now);
+    // A command on robot i's channel was refused, for the reason given.
+    void refuse(int i, std::string why);
     // Attached robots that have not answered the round.
     int awaiting() const { return awaiting_; }
 

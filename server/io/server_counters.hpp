@@ -14,7 +14,7 @@ struct ServerCounters {
     std::int64_t garbled = 0;        // does not decode as its channel's type, or an unknown supervisor action
     std::int64_t foreign_trial = 0;  // names another trial
     std::int64_t unknown_robot = 0;  // names a robot not in the world, or arrived on another robot's channel
-    std::int64_t stale_step = 0;     // lock-step: a command for another step, or a second one for this step
+    std::int64_t stale_step = 0;     // lock-step: a command for a step other than the current one (and not a repeat)
     std::int64_t not_attached = 0;   // a command from a robot that is not attached
     // Accepted, but not as sent.
     std::int64_t clamped = 0;           // a command with NaN or out-of-range values (applied, clamped)
@@ -24,9 +24,10 @@ struct ServerCounters {
     // What happened to the robots.
     std::int64_t attaches = 0;
     std::int64_t detaches_deadline = 0;   // lock-step: no command within the deadline
-    std::int64_t detaches_watchdog = 0;   // real time: latest command too old, motors stopped
+    std::int64_t watchdog_stops = 0;      // real time: latest command too old, motors stopped (the robot stays attached)
     std::int64_t detaches_requested = 0;  // the robot said it was leaving
     std::int64_t resent = 0;              // lock-step: readings published again to a robot that had not answered
+    std::int64_t repeated = 0;            // lock-step: a robot's command repeated for a step it had already answered (ignored, not an error)
 
     std::int64_t rejected() const { return garbled + foreign_trial + unknown_robot + stale_step + not_attached; }
 
@@ -42,12 +43,13 @@ struct ServerCounters {
                 {"refused_lanes", refused_lanes},
                 {"attaches", attaches},
                 {"detaches_deadline", detaches_deadline},
-                {"detaches_watchdog", detaches_watchdog},
+                {"watchdog_stops", watchdog_stops},
                 {"detaches_requested", detaches_requested},
-                {"resent", resent}};
+                {"resent", resent},
+                {"repeated", repeated}};
     }
 };
 // A field added above must be named in by_name() too.
-static_assert(sizeof(ServerCounters) == 14 * sizeof(std::int64_t), "name every counter in by_name()");
+static_assert(sizeof(ServerCounters) == 15 * sizeof(std::int64_t), "name every counter in by_name()");
 
 }  // namespace troupe

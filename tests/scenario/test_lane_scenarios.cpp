@@ -52,7 +52,8 @@ json run(const Scene& s, const std::string& world, const std::string& results,
     json r = s.results(results);
     r.erase("wall_time_s");
     r.erase("stepping_wall_time_s");
-    r["counters"].erase("resent");
+    r["counters"].erase("resent");  // how often UDP lost (or delayed) a datagram is not part of the trial
+    r["counters"].erase("repeated");
     return r;
 }
 

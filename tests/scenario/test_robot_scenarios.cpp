@@ -121,7 +121,8 @@ TEST(RobotScenario, SameSeedTwiceGivesIdenticalResultsApartFromWallTime) {
     for (json* j : {&a, &b}) {
         j->erase("wall_time_s");
         j->erase("stepping_wall_time_s");
-        (*j)["counters"].erase("resent");  // how often UDP lost a datagram is not part of the trial
+        (*j)["counters"].erase("resent");  // how often UDP lost (or delayed) a datagram is not part of the trial
+        (*j)["counters"].erase("repeated");
     }
     EXPECT_EQ(a.dump(), b.dump());
     EXPECT_GT(a["deposits"].size(), 0u);

@@ -227,7 +227,7 @@ TEST(Scenario, RealTimeModeKeepsWallClockPaceAndStopsASilentRobot) {
     // 20 simulated seconds at 10x take about 2 wall seconds.
     EXPECT_GT(r["stepping_wall_time_s"].get<double>(), 1.8);
     EXPECT_LT(r["stepping_wall_time_s"].get<double>(), 4.0);
-    EXPECT_EQ(r["counters"]["detaches_watchdog"], 1);
+    EXPECT_EQ(r["counters"]["watchdog_stops"], 1);
     // It drove 5 s, then at most the watchdog (0.3 wall s = 3 simulated s at 10x)
     // more, and stopped well short of the wall at x = 0.15.
     const double x = r["robots"][0]["x_m"].get<double>();

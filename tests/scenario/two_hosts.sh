@@ -58,7 +58,8 @@ one, two = (json.load(open(p)) for p in sys.argv[1:3])
 for r in (one, two):
     for k in ("wall_time_s", "stepping_wall_time_s", "world_file"):  # the world file is a copy in each trial folder
         r.pop(k)
-    r["counters"].pop("resent")  # how often UDP lost a datagram is not part of the trial
+    r["counters"].pop("resent")  # how often UDP lost (or delayed) a datagram is not part of the trial
+    r["counters"].pop("repeated")
 if one != two:
     for k in one:
         if one[k] != two.get(k):

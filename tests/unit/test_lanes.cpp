@@ -73,8 +73,8 @@ TEST(RobotLinks, TheRoundCountsDownTheAttachedRobotsStillToAnswer) {
     EXPECT_EQ(links.attached_count(), 3);
     links.begin_round();
     EXPECT_EQ(links.awaiting(), 3);
-    links.answer(0, now);
-    links.answer(0, now);  // a repeat does not count twice
+    links.answer(0, 0, now);
+    links.answer(0, 0, now);  // a repeat does not count twice
     EXPECT_EQ(links.awaiting(), 2);
     EXPECT_FALSE(links.attach(1, 12, 0, now)) << "the same nonce is the same attachment";
     EXPECT_EQ(links.awaiting(), 2) << "and still owes its answer";

@@ -74,7 +74,7 @@ void LockStepRound(benchmark::State& state) {
             const int k = links.index_of_command_channel(r.cmd_channels[static_cast<std::size_t>(i)]);
             if (k < 0 || cmd.header.robot != r.trial.sim().world().robots[static_cast<std::size_t>(k)].name || links[k].answered) continue;
             r.trial.set_command(k, troupe::decode_command(cmd), cmd.behaviour);
-            links.answer(k, now);
+            links.answer(k, 0, now);
         }
         benchmark::DoNotOptimize(links.awaiting());
     }

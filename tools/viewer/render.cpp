@@ -1,5 +1,6 @@
 #include "render.hpp"
 
+#include "exit_status.hpp"
 #include "palette.hpp"
 
 #include <cairo.h>
@@ -130,7 +131,7 @@ int render(LogIndex& log, const std::string& prefix, const RenderOptions& o) {
     const bool still = ext == ".png";
     if (!still && ext != ".mp4" && ext != ".gif") {
         std::fprintf(stderr, "troupe-view render: --out must end in .png, .mp4 or .gif (got '%s')\n", o.out.c_str());
-        return 2;
+        return troupe::kExitUsage;
     }
     cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
     cairo_t* cr = cairo_create(surface);

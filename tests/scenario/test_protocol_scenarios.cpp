@@ -1,0 +1,165 @@
+// The protocol as docs/PROTOCOL.md states it, checked from the wire: a robot
+// written against the document alone (here, a few lines of raw LCM in the
+// test) against a real troupe-server over real LCM.
+#include "scenario.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+#include <troupe_lcm/attach_reply_t.hpp>
+#include <troupe_lcm/attach_request_t.hpp>
+#include <troupe_lcm/detach_t.hpp>
+#include <troupe_lcm/robot_cmd_t.hpp>
+#include <troupe_lcm/robot_data_t.hpp>
+#include <troupe_lcm/supervisor_cmd_t.hpp>
+#include <troupe_lcm/trial_status_t.hpp>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+using nlohmann::json;
+using troupe::test::Process;
+using troupe::test::Scene;
+using troupe::test::kBin;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kTwoRobots =
+    "name: protocol\ntime_limit_s: 3000\narena: {width_m: 6, height_m: 6}\n"
+    "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
+    "pucks: {list: [{x_m: 4, y_m: 4, colour: red}]}\n"
+    "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 180}\n  - {name: robot1, x_m: 4, y_m: 1.5, heading_deg: 0}\n";
+
+// A robot of a few lines, as a user would write one from docs/PROTOCOL.md: it hears
+// everything for robot1 on the base URL and answers when told to.
+struct RawRobot {
+    lcm::LCM lcm;
+    std::vector<troupe_lcm::attach_reply_t> replies;
+    std::vector<troupe_lcm::robot_data_t> data;
+    std::vector<troupe_lcm::detach_t> detaches;
+    std::int64_t trial_id = 0;
+
+    explicit RawRobot(const std::string& url) : lcm(url) {
+        lcm.subscribe("TROUPE/ATTACH_REPLY", &RawRobot::on_reply, this);
+        lcm.subscribe("TROUPE/robot1/DATA", &RawRobot::on_data, this)->setQueueCapacity(1000);
+        lcm.subscribe("TROUPE/DETACH", &RawRobot::on_detach, this);
+        lcm.subscribe("TROUPE/STATUS", &RawRobot::on_status, this);
+    }
+    void on_reply(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::attach_reply_t* m) {
+        if (m->robot == "robot1") replies.push_back(*m);
+    }
+    void on_data(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::robot_data_t* m) { data.push_back(*m); }
+    void on_detach(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::detach_t* m) {
+        if (m->header.robot == "robot1") detaches.push_back(*m);
+    }
+    void on_status(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::trial_status_t* m) {
+        trial_id = m->header.trial_id;
+    }
+    template <class Pred>
+    bool handle_until(Pred done, std::chrono::milliseconds timeout) {
+        const auto until = std::chrono::steady_clock::now() + timeout;
+        while (!done() && std::chrono::steady_clock::now() < until) lcm.handleTimeout(20);
+        return done();
+    }
+    // Attaches with the nonce; returns the reply.
+    troupe_lcm::attach_reply_t attach(std::int64_t nonce) {
+        replies.clear();
+        data.clear();
+        troupe_lcm::attach_request_t req{};
+        req.robot = "robot1";
+        req.client_nonce = nonce;
+        lcm.publish("TROUPE/ATTACH", &req);
+        EXPECT_TRUE(handle_until([&] { return !replies.empty(); }, 3s)) << "no attach reply";
+        return replies.empty() ? troupe_lcm::attach_reply_t{} : replies.front();
+    }
+    void answer(const troupe_lcm::robot_data_t& d, std::int64_t step) {
+        troupe_lcm::robot_cmd_t cmd{};
+        cmd.header = {d.header.trial_id, step, "robot1"};
+        lcm.publish("TROUPE/robot1/CMD", &cmd);
+    }
+};
+
+}  // namespace
+
+// Items the document settles: the first DATA of an attachment is for the reply's step, a fresh
+// attach and a same-nonce re-attach after a deadline alike; a repeated answer is counted as
+// `repeated`, not as an error; a robot detached at its deadline is told why its commands did not count.
+TEST(ProtocolScenario, FirstDataIsTheReplysStepRepeatsAreNotErrorsAndADetachSaysWhy) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", kTwoRobots);
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path("r.json"), "--seed", "3",
+                    "--deadline-ms", "300", "--start-wait-ms", "300", "--pace", "20"},
+                   s.log());
+    Process robot0({kBin + "/troupe-scripted-robot", "--robot", "robot0", "--lcm-url", s.url(), "--mode", "wander"}, s.log());
+    RawRobot raw(s.url());
+    ASSERT_TRUE(raw.lcm.good());
+    ASSERT_TRUE(raw.handle_until([&] { return raw.trial_id != 0; }, 5s)) << s.log_text();
+    std::this_thread::sleep_for(500ms);  // the trial is under way: this is a late attach
+
+    const std::int64_t nonce = 0x5eed;
+    const troupe_lcm::attach_reply_t first = raw.attach(nonce);
+    ASSERT_TRUE(first.accepted) << first.reason;
+    ASSERT_TRUE(raw.handle_until([&] { return !raw.data.empty(); }, 3s));
+    EXPECT_EQ(raw.data.front().header.step, first.step) << "the first DATA is for the reply's step";
+
+    // Answer ten steps, each twice: the second of each is a repeat, not an error.
+    for (int k = 0; k < 10; ++k) {
+        const auto d = raw.data.back();
+        raw.answer(d, d.header.step);
+        raw.answer(d, d.header.step);
+        const std::size_t seen = raw.data.size();
+        ASSERT_TRUE(raw.handle_until([&] { return raw.data.size() > seen && raw.data.back().header.step > d.header.step; }, 3s));
+    }
+
+    // A command for a wrong step, then silence: detached at the deadline, and told why.
+    raw.answer(raw.data.back(), raw.data.back().header.step + 7);
+    ASSERT_TRUE(raw.handle_until([&] { return !raw.detaches.empty(); }, 3s)) << s.log_text();
+    const std::string& why = raw.detaches.front().reason;
+    EXPECT_NE(why.find("within 300 ms"), std::string::npos) << why;
+    EXPECT_NE(why.find("1 of its commands were refused"), std::string::npos) << why;
+    EXPECT_NE(why.find("it was for step"), std::string::npos) << why;
+
+    // The same nonce again, after that deadline: again the first DATA is the reply's step.
+    const troupe_lcm::attach_reply_t again = raw.attach(nonce);
+    ASSERT_TRUE(again.accepted);
+    ASSERT_TRUE(raw.handle_until([&] { return !raw.data.empty(); }, 3s));
+    EXPECT_EQ(raw.data.front().header.step, again.step);
+    EXPECT_GT(again.step, first.step);
+
+    troupe_lcm::supervisor_cmd_t end{};
+    end.trial_id = raw.trial_id;
+    end.action = troupe_lcm::supervisor_cmd_t::END_TRIAL;
+    raw.lcm.publish("TROUPE/SUPERVISOR", &end);
+    ASSERT_EQ(server.wait_for(20s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_GE(r["counters"]["repeated"].get<int>(), 10);
+    EXPECT_EQ(r["counters"]["stale_step"], 1);
+    EXPECT_EQ(r["counters"]["detaches_deadline"], 1);
+    EXPECT_EQ(r["robots"][1]["detaches"], 1);
+}
+
+// In real time the server, too, waits for its robots before it steps.
+TEST(ProtocolScenario, RealTimeWaitsForTheRobotsBeforeItSteps) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", kTwoRobots);
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path("r.json"), "--realtime", "10",
+                    "--start-wait-ms", "5000"},
+                   s.log());
+    RawRobot raw(s.url());
+    ASSERT_TRUE(raw.handle_until([&] { return raw.trial_id != 0; }, 5s)) << s.log_text();
+    std::this_thread::sleep_for(800ms);
+    troupe_lcm::attach_request_t req{};
+    req.robot = "robot1";
+    req.client_nonce = 7;
+    raw.lcm.publish("TROUPE/ATTACH", &req);
+    ASSERT_TRUE(raw.handle_until([&] { return !raw.replies.empty(); }, 3s));
+    EXPECT_EQ(raw.replies.front().step, 0) << "nothing stepped while robot0 and robot1 were missing";
+    troupe_lcm::supervisor_cmd_t end{};
+    end.trial_id = raw.trial_id;
+    end.action = troupe_lcm::supervisor_cmd_t::END_TRIAL;
+    raw.lcm.publish("TROUPE/SUPERVISOR", &end);
+    ASSERT_EQ(server.wait_for(20s), 0) << s.log_text();
+}
