@@ -46,6 +46,7 @@ void RobotLink::send_request() {
     req.robot = opt_.robot;
     req.client_nonce = client_nonce_;
     req.data_url = lanes_.data_url();
+    opt_.secret.sign(req);
     lcm_.publish(opt_.channel_prefix + "/ATTACH", &req);
     last_request_ = Clock::now();
 }
@@ -76,6 +77,7 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     trial_id_ = reply.trial_id;
     lockstep_ = reply.mode == troupe_lcm::attach_reply_t::MODE_LOCKSTEP;
     time_step_s_ = reply.time_step_s;
+    first_step_ = reply.step;
     command_lcm_ = &lanes_.command(reply.command_url);
     state_lcm_ = &lanes_.state(reply.state_url);
     state_wanted_ = reply.state_wanted;
@@ -91,7 +93,8 @@ void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
         command_lcm_->publish(cmd_channel_, &cmd_);
         return;
     }
-    if (msg.header.step <= last_step_) return;  // old, or a repeat of a step still being decided
+    // Old, before the attachment, or a repeat of a step still being decided.
+    if (msg.header.step <= last_step_ || msg.header.step < first_step_) return;
     data_ = std::move(msg);
     last_step_ = data_.header.step;
     fresh_ = true;
@@ -151,15 +154,18 @@ void RobotLink::send(const Command& command, const std::string& behaviour) {
     cmd_.gripper.action = wire_action(command.gripper);
     cmd_.behaviour = behaviour;
     answered_step_ = cmd_.header.step;
+    opt_.secret.sign(cmd_);
     command_lcm_->publish(cmd_channel_, &cmd_);
 }
 
 void RobotLink::detach(const std::string& reason) {
     if (state_ != LinkState::Attached) return;
     troupe_lcm::detach_t msg{};
-    msg.header = {trial_id_, data_.header.step, opt_.robot};
+    // The step of the last DATA taken, or the attachment's first when none came yet.
+    msg.header = {trial_id_, last_step_ >= first_step_ ? last_step_ : first_step_, opt_.robot};
     msg.from_server = false;
     msg.reason = reason;
+    opt_.secret.sign(msg);
     lcm_.publish(opt_.channel_prefix + "/DETACH", &msg);
     state_ = LinkState::Detached;
 }

@@ -10,6 +10,7 @@
 
 #include "client_lanes.hpp"
 #include "device_proxies.hpp"
+#include "message_auth.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 #include <troupe_lcm/robot_cmd_t.hpp>
@@ -25,6 +26,7 @@ struct LinkOptions {
     std::string channel_prefix = "TROUPE";
     std::string robot;             // robot name from the world file
     int silence_timeout_ms = 2000; // no data for this long: the server is gone or has restarted
+    TrialSecret secret;            // empty: send no MACs; else sign attach requests, commands and detaches with it
 };
 
 enum class LinkState {
@@ -92,6 +94,7 @@ private:
     Home home_;
     troupe_lcm::robot_data_t data_{};
     std::int64_t last_step_ = -1;
+    std::int64_t first_step_ = 0;      // the reply's step: the first DATA of the attachment
     std::int64_t answered_step_ = -1;  // step of the last command sent
     bool fresh_ = false;
     std::chrono::steady_clock::time_point last_heard_{}, last_request_{};

@@ -70,6 +70,9 @@ int main(int argc, char** argv) {
     app.add_flag("--wait", wait, "Keep waiting for a server and re-attach when it goes silent or restarts");
     app.add_flag("--no-state", no_state,
                  "Do not publish <prefix>/<robot>/STATE (on lanes it goes out only when the server says someone hears it)");
+    std::string secret_file;
+    app.add_option("--secret-file", secret_file,
+                   "Sign attach requests, commands and detaches with this trial secret (docs/PROTOCOL.md, \"Authentication\")");
     bool print_keys = false;
     app.add_flag("--param-keys", print_keys, "Print the table of the parameter file's numeric keys (docs/CONTROLLERS.md) and exit");
     CLI11_PARSE(app, argc, argv);
@@ -101,6 +104,16 @@ int main(int argc, char** argv) {
         }
     }
 
+    troupe::TrialSecret secret;
+    if (!secret_file.empty()) {
+        try {
+            secret = troupe::TrialSecret::from_file(secret_file);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "troupe-robot: --secret-file: %s\n", e.what());
+            return troupe::kExitUsage;
+        }
+    }
+
     lcm::LCM lcm(url);
     if (!lcm_ok(lcm, url, "troupe-robot")) return 1;
     if (data_lane >= 0) data_url = troupe::data_lane_url(url, data_lane);
@@ -120,7 +133,7 @@ int main(int argc, char** argv) {
     for (const std::string& n : names) {
         Robot r;
         r.name = n;
-        r.link = std::make_unique<RobotLink>(lanes, LinkOptions{prefix, n, silence_ms});
+        r.link = std::make_unique<RobotLink>(lanes, LinkOptions{prefix, n, silence_ms, secret});
         r.state_channel = prefix + "/" + n + "/STATE";
         r.attach_started = std::chrono::steady_clock::now();
         r.link->start_attach();

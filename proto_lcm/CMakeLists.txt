@@ -32,7 +32,11 @@ add_library(troupe::proto ALIAS troupe_proto)
 add_dependencies(troupe_proto troupe_lcm_gen)
 target_include_directories(troupe_proto SYSTEM INTERFACE ${gen}/cpp)
 target_include_directories(troupe_proto INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(troupe_proto INTERFACE PkgConfig::LCM)
+# The trial secret's MACs (message_auth.hpp): libsodium's HMAC-SHA256.
+add_library(troupe_auth STATIC message_auth.cpp)
+target_include_directories(troupe_auth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(troupe_auth PUBLIC PkgConfig::SODIUM)
+target_link_libraries(troupe_proto INTERFACE PkgConfig::LCM troupe_auth)
 
 if(TROUPE_BUILD_JAVA)
   find_package(Java 11 COMPONENTS Development)

@@ -1,6 +1,7 @@
 // troupe-server: loads a world file and serves the trial over LCM.
 #include "arena_server.hpp"
 #include "exit_status.hpp"
+#include "message_auth.hpp"
 #include "world_keys.hpp"
 #include "world_loader.hpp"
 
@@ -57,6 +58,9 @@ int main(int argc, char** argv) {
         ->capture_default_str()->check(CLI::NonNegativeNumber);
     app.add_option("--snapshot-hz", opt.snapshot_hz, "Also publish WORLD at most this often per wall second (for watching a fast trial; 0: off)")
         ->capture_default_str()->check(CLI::NonNegativeNumber);
+    std::string secret_file;
+    app.add_option("--secret-file", secret_file,
+                   "Take attach requests, commands, detaches and supervisor messages only with a MAC of this secret (docs/PROTOCOL.md, \"Authentication\")");
     app.add_flag("--quiet", opt.quiet, "Print only errors");
     app.set_version_flag("--version", TROUPE_VERSION);
     CLI11_PARSE(app, argc, argv);
@@ -82,6 +86,15 @@ int main(int argc, char** argv) {
     if (opt.monitor_lanes && opt.monitor_url.empty()) {
         std::fprintf(stderr, "troupe-server: --monitor-lanes needs --monitor-url\n");
         return troupe::kExitUsage;
+    }
+
+    if (!secret_file.empty()) {
+        try {
+            opt.secret = troupe::TrialSecret::from_file(secret_file);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "troupe-server: --secret-file: %s\n", e.what());
+            return troupe::kExitUsage;
+        }
     }
 
     troupe::WorldDef world;

@@ -21,7 +21,8 @@ add_executable(troupe_unit_tests
   unit/test_trial.cpp
   unit/test_obstacle.cpp
   unit/test_world_events.cpp
-  unit/test_lanes.cpp)
+  unit/test_lanes.cpp
+  unit/test_message_auth.cpp)
 target_include_directories(troupe_unit_tests PRIVATE support)
 target_link_libraries(troupe_unit_tests PRIVATE troupe::inprocess troupe::runner GTest::gtest_main)
 target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -79,3 +80,18 @@ if(TARGET troupe-view)
     set_tests_properties(Viewer.${case} PROPERTIES TIMEOUT 180 LABELS "scenario;viewer")
   endforeach()
 endif()
+
+# The Python SDK (client/python), in the venv tools/troupe makes: its example forager and
+# troupe-robot processes in real trials. One ctest per case, each in a network namespace of its own.
+set(TROUPE_PYTHON ${PROJECT_SOURCE_DIR}/.venv/bin/python CACHE FILEPATH "Python of the venv with the SDK installed (tools/troupe makes it)")
+foreach(case
+    Env1.test_one_python_robot_and_three_troupe_robots_complete_an_env1_trial_with_a_secret
+    Example.test_the_example_forager_alone_brings_both_pucks_home
+    Example.test_in_real_time_the_python_robot_drives_at_the_servers_pace
+    Restart.test_the_python_robot_killed_and_restarted_attaches_again
+    Api)
+  add_test(NAME PythonSdk.${case}
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh ${TROUPE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sdk.py
+                   ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(PythonSdk.${case} PROPERTIES TIMEOUT 300 LABELS "scenario;python")
+endforeach()

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <unordered_map>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -64,6 +65,8 @@ struct ArenaServer::Impl {
     std::unique_ptr<lcm::LCM> state_lane;          // only when STATE is recorded or mirrored: nobody else need wake for it
     std::vector<std::unique_ptr<lcm::LCM>> data_lanes;
     ServerCounters counters;
+    // With a trial secret: the highest supervisor message number taken from each sender (against replays).
+    std::unordered_map<std::int64_t, std::int64_t> supervisor_sequence;
     bool paused = false;
     // Whether the current step's DATA has gone out (and its commands are awaited): a robot
     // attaching then gets its first DATA at the next step.
@@ -200,6 +203,7 @@ struct ArenaServer::Impl {
         troupe_lcm::attach_request_t req{};
         if (!decode_message(rbuf, req)) { ++counters.garbled; return; }
         troupe_lcm::attach_reply_t reply{};
+        const bool authentic = opt.secret.verify(req);
         reply.robot = req.robot;
         reply.client_nonce = req.client_nonce;
         reply.trial_id = trial_id;
@@ -213,7 +217,11 @@ struct ArenaServer::Impl {
         reply.home_y_min_m = sim.world().home.y_min_m;
         reply.home_y_max_m = sim.world().home.y_max_m;
         const int i = links.index_of(req.robot);
-        if (i < 0) {
+        if (!authentic) {
+            ++counters.bad_mac;
+            reply.accepted = false;
+            reply.reason = "the attach request has no valid MAC: this trial takes robots with its secret only (--secret-file)";
+        } else if (i < 0) {
             ++counters.unknown_robot;
             reply.accepted = false;
             reply.reason = "no robot named '" + req.robot + "' in world " + sim.world().name;
@@ -239,6 +247,7 @@ struct ArenaServer::Impl {
             reply.accepted = true;
             // The step of the first DATA this attachment gets; none of an earlier step follows.
             reply.step = sim.step_index() + (round_open && links[i].answered ? 1 : 0);
+            links[i].first_step = reply.step;
         }
         publish(channel("ATTACH_REPLY"), reply);
     }
@@ -252,6 +261,11 @@ struct ArenaServer::Impl {
         if (!decode_message(rbuf, cmd)) {
             ++counters.garbled;
             links.refuse(i, "it did not decode as robot_cmd_t");
+            return;
+        }
+        if (!opt.secret.verify(cmd)) {
+            ++counters.bad_mac;
+            links.refuse(i, "its MAC did not verify with the trial's secret");
             return;
         }
         if (cmd.header.trial_id != trial_id) {
@@ -287,10 +301,13 @@ struct ArenaServer::Impl {
         troupe_lcm::detach_t msg{};
         if (!decode_message(rbuf, msg)) { ++counters.garbled; return; }
         if (msg.from_server) return;  // our own
+        if (!opt.secret.verify(msg)) { ++counters.bad_mac; return; }
         if (msg.header.trial_id != trial_id) { ++counters.foreign_trial; return; }
         const int i = links.index_of(msg.header.robot);
         if (i < 0) { ++counters.unknown_robot; return; }
         if (!links[i].attached) return;
+        // A robot's detach from an earlier attachment, sent again, must not end this one.
+        if (!opt.secret.empty() && msg.header.step < links[i].first_step) { ++counters.replayed; return; }
         ++counters.detaches_requested;
         detach(i, "robot asked: " + msg.reason, false);
     }
@@ -302,7 +319,14 @@ struct ArenaServer::Impl {
         using S = troupe_lcm::supervisor_cmd_t;
         // Asking for the geometry changes nothing: a viewer may ask before it knows the trial id.
         if (cmd.action == S::SEND_GEOMETRY && cmd.trial_id == 0) { publish_geometry(); return; }
+        if (!opt.secret.verify(cmd)) { ++counters.bad_mac; return; }
         if (cmd.trial_id != trial_id) { ++counters.foreign_trial; return; }
+        if (!opt.secret.empty()) {
+            // Each sender numbers its messages upwards: one heard before (a replay) is refused.
+            auto [it, fresh] = supervisor_sequence.try_emplace(cmd.sender, cmd.sequence);
+            if (!fresh && cmd.sequence <= it->second) { ++counters.replayed; return; }
+            it->second = cmd.sequence;
+        }
         switch (cmd.action) {
             case S::PAUSE: paused = true; step_budget = 0; break;
             case S::RESUME: paused = false; break;

@@ -9,6 +9,7 @@
 // or answers an old step is ignored and counted. docs/PROTOCOL.md is the contract.
 #pragma once
 
+#include "message_auth.hpp"
 #include "results_writer.hpp"
 #include "trial.hpp"
 
@@ -42,6 +43,7 @@ struct ServerOptions {
     int status_every = 10;           // publish STATUS every N steps
     int snapshot_every = 10;         // publish WORLD every N steps (0 = never)
     double snapshot_hz = 0.0;        // also publish WORLD at most this often per wall second, whatever the pace (0 = off): for watching
+    TrialSecret secret;              // empty: no MACs asked for; else what robots and supervisors send must carry one
     bool quiet = false;
 };
 

@@ -24,7 +24,8 @@ public:
         bool answered = false;
         std::int64_t client_nonce = 0;
         Clock::time_point last_command{};
-        std::int64_t answered_step = -1;  // lock-step: the step of the last command accepted from it
+        std::int64_t answered_step = -1;
+        std::int64_t first_step = 0;      // the step of the attachment's first DATA (its reply's step)  // lock-step: the step of the last command accepted from it
         // Lock-step: its commands refused in the round in progress (wrong trial, wrong step, ...),
         // and why the last one was, so that a robot detached at its deadline is told why.
         int refused_in_round = 0;

@@ -16,6 +16,8 @@ struct ServerCounters {
     std::int64_t unknown_robot = 0;  // names a robot not in the world, or arrived on another robot's channel
     std::int64_t stale_step = 0;     // lock-step: a command for a step other than the current one (and not a repeat)
     std::int64_t not_attached = 0;   // a command from a robot that is not attached
+    std::int64_t bad_mac = 0;        // with a trial secret: an attach, command, detach or supervisor message without its MAC
+    std::int64_t replayed = 0;       // with a trial secret: a supervisor message numbered no higher than its sender's last, or a detach older than the attachment
     // Accepted, but not as sent.
     std::int64_t clamped = 0;           // a command with NaN or out-of-range values (applied, clamped)
     std::int64_t refused_set_pose = 0;  // a SET_POSE for no such object, a puck at home, or a pose outside the arena
@@ -29,7 +31,7 @@ struct ServerCounters {
     std::int64_t resent = 0;              // lock-step: readings published again to a robot that had not answered
     std::int64_t repeated = 0;            // lock-step: a robot's command repeated for a step it had already answered (ignored, not an error)
 
-    std::int64_t rejected() const { return garbled + foreign_trial + unknown_robot + stale_step + not_attached; }
+    std::int64_t rejected() const { return garbled + foreign_trial + unknown_robot + stale_step + not_attached + bad_mac + replayed; }
 
     std::map<std::string, std::int64_t> by_name() const {
         return {{"garbled", garbled},
@@ -37,6 +39,8 @@ struct ServerCounters {
                 {"unknown_robot", unknown_robot},
                 {"stale_step", stale_step},
                 {"not_attached", not_attached},
+                {"bad_mac", bad_mac},
+                {"replayed", replayed},
                 {"clamped", clamped},
                 {"refused_set_pose", refused_set_pose},
                 {"refused_events", refused_events},
@@ -50,6 +54,6 @@ struct ServerCounters {
     }
 };
 // A field added above must be named in by_name() too.
-static_assert(sizeof(ServerCounters) == 15 * sizeof(std::int64_t), "name every counter in by_name()");
+static_assert(sizeof(ServerCounters) == 17 * sizeof(std::int64_t), "name every counter in by_name()");
 
 }  // namespace troupe

@@ -4,6 +4,7 @@
 // the channel's type. Nothing here may crash, hang or trip a sanitizer.
 #include "lcm_codec.hpp"
 #include "lcm_lanes.hpp"
+#include "message_auth.hpp"
 #include "receive.hpp"
 #include "trial.hpp"
 
@@ -38,6 +39,8 @@ void run(troupe::Trial& trial, int steps) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < 1) return 0;
     static const troupe::WorldDef world = small_world();
+    // Every message is checked against a secret too, as a server with --secret-file does first.
+    static const troupe::TrialSecret secret = troupe::TrialSecret::from_text("a secret for fuzzing, 32 bytes..");
     const std::uint8_t* body = data + 1;
     const std::size_t n = size - 1;
     troupe::Trial trial(world, 1);
@@ -45,6 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 0: {
             troupe_lcm::attach_request_t m{};
             if (!troupe::decode_message(body, n, m)) break;
+            (void)secret.verify(m);
             (void)trial.sim().robot_index(m.robot);
             (void)troupe::data_lane_of("udpm://239.255.76.67:7667?ttl=0", m.data_url);  // what the server makes of a lane request
             break;
@@ -52,6 +56,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 1: {
             troupe_lcm::robot_cmd_t m{};
             if (!troupe::decode_message(body, n, m)) break;
+            (void)secret.verify(m);
             const int robot = trial.sim().robot_index(m.header.robot);
             trial.set_command(robot >= 0 ? robot : 0, troupe::decode_command(m), m.behaviour);
             run(trial, 5);
@@ -59,12 +64,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         case 2: {
             troupe_lcm::detach_t m{};
-            if (troupe::decode_message(body, n, m)) (void)trial.sim().robot_index(m.header.robot);
+            if (troupe::decode_message(body, n, m)) (void)trial.sim().robot_index(m.header.robot), (void)secret.verify(m);
             break;
         }
         case 3: {
             troupe_lcm::supervisor_cmd_t m{};
             if (!troupe::decode_message(body, n, m)) break;
+            (void)secret.verify(m);
             if (m.action == troupe_lcm::supervisor_cmd_t::EVENT) {
                 troupe::WorldEvent e;
                 std::string why;

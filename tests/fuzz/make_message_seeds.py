@@ -23,6 +23,8 @@ def header(step=5, robot="robot0"):
 
 
 def write(harness, name, selector, message):
+    if getattr(message, "mac", None) == "":  # lcm-gen's Python default for a byte array is a str
+        message.mac = b""
     path = os.path.join(here, harness, name)
     with open(path, "wb") as f:
         f.write(bytes([selector]) + message.encode())

@@ -1,6 +1,8 @@
 // The protocol as docs/PROTOCOL.md states it, checked from the wire: a robot
 // written against the document alone (here, a few lines of raw LCM in the
 // test) against a real troupe-server over real LCM.
+#include "exit_status.hpp"
+#include "message_auth.hpp"
 #include "scenario.hpp"
 
 #include <lcm/lcm-cpp.hpp>
@@ -15,6 +17,9 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <csignal>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -162,4 +167,138 @@ TEST(ProtocolScenario, RealTimeWaitsForTheRobotsBeforeItSteps) {
     end.action = troupe_lcm::supervisor_cmd_t::END_TRIAL;
     raw.lcm.publish("TROUPE/SUPERVISOR", &end);
     ASSERT_EQ(server.wait_for(20s), 0) << s.log_text();
+}
+
+namespace {
+
+struct SecretTrial {
+    json results;
+    int robots_exit = 0;
+};
+
+// An env1 trial of four troupe-robot processes with a trial secret; `attack` runs beside it.
+SecretTrial run_secret_trial(const Scene& s, const std::string& results, const std::function<void(lcm::LCM&)>& attack) {
+    const std::string world = troupe::test::env1_with_limit(s, 60);
+    troupe::TrialSecret::write_fresh(s.path("secret"));
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path(results), "--seed", "4",
+                    "--secret-file", s.path("secret"), "--pace", "30"},
+                   s.log());
+    std::vector<std::unique_ptr<Process>> robots;
+    for (int i = 0; i < 4; ++i)
+        robots.push_back(std::make_unique<Process>(
+            std::vector<std::string>{kBin + "/troupe-robot", "--robot", "robot" + std::to_string(i), "--algorithm", "standard",
+                                     "--seed", "4", "--lcm-url", s.url(), "--secret-file", s.path("secret")},
+            s.log()));
+    lcm::LCM lcm(s.url());
+    EXPECT_TRUE(lcm.good());
+    attack(lcm);
+    SecretTrial out;
+    EXPECT_EQ(server.wait_for(60s), 0) << s.log_text();
+    for (auto& r : robots) out.robots_exit = std::max(out.robots_exit, r->wait_for(10s));
+    out.results = s.results(results);
+    return out;
+}
+
+}  // namespace
+
+// With a trial secret, what a process without it sends is ignored and counted, and so is a
+// replay of what the trial's own processes sent; the trial is the one it would have been.
+TEST(ProtocolScenario, WithASecretForgedAndReplayedMessagesAreIgnoredAndTheTrialIsUnchanged) {
+    Scene s;
+    const SecretTrial clean = run_secret_trial(s, "clean.json", [](lcm::LCM&) {});
+
+    troupe::TrialSecret::write_fresh(s.path("wrong-secret"));
+    const troupe::TrialSecret wrong = troupe::TrialSecret::from_file(s.path("wrong-secret"));
+    struct Heard {
+        std::int64_t trial_id = 0, step = 0;
+        std::vector<std::uint8_t> robot1_command;  // one of robot1's signed commands, as sent
+        std::int64_t robot1_command_step = -1;
+        void status(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::trial_status_t* m) {
+            trial_id = m->header.trial_id;
+            step = m->header.step;
+        }
+        void command(const lcm::ReceiveBuffer* rbuf, const std::string&, const troupe_lcm::robot_cmd_t* m) {
+            if (!robot1_command.empty() || m->header.step < 30) return;
+            const auto* b = static_cast<const std::uint8_t*>(rbuf->data);
+            robot1_command.assign(b, b + rbuf->data_size);
+            robot1_command_step = m->header.step;
+        }
+    } heard;
+    const SecretTrial attacked = run_secret_trial(s, "attacked.json", [&](lcm::LCM& lcm) {
+        lcm.subscribe("TROUPE/STATUS", &Heard::status, &heard);
+        lcm.subscribe("TROUPE/robot1/CMD", &Heard::command, &heard);
+        const auto until = [&](auto done) {
+            for (int k = 0; k < 400 && !done(); ++k) lcm.handleTimeout(10);
+            return done();
+        };
+        ASSERT_TRUE(until([&] { return heard.step >= 50 && !heard.robot1_command.empty(); })) << s.log_text();
+        // A forged end of the trial: unsigned, and signed with another secret.
+        troupe_lcm::supervisor_cmd_t end{};
+        end.trial_id = heard.trial_id;
+        end.action = troupe_lcm::supervisor_cmd_t::END_TRIAL;
+        end.sequence = 1;
+        lcm.publish("TROUPE/SUPERVISOR", &end);
+        wrong.sign(end);
+        lcm.publish("TROUPE/SUPERVISOR", &end);
+        // A forged command for another robot: full speed for robot2.
+        troupe_lcm::robot_cmd_t cmd{};
+        cmd.header = {heard.trial_id, heard.step, "robot2"};
+        cmd.position2d.vx_mps = 1.0;
+        wrong.sign(cmd);
+        lcm.publish("TROUPE/robot2/CMD", &cmd);
+        // A forged detach of robot3.
+        troupe_lcm::detach_t detach{};
+        detach.header = {heard.trial_id, heard.step, "robot3"};
+        detach.reason = "forged";
+        wrong.sign(detach);
+        lcm.publish("TROUPE/DETACH", &detach);
+        // robot1's own command of an earlier step, sent again.
+        lcm.publish("TROUPE/robot1/CMD", heard.robot1_command.data(), static_cast<unsigned>(heard.robot1_command.size()));
+        // A supervisor with the secret pauses and resumes; its pause, sent again, is refused (or the trial would hang).
+        troupe::SupervisorSigner supervisor(troupe::TrialSecret::from_file(s.path("secret")));
+        troupe_lcm::supervisor_cmd_t pause{};
+        pause.trial_id = heard.trial_id;
+        pause.action = troupe_lcm::supervisor_cmd_t::PAUSE;
+        supervisor.sign(pause);
+        troupe_lcm::supervisor_cmd_t resume = pause;
+        resume.action = troupe_lcm::supervisor_cmd_t::RESUME;
+        supervisor.sign(resume);
+        lcm.publish("TROUPE/SUPERVISOR", &pause);
+        lcm.publish("TROUPE/SUPERVISOR", &resume);
+        lcm.handleTimeout(100);
+        lcm.publish("TROUPE/SUPERVISOR", &pause);
+    });
+    EXPECT_GT(heard.robot1_command_step, 0);
+    const json& a = clean.results;
+    const json& b = attacked.results;
+    EXPECT_EQ(a["status"], b["status"]);
+    EXPECT_EQ(a["steps"], b["steps"]);
+    EXPECT_EQ(a["state_hash"], b["state_hash"]) << "the attacked trial took another course";
+    EXPECT_EQ(a["deposits"], b["deposits"]);
+    EXPECT_EQ(a["util_final"], b["util_final"]);
+    EXPECT_EQ(b["end_reason"], "time_limit") << "a forged END_TRIAL ended the trial";
+    EXPECT_EQ(b["counters"]["bad_mac"], 4) << "two forged ends, a forged command, a forged detach";
+    EXPECT_EQ(b["counters"]["replayed"], 1) << "the pause sent again";
+    EXPECT_GE(b["counters"]["stale_step"].get<int>(), 1) << "robot1's old command sent again";
+    EXPECT_EQ(a["counters"]["bad_mac"], 0);
+    EXPECT_EQ(a["counters"]["stale_step"], 0);
+    EXPECT_EQ(b["robots"][3]["detaches"], 0);
+    EXPECT_EQ(clean.robots_exit, 0);
+    EXPECT_EQ(attacked.robots_exit, 0);
+}
+
+// A robot without the trial's secret is refused at attach, and told why.
+TEST(ProtocolScenario, WithASecretARobotWithoutItIsRefusedAndToldWhy) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", kTwoRobots);
+    troupe::TrialSecret::write_fresh(s.path("secret"));
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path("r.json"), "--secret-file",
+                    s.path("secret"), "--start-wait-ms", "3000"},
+                   s.log());
+    Process robot({kBin + "/troupe-robot", "--robot", "robot0", "--algorithm", "standard", "--lcm-url", s.url()}, s.log());
+    EXPECT_EQ(robot.wait_for(10s), troupe::kExitUsage) << s.log_text();
+    EXPECT_NE(s.log_text().find("no valid MAC"), std::string::npos) << s.log_text();
+    server.kill(SIGTERM);
+    EXPECT_EQ(server.wait_for(10s), troupe::kExitServerStopped);
+    EXPECT_GE(s.results("r.json")["counters"]["bad_mac"].get<int>(), 1);
 }

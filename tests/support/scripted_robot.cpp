@@ -34,7 +34,10 @@ int main(int argc, char** argv) {
     int data_lane = -1;
     app.add_option("--data-lane", data_lane, "Hear DATA on data lane K of the LCM URL (docs/PROTOCOL.md, \"Lanes\")");
     app.add_flag("--wait", wait, "Keep waiting and re-attaching when the server goes silent");
+    std::string secret_file;
+    app.add_option("--secret-file", secret_file, "Sign what it sends with this trial secret");
     CLI11_PARSE(app, argc, argv);
+    const troupe::TrialSecret secret = secret_file.empty() ? troupe::TrialSecret{} : troupe::TrialSecret::from_file(secret_file);
 
     lcm::LCM lcm(url);
     if (!troupe::client::lcm_ok(lcm, url, "troupe-scripted-robot")) return 1;
@@ -43,7 +46,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "troupe-scripted-robot: %s\n", why.c_str());
         return 2;
     }
-    troupe::client::RobotLink link(lanes, {prefix, robot, 2000});
+    troupe::client::RobotLink link(lanes, {prefix, robot, 2000, secret});
     std::optional<troupe::test::FetchPilot> fetch;
     if (mode == "fetch") fetch.emplace(tx, ty, home_x);
 

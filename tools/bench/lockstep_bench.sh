@@ -3,11 +3,12 @@
 # robot processes over real LCM, in a private network namespace when allowed.
 # ROBOT is "scripted" (troupe-scripted-robot, wander) or an algorithm of
 # troupe-robot. Each process hears its DATA on its own data lane; with LANES
-# "off" every process is on the one URL (the protocol without lanes).
-# Prints lockstep_<ROBOT>_* figures from the results file (lockstep_onegroup_* with LANES off).
-#   lockstep_bench.sh BUILD STEPS [ROBOT [LANES]]
+# "off" every process is on the one URL (the protocol without lanes). With SECRET
+# "on" every process has a trial secret: each command, MAC'd and checked.
+# Prints lockstep_<ROBOT>_* figures from the results file (lockstep_onegroup_* with LANES off, *_secret_* with SECRET on).
+#   lockstep_bench.sh BUILD STEPS [ROBOT [LANES [SECRET]]]
 set -euo pipefail
-build=$1 steps=$2 kind=${3:-scripted} lanes=${4:-on}
+build=$1 steps=$2 kind=${3:-scripted} lanes=${4:-on} secret=${5:-off}
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 if [[ ${TROUPE_IN_NETNS:-0} != 1 ]]; then
   TROUPE_IN_NETNS=1 exec "$root/tools/in_netns.sh" "$0" "$@"
@@ -17,21 +18,23 @@ trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$dir"' EXIT
 # env1 with its time limit set to the step count asked for.
 sed "s/^time_limit_s:.*/time_limit_s: $(awk "BEGIN{print $steps/10}")/" "$root/worlds/env1.yaml" >"$dir/world.yaml"
 url="udpm://239.255.76.67:7450?ttl=0"
-"$build/bin/troupe-server" "$dir/world.yaml" --lcm-url "$url" --results "$dir/r.json" --quiet --snapshot-every 0 --status-every 100 --seed 1 &
+auth=()
+if [[ $secret == on ]]; then head -c 32 /dev/urandom | od -An -tx1 | tr -d ' \n' >"$dir/secret"; auth=(--secret-file "$dir/secret"); fi
+"$build/bin/troupe-server" "$dir/world.yaml" --lcm-url "$url" --results "$dir/r.json" --quiet --snapshot-every 0 --status-every 100 --seed 1 "${auth[@]}" &
 server=$!
 for i in 0 1 2 3; do
   lane=(); [[ $lanes == on ]] && lane=(--data-lane $i)
   if [[ $kind == scripted ]]; then
-    "$build/bin/troupe-scripted-robot" --robot robot$i --mode wander --turn 0.$i --lcm-url "$url" "${lane[@]}" &
+    "$build/bin/troupe-scripted-robot" --robot robot$i --mode wander --turn 0.$i --lcm-url "$url" "${lane[@]}" "${auth[@]}" &
   else
-    "$build/bin/troupe-robot" --robot robot$i --algorithm "$kind" --seed 1 --lcm-url "$url" "${lane[@]}" &
+    "$build/bin/troupe-robot" --robot robot$i --algorithm "$kind" --seed 1 --lcm-url "$url" "${lane[@]}" "${auth[@]}" &
   fi
 done
 wait $server
-/usr/bin/python3 - "$dir/r.json" "$kind" "$lanes" <<'PY'
+/usr/bin/python3 - "$dir/r.json" "$kind" "$lanes" "$secret" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-k = "lockstep_" + sys.argv[2] + ("" if sys.argv[3] == "on" else "_onegroup")
+k = "lockstep_" + sys.argv[2] + ("" if sys.argv[3] == "on" else "_onegroup") + ("_secret" if sys.argv[4] == "on" else "")
 wall = r["stepping_wall_time_s"]
 print(f"{k}_robots: {r['team_size']}")
 print(f"{k}_steps: {r['steps']}")

@@ -5,8 +5,11 @@
 // LinearLookup is the same round as the server did it before (a name search
 // with a channel name built per command, a scan of every robot after each):
 // its cost per robot grows with the team, the table's does not.
+// CommandMac is what a trial secret adds per command: the robot's signature and
+// the server's check (docs/PROTOCOL.md, "Authentication").
 #include "bench_worlds.hpp"
 #include "lcm_codec.hpp"
+#include "message_auth.hpp"
 #include "receive.hpp"
 #include "robot_links.hpp"
 #include "trial.hpp"
@@ -103,6 +106,20 @@ void LinearLookup(benchmark::State& state) {
 
 }  // namespace
 
+void CommandMac(benchmark::State& state) {
+    const troupe::TrialSecret secret = troupe::TrialSecret::from_text("0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef");
+    troupe_lcm::robot_cmd_t cmd{};
+    cmd.header = {42, 7, "robot12"};
+    cmd.position2d.vx_mps = 0.3;
+    cmd.behaviour = "random_walk";
+    for (auto _ : state) {
+        secret.sign(cmd);
+        benchmark::DoNotOptimize(secret.verify(cmd));
+        ++cmd.header.step;
+    }
+}
+
+BENCHMARK(CommandMac)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LockStepRound)->Arg(4)->Arg(64)->Arg(1024)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LinearLookup)->Arg(4)->Arg(64)->Arg(1024)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

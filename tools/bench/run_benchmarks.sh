@@ -45,7 +45,8 @@ for rp in "16 16 5000" "64 8 3000" "256 16 1000" "1024 16 300"; do
   "$root/tools/bench/scale_lcm_bench.sh" "$build" $n $p $(( quick ? s / 5 : s )) | grep -v '_resent:'
 done
 "$bin/troupe-bench-round" --benchmark_min_time=$([[ $quick == 1 ]] && echo 0.1 || echo 1) 2>/dev/null |
-  awk '/^(LockStepRound|LinearLookup)\// { split($1, a, "/"); print "round_" tolower(a[1]) "_" a[2] "_us: " $2 }'
+  awk '/^(LockStepRound|LinearLookup)\// { split($1, a, "/"); print "round_" tolower(a[1]) "_" a[2] "_us: " $2 }
+       /^CommandMac / { print "round_command_mac_sign_and_verify_us: " $2 }'
 
 # 6. The study's whole experiment (60 trials, each to its end) through the
 #    in-process engine, two trials side by side: what a sweep of seeds costs.

@@ -6,6 +6,7 @@
 #include "hash.hpp"
 #include "lcm_lanes.hpp"
 #include "inprocess_trial.hpp"
+#include "message_auth.hpp"
 #include "params.hpp"
 #include "receive.hpp"
 #include "results_writer.hpp"
@@ -113,14 +114,15 @@ struct EngineResult {
 // trial's world events say (the server announces each on <prefix>/EVENT).
 class RobotProcesses {
 public:
-    RobotProcesses(const TrialSpec& spec, const RunOptions& opt, std::string log) : spec_(spec), opt_(opt), log_(std::move(log)) {}
+    RobotProcesses(const TrialSpec& spec, const RunOptions& opt, std::string log, std::string secret_file)
+        : spec_(spec), opt_(opt), log_(std::move(log)), secret_file_(std::move(secret_file)) {}
 
     void start(const std::string& name) {
         // Each process on its own data lane (common/lcm_lanes.hpp): it hears only its own readings.
         const int lane = static_cast<int>(processes_.size()) % kMaxDataLanes;
         std::vector<std::string> args{opt_.bin_dir + "/troupe-robot", "--robot", name, "--algorithm", spec_.algorithm,
                                       "--seed", std::to_string(spec_.seed), "--lcm-url", opt_.lcm_url,
-                                      "--data-lane", std::to_string(lane)};
+                                      "--data-lane", std::to_string(lane), "--secret-file", secret_file_};
         if (!opt_.record) args.push_back("--no-state");  // STATE is for watching and recording
         if (!spec_.params.empty()) args.insert(args.end(), {"--params", spec_.params});
         if (!opt_.launcher.empty()) {
@@ -170,6 +172,7 @@ private:
     const TrialSpec& spec_;
     const RunOptions& opt_;
     std::string log_;
+    std::string secret_file_;
     std::vector<Entry> processes_;
 };
 
@@ -189,7 +192,15 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
     const std::string log = (fs::path(dir) / "trial.log").string();
     const std::string results = (fs::path(dir) / "results.json").string();
     EngineResult out;
-    RobotProcesses robots(spec, opt, log);
+    // A fresh secret for every trial: only its own server and robots can act on it (docs/PROTOCOL.md, "Authentication").
+    const std::string secret = (fs::path(dir) / kTrialSecretFile).string();
+    try {
+        TrialSecret::write_fresh(secret);
+    } catch (const std::exception& e) {
+        out.reason = e.what();
+        return out;
+    }
+    RobotProcesses robots(spec, opt, log, secret);
     // Listening for the trial's world events (before anything can happen) only when some need a
     // process started or killed: a listener in the trial's multicast group receives all its
     // traffic, which costs the trial several per cent (docs/PERFORMANCE.md, "Watching costs").
@@ -205,7 +216,7 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
     const std::string log_file = (fs::path(dir) / kTrialLogFile).string();
     std::vector<std::string> server_args{opt.bin_dir + "/troupe-server", world, "--seed", std::to_string(spec.seed),
                                          "--results", results, "--lcm-url", opt.lcm_url, "--quiet", "--status-every", "50",
-                                         "--snapshot-every", "0"};
+                                         "--snapshot-every", "0", "--secret-file", secret};
     // Recording: the server writes what it sends and receives, so no datagram is missing from the log.
     if (opt.record) server_args.insert(server_args.end(), {"--record", log_file});
     Process server(server_args, log);
@@ -225,6 +236,8 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
     const int server_code = server.wait_for(5s);
     nlohmann::json robot_exits;
     const std::string robot_failures = robots.finish(results, robot_exits);
+    std::error_code ignored;
+    fs::remove(secret, ignored);  // of no use once the trial is over
     out.exits = {{"server", server_code}, {"robots", robot_exits}};
     if (stop) out.reason = "interrupted";
     else if (timed_out) out.reason = "timed out after " + std::to_string(static_cast<int>(opt.timeout_s)) + " s";

@@ -41,6 +41,7 @@ std::string check_launcher(const std::string& launcher, const std::vector<std::s
 
 // The log a recorded trial leaves beside its results.
 inline const char* kTrialLogFile = "trial.lcmlog";
+inline const char* kTrialSecretFile = "secret";  // the trial's fresh secret, readable by its owner only
 
 struct TrialOutcome {
     bool ok = false;

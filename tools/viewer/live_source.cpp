@@ -5,6 +5,7 @@
 #include <chrono>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 namespace troupe::view {
 
@@ -17,8 +18,9 @@ double wall_s() {
 }  // namespace
 
 LiveSource::LiveSource(const std::string& url, const std::string& inspect_url, const std::string& channel_prefix,
-                       Scene& scene, std::mutex& scene_mutex)
-    : lcm_(url), inspect_url_(inspect_url), prefix_(channel_prefix), scene_(scene), scene_mutex_(scene_mutex) {
+                       Scene& scene, std::mutex& scene_mutex, TrialSecret secret)
+    : lcm_(url), inspect_url_(inspect_url), prefix_(channel_prefix), scene_(scene), scene_mutex_(scene_mutex),
+      signer_(std::move(secret)) {
     if (!lcm_.good()) throw std::runtime_error("cannot open LCM at '" + url + "' (is there a multicast route?)");
     // Only what the page shows: not the robots' commands, nor attach traffic.
     // LCM keeps 30 messages per subscription and drops what comes after, so a batch (see run)
@@ -72,6 +74,7 @@ void LiveSource::publish_supervisor(std::int8_t action, std::int32_t steps, std:
     cmd.action = action;
     cmd.steps = steps;
     std::lock_guard<std::mutex> lock(publish_mutex_);
+    signer_.sign(cmd);
     lcm_.publish(prefix_ + "/SUPERVISOR", &cmd);
 }
 

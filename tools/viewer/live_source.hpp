@@ -3,6 +3,7 @@
 // (pause, resume, single step, end trial), stamped with the trial's id.
 #pragma once
 
+#include "message_auth.hpp"
 #include "scene.hpp"
 #include "web_server.hpp"
 
@@ -21,7 +22,7 @@ public:
     // trial's own URL when url is the server's --monitor-url ("" when url is the
     // trial's): it is joined only while a page shows a robot's readings or the lasers.
     LiveSource(const std::string& url, const std::string& inspect_url, const std::string& channel_prefix, Scene& scene,
-               std::mutex& scene_mutex);
+               std::mutex& scene_mutex, TrialSecret secret = {});
 
     // Handles traffic until stop is set; asks the server for the geometry
     // while it has not been heard.
@@ -42,6 +43,7 @@ private:
     Scene& scene_;
     std::mutex& scene_mutex_;
     std::mutex publish_mutex_;
+    SupervisorSigner signer_;  // guarded by publish_mutex_
 };
 
 }  // namespace troupe::view

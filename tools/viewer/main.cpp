@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
     app.add_option("--inspect-url", inspect_url,
                    "When --lcm-url is the server's --monitor-url: the trial's own URL, joined only while a page shows a robot's readings or the lasers");
     app.add_option("--channel-prefix", prefix, "Channel prefix of the trial")->capture_default_str();
+    std::string secret_file;
+    app.add_option("--secret-file", secret_file, "Sign pause, step and end with the trial's secret (docs/PROTOCOL.md, \"Authentication\")");
     app.add_option("--port", web.port, "HTTP port of the page")->capture_default_str()->check(CLI::Range(1, 65535));
     app.add_option("--bind", web.bind, "Address to serve on (0.0.0.0: every interface)")->capture_default_str();
     app.add_option("--fps", web.fps, "Frames per second sent to each page")->capture_default_str()->check(CLI::Range(1.0, 120.0));
@@ -85,7 +87,8 @@ int main(int argc, char** argv) {
             clock.join();
             return troupe::kExitOk;
         }
-        LiveSource source(url, inspect_url, prefix, scene, scene_mutex);
+        LiveSource source(url, inspect_url, prefix, scene, scene_mutex,
+                          secret_file.empty() ? troupe::TrialSecret{} : troupe::TrialSecret::from_file(secret_file));
         WebServer server(web, scene, scene_mutex, source, false);
         std::printf("troupe-view: watching %s on %s; open %s\n", prefix.c_str(), url.empty() ? "LCM's default URL" : url.c_str(),
                     server.url().c_str());

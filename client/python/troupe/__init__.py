@@ -1,0 +1,9 @@
+"""troupe-client: robots for the troupe simulator, in Python (docs/PYTHON.md)."""
+from .auth import read_secret, sign
+from .devices import (Attachment, Blob, Blobfinder, Command, Gps, Gripper, GripperAction, Home, Laser, LiftState,
+                      PaddleState, Position2d, Readings)
+from .robot import EXIT_OK, EXIT_REFUSED, EXIT_SERVER_GONE, Robot, data_lane_url
+
+__all__ = ["Attachment", "Blob", "Blobfinder", "Command", "Gps", "Gripper", "GripperAction", "Home", "Laser", "LiftState",
+           "PaddleState", "Position2d", "Readings", "Robot", "data_lane_url", "read_secret", "sign",
+           "EXIT_OK", "EXIT_REFUSED", "EXIT_SERVER_GONE"]

@@ -1,0 +1,70 @@
+#include "message_auth.hpp"
+
+#include <sodium.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <sys/stat.h>
+#include <utility>
+
+namespace troupe {
+
+namespace {
+
+void need_sodium() {
+    if (sodium_init() < 0) throw std::runtime_error("libsodium could not be initialised");
+}
+
+}  // namespace
+
+TrialSecret TrialSecret::from_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot read the secret file '" + path + "'");
+    return from_text(std::string(std::istreambuf_iterator<char>(in), {}), "the secret in '" + path + "'");
+}
+
+TrialSecret TrialSecret::from_text(std::string text, const std::string& where) {
+    need_sodium();
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r' || text.back() == ' ' || text.back() == '\t')) text.pop_back();
+    if (text.size() < kMinBytes)
+        throw std::runtime_error(where + " is " + std::to_string(text.size()) + " bytes; at least " + std::to_string(kMinBytes) +
+                                 " are needed");
+    TrialSecret s;
+    s.key_.assign(text.begin(), text.end());
+    return s;
+}
+
+void TrialSecret::write_fresh(const std::string& path) {
+    need_sodium();
+    unsigned char raw[32];
+    randombytes_buf(raw, sizeof raw);
+    char hex[2 * sizeof raw + 1];
+    sodium_bin2hex(hex, sizeof hex, raw, sizeof raw);
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write the secret file '" + path + "'");
+    ::chmod(path.c_str(), S_IRUSR | S_IWUSR);
+    const bool ok = std::fprintf(f, "%s\n", hex) > 0;
+    if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write the secret file '" + path + "'");
+}
+
+SupervisorSigner::SupervisorSigner(TrialSecret secret) : secret_(std::move(secret)) {
+    need_sodium();
+    randombytes_buf(&sender_, sizeof sender_);
+}
+
+void TrialSecret::mac_of(const std::vector<std::uint8_t>& bytes, std::uint8_t* out) const {
+    crypto_auth_hmacsha256_state state;
+    crypto_auth_hmacsha256_init(&state, key_.data(), key_.size());
+    crypto_auth_hmacsha256_update(&state, bytes.data(), bytes.size());
+    crypto_auth_hmacsha256_final(&state, out);
+}
+
+bool TrialSecret::matches(const std::vector<std::uint8_t>& bytes, const std::uint8_t* mac) const {
+    std::uint8_t expected[kMacBytes];
+    mac_of(bytes, expected);
+    return crypto_verify_32(expected, mac) == 0;
+}
+
+}  // namespace troupe

@@ -1,0 +1,219 @@
+"""The Python SDK (client/python), checked as a user would: its example forager
+and troupe-robot processes in real trials with a real troupe-server over LCM.
+Run with the Python of the venv tools/troupe makes (.venv), each case in a
+network namespace of its own under ctest (tools/in_netns.sh).
+
+    test_sdk.py BUILD_DIR SOURCE_DIR [unittest names...]
+"""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+BUILD, SOURCE = sys.argv[1], sys.argv[2]
+BIN = os.path.join(BUILD, "bin")
+EXAMPLE = os.path.join(SOURCE, "client", "python", "examples", "standard_forager.py")
+
+import lcm  # noqa: E402  (PyPI's, in the venv)
+from troupe_lcm import trial_status_t  # noqa: E402  (packaged with the SDK)
+
+import troupe  # noqa: E402
+
+
+class Scratch:
+    """A folder, processes that are always ended, a port of the case's own, and the status heard on the trial."""
+
+    def __init__(self, port):
+        self.dir = tempfile.mkdtemp(prefix="troupe-sdk-")
+        self.url = f"udpm://239.255.76.67:{port}?ttl=0"
+        self.log = open(os.path.join(self.dir, "log.txt"), "w")
+        self.processes = []
+        self.status = None
+
+    def path(self, name):
+        return os.path.join(self.dir, name)
+
+    def start(self, *argv):
+        p = subprocess.Popen(list(argv), stdout=self.log, stderr=subprocess.STDOUT)
+        self.processes.append(p)
+        return p
+
+    def server(self, world, *extra):
+        return self.start(os.path.join(BIN, "troupe-server"), world, "--lcm-url", self.url, "--results",
+                          self.path("results.json"), "--seed", "2", *extra)
+
+    def python_robot(self, name, *extra):
+        return self.start(sys.executable, EXAMPLE, "--robot", name, "--lcm-url", self.url, "--seed", "2", *extra)
+
+    def troupe_robot(self, name, *extra):
+        return self.start(os.path.join(BIN, "troupe-robot"), "--robot", name, "--algorithm", "standard", "--seed", "2",
+                          "--lcm-url", self.url, *extra)
+
+    def results(self):
+        with open(self.path("results.json")) as f:
+            return json.load(f)
+
+    def log_text(self):
+        self.log.flush()
+        with open(self.path("log.txt")) as f:
+            return f.read()
+
+    def world(self, text):
+        with open(self.path("world.yaml"), "w") as f:
+            f.write(text)
+        return self.path("world.yaml")
+
+    def wait_for_step(self, step, timeout_s):
+        """Listens to STATUS until the trial reaches step; returns the last status heard."""
+        lc = lcm.LCM(self.url)
+
+        def on_status(channel, data):
+            self.status = trial_status_t.decode(data)
+
+        lc.subscribe("TROUPE/STATUS", on_status)
+        until = time.monotonic() + timeout_s
+        while time.monotonic() < until and (self.status is None or self.status.header.step < step):
+            lc.handle_timeout(50)
+        return self.status
+
+    def close(self, keep):
+        for p in self.processes:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        self.log.close()
+        if not keep:
+            shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def robot_of(results, name):
+    return next(r for r in results["robots"] if r["name"] == name)
+
+
+class SdkCase(unittest.TestCase):
+    PORT = 0
+
+    def setUp(self):
+        self.s = Scratch(self.PORT)
+
+    def tearDown(self):
+        failed = any(e for _, e in (self._outcome.result.errors + self._outcome.result.failures) if e)
+        if failed:
+            print(f"kept {self.s.dir}; log:\n{self.s.log_text()[-3000:]}", file=sys.stderr)
+        self.s.close(keep=failed)
+
+
+class Env1(SdkCase):
+    PORT = 23107
+
+    def test_one_python_robot_and_three_troupe_robots_complete_an_env1_trial_with_a_secret(self):
+        s = self.s
+        with open(os.path.join(SOURCE, "worlds", "env1.yaml")) as f:
+            env1 = s.world(f.read())
+        with open(s.path("secret"), "w") as f:
+            f.write(os.urandom(32).hex() + "\n")
+        server = s.server(env1, "--secret-file", s.path("secret"))
+        python = s.python_robot("robot0", "--secret-file", s.path("secret"))
+        others = [s.troupe_robot(f"robot{i}", "--secret-file", s.path("secret")) for i in (1, 2, 3)]
+        self.assertEqual(server.wait(timeout=600), 0, s.log_text()[-3000:])
+        self.assertEqual(python.wait(timeout=10), 0)
+        for p in others:
+            self.assertEqual(p.wait(timeout=10), 0)
+        r = s.results()
+        self.assertEqual(r["status"], "done", "every puck home")
+        self.assertEqual(r["counters"]["bad_mac"], 0, "the SDK's MACs are the server's")
+        py = robot_of(r, "robot0")
+        self.assertEqual(py["detaches"], 0)
+        self.assertEqual(py["steps_reported"], r["steps"], "the Python robot answered every step")
+        self.assertGreater(py["behaviours"]["visual_servo"]["steps"], 0)
+        self.assertGreater(py["behaviours"]["homing"]["steps"], 0)
+
+
+class Example(SdkCase):
+    PORT = 23421
+
+    def test_the_example_forager_alone_brings_both_pucks_home(self):
+        s = self.s
+        world = s.world("name: sdk\ntime_limit_s: 1200\narena: {width_m: 6, height_m: 6}\n"
+                        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
+                        "pucks: {list: [{x_m: 2.2, y_m: 3, colour: red}, {x_m: 4.5, y_m: 4.5, colour: green}]}\n"
+                        "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 180}\n")
+        server = s.server(world)
+        robot = s.python_robot("robot0")
+        self.assertEqual(server.wait(timeout=120), 0, s.log_text()[-3000:])
+        self.assertEqual(robot.wait(timeout=10), 0)
+        r = s.results()
+        self.assertEqual(r["status"], "done")
+        self.assertEqual([d["colour"] for d in r["deposits"]], ["red", "green"])
+        self.assertEqual(robot_of(r, "robot0")["deposits"], 2)
+
+    def test_in_real_time_the_python_robot_drives_at_the_servers_pace(self):
+        s = self.s
+        world = s.world("name: sdk\ntime_limit_s: 20\narena: {width_m: 6, height_m: 6}\n"
+                        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
+                        "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 0}\n")
+        server = s.server(world, "--realtime", "10")
+        robot = s.python_robot("robot0")
+        self.assertEqual(server.wait(timeout=60), 0, s.log_text()[-3000:])
+        self.assertEqual(robot.wait(timeout=10), 0)
+        r = s.results()
+        self.assertEqual(r["mode"], "realtime")
+        self.assertEqual(r["counters"]["watchdog_stops"], 0, "it answered within the watchdog all along")
+        self.assertGreater(robot_of(r, "robot0")["steps_reported"], 150)
+        self.assertGreater(robot_of(r, "robot0")["behaviours"]["random_walk"]["steps"], 0)
+
+
+class Restart(SdkCase):
+    PORT = 23733
+
+    def test_the_python_robot_killed_and_restarted_attaches_again(self):
+        s = self.s
+        with open(os.path.join(SOURCE, "worlds", "env1.yaml")) as f:
+            text = f.read().replace("time_limit_s:", "time_limit_s: 300 #", 1)
+        world = s.world(text)
+        server = s.server(world, "--pace", "50", "--deadline-ms", "300")
+        first = s.python_robot("robot0")
+        for i in (1, 2, 3):
+            s.troupe_robot(f"robot{i}")
+        status = s.wait_for_step(300, 30)
+        self.assertIsNotNone(status, s.log_text())
+        first.send_signal(signal.SIGKILL)
+        first.wait()
+        killed_at = status.header.step
+        status = s.wait_for_step(killed_at + 200, 30)  # the trial goes on without it
+        restarted = s.python_robot("robot0")
+        self.assertEqual(server.wait(timeout=120), 0, s.log_text()[-3000:])
+        self.assertEqual(restarted.wait(timeout=10), 0)
+        r = s.results()
+        self.assertEqual(r["steps"], 3000)
+        py = robot_of(r, "robot0")
+        self.assertEqual(py["detaches"], 1, "dropped once, at its deadline")
+        self.assertEqual(r["counters"]["detaches_deadline"], 1)
+        self.assertEqual(r["counters"]["attaches"], 5, "four at the start, robot0 once more")
+        # It answered up to the kill, missed the steps until it came back, and answered from then on.
+        self.assertLess(py["steps_reported"], r["steps"] - 200)
+        self.assertGreater(py["steps_reported"] - killed_at, 1000, "it answered for most of the trial after coming back")
+
+
+class Api(unittest.TestCase):
+    def test_data_lane_urls_follow_the_protocol(self):
+        self.assertEqual(troupe.data_lane_url("udpm://239.255.76.67:7667?ttl=1", 2), "udpm://239.255.76.67:7672?ttl=1")
+        with self.assertRaises(ValueError):
+            troupe.data_lane_url("tcpq://localhost:7700", 0)
+
+    def test_a_short_secret_is_a_clear_error(self):
+        d = tempfile.mkdtemp()
+        with open(os.path.join(d, "s"), "w") as f:
+            f.write("short\n")
+        with self.assertRaisesRegex(ValueError, "5 bytes; at least 16"):
+            troupe.read_secret(os.path.join(d, "s"))
+        shutil.rmtree(d)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0]] + sys.argv[3:], verbosity=2)

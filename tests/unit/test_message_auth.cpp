@@ -1,0 +1,116 @@
+// The trial secret's MACs (proto_lcm/message_auth.hpp).
+#include "message_auth.hpp"
+
+#include <troupe_lcm/robot_cmd_t.hpp>
+#include <troupe_lcm/supervisor_cmd_t.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <sys/stat.h>
+
+namespace fs = std::filesystem;
+using troupe::TrialSecret;
+
+namespace {
+
+std::string scratch(const std::string& name) { return (fs::temp_directory_path() / ("troupe-auth-" + name)).string(); }
+
+troupe_lcm::robot_cmd_t a_command() {
+    troupe_lcm::robot_cmd_t cmd{};
+    cmd.header = {42, 7, "robot1"};
+    cmd.position2d.vx_mps = 0.3;
+    cmd.behaviour = "random_walk";
+    return cmd;
+}
+
+}  // namespace
+
+TEST(TrialSecret, ASignedMessageVerifiesAndAnyChangeToItDoesNot) {
+    TrialSecret::write_fresh(scratch("a"));
+    const TrialSecret secret = TrialSecret::from_file(scratch("a"));
+    troupe_lcm::robot_cmd_t cmd = a_command();
+    secret.sign(cmd);
+    EXPECT_EQ(cmd.mac_size, 32);
+    EXPECT_TRUE(secret.verify(cmd));
+    for (auto change : std::vector<void (*)(troupe_lcm::robot_cmd_t&)>{
+             [](troupe_lcm::robot_cmd_t& c) { c.header.step += 1; },     // another step: a replay
+             [](troupe_lcm::robot_cmd_t& c) { c.header.trial_id += 1; },  // another trial
+             [](troupe_lcm::robot_cmd_t& c) { c.header.robot = "robot2"; },
+             [](troupe_lcm::robot_cmd_t& c) { c.position2d.vx_mps = 1.0; },
+             [](troupe_lcm::robot_cmd_t& c) { c.mac[5] ^= 1; }}) {
+        troupe_lcm::robot_cmd_t changed = cmd;
+        change(changed);
+        EXPECT_FALSE(secret.verify(changed));
+    }
+    troupe_lcm::robot_cmd_t unsigned_cmd = a_command();
+    EXPECT_FALSE(secret.verify(unsigned_cmd));
+    EXPECT_TRUE(TrialSecret{}.verify(unsigned_cmd)) << "without a secret everything is taken";
+}
+
+TEST(TrialSecret, AnotherSecretsMacDoesNotVerify) {
+    TrialSecret::write_fresh(scratch("b1"));
+    TrialSecret::write_fresh(scratch("b2"));
+    troupe_lcm::robot_cmd_t cmd = a_command();
+    TrialSecret::from_file(scratch("b1")).sign(cmd);
+    EXPECT_FALSE(TrialSecret::from_file(scratch("b2")).verify(cmd));
+}
+
+// The key is the file's text without trailing whitespace, and the MAC is plain HMAC-SHA256 over
+// the LCM encoding with an empty mac: the expected value below was computed with Python's hmac
+// and lcm-gen's Python types (what the Python SDK does), so both sides agree.
+TEST(TrialSecret, TheMacIsHmacSha256OfTheEncodingAsPythonComputesIt) {
+    std::ofstream(scratch("c1")) << "0123456789abcdef0123456789abcdef\n";
+    std::ofstream(scratch("c2")) << "0123456789abcdef0123456789abcdef";
+    troupe_lcm::robot_cmd_t one = a_command(), two = a_command();
+    TrialSecret::from_file(scratch("c1")).sign(one);
+    TrialSecret::from_file(scratch("c2")).sign(two);
+    EXPECT_EQ(one.mac, two.mac);
+    std::string hex;
+    for (std::uint8_t byte : one.mac) {
+        static const char* digits = "0123456789abcdef";
+        hex += digits[byte >> 4];
+        hex += digits[byte & 15];
+    }
+    EXPECT_EQ(hex, "f086076c804da576756acd408b6a3e3cc2a88f399aecf88a7fbdf676b6b53b52");
+}
+
+TEST(TrialSecret, AShortOrMissingSecretIsAClearError) {
+    std::ofstream(scratch("short")) << "tooshort\n";
+    try {
+        TrialSecret::from_file(scratch("short"));
+        FAIL() << "a secret of 8 bytes was taken";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("8 bytes; at least 16"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(TrialSecret::from_file(scratch("no-such-file")), std::runtime_error);
+}
+
+TEST(TrialSecret, AFreshSecretIsReadableByItsOwnerOnlyAndNewEachTime) {
+    TrialSecret::write_fresh(scratch("d1"));
+    TrialSecret::write_fresh(scratch("d2"));
+    struct stat st {};
+    ASSERT_EQ(::stat(scratch("d1").c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 0777, 0600u);
+    std::ifstream a(scratch("d1")), b(scratch("d2"));
+    std::string ka, kb;
+    a >> ka;
+    b >> kb;
+    EXPECT_EQ(ka.size(), 64u);
+    EXPECT_NE(ka, kb);
+}
+
+TEST(SupervisorSigner, NumbersRiseAndEverySignedMessageVerifies) {
+    TrialSecret::write_fresh(scratch("e"));
+    const TrialSecret secret = TrialSecret::from_file(scratch("e"));
+    troupe::SupervisorSigner signer(secret);
+    troupe_lcm::supervisor_cmd_t a{}, b{};
+    signer.sign(a);
+    signer.sign(b);
+    EXPECT_EQ(a.sender, b.sender);
+    EXPECT_LT(a.sequence, b.sequence);
+    EXPECT_TRUE(secret.verify(a));
+    EXPECT_TRUE(secret.verify(b));
+}
