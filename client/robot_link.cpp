@@ -165,6 +165,7 @@ void RobotLink::detach(const std::string& reason) {
     msg.header = {trial_id_, last_step_ >= first_step_ ? last_step_ : first_step_, opt_.robot};
     msg.from_server = false;
     msg.reason = reason;
+    msg.client_nonce = client_nonce_;
     opt_.secret.sign(msg);
     lcm_.publish(opt_.channel_prefix + "/DETACH", &msg);
     state_ = LinkState::Detached;

@@ -2,11 +2,14 @@
 
 #include <sodium.h>
 
-#include <cstdio>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <utility>
 
 namespace troupe {
@@ -42,11 +45,13 @@ void TrialSecret::write_fresh(const std::string& path) {
     randombytes_buf(raw, sizeof raw);
     char hex[2 * sizeof raw + 1];
     sodium_bin2hex(hex, sizeof hex, raw, sizeof raw);
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) throw std::runtime_error("cannot write the secret file '" + path + "'");
-    ::chmod(path.c_str(), S_IRUSR | S_IWUSR);
-    const bool ok = std::fprintf(f, "%s\n", hex) > 0;
-    if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write the secret file '" + path + "'");
+    // Created anew, readable by its owner only from the first byte (no window with the umask's mode).
+    ::unlink(path.c_str());
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, S_IRUSR | S_IWUSR);
+    if (fd < 0) throw std::runtime_error("cannot create the secret file '" + path + "': " + std::strerror(errno));
+    hex[2 * sizeof raw] = '\n';
+    const bool ok = ::write(fd, hex, sizeof hex) == static_cast<ssize_t>(sizeof hex);
+    if (::close(fd) != 0 || !ok) throw std::runtime_error("cannot write the secret file '" + path + "'");
 }
 
 SupervisorSigner::SupervisorSigner(TrialSecret secret) : secret_(std::move(secret)) {

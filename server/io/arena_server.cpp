@@ -228,6 +228,11 @@ struct ArenaServer::Impl {
         } else if (trial.finished()) {
             reply.accepted = false;
             reply.reason = "the trial is over";
+        } else if (!opt.secret.empty() && links.was_replaced(i, req.client_nonce)) {
+            // A signed request of an attachment a newer one replaced, sent again: it must not take the robot back.
+            ++counters.replayed;
+            reply.accepted = false;
+            reply.reason = "this nonce's attachment was replaced by a newer one";
         } else {
             const bool was_attached = links[i].attached;
             const int lane = open_data_lane(req.data_url);
@@ -237,6 +242,9 @@ struct ArenaServer::Impl {
                 ++counters.attaches;
                 log("robot " + req.robot + (was_attached ? " re-attached" : " attached") + " at step " +
                     std::to_string(sim.step_index()) + (lane >= 0 ? " on data lane " + std::to_string(lane) : ""));
+                // The step of the first DATA this attachment gets; none of an earlier step follows.
+                // A repeat of the request (its reply lost) is answered with the same step.
+                links[i].first_step = sim.step_index() + (round_open && links[i].answered ? 1 : 0);
             }
             if (lane >= 0) {
                 reply.data_url = req.data_url;
@@ -245,9 +253,7 @@ struct ArenaServer::Impl {
                 reply.state_wanted = state_lane != nullptr;
             }
             reply.accepted = true;
-            // The step of the first DATA this attachment gets; none of an earlier step follows.
-            reply.step = sim.step_index() + (round_open && links[i].answered ? 1 : 0);
-            links[i].first_step = reply.step;
+            reply.step = links[i].first_step;
         }
         publish(channel("ATTACH_REPLY"), reply);
     }
@@ -282,6 +288,12 @@ struct ArenaServer::Impl {
         }
         const RobotLinks::Link& link = links[i];
         if (!link.attached) { ++counters.not_attached; return; }
+        if (opt.mode == ClockMode::RealTime && !opt.secret.empty() &&
+            (cmd.header.step <= link.answered_step || cmd.header.step < link.first_step)) {
+            // In real time any step goes, but with a secret not one already taken or from before the attachment: a replay.
+            ++counters.replayed;
+            return;
+        }
         if (opt.mode == ClockMode::LockStep) {
             // A repeat of an answer already taken (its DATA was sent again and crossed the answer): no error.
             if (cmd.header.step == link.answered_step) { ++counters.repeated; return; }
@@ -306,8 +318,8 @@ struct ArenaServer::Impl {
         const int i = links.index_of(msg.header.robot);
         if (i < 0) { ++counters.unknown_robot; return; }
         if (!links[i].attached) return;
-        // A robot's detach from an earlier attachment, sent again, must not end this one.
-        if (!opt.secret.empty() && msg.header.step < links[i].first_step) { ++counters.replayed; return; }
+        // A robot's detach of another (earlier) attachment, sent again, must not end this one.
+        if (!opt.secret.empty() && msg.client_nonce != links[i].client_nonce) { ++counters.replayed; return; }
         ++counters.detaches_requested;
         detach(i, "robot asked: " + msg.reason, false);
     }
@@ -381,6 +393,7 @@ struct ArenaServer::Impl {
         msg.header = {trial_id, sim.step_index(), name};
         msg.from_server = true;
         msg.reason = reason;
+        msg.client_nonce = links[i].client_nonce;
         publish(channel("DETACH"), msg);
     }
 
@@ -591,6 +604,9 @@ struct ArenaServer::Impl {
             std::chrono::duration<double>(sim.world().time_step_s / std::max(1e-6, opt.speedup)));
         // As in lock-step, the trial starts when every robot is there (or the start wait is over).
         wait_for_robots(stop);
+        // The watchdog counts from the start, not from a robot's attach during the wait.
+        for (int i = 0; i < static_cast<int>(links.size()); ++i)
+            if (links[i].attached) links[i].last_command = Clock::now();
         trial.start();
         act_on_events(stop);
         auto next = Clock::now();
@@ -604,7 +620,8 @@ struct ArenaServer::Impl {
             round_open = true;
             next += period;
             if (paused) next = Clock::now() + period;  // single steps do not race to catch up
-            while (!stop && Clock::now() < next) handle(std::max(1, ms_until(next)));
+            while (!stop && !trial.finished() && Clock::now() < next) handle(std::max(1, ms_until(next)));
+            if (stop || trial.finished()) break;  // END_TRIAL ends the period too
             const auto now = Clock::now();
             for (int i = 0; i < static_cast<int>(links.size()); ++i)
                 if (links[i].attached && now - links[i].last_command > std::chrono::milliseconds(opt.watchdog_ms)) {
@@ -613,7 +630,6 @@ struct ArenaServer::Impl {
                     if (links[i].last_command != Clock::time_point{}) ++counters.watchdog_stops;
                     links[i].last_command = Clock::time_point{};
                 }
-            if (stop) break;
             trial.step();
             round_open = false;
             if (step_budget > 0) --step_budget;

@@ -1,5 +1,7 @@
 #include "robot_links.hpp"
 
+#include <algorithm>
+
 namespace troupe {
 
 void RobotLinks::add(const std::string& robot) {
@@ -29,12 +31,22 @@ bool RobotLinks::attach(int i, std::int64_t client_nonce, int lane, Clock::time_
         if (!link.attached) ++attached_;
         else if (!link.answered) --awaiting_;
         link.answered = true;  // it takes part from the next round on: it owes nothing for this one
+        link.answered_step = -1;
+        if (link.client_nonce != 0 && link.client_nonce != client_nonce) {
+            link.replaced_nonces.push_back(link.client_nonce);
+            if (link.replaced_nonces.size() > kKeptNonces) link.replaced_nonces.erase(link.replaced_nonces.begin());
+        }
     }
     link.attached = true;
     link.client_nonce = client_nonce;
     link.lane = lane;
     link.last_command = now;
     return fresh;
+}
+
+bool RobotLinks::was_replaced(int i, std::int64_t nonce) const {
+    const auto& old = (*this)[i].replaced_nonces;
+    return std::find(old.begin(), old.end(), nonce) != old.end();
 }
 
 void RobotLinks::detach(int i) {

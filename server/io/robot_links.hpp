@@ -25,7 +25,8 @@ public:
         std::int64_t client_nonce = 0;
         Clock::time_point last_command{};
         std::int64_t answered_step = -1;
-        std::int64_t first_step = 0;      // the step of the attachment's first DATA (its reply's step)  // lock-step: the step of the last command accepted from it
+        std::int64_t first_step = 0;      // the step of the attachment's first DATA (its reply's step)
+        std::vector<std::int64_t> replaced_nonces;  // nonces of earlier attachments, newest last (at most kKeptNonces)  // lock-step: the step of the last command accepted from it
         // Lock-step: its commands refused in the round in progress (wrong trial, wrong step, ...),
         // and why the last one was, so that a robot detached at its deadline is told why.
         int refused_in_round = 0;
@@ -33,6 +34,8 @@ public:
         int lane = -1;             // data lane its DATA goes out on (-1: the base URL)
         std::string data_channel;  // <prefix>/<robot>/DATA, built once
     };
+
+    static constexpr std::size_t kKeptNonces = 64;
 
     explicit RobotLinks(std::string channel_prefix) : prefix_(std::move(channel_prefix)) {}
 
@@ -46,9 +49,11 @@ public:
     int index_of_command_channel(std::string_view channel) const;  // <prefix>/<robot>/CMD -> robot, else -1
 
     // A robot attaching (or re-attaching with a new nonce) owes nothing for the
-    // round in progress. Returns whether it is a new attachment.
+    // round in progress. Returns whether it is a new attachment (not a repeat of the current one's request).
     bool attach(int i, std::int64_t client_nonce, int lane, Clock::time_point now);
     void detach(int i);
+    // Whether nonce is one of robot i's earlier attachments (replaced by a newer one).
+    bool was_replaced(int i, std::int64_t nonce) const;
     int attached_count() const { return attached_; }
 
     // A new lock-step round: every attached robot owes a command.

@@ -17,7 +17,7 @@ struct ServerCounters {
     std::int64_t stale_step = 0;     // lock-step: a command for a step other than the current one (and not a repeat)
     std::int64_t not_attached = 0;   // a command from a robot that is not attached
     std::int64_t bad_mac = 0;        // with a trial secret: an attach, command, detach or supervisor message without its MAC
-    std::int64_t replayed = 0;       // with a trial secret: a supervisor message numbered no higher than its sender's last, or a detach older than the attachment
+    std::int64_t replayed = 0;       // with a trial secret: a signed message sent again (supervisor number not rising, replaced nonce, detach of another attachment, real-time step taken)
     // Accepted, but not as sent.
     std::int64_t clamped = 0;           // a command with NaN or out-of-range values (applied, clamped)
     std::int64_t refused_set_pose = 0;  // a SET_POSE for no such object, a puck at home, or a pose outside the arena

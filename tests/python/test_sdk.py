@@ -91,6 +91,12 @@ class Scratch:
             shutil.rmtree(self.dir, ignore_errors=True)
 
 
+def open_world(time_limit_s, rest):
+    """A 6 m square arena with home along its west wall, and what rest adds (pucks, robots)."""
+    return (f"name: sdk\ntime_limit_s: {time_limit_s}\narena: {{width_m: 6, height_m: 6}}\n"
+            "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n" + rest)
+
+
 def robot_of(results, name):
     return next(r for r in results["robots"] if r["name"] == name)
 
@@ -139,10 +145,8 @@ class Example(SdkCase):
 
     def test_the_example_forager_alone_brings_both_pucks_home(self):
         s = self.s
-        world = s.world("name: sdk\ntime_limit_s: 1200\narena: {width_m: 6, height_m: 6}\n"
-                        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
-                        "pucks: {list: [{x_m: 2.2, y_m: 3, colour: red}, {x_m: 4.5, y_m: 4.5, colour: green}]}\n"
-                        "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 180}\n")
+        world = s.world(open_world(1200, "pucks: {list: [{x_m: 2.2, y_m: 3, colour: red}, {x_m: 4.5, y_m: 4.5, colour: green}]}\n"
+                                       "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 180}\n"))
         server = s.server(world)
         robot = s.python_robot("robot0")
         self.assertEqual(server.wait(timeout=120), 0, s.log_text()[-3000:])
@@ -154,9 +158,7 @@ class Example(SdkCase):
 
     def test_in_real_time_the_python_robot_drives_at_the_servers_pace(self):
         s = self.s
-        world = s.world("name: sdk\ntime_limit_s: 20\narena: {width_m: 6, height_m: 6}\n"
-                        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
-                        "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 0}\n")
+        world = s.world(open_world(20, "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 0}\n"))
         server = s.server(world, "--realtime", "10")
         robot = s.python_robot("robot0")
         self.assertEqual(server.wait(timeout=60), 0, s.log_text()[-3000:])
@@ -166,6 +168,34 @@ class Example(SdkCase):
         self.assertEqual(r["counters"]["watchdog_stops"], 0, "it answered within the watchdog all along")
         self.assertGreater(robot_of(r, "robot0")["steps_reported"], 150)
         self.assertGreater(robot_of(r, "robot0")["behaviours"]["random_walk"]["steps"], 0)
+
+
+class Leave(SdkCase):
+    PORT = 24049
+
+    def test_a_robot_on_a_data_lane_that_detaches_from_its_step_function_leaves_cleanly(self):
+        s = self.s
+        world = s.world(open_world(60, "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 0}\n"
+                                       "  - {name: robot1, x_m: 4, y_m: 4, heading_deg: 0}\n"))
+        server = s.server(world)
+        s.troupe_robot("robot1")
+        robot = troupe.Robot("robot0", lcm_url=s.url, data_lane=0)
+        steps = []
+
+        def step(r):
+            steps.append(r.step)
+            if len(steps) == 50:
+                robot.detach("done after 50 steps")
+            return troupe.Command(vx=0.1, behaviour="random_walk")
+
+        self.assertEqual(robot.run(step), troupe.EXIT_OK, robot.error)
+        self.assertEqual(len(steps), 50)
+        self.assertEqual(steps, list(range(steps[0], steps[0] + 50)), "one call per step, in order")
+        self.assertEqual(server.wait(timeout=60), 0, s.log_text()[-3000:])
+        r = s.results()
+        self.assertEqual(r["counters"]["detaches_requested"], 1)
+        self.assertEqual(r["counters"]["refused_lanes"], 0, "data lane 0 of the trial's URL")
+        self.assertEqual(robot_of(r, "robot0")["steps_reported"], 49, "the 50th step was left unanswered: it detached")
 
 
 class Restart(SdkCase):

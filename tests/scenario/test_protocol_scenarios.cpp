@@ -293,7 +293,7 @@ TEST(ProtocolScenario, WithASecretARobotWithoutItIsRefusedAndToldWhy) {
     const std::string world = s.write_world("w.yaml", kTwoRobots);
     troupe::TrialSecret::write_fresh(s.path("secret"));
     Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path("r.json"), "--secret-file",
-                    s.path("secret"), "--start-wait-ms", "3000"},
+                    s.path("secret"), "--start-wait-ms", "20000"},  // still waiting when stopped
                    s.log());
     Process robot({kBin + "/troupe-robot", "--robot", "robot0", "--algorithm", "standard", "--lcm-url", s.url()}, s.log());
     EXPECT_EQ(robot.wait_for(10s), troupe::kExitUsage) << s.log_text();
@@ -301,4 +301,64 @@ TEST(ProtocolScenario, WithASecretARobotWithoutItIsRefusedAndToldWhy) {
     server.kill(SIGTERM);
     EXPECT_EQ(server.wait_for(10s), troupe::kExitServerStopped);
     EXPECT_GE(s.results("r.json")["counters"]["bad_mac"].get<int>(), 1);
+}
+
+// With a secret, signed messages of the trial's own robot sent again are refused: an attach
+// request of an attachment a newer one replaced, a detach of that earlier attachment, and in
+// real time (where any step goes) a command of a step already taken.
+TEST(ProtocolScenario, WithASecretReplayedAttachesDetachesAndRealTimeCommandsAreRefused) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", kTwoRobots);
+    troupe::TrialSecret::write_fresh(s.path("secret"));
+    const troupe::TrialSecret secret = troupe::TrialSecret::from_file(s.path("secret"));
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path("r.json"), "--secret-file",
+                    s.path("secret"), "--realtime", "5", "--start-wait-ms", "200"},
+                   s.log());
+    RawRobot raw(s.url());
+    ASSERT_TRUE(raw.handle_until([&] { return raw.trial_id != 0; }, 5s)) << s.log_text();
+    const auto attach = [&](std::int64_t nonce) {
+        raw.replies.clear();
+        troupe_lcm::attach_request_t req{};
+        req.robot = "robot1";
+        req.client_nonce = nonce;
+        secret.sign(req);
+        raw.lcm.publish("TROUPE/ATTACH", &req);
+        EXPECT_TRUE(raw.handle_until([&] { return !raw.replies.empty(); }, 3s));
+        return raw.replies.empty() ? troupe_lcm::attach_reply_t{} : raw.replies.front();
+    };
+    ASSERT_TRUE(attach(1111).accepted);
+    ASSERT_TRUE(raw.handle_until([&] { return raw.data.size() >= 3; }, 3s));
+    troupe_lcm::robot_cmd_t cmd{};
+    cmd.header = {raw.trial_id, raw.data.back().header.step, "robot1"};
+    cmd.position2d.vx_mps = 0.2;
+    secret.sign(cmd);
+    raw.lcm.publish("TROUPE/robot1/CMD", &cmd);
+    raw.lcm.publish("TROUPE/robot1/CMD", &cmd);  // the same step again: a replay (1)
+    troupe_lcm::detach_t leave{};
+    leave.header = {raw.trial_id, cmd.header.step, "robot1"};
+    leave.client_nonce = 1111;
+    leave.reason = "first process leaving";
+    secret.sign(leave);
+
+    // A second process takes robot1 over; the first one's request and goodbye, sent again, change nothing.
+    ASSERT_TRUE(attach(2222).accepted);
+    const troupe_lcm::attach_reply_t old = attach(1111);  // (2)
+    EXPECT_FALSE(old.accepted);
+    EXPECT_NE(old.reason.find("replaced"), std::string::npos) << old.reason;
+    raw.lcm.publish("TROUPE/DETACH", &leave);  // (3)
+    raw.handle_until([] { return false; }, 300ms);
+
+    troupe::SupervisorSigner supervisor(secret);
+    troupe_lcm::supervisor_cmd_t end{};
+    end.trial_id = raw.trial_id;
+    end.action = troupe_lcm::supervisor_cmd_t::END_TRIAL;
+    supervisor.sign(end);
+    raw.lcm.publish("TROUPE/SUPERVISOR", &end);
+    ASSERT_EQ(server.wait_for(20s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["end_reason"], "supervisor");
+    EXPECT_EQ(r["counters"]["replayed"], 3);
+    EXPECT_EQ(r["counters"]["detaches_requested"], 0) << "the old goodbye ended the new attachment";
+    EXPECT_EQ(r["counters"]["attaches"], 2);
+    EXPECT_EQ(r["counters"]["bad_mac"], 0);
 }

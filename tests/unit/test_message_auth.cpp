@@ -10,13 +10,17 @@
 #include <fstream>
 #include <stdexcept>
 #include <sys/stat.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using troupe::TrialSecret;
 
 namespace {
 
-std::string scratch(const std::string& name) { return (fs::temp_directory_path() / ("troupe-auth-" + name)).string(); }
+// A file of this test process's own (release and sanitizer builds may run side by side).
+std::string scratch(const std::string& name) {
+    return (fs::temp_directory_path() / ("troupe-auth-" + std::to_string(::getpid()) + "-" + name)).string();
+}
 
 troupe_lcm::robot_cmd_t a_command() {
     troupe_lcm::robot_cmd_t cmd{};

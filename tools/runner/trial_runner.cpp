@@ -200,6 +200,14 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
         out.reason = e.what();
         return out;
     }
+    // Removed however the trial ends: of no use once it is over.
+    struct RemoveAtEnd {
+        std::string path;
+        ~RemoveAtEnd() {
+            std::error_code ignored;
+            fs::remove(path, ignored);
+        }
+    } remove_secret{secret};
     RobotProcesses robots(spec, opt, log, secret);
     // Listening for the trial's world events (before anything can happen) only when some need a
     // process started or killed: a listener in the trial's multicast group receives all its
@@ -236,8 +244,6 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
     const int server_code = server.wait_for(5s);
     nlohmann::json robot_exits;
     const std::string robot_failures = robots.finish(results, robot_exits);
-    std::error_code ignored;
-    fs::remove(secret, ignored);  // of no use once the trial is over
     out.exits = {{"server", server_code}, {"robots", robot_exits}};
     if (stop) out.reason = "interrupted";
     else if (timed_out) out.reason = "timed out after " + std::to_string(static_cast<int>(opt.timeout_s)) + " s";

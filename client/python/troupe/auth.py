@@ -14,7 +14,7 @@ MIN_SECRET_BYTES = 16
 
 def read_secret(path: str) -> bytes:
     with open(path, "rb") as f:
-        key = f.read().rstrip()
+        key = f.read().rstrip(b" \t\r\n")  # as the C++ side reads it
     if len(key) < MIN_SECRET_BYTES:
         raise ValueError(f"the secret in {path} is {len(key)} bytes; at least {MIN_SECRET_BYTES} are needed")
     return key

@@ -18,6 +18,7 @@ instead). Lock-step and real time alike: in real time the newest readings are
 answered and older ones dropped.
 """
 import secrets
+import select
 import struct
 import time
 from typing import Callable, Optional
@@ -97,6 +98,7 @@ class Robot:
     def attach(self) -> int:
         self.attachment, self._over, self._replies = None, None, []
         self._last_step = self._answered_step = -1
+        self._newest, self._last_cmd = None, None  # nothing of an earlier attachment carries over
         give_up = time.monotonic() + self.attach_timeout_s
         next_request = 0.0
         while not self._replies:
@@ -137,6 +139,8 @@ class Robot:
         return self._over
 
     def send(self, command: Command, step: int):
+        if self.attachment is None:  # detached (perhaps by step() itself): nothing to answer
+            return
         cmd = robot_cmd_t()
         cmd.header.trial_id, cmd.header.step, cmd.header.robot = self.attachment.trial_id, step, self.name
         cmd.position2d.vx_mps, cmd.position2d.va_radps = float(command.vx), float(command.va)
@@ -154,18 +158,23 @@ class Robot:
         # The step of the last DATA taken, or the attachment's first when none came yet (PROTOCOL.md, "Leaving").
         step = max(self._last_step, self.attachment.first_step)
         msg.header.trial_id, msg.header.step, msg.header.robot = self.attachment.trial_id, step, self.name
-        msg.from_server, msg.reason = False, reason
+        msg.from_server, msg.reason, msg.client_nonce = False, reason, self.nonce
         self.lcm.publish(f"{self.prefix}/DETACH", sign(msg, self.key).encode())
         self.attachment = None
+        self.error = f"detached: {reason}"
+        if self._over is None:
+            self._over = EXIT_OK  # run() returns: leaving was asked for
 
     # ---- what arrives --------------------------------------------------------
 
     def _handle(self, timeout_s: float) -> bool:
-        ms = int(timeout_s * 1000)
+        """Waits up to timeout_s for the base URL or the data lane; handles what came. True if anything did."""
         if self.data_lcm is None:
-            return self.lcm.handle_timeout(ms) > 0
-        heard = self.lcm.handle_timeout(0) > 0
-        return self.data_lcm.handle_timeout(0 if heard else ms) > 0 or heard
+            return self.lcm.handle_timeout(int(timeout_s * 1000)) > 0
+        ready, _, _ = select.select([self.lcm, self.data_lcm], [], [], timeout_s)
+        for instance in ready:
+            instance.handle_timeout(0)
+        return bool(ready)
 
     @staticmethod
     def _decode(kind, raw):
