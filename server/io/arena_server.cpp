@@ -19,12 +19,12 @@
 
 #include <algorithm>
 #include <cctype>
-#include <unordered_map>
 #include <chrono>
 #include <cstdio>
 #include <string>
 #include <stdexcept>
 #include <thread>
+#include <unordered_map>
 #include <vector>
 
 namespace troupe {
