@@ -90,6 +90,7 @@ foreach(case
     Example.test_in_real_time_the_python_robot_drives_at_the_servers_pace
     Restart.test_the_python_robot_killed_and_restarted_attaches_again
     Leave.test_a_robot_on_a_data_lane_that_detaches_from_its_step_function_leaves_cleanly
+    Supervise.test_a_supervisor_with_the_secret_pauses_steps_and_ends_the_trial_and_one_without_is_ignored
     Api)
   add_test(NAME PythonSdk.${case}
            COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh ${TROUPE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sdk.py

@@ -198,6 +198,46 @@ class Leave(SdkCase):
         self.assertEqual(robot_of(r, "robot0")["steps_reported"], 49, "the 50th step was left unanswered: it detached")
 
 
+class Supervise(SdkCase):
+    PORT = 24361
+
+    def test_a_supervisor_with_the_secret_pauses_steps_and_ends_the_trial_and_one_without_is_ignored(self):
+        s = self.s
+        with open(s.path("secret"), "w") as f:
+            f.write(os.urandom(32).hex() + "\n")
+        world = s.world(open_world(600, "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 0}\n"))
+        server = s.server(world, "--secret-file", s.path("secret"), "--pace", "20")
+        s.troupe_robot("robot0", "--secret-file", s.path("secret"))
+        sup = troupe.Supervisor(lcm_url=s.url, secret_file=s.path("secret"))
+        stranger = troupe.Supervisor(lcm_url=s.url)
+        self.assertNotEqual(sup.wait_for_trial(), 0, s.log_text())
+        stranger.wait_for_trial()
+
+        def settle(seconds):
+            until = time.monotonic() + seconds
+            while time.monotonic() < until:
+                sup.lcm.handle_timeout(20)
+
+        sup.pause()
+        settle(0.8)
+        paused_at = sup.status.header.step
+        self.assertEqual(sup.status.state, trial_status_t.PAUSED)
+        stranger.resume()  # no MAC: ignored, the trial stays paused
+        stranger.end()
+        settle(0.8)
+        self.assertEqual(sup.status.header.step, paused_at)
+        sup.step(10)
+        settle(0.8)
+        self.assertEqual(sup.status.header.step, paused_at + 10)
+        sup.end()
+        self.assertEqual(server.wait(timeout=20), 0, s.log_text()[-3000:])
+        r = s.results()
+        self.assertEqual(r["end_reason"], "supervisor")
+        self.assertEqual(r["steps"], paused_at + 10)
+        self.assertEqual(r["counters"]["bad_mac"], 2, "the stranger's resume and end")
+        self.assertEqual(r["counters"]["replayed"], 0)
+
+
 class Restart(SdkCase):
     PORT = 23733
 

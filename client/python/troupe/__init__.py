@@ -3,7 +3,8 @@ from .auth import read_secret, sign
 from .devices import (Attachment, Blob, Blobfinder, Command, Gps, Gripper, GripperAction, Home, Laser, LiftState,
                       PaddleState, Position2d, Readings)
 from .robot import EXIT_OK, EXIT_REFUSED, EXIT_SERVER_GONE, Robot, data_lane_url
+from .supervisor import Supervisor
 
 __all__ = ["Attachment", "Blob", "Blobfinder", "Command", "Gps", "Gripper", "GripperAction", "Home", "Laser", "LiftState",
-           "PaddleState", "Position2d", "Readings", "Robot", "data_lane_url", "read_secret", "sign",
+           "PaddleState", "Position2d", "Readings", "Robot", "Supervisor", "data_lane_url", "read_secret", "sign",
            "EXIT_OK", "EXIT_REFUSED", "EXIT_SERVER_GONE"]
