@@ -37,7 +37,9 @@ struct Scene {
 
     Scene() {
         std::size_t h = std::hash<std::string>{}(name);
-        port = 20000 + static_cast<int>(h % 40000);
+        // Below Linux's ephemeral ports (32768 and up): a socket some process binds there
+        // implicitly (every send socket does) would otherwise take one of the test's lane ports.
+        port = 10000 + static_cast<int>(h % 21000);
         dir = fs::temp_directory_path() / ("troupe-scenario-" + name + "-" + std::to_string(::getpid()));
         fs::remove_all(dir);
         fs::create_directories(dir);

@@ -349,6 +349,15 @@ int main(int argc, char** argv) {
             }
             return cmd_trial(spec, trial_out, engine, url, timeout_s, record, launcher, hosts);
         }
+        if (*experiment) {
+            // The kernel binds send sockets to ports from its ephemeral range; one there takes a lane's port for good.
+            int ephemeral_from = 32768;
+            std::ifstream("/proc/sys/net/ipv4/ip_local_port_range") >> ephemeral_from;
+            if (engine == "lcm" && port_base + jobs * troupe::kPortsPerTrial > ephemeral_from)
+                std::fprintf(stderr, "troupe-run: warning: --port-base %d with %d slots reaches the kernel's ephemeral ports (%d and up): "
+                                     "a lane may fail to bind; choose a lower --port-base (docs/PROTOCOL.md, \"Lanes\")\n",
+                             port_base, jobs, ephemeral_from);
+        }
         if (*experiment)
             return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, launcher, hosts);
         return cmd_merge(dirs, merge_out, !no_plots);
