@@ -276,6 +276,14 @@ class Api(unittest.TestCase):
         with self.assertRaises(ValueError):
             troupe.data_lane_url("tcpq://localhost:7700", 0)
 
+    def test_readings_with_a_gripper_state_no_server_sends_do_not_raise(self):
+        from troupe_lcm import robot_data_t
+        d = robot_data_t()
+        d.gripper.paddles, d.gripper.lift = 0, 77  # what a forged DATA might carry
+        r = troupe.Readings.from_wire(d)
+        self.assertEqual(r.gripper.state, troupe.PaddleState.MOVING)
+        self.assertEqual(r.gripper.lift, troupe.LiftState.MOVING)
+
     def test_a_short_secret_is_a_clear_error(self):
         d = tempfile.mkdtemp()
         with open(os.path.join(d, "s"), "w") as f:

@@ -108,6 +108,14 @@ class Gripper:
         return bool(self.beams & 1)
 
 
+def _state(kind, value):
+    """A wire state as its enum; a value the server never sends (a forged or garbled DATA) reads as MOVING."""
+    try:
+        return kind(value)
+    except ValueError:
+        return kind.MOVING
+
+
 @dataclass
 class Readings:
     step: int
@@ -130,7 +138,7 @@ class Readings:
                 Blob(x.id, x.color & 0xFFFFFF, x.area, x.x, x.y, x.left, x.right, x.top, x.bottom, x.range_m, x.bearing_rad)
                 for x in b.blobs]),
             gps=Gps(g.x_m, g.y_m, g.heading_rad),
-            gripper=Gripper(PaddleState(gr.paddles), LiftState(gr.lift), gr.beams, gr.stored),
+            gripper=Gripper(_state(PaddleState, gr.paddles), _state(LiftState, gr.lift), gr.beams, gr.stored),
         )
 
 
