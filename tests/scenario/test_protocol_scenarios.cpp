@@ -69,13 +69,14 @@ struct RawRobot {
         while (!done() && std::chrono::steady_clock::now() < until) lcm.handleTimeout(20);
         return done();
     }
-    // Attaches with the nonce; returns the reply.
-    troupe_lcm::attach_reply_t attach(std::int64_t nonce) {
+    // Attaches with the nonce (the request signed with the secret, if one is given); returns the reply.
+    troupe_lcm::attach_reply_t attach(std::int64_t nonce, const troupe::TrialSecret& secret = {}) {
         replies.clear();
         data.clear();
         troupe_lcm::attach_request_t req{};
         req.robot = "robot1";
         req.client_nonce = nonce;
+        secret.sign(req);
         lcm.publish("TROUPE/ATTACH", &req);
         EXPECT_TRUE(handle_until([&] { return !replies.empty(); }, 3s)) << "no attach reply";
         return replies.empty() ? troupe_lcm::attach_reply_t{} : replies.front();
@@ -316,17 +317,7 @@ TEST(ProtocolScenario, WithASecretReplayedAttachesDetachesAndRealTimeCommandsAre
                    s.log());
     RawRobot raw(s.url());
     ASSERT_TRUE(raw.handle_until([&] { return raw.trial_id != 0; }, 5s)) << s.log_text();
-    const auto attach = [&](std::int64_t nonce) {
-        raw.replies.clear();
-        troupe_lcm::attach_request_t req{};
-        req.robot = "robot1";
-        req.client_nonce = nonce;
-        secret.sign(req);
-        raw.lcm.publish("TROUPE/ATTACH", &req);
-        EXPECT_TRUE(raw.handle_until([&] { return !raw.replies.empty(); }, 3s));
-        return raw.replies.empty() ? troupe_lcm::attach_reply_t{} : raw.replies.front();
-    };
-    ASSERT_TRUE(attach(1111).accepted);
+    ASSERT_TRUE(raw.attach(1111, secret).accepted);
     ASSERT_TRUE(raw.handle_until([&] { return raw.data.size() >= 3; }, 3s));
     troupe_lcm::robot_cmd_t cmd{};
     cmd.header = {raw.trial_id, raw.data.back().header.step, "robot1"};
@@ -341,8 +332,8 @@ TEST(ProtocolScenario, WithASecretReplayedAttachesDetachesAndRealTimeCommandsAre
     secret.sign(leave);
 
     // A second process takes robot1 over; the first one's request and goodbye, sent again, change nothing.
-    ASSERT_TRUE(attach(2222).accepted);
-    const troupe_lcm::attach_reply_t old = attach(1111);  // (2)
+    ASSERT_TRUE(raw.attach(2222, secret).accepted);
+    const troupe_lcm::attach_reply_t old = raw.attach(1111, secret);  // (2)
     EXPECT_FALSE(old.accepted);
     EXPECT_NE(old.reason.find("replaced"), std::string::npos) << old.reason;
     raw.lcm.publish("TROUPE/DETACH", &leave);  // (3)

@@ -19,7 +19,6 @@ answered and older ones dropped.
 """
 import secrets
 import select
-import struct
 import time
 from typing import Callable, Optional
 from urllib.parse import urlsplit, urlunsplit
@@ -30,6 +29,7 @@ from troupe_lcm import (attach_reply_t, attach_request_t, detach_t, robot_cmd_t,
 
 from .auth import read_secret, sign
 from .devices import Attachment, Command, Home, Readings
+from .wire import decode_or_none
 
 EXIT_OK, EXIT_FAILURE, EXIT_REFUSED, EXIT_SERVER_GONE = 0, 1, 2, 4
 _ATTACH_REPEAT_S = 0.25
@@ -176,21 +176,13 @@ class Robot:
             instance.handle_timeout(0)
         return bool(ready)
 
-    @staticmethod
-    def _decode(kind, raw):
-        """The message, or None when the bytes are not one (garbled, another type): ignored."""
-        try:
-            return kind.decode(raw)
-        except (ValueError, struct.error):
-            return None
-
     def _on_reply(self, channel, raw):
-        r = self._decode(attach_reply_t, raw)
+        r = decode_or_none(attach_reply_t, raw)
         if r is not None and r.robot == self.name and r.client_nonce == self.nonce and self.attachment is None:
             self._replies.append(r)
 
     def _on_data(self, channel, raw):
-        a, d = self.attachment, self._decode(robot_data_t, raw)
+        a, d = self.attachment, decode_or_none(robot_data_t, raw)
         if a is None or d is None:
             return
         if d.header.trial_id != a.trial_id or d.header.robot != self.name or d.header.step < a.first_step:
@@ -204,7 +196,7 @@ class Robot:
             self._newest = d
 
     def _on_status(self, channel, raw):
-        a, s = self.attachment, self._decode(trial_status_t, raw)
+        a, s = self.attachment, decode_or_none(trial_status_t, raw)
         if a is None or s is None:
             return
         if s.header.trial_id != a.trial_id:
@@ -215,6 +207,6 @@ class Robot:
             self.error, self._over = f"the trial ended ({s.end_reason})", EXIT_OK
 
     def _on_detach(self, channel, raw):
-        a, m = self.attachment, self._decode(detach_t, raw)
+        a, m = self.attachment, decode_or_none(detach_t, raw)
         if a is not None and m is not None and m.from_server and m.header.robot == self.name and m.header.trial_id == a.trial_id:
             self.error, self._over = f"detached by the server: {m.reason}", EXIT_SERVER_GONE

@@ -16,6 +16,7 @@ import lcm
 from troupe_lcm import supervisor_cmd_t, trial_status_t
 
 from .auth import read_secret, sign
+from .wire import decode_or_none
 
 
 class Supervisor:
@@ -30,11 +31,9 @@ class Supervisor:
         self.lcm.subscribe(f"{self.prefix}/STATUS", self._on_status)
 
     def _on_status(self, channel, raw):
-        try:
-            self.status = trial_status_t.decode(raw)
-        except ValueError:
-            return
-        self.trial_id = self.status.header.trial_id
+        status = decode_or_none(trial_status_t, raw)
+        if status is not None:
+            self.status, self.trial_id = status, status.header.trial_id
 
     def wait_for_trial(self, timeout_s: float = 10.0) -> int:
         """Listens for the server's STATUS until it names the trial; returns its id (0: none heard)."""
