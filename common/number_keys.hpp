@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <span>
 #include <string>
 #include <string_view>
@@ -39,6 +40,20 @@ struct NumberKey {
 inline std::string number_text(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+// The shortest text that reads back as the same double (for files, command lines and keys).
+inline std::string number_text_exact(double v) {
+    char buf[40];
+    if (v == std::floor(v) && std::abs(v) < 1e15) {  // a whole number as one (2000, not 2e+03)
+        std::snprintf(buf, sizeof buf, "%.0f", v);
+        return buf;
+    }
+    for (int digits = 1; digits <= 17; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+        if (std::strtod(buf, nullptr) == v) break;
+    }
     return buf;
 }
 

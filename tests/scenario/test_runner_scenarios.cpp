@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -66,6 +67,22 @@ std::string without_wall_time(const std::string& path) {
         for (std::size_t i = 0; i < r.size(); ++i)
             if (i != wall) out += r[i] + ",";
         out += "\n";
+    }
+    return out;
+}
+
+// Each trial of the experiment run into lcm/ with its results, and its twin's of inprocess/ (same key).
+struct Twins {
+    fs::path dir;
+    json lcm, inprocess;
+};
+std::vector<Twins> twin_results(const Scene& s) {
+    std::vector<Twins> out;
+    for (const auto& entry : fs::directory_iterator(s.path("lcm/trials"))) {
+        const fs::path twin = fs::path(s.path("inprocess/trials")) / entry.path().filename();
+        EXPECT_TRUE(fs::exists(twin / "results.json")) << twin;
+        std::ifstream a_in(entry.path() / "results.json"), b_in(twin / "results.json");
+        out.push_back({entry.path(), json::parse(a_in), json::parse(b_in, nullptr, false)});
     }
     return out;
 }
@@ -182,18 +199,14 @@ TEST(RunnerScenario, TheInProcessEngineEndsEveryTrialInExactlyTheStateOfTheTrial
     ASSERT_EQ(run_experiment(s, file, "lcm"), 0) << s.log_text();
     ASSERT_EQ(run_experiment(s, file, "inprocess", {"--engine", "inprocess"}), 0) << s.log_text();
     int compared = 0;
-    for (const auto& entry : fs::directory_iterator(s.path("lcm/trials"))) {
-        const fs::path twin = fs::path(s.path("inprocess/trials")) / entry.path().filename();
-        ASSERT_TRUE(fs::exists(twin / "results.json")) << twin;
-        std::ifstream a_in(entry.path() / "results.json"), b_in(twin / "results.json");
-        json a = json::parse(a_in), b = json::parse(b_in);
+    for (auto [dir, a, b] : twin_results(s)) {
         EXPECT_EQ(a["mode"], "lockstep");
         EXPECT_EQ(b["mode"], "inprocess");
         // What only the transport knows (wall time, its counters, where the world file was) aside,
         // everything is equal: the trajectory, every deposit, every robot's and puck's record.
         for (json* j : {&a, &b})
             for (const char* k : {"mode", "wall_time_s", "stepping_wall_time_s", "counters", "world_file"}) j->erase(k);
-        EXPECT_EQ(a.dump(1), b.dump(1)) << entry.path().filename();
+        EXPECT_EQ(a.dump(1), b.dump(1)) << dir.filename();
         EXPECT_GT(a["robots"][0]["steps_reported"].get<int>(), 1000) << "the behaviours came over the wire";
         EXPECT_GE(a["robots"][0]["behaviours"].size(), 2u);
         ++compared;
@@ -238,6 +251,39 @@ TEST(RunnerScenario, WorldEventsGiveTheSameTrialOverLcmAndInProcess) {
     for (const auto& e : m["exits"]["robots"]) killed += e["killed_by_event"].get<bool>();
     EXPECT_EQ(killed, 1) << "troupe-run killed robot1's process";
     EXPECT_EQ(m["exits"]["robots"].size(), 6u) << "4 robots, robot4 joining, robot1 restarted";
+}
+
+TEST(RunnerScenario, AReadingAndALayoutChangeTheTrialAlikeOverLcmAndInProcess) {
+    // A reading of world and parameter keys and a shuffled layout: each engine runs the
+    // same changed trial, and it is not the default one.
+    Scene s;
+    std::ofstream(s.path("exp.yaml")) << "name: readings\nworlds: [" << TROUPE_SOURCE_DIR << "/worlds/env1.yaml]\n"
+                                      << "algorithms: [timer]\ntrials: 1\nbase_seed: 4\ntime_limit_s: 150\n"
+                                      << "readings:\n  - name: default\n  - name: slow\n"
+                                      << "    set: {random_walk.forward_mps: 0.2, robot.max_speed_mps: 0.4, drop_puck.back_off_steps: 0}\n"
+                                      << "layouts: [own, 5]\n";
+    ASSERT_EQ(run_experiment(s, s.path("exp.yaml"), "lcm"), 0) << s.log_text();
+    ASSERT_EQ(run_experiment(s, s.path("exp.yaml"), "inprocess", {"--engine", "inprocess"}), 0) << s.log_text();
+    std::set<std::string> hashes;
+    int compared = 0;
+    for (const auto& [dir, a, b] : twin_results(s)) {
+        EXPECT_EQ(a["state_hash"], b["state_hash"]) << dir.filename();
+        EXPECT_EQ(a["deposits"], b["deposits"]) << dir.filename();
+        hashes.insert(a["state_hash"].get<std::string>());
+        std::ifstream meta_in(dir / "trial.json");
+        const json meta = json::parse(meta_in);
+        if (meta["reading"] == "slow") {
+            EXPECT_TRUE(fs::exists(dir / "params.yaml"));
+            EXPECT_EQ(meta["settings"]["robot.max_speed_mps"], 0.4);
+        }
+        ++compared;
+    }
+    EXPECT_EQ(compared, 4);
+    EXPECT_EQ(hashes.size(), 4u) << "each reading and layout is a different trial";
+    const auto rows = read_csv(s.path("lcm/summary.csv"));
+    ASSERT_EQ(rows.size(), 5u);
+    EXPECT_EQ(rows[4][column(rows, "reading")], "slow");
+    EXPECT_EQ(rows[4][column(rows, "layout")], "shuffle5");
 }
 
 TEST(RunnerScenario, ChaosRobotsAndAServerKilledAtRandomThenResumeCompletesEveryTrialAndChangesNothingFinished) {

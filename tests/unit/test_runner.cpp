@@ -4,12 +4,16 @@
 #include "summary.hpp"
 #include "trial_runner.hpp"
 
+#include "params.hpp"
+#include "world_loader.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <unistd.h>
 
 using namespace troupe::run;
 namespace fs = std::filesystem;
@@ -127,6 +131,87 @@ TEST(Expansion, TeamSizesAreAnotherAxisAndTheDefaultKeepsItsSeeds) {
     EXPECT_NE(error_of(experiment_text("[timer]", "robots: [4, -1]\n")).find("robots: must be from 0 to 100000"), std::string::npos);
 }
 
+TEST(Expansion, ReadingsAndLayoutsAreAxesThatShareTheirSeeds) {
+    const std::string axes =
+        "readings:\n  - name: default\n  - name: slow\n    set: {random_walk.forward_mps: 0.2, robot.max_speed_mps: 0.4}\n"
+        "layouts: [own, 3]\n";
+    const auto plain = expand(load_experiment_text(experiment_text("[timer]"), "exp.yaml", kWorlds), "v1");
+    const auto both = expand(load_experiment_text(experiment_text("[timer]", axes), "exp.yaml", kWorlds), "v1");
+    ASSERT_EQ(both.size(), plain.size() * 4);
+    // env1: default/own t0..2, default/shuffle3 t0..2, slow/own, slow/shuffle3; then env2.
+    EXPECT_EQ(both[0].reading, "default");
+    EXPECT_EQ(both[3].layout, 3);
+    EXPECT_EQ(both[6].reading, "slow");
+    ASSERT_EQ(both[6].settings.size(), 2u);
+    EXPECT_EQ(both[6].settings[0].key, "random_walk.forward_mps");
+    EXPECT_DOUBLE_EQ(both[6].settings[1].value, 0.4);
+    // The same draws in every reading and layout, so they compare trial by trial...
+    for (int t = 0; t < 3; ++t) {
+        EXPECT_EQ(both[static_cast<std::size_t>(t)].seed, plain[static_cast<std::size_t>(t)].seed);
+        EXPECT_EQ(both[static_cast<std::size_t>(3 + t)].seed, plain[static_cast<std::size_t>(t)].seed);
+        EXPECT_EQ(both[static_cast<std::size_t>(9 + t)].seed, plain[static_cast<std::size_t>(t)].seed);
+    }
+    // ...but each its own cell and resume key.
+    std::set<std::string> keys, cells;
+    for (const TrialSpec& t : both) { keys.insert(t.key); cells.insert(t.cell()); }
+    EXPECT_EQ(keys.size(), both.size());
+    EXPECT_EQ(cells.size(), both.size() / 3);
+    EXPECT_EQ(both[9].cell(), "env1/timer/default/4/reading=slow/shuffle3");
+}
+
+TEST(ExperimentFile, ReadingAndLayoutErrorsNameTheKey) {
+    EXPECT_NE(error_of(experiment_text("[timer]", "readings:\n  - name: x\n    set: {robot.speed: 1}\n"))
+                  .find("readings[0].set.robot.speed: 'robot.speed' is neither a world key"), std::string::npos)
+        << error_of(experiment_text("[timer]", "readings:\n  - name: x\n    set: {robot.speed: 1}\n"));
+    EXPECT_NE(error_of(experiment_text("[timer]", "readings:\n  - name: x\n    set: {probabilistic.p_drop.blue: 1.5}\n"))
+                  .find("must be from 0 to 1 (got 1.5)"), std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[timer]", "readings:\n  - name: x\n    set: {drop_puck.back_off_steps: 2.5}\n"))
+                  .find("must be a whole number"), std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[timer]", "readings:\n  - name: x\n  - name: x\n")).find("'x' is used twice"),
+              std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[timer]", "readings:\n  - set: {robot.mass_kg: 3}\n")).find("readings[0].name: missing"),
+              std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[timer]", "layouts: [own, -2]\n")).find("layouts[1]: must be 'own' or a shuffle seed"),
+              std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[timer]", "layouts: [4, 4]\n")).find("'4' is used twice"), std::string::npos);
+    EXPECT_THROW(parse_setting("laser.samples"), std::invalid_argument);
+    EXPECT_THROW(parse_setting("laser.samples=ten"), std::invalid_argument);
+    EXPECT_EQ(parse_setting("laser.samples=90").value, 90.0);
+}
+
+TEST(TrialFiles, AReadingAndALayoutAreWrittenIntoTheTrialsOwnWorldAndParameterFiles) {
+    const fs::path dir = fs::temp_directory_path() / ("troupe-reading-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    TrialSpec spec;
+    spec.world = kWorlds + "/env1.yaml";
+    spec.reading = "slow";
+    spec.settings = {{"random_walk.forward_mps", 0.2}, {"gripper.paddle_time_s", 0.6}, {"timer.alarm_steps.blue", 2000}};
+    spec.layout = 7;
+    std::vector<std::string> names;
+    const std::string world = prepare_world(spec, dir.string(), names);
+    EXPECT_EQ(names.size(), 4u);
+    const troupe::WorldDef w = troupe::load_world_file(world);
+    EXPECT_DOUBLE_EQ(w.gripper.paddle_time_s, 0.6);
+    // The grid of env1 with its colours shuffled by seed 7, not by env1's own 11.
+    const troupe::WorldDef own = troupe::load_world_file(spec.world);
+    ASSERT_EQ(w.pucks.size(), own.pucks.size());
+    bool differs = false;
+    for (std::size_t i = 0; i < w.pucks.size(); ++i) {
+        EXPECT_DOUBLE_EQ(w.pucks[i].x_m, own.pucks[i].x_m);
+        differs = differs || w.pucks[i].colour != own.pucks[i].colour;
+    }
+    EXPECT_TRUE(differs);
+    const troupe::client::ControllerParams p = troupe::client::load_params_file(prepare_params(spec, dir.string()));
+    EXPECT_DOUBLE_EQ(p.random_walk.forward_mps, 0.2);
+    EXPECT_EQ(p.timer.alarm_steps[2], 2000);
+    TrialSpec plain;
+    plain.world = spec.world;
+    EXPECT_EQ(prepare_world(plain, dir.string(), names), plain.world);  // nothing set: the world's own file
+    EXPECT_EQ(prepare_params(plain, dir.string()), "");
+    fs::remove_all(dir);
+}
+
 TEST(Shards, EveryTrialRunsInExactlyOneShard) {
     const auto trials = expand(load_experiment_text(experiment_text(), "exp.yaml", kWorlds), "v1");
     for (int n = 1; n <= 5; ++n) {
@@ -212,7 +297,7 @@ TEST(Summary, ReadsATrialFolderAndCountsOutOfOrderDeposits) {
     EXPECT_EQ(r.status(), "done");
     EXPECT_EQ(r.grasps, 3);
     EXPECT_EQ(r.drops_outside_home, 1);
-    EXPECT_NE(trials_csv({r}).find("env1,timer,default,,1,5,4,done,50.0000,50.0000,1,1,1,3,3.0,1.0,0,1,3,1,100,10.0,0.500,"
+    EXPECT_NE(trials_csv({r}).find("env1,timer,default,,,,1,5,4,done,50.0000,50.0000,1,1,1,3,3.0,1.0,0,1,3,1,100,10.0,0.500,"
                                    "inprocess,k,"),
               std::string::npos)
         << trials_csv({r});

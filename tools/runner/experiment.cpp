@@ -3,11 +3,14 @@
 #include "algorithms.hpp"
 #include "event_loader.hpp"
 #include "hash.hpp"
+#include "param_keys.hpp"
+#include "world_keys.hpp"
 #include "world_loader.hpp"
 #include "rng.hpp"
 #include "strict_yaml.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -114,7 +117,101 @@ void read_conditions(const Reader& r, const YAML::Node& root, ExperimentDef& e) 
     }
 }
 
+// A name of an axis's entry: it becomes part of folder names and cells.
+void check_name(const Reader& r, const YAML::Node& n, const std::string& path) {
+    const std::string name = n.IsDefined() ? r.as<std::string>(n, path) : "";
+    if (name.empty()) r.fail(n, path, "missing");
+    for (char ch : name)
+        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+            r.fail(n, path, "may hold only letters, digits, '_' and '-'");
+}
+
+// readings: [{name, set: {key: value, ...}}]; each key a world or parameter key, in its range.
+void read_readings(const Reader& r, const YAML::Node& root, ExperimentDef& e) {
+    const YAML::Node list = root["readings"];
+    if (!list.IsDefined()) return;
+    if (!list.IsSequence() || list.size() == 0) r.fail(list, "readings", "must be a non-empty list of {name, set}");
+    e.readings.clear();
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string path = "readings[" + std::to_string(i) + "]";
+        r.only_keys(list[i], path, {"name", "set"});
+        check_name(r, list[i]["name"], path + ".name");
+        ReadingDef reading;
+        reading.name = list[i]["name"].as<std::string>();
+        if (!names.insert(reading.name).second) r.fail(list[i]["name"], path + ".name", "'" + reading.name + "' is used twice");
+        const YAML::Node set = list[i]["set"];
+        if (set.IsDefined() && !set.IsNull()) {
+            if (!set.IsMap()) r.fail(set, path + ".set", "must be a mapping of world or parameter keys to values");
+            for (const auto& kv : set) {
+                const std::string key = kv.first.as<std::string>();
+                const std::string where = path + ".set." + key;
+                const double value = r.as<double>(kv.second, where);
+                if (const std::string why = check_setting(key, value); !why.empty()) r.fail(kv.second, where, why);
+                reading.settings.push_back({key, value});
+            }
+        }
+        e.readings.push_back(reading);
+    }
+}
+
+// layouts: [own, 3, 17, ...]: the world's own layout, or its grid shuffled by that pucks.shuffle_seed.
+void read_layouts(const Reader& r, const YAML::Node& root, ExperimentDef& e) {
+    const YAML::Node list = root["layouts"];
+    if (!list.IsDefined()) return;
+    if (!list.IsSequence() || list.size() == 0) r.fail(list, "layouts", "must be a non-empty list of 'own' and shuffle seeds");
+    e.layouts.clear();
+    std::set<std::int64_t> seen;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string path = "layouts[" + std::to_string(i) + "]";
+        const std::string text = r.as<std::string>(list[i], path);
+        std::int64_t layout = kOwnLayout;
+        if (text != "own") {
+            layout = r.as<std::int64_t>(list[i], path);
+            if (layout < 0 || layout > (std::int64_t{1} << 53))
+                r.fail(list[i], path, "must be 'own' or a shuffle seed from 0 to 2^53 (got " + text + ")");
+        }
+        if (!seen.insert(layout).second) r.fail(list[i], path, "'" + text + "' is used twice");
+        e.layouts.push_back(layout);
+    }
+    for (const std::string& world : e.worlds)
+        if (e.layouts != std::vector<std::int64_t>{kOwnLayout} && !YAML::LoadFile(world)["pucks"]["grid"].IsDefined())
+            r.fail(list, "layouts", "needs worlds whose pucks are a grid (pucks.grid); " + world + " lists its pucks");
+}
+
 }  // namespace
+
+bool is_world_setting(const std::string& key) {
+    for (const WorldKey& k : world_number_keys())
+        if (k.path == key) return true;
+    return false;
+}
+
+std::string check_setting(const std::string& key, double value) {
+    auto in_range = [&](const auto& k) -> std::string {
+        if (!(value >= k.min && value <= k.max)) return "must be from " + range_text(k) + " (got " + number_text(value) + ")";
+        if (k.integer && value != std::floor(value)) return "must be a whole number (got " + number_text(value) + ")";
+        return "";
+    };
+    for (const WorldKey& k : world_number_keys())
+        if (k.path == key) return in_range(k);
+    if (const client::ParamKey* k = client::find_param_key(key)) return in_range(*k);
+    return "'" + key + "' is neither a world key (troupe-server --world-keys) nor a parameter key (troupe-robot --param-keys)";
+}
+
+Setting parse_setting(const std::string& text) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set takes KEY=VALUE, e.g. random_walk.forward_mps=0.2 (got '" + text + "')");
+    Setting s{text.substr(0, eq), 0.0};
+    const std::string value = text.substr(eq + 1);
+    const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), s.value);
+    if (ec != std::errc() || end != value.data() + value.size())
+        throw std::invalid_argument("--set " + s.key + ": '" + value + "' is not a number");
+    if (const std::string why = check_setting(s.key, s.value); !why.empty()) throw std::invalid_argument("--set " + s.key + ": " + why);
+    return s;
+}
+
+std::string layout_name(std::int64_t layout) { return layout == kOwnLayout ? "" : "shuffle" + std::to_string(layout); }
 
 // The loader proper; load_experiment_text guards it.
 static ExperimentDef read_experiment(const std::string& yaml_text, const std::string& name, const std::string& base_dir);
@@ -128,7 +225,7 @@ static ExperimentDef read_experiment(const std::string& yaml_text, const std::st
     const YAML::Node root = parse_strict_yaml<ExperimentFileError>(yaml_text, name);
     if (!root.IsMap()) r.fail(root, "(top level)", "an experiment file is a mapping (see docs/EXPERIMENTS.md)");
     r.only_keys(root, "", {"name", "worlds", "algorithms", "params", "trials", "base_seed", "robots", "time_limit_s",
-                           "events", "conditions"});
+                           "events", "conditions", "readings", "layouts"});
     ExperimentDef e;
     e.name = r.get<std::string>(root, "", "name", "");
     if (e.name.empty()) r.fail(root, "name", "missing (it names the results folder)");
@@ -174,6 +271,8 @@ static ExperimentDef read_experiment(const std::string& yaml_text, const std::st
     e.time_limit_s = r.non_negative(root, "", "time_limit_s", 0.0);
     if (e.time_limit_s > 1e7) r.fail(root["time_limit_s"], "time_limit_s", "must be from 0 to 1e+07 s (0: the world's own)");
     read_conditions(r, root, e);
+    read_readings(r, root, e);
+    read_layouts(r, root, e);
     return e;
 }
 
@@ -191,7 +290,9 @@ std::vector<TrialSpec> expand(const ExperimentDef& e, const std::string& version
         for (const std::string& algorithm : e.algorithms)
             for (const std::string& params : e.params)
                 for (const int robots : e.robots)
-                    for (const ConditionDef& condition : e.conditions) {
+                    for (const ConditionDef& condition : e.conditions)
+                        for (const ReadingDef& reading : e.readings)
+                            for (const std::int64_t layout : e.layouts) {
                         const std::uint64_t params_hash = hash_file(params);
                         for (int t = 0; t < e.trials; ++t) {
                             TrialSpec s;
@@ -206,8 +307,11 @@ std::vector<TrialSpec> expand(const ExperimentDef& e, const std::string& version
                             s.time_limit_s = e.time_limit_s;
                             s.condition = condition.name;
                             s.events_yaml = condition.events_yaml;
+                            s.reading = reading.name;
+                            s.settings = reading.settings;
+                            s.layout = layout;
                             // The seed names the cell by its content, not its position in the file; not the
-                            // condition, so that conditions are compared on the same random draws.
+                            // condition, reading or layout, so that these are compared on the same random draws.
                             const std::string cell = world_name + "|" + algorithm + "|" + fs::path(params).filename().string() +
                                                      (robots > 0 ? "|r" + std::to_string(robots) : "") + "|" + std::to_string(t);
                             s.seed = Stream(e.base_seed, "trial-seed/" + cell).next_u64() >> 1;
@@ -216,8 +320,15 @@ std::vector<TrialSpec> expand(const ExperimentDef& e, const std::string& version
                                  << s.robots << '|' << s.time_limit_s << '|' << version;
                             if (!condition.name.empty() || !condition.events_yaml.empty())
                                 what << '|' << condition.name << '|' << condition.events_yaml;
+                            if (!reading.name.empty() || !reading.settings.empty()) {
+                                what << '|' << reading.name;
+                                for (const Setting& set : reading.settings) what << '|' << set.key << '=' << number_text_exact(set.value);
+                            }
+                            if (layout != kOwnLayout) what << "|layout=" << layout;
                             s.key = world_name + "-" + algorithm + (robots > 0 ? "-r" + std::to_string(robots) : "") +
-                                    (condition.name.empty() ? "" : "-" + condition.name) + "-t" + std::to_string(t) + "-" +
+                                    (condition.name.empty() ? "" : "-" + condition.name) +
+                                    (reading.name.empty() ? "" : "-" + reading.name) +
+                                    (layout == kOwnLayout ? "" : "-" + layout_name(layout)) + "-t" + std::to_string(t) + "-" +
                                     hex16(fnv1a64(what.str()));
                             out.push_back(s);
                         }
@@ -236,13 +347,14 @@ int world_robot_count(const std::string& world_path) {
 }
 
 std::string cell_name(const std::string& world, const std::string& algorithm, const std::string& params, int team_size,
-                      const std::string& condition) {
-    return world + "/" + algorithm + "/" + params + "/" + std::to_string(team_size) + (condition.empty() ? "" : "/" + condition);
+                      const std::string& condition, const std::string& reading, const std::string& layout) {
+    return world + "/" + algorithm + "/" + params + "/" + std::to_string(team_size) + (condition.empty() ? "" : "/" + condition) +
+           (reading.empty() ? "" : "/reading=" + reading) + (layout.empty() ? "" : "/" + layout);
 }
 
 std::string TrialSpec::cell() const {
     return cell_name(world_name, algorithm, params.empty() ? "default" : fs::path(params).filename().string(), team_size,
-                     condition);
+                     condition, reading, layout_name(layout));
 }
 
 std::vector<TrialSpec> shard(const std::vector<TrialSpec>& trials, int k, int n) {

@@ -11,6 +11,7 @@
 #include "child_process.hpp"
 #include "exit_status.hpp"
 #include "lcm_lanes.hpp"
+#include "number_keys.hpp"
 
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
@@ -209,6 +210,9 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
             if (!t.params.empty()) args.insert(args.end(), {"--params", t.params});
             if (record) args.push_back("--record");
             if (!t.condition.empty()) args.insert(args.end(), {"--condition", t.condition});
+            if (!t.reading.empty()) args.insert(args.end(), {"--reading", t.reading});
+            for (const Setting& s : t.settings) args.insert(args.end(), {"--set", s.key + "=" + troupe::number_text_exact(s.value)});
+            if (t.layout != kOwnLayout) args.insert(args.end(), {"--layout", std::to_string(t.layout)});
             if (!t.events_yaml.empty()) {
                 const std::string events = (partial / "events.yaml").string();
                 YAML::Node doc;
@@ -293,6 +297,13 @@ int main(int argc, char** argv) {
     trial->add_option("--events", events_file, "World events to add to the world's (a YAML file: events: [...]; docs/WORLDS.md)")
         ->check(CLI::ExistingFile);
     trial->add_option("--condition", spec.condition, "Name of the trial's condition in summaries (set by 'experiment')");
+    std::vector<std::string> settings;
+    trial->add_option("--set", settings, "KEY=VALUE: a world key (troupe-server --world-keys) or controller parameter key "
+                                          "(troupe-robot --param-keys) set for this trial; repeatable")
+        ->take_all()->allow_extra_args(false);
+    trial->add_option("--reading", spec.reading, "Name of the trial's reading in summaries (set by 'experiment')");
+    trial->add_option("--layout", spec.layout, "Shuffle the world's puck grid with this pucks.shuffle_seed instead of its own")
+        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 53));
     std::string launcher;
     std::vector<std::string> hosts;
     const char* launcher_help = "Start each robot process through this shell command template: {command} is the troupe-robot "
@@ -338,6 +349,7 @@ int main(int argc, char** argv) {
     try {
         if (*trial) {
             if (spec.world_name.empty()) spec.world_name = fs::path(spec.world).stem().string();
+            for (const std::string& text : settings) spec.settings.push_back(parse_setting(text));
             if (spec.key.empty()) spec.key = spec.world_name + "-" + spec.algorithm + "-s" + std::to_string(spec.seed);
             if (trial_out.empty()) trial_out = (fs::path("results") / ("trial-" + spec.key)).string();
             if (!events_file.empty()) {

@@ -46,11 +46,29 @@ double sd(const std::vector<double>& v) {
     return std::sqrt(s / static_cast<double>(v.size() - 1));
 }
 
-std::string cell_of(const TrialRecord& r) { return cell_name(r.world_name, r.algorithm, r.params, r.robots, r.condition); }
+std::string cell_of(const TrialRecord& r) {
+    return cell_name(r.world_name, r.algorithm, r.params, r.robots, r.condition, r.reading, r.layout);
+}
 
+// The columns that tell cells apart beyond world, algorithm and team size:
+// params, and condition, reading and layout where the experiment names them.
 template <class Rows>
-bool any_condition(const Rows& rows) {
-    return std::any_of(rows.begin(), rows.end(), [](const auto& r) { return !r.condition.empty(); });
+std::vector<std::string> axis_columns(const Rows& rows) {
+    std::vector<std::string> out{"params"};
+    auto any = [&](auto field) { return std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return !(r.*field).empty(); }); };
+    using Row = typename Rows::value_type;
+    if (any(&Row::condition)) out.push_back("condition");
+    if (any(&Row::reading)) out.push_back("reading");
+    if (any(&Row::layout)) out.push_back("layout");
+    return out;
+}
+
+// A cell's value in one of those columns; the world's own layout is "own", an unnamed entry "-".
+template <class Row>
+std::string axis_value(const Row& r, const std::string& column) {
+    const std::string& v = column == "condition" ? r.condition : column == "reading" ? r.reading
+                         : column == "layout"    ? r.layout    : r.params;
+    return !v.empty() ? v : column == "layout" ? "own" : "-";
 }
 
 template <class Rows>
@@ -116,6 +134,8 @@ TrialRecord read_trial(const std::string& dir) {
     r.reason = meta.at("reason");
     r.engine = meta.value("engine", "lcm");
     r.condition = meta.value("condition", "");
+    r.reading = meta.value("reading", "");
+    r.layout = meta.value("layout", "");
     std::ifstream res_in(fs::path(dir) / "results.json");
     if (!res_in) return r;
     const json res = json::parse(res_in, nullptr, false);
@@ -156,6 +176,8 @@ std::vector<CellSummary> summarise(const std::vector<TrialRecord>& records, cons
             cell.params = r.params;
             cell.robots = r.robots;
             cell.condition = r.condition;
+            cell.reading = r.reading;
+            cell.layout = r.layout;
             cells.push_back(cell);
         }
         CellSummary& s = cells[at[c]];
@@ -163,7 +185,7 @@ std::vector<CellSummary> summarise(const std::vector<TrialRecord>& records, cons
         else ++s.failed;
     }
     for (CellSummary& s : cells) {
-        const std::string c = cell_name(s.world_name, s.algorithm, s.params, s.robots, s.condition);
+        const std::string c = cell_name(s.world_name, s.algorithm, s.params, s.robots, s.condition, s.reading, s.layout);
         const auto e = expected.find(c);
         s.expected = e != expected.end() ? e->second : s.ok + s.failed;
         std::vector<double> util, home, last, order, finish;
@@ -195,12 +217,13 @@ std::string trials_csv(const std::vector<TrialRecord>& records) {
     for (const TrialRecord& r : records) at.push_back(r.util_at);
     const std::set<double> horizons = horizons_of(at);
     std::ostringstream o;
-    o << "world,algorithm,params,condition,trial,seed,robots,status,util_final";
+    o << "world,algorithm,params,condition,reading,layout,trial,seed,robots,status,util_final";
     for (double h : horizons) o << ",util_" << horizon_name(h);
     o << ",red_home,green_home,blue_home,pucks_home,last_deposit_s,longest_gap_s,stalled,out_of_order,grasps,"
          "drops_outside_home,steps,sim_time_s,wall_time_s,engine,key,reason\n";
     for (const TrialRecord& r : records) {
-        o << r.world_name << ',' << r.algorithm << ',' << r.params << ',' << r.condition << ',' << r.trial << ',' << r.seed
+        o << r.world_name << ',' << r.algorithm << ',' << r.params << ',' << r.condition << ',' << r.reading << ','
+          << r.layout << ',' << r.trial << ',' << r.seed
           << ',' << r.robots << ',' << r.status() << ',' << fixed(r.util_final, 4);
         for (double h : horizons) o << ',' << (r.util_at.count(h) ? fixed(r.util_at.at(h), 4) : "");
         o << ',' << r.home[0] << ',' << r.home[1] << ',' << r.home[2] << ',' << r.pucks_home << ','
@@ -217,13 +240,13 @@ std::string summary_csv(const std::vector<CellSummary>& cells) {
     for (const CellSummary& s : cells) at.push_back(s.util_at_mean);
     const std::set<double> horizons = horizons_of(at);
     std::ostringstream o;
-    o << "world,algorithm,params,robots,condition,trials_expected,trials_ok,trials_done,trials_truncated,trials_failed,"
+    o << "world,algorithm,params,robots,condition,reading,layout,trials_expected,trials_ok,trials_done,trials_truncated,trials_failed,"
          "util_final_mean,util_final_sd";
     for (double h : horizons) o << ",util_" << horizon_name(h) << "_mean";
     o << ",pucks_home_mean,finish_s_mean,last_deposit_s_mean,stalled_trials,out_of_order_mean\n";
     for (const CellSummary& s : cells) {
         o << s.world_name << ',' << s.algorithm << ',' << s.params << ',' << s.robots << ',' << s.condition << ','
-          << s.expected << ',' << s.ok << ',' << s.done << ',' << s.truncated << ',' << s.failed << ','
+          << s.reading << ',' << s.layout << ',' << s.expected << ',' << s.ok << ',' << s.done << ',' << s.truncated << ',' << s.failed << ','
           << fixed(s.util_mean, 4) << ',' << fixed(s.util_sd, 4);
         for (double h : horizons) o << ',' << (s.util_at_mean.count(h) ? fixed(s.util_at_mean.at(h), 4) : "");
         o << ',' << fixed(s.pucks_home_mean, 2) << ',' << (s.finish_s_mean >= 0 ? fixed(s.finish_s_mean, 1) : "") << ','
@@ -235,17 +258,25 @@ std::string summary_csv(const std::vector<CellSummary>& cells) {
 std::string summary_table(const std::vector<CellSummary>& cells) {
     std::ostringstream o;
     char line[320];
-    const bool conditions = any_condition(cells);
-    std::snprintf(line, sizeof line, "%-8s %-14s %-10s %6s %6s %9s %16s %9s %9s %10s %9s %8s\n", "world", "algorithm",
-                  conditions ? "condition" : "params", "robots", "trials", "truncated", "Util_Final", "@1800s", "@3600s",
+    // One column tells the cells apart: params, or the axes the experiment names, joined by '/'.
+    std::vector<std::string> axes = axis_columns(cells);
+    if (axes.size() > 1) axes.erase(axes.begin());
+    auto joined = [&](auto value_of) {
+        std::string out;
+        for (const std::string& a : axes) out += (out.empty() ? "" : "/") + value_of(a);
+        return out;
+    };
+    const std::string axis = joined([](const std::string& a) { return a; });
+    std::snprintf(line, sizeof line, "%-8s %-14s %-16s %6s %6s %9s %16s %9s %9s %10s %9s %8s\n", "world", "algorithm",
+                  axis.c_str(), "robots", "trials", "truncated", "Util_Final", "@1800s", "@3600s",
                   "pucks_home", "finish_s", "stalled");
     o << line;
     auto at = [](const CellSummary& s, double h) { return s.util_at_mean.count(h) ? fixed(s.util_at_mean.at(h), 1) : "-"; };
     for (const CellSummary& s : cells) {
         const std::string trials = std::to_string(s.ok) + "/" + std::to_string(s.expected);
         const std::string util = fixed(s.util_mean, 1) + " +- " + fixed(s.util_sd, 1);
-        std::snprintf(line, sizeof line, "%-8s %-14s %-10s %6d %6s %9d %16s %9s %9s %10.1f %9s %8d\n", s.world_name.c_str(),
-                      s.algorithm.c_str(), (conditions ? s.condition : s.params).c_str(), s.robots, trials.c_str(), s.truncated, util.c_str(),
+        std::snprintf(line, sizeof line, "%-8s %-14s %-16s %6d %6s %9d %16s %9s %9s %10.1f %9s %8d\n", s.world_name.c_str(),
+                      s.algorithm.c_str(), joined([&](const std::string& a) { return axis_value(s, a); }).c_str(), s.robots, trials.c_str(), s.truncated, util.c_str(),
                       at(s, 1800).c_str(), at(s, 3600).c_str(), s.pucks_home_mean,
                       s.finish_s_mean >= 0 ? fixed(s.finish_s_mean, 0).c_str() : "-", s.stalled);
         o << line;
@@ -269,15 +300,20 @@ std::string summary_markdown(const std::string& title, const std::vector<CellSum
          "value); mean pucks home, simulated time to finish (done trials), deposits made while an earlier colour\n"
          "still had pucks out (out of order), and trials flagged for an interval of 1800 s or more without a\n"
          "deposit while pucks remained (stalled).\n\n";
-    const bool conditions = any_condition(cells);
-    o << "| world | algorithm | params | robots |" << (conditions ? " condition |" : "") << " trials | done | truncated | Util_Final |";
+    const std::vector<std::string> axes = axis_columns(cells);  // params first
+    o << "| world | algorithm | params | robots |";
+    for (std::size_t i = 1; i < axes.size(); ++i) o << ' ' << axes[i] << " |";
+    o << " trials | done | truncated | Util_Final |";
     for (double h : horizons) o << " Util @ " << horizon_name(h) << " |";
-    o << " pucks home | finish (s) | out of order | stalled |\n|---|---|---|---|" << (conditions ? "---|" : "") << "---|---|---|---|";
+    o << " pucks home | finish (s) | out of order | stalled |\n|---|---|---|---|";
+    for (std::size_t i = 1; i < axes.size(); ++i) o << "---|";
+    o << "---|---|---|---|";
     for (std::size_t i = 0; i < horizons.size(); ++i) o << "---|";
     o << "---|---|---|---|\n";
     for (const CellSummary& s : cells) {
-        o << "| " << s.world_name << " | " << s.algorithm << " | " << s.params << " | " << s.robots << " | "
-          << (conditions ? s.condition + " | " : "") << s.ok << "/"
+        o << "| " << s.world_name << " | " << s.algorithm << " | " << s.params << " | " << s.robots << " | ";
+        for (std::size_t i = 1; i < axes.size(); ++i) o << axis_value(s, axes[i]) << " | ";
+        o << s.ok << "/"
           << s.expected << " | " << s.done << " | " << s.truncated << " | " << fixed(s.util_mean, 1) << " ± "
           << fixed(s.util_sd, 1) << " |";
         for (double h : horizons) o << ' ' << (s.util_at_mean.count(h) ? fixed(s.util_at_mean.at(h), 1) : "–") << " |";

@@ -16,6 +16,8 @@ namespace troupe::run {
 struct TrialRecord {
     std::string key, world_name, algorithm, params;  // params: file name, or "default"
     std::string condition;       // the experiment's condition; "" when it names none
+    std::string reading;         // the experiment's reading; "" when it names none
+    std::string layout;          // "shuffle<N>", or "" for the world's own
     std::size_t index = 0;
     int trial = 0;
     unsigned long long seed = 0;
@@ -50,7 +52,7 @@ std::vector<TrialRecord> read_trials(const std::string& root);
 struct CellSummary {
     std::string world_name, algorithm, params;
     int robots = 0;  // team size
-    std::string condition;
+    std::string condition, reading, layout;
     int expected = 0, ok = 0, failed = 0;
     int done = 0, truncated = 0;  // of the ok trials: every puck home, or the time limit reached
     int stalled = 0;              // ok trials flagged for a long interval without a deposit

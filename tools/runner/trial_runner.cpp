@@ -7,6 +7,7 @@
 #include "lcm_lanes.hpp"
 #include "inprocess_trial.hpp"
 #include "message_auth.hpp"
+#include "number_keys.hpp"
 #include "params.hpp"
 #include "receive.hpp"
 #include "results_writer.hpp"
@@ -29,6 +30,41 @@ namespace troupe::run {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
+
+namespace {
+
+// Sets a dotted key ("robot.max_speed_mps") in a YAML mapping, written as the shortest exact text.
+void set_dotted(YAML::Node root, const std::string& key, double value) {
+    YAML::Node n = root;
+    std::string rest = key;
+    for (auto dot = rest.find('.'); dot != std::string::npos; dot = rest.find('.')) {
+        YAML::Node child = n[rest.substr(0, dot)];
+        if (!child.IsMap()) {
+            n[rest.substr(0, dot)] = YAML::Node(YAML::NodeType::Map);
+            child = n[rest.substr(0, dot)];
+        }
+        n.reset(child);
+        rest = rest.substr(dot + 1);
+    }
+    n[rest] = YAML::Load(number_text_exact(value));
+}
+
+}  // namespace
+
+std::string prepare_params(const TrialSpec& spec, const std::string& dir) {
+    bool any = false;
+    for (const Setting& s : spec.settings) any = any || !is_world_setting(s.key);
+    if (!any) return spec.params;
+    YAML::Node params = spec.params.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::LoadFile(spec.params);
+    if (!params.IsMap()) params = YAML::Node(YAML::NodeType::Map);
+    for (const Setting& s : spec.settings)
+        if (!is_world_setting(s.key)) set_dotted(params, s.key, s.value);
+    const std::string path = (fs::path(dir) / "params.yaml").string();
+    std::ofstream(path) << "# " << (spec.params.empty() ? "the default parameters" : spec.params) << " as troupe-run ran them"
+                        << (spec.reading.empty() ? "" : " (reading " + spec.reading + ")") << "\n"
+                        << params << "\n";
+    return path;
+}
 
 std::string prepare_world(const TrialSpec& spec, const std::string& dir, std::vector<std::string>& robot_names) {
     YAML::Node world = YAML::LoadFile(spec.world);
@@ -86,10 +122,21 @@ std::string prepare_world(const TrialSpec& spec, const std::string& dir, std::ve
         for (std::size_t i : order) merged.push_back(all[i]);
         world["events"] = merged;
     }
+    bool world_settings = false;
+    for (const Setting& s : spec.settings)
+        if (is_world_setting(s.key)) {
+            set_dotted(world, s.key, s.value);
+            world_settings = true;
+        }
+    if (spec.layout != kOwnLayout) {
+        if (!world["pucks"]["grid"].IsDefined()) throw std::invalid_argument("a layout needs a world whose pucks are a grid (pucks.grid)");
+        world["pucks"]["shuffle_seed"] = spec.layout;
+    }
     for (const auto& r : world["robots"]) robot_names.push_back(r["name"].as<std::string>());
-    if (spec.robots == 0 && spec.time_limit_s <= 0 && spec.events_yaml.empty()) return spec.world;
+    if (spec.robots == 0 && spec.time_limit_s <= 0 && spec.events_yaml.empty() && !world_settings && spec.layout == kOwnLayout)
+        return spec.world;
     const std::string path = (fs::path(dir) / "world.yaml").string();
-    std::ofstream(path) << "# " << spec.world << " as troupe-run ran it (team, time limit or events set by the experiment)\n"
+    std::ofstream(path) << "# " << spec.world << " as troupe-run ran it (team, time limit, events, reading or layout set by the experiment)\n"
                         << world << "\n";
     return path;
 }
@@ -291,12 +338,20 @@ EngineResult run_in_process(const TrialSpec& spec, const std::string& world_path
     return out;
 }
 
+nlohmann::json settings_json(const TrialSpec& spec) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const Setting& s : spec.settings) out[s.key] = s.value;
+    return out;
+}
+
 void write_record(const TrialSpec& spec, const std::string& dir, const std::string& engine, std::size_t robots,
                   const TrialOutcome& outcome, const nlohmann::json& exits) {
     const nlohmann::json meta = {{"key", spec.key},       {"index", spec.index},   {"world", spec.world},
                                  {"world_name", spec.world_name}, {"algorithm", spec.algorithm},
                                  {"params", spec.params}, {"trial", spec.trial},   {"seed", spec.seed},
                                  {"condition", spec.condition},
+                                 {"reading", spec.reading}, {"settings", settings_json(spec)},
+                                 {"layout", layout_name(spec.layout)},
                                  {"robots", robots},      {"engine", engine},
                                  {"status", outcome.ok ? "ok" : "failed"}, {"reason", outcome.reason},
                                  {"exits", exits}};
@@ -351,9 +406,18 @@ TrialOutcome run_trial(const TrialSpec& spec, const std::string& dir, const RunO
     } catch (const std::exception& e) {
         result.reason = std::string("cannot prepare the world: ") + e.what();
     }
+    // The engines see the parameter file as run (the reading's keys set); the record names the experiment's.
+    TrialSpec as_run = spec;
+    if (result.reason.empty()) {
+        try {
+            as_run.params = prepare_params(spec, dir);
+        } catch (const std::exception& e) {
+            result.reason = std::string("cannot prepare the parameters: ") + e.what();
+        }
+    }
     if (result.reason.empty())
-        result = opt.engine == "inprocess" ? run_in_process(spec, world, dir, opt, stop)
-                                           : run_over_lcm(spec, world, names, dir, opt, stop);
+        result = opt.engine == "inprocess" ? run_in_process(as_run, world, dir, opt, stop)
+                                           : run_over_lcm(as_run, world, names, dir, opt, stop);
     outcome.reason = result.reason;
     if (outcome.reason.empty() && !fs::exists(fs::path(dir) / "results.json")) outcome.reason = "no results file";
     outcome.ok = outcome.reason.empty();

@@ -59,6 +59,10 @@ void record_failed_trial(const TrialSpec& spec, const std::string& dir, const st
 // The world file the trial uses: the spec's own, or (with robots or a time
 // limit overridden) a copy written into dir. Robots named robot0..N-1 line up
 // along the world's start line.
+// The reading's world keys and the layout's shuffle seed are set in that copy too.
 std::string prepare_world(const TrialSpec& spec, const std::string& dir, std::vector<std::string>& robot_names);
+// The parameter file the trial's robots use: the spec's own, or (with the
+// reading's parameter keys set) a copy written into dir as params.yaml.
+std::string prepare_params(const TrialSpec& spec, const std::string& dir);
 
 }  // namespace troupe::run
