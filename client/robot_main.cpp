@@ -75,9 +75,26 @@ int main(int argc, char** argv) {
                    "Sign attach requests, commands and detaches with this trial secret (docs/PROTOCOL.md, \"Authentication\")");
     bool print_keys = false;
     app.add_flag("--param-keys", print_keys, "Print the table of the parameter file's numeric keys (docs/CONTROLLERS.md) and exit");
+    bool print_params = false;
+    app.add_flag("--print-params", print_params, "Print every numeric parameter as read (--params over the defaults) and exit");
     CLI11_PARSE(app, argc, argv);
     if (print_keys) {
         std::fputs(param_keys_markdown().c_str(), stdout);
+        return troupe::kExitOk;
+    }
+    ControllerParams params;
+    if (!params_path.empty()) {
+        try {
+            params = load_params_file(params_path);
+        } catch (const ParamsFileError& e) {
+            std::fprintf(stderr, "troupe-robot: %s\n", e.what());
+            return 2;
+        }
+    }
+    if (print_params) {
+        // Every numeric key as the controllers will use it: the file's values over the defaults.
+        for (const ParamKey& k : param_keys())
+            std::printf("%s: %s\n", std::string(k.path).c_str(), troupe::number_text_exact(k.get(params)).c_str());
         return troupe::kExitOk;
     }
 
@@ -93,15 +110,6 @@ int main(int argc, char** argv) {
     if (names.empty()) {
         std::fprintf(stderr, "troupe-robot: give --robot NAME or --robots A,B,...\n");
         return 2;
-    }
-    ControllerParams params;
-    if (!params_path.empty()) {
-        try {
-            params = load_params_file(params_path);
-        } catch (const ParamsFileError& e) {
-            std::fprintf(stderr, "troupe-robot: %s\n", e.what());
-            return 2;
-        }
     }
 
     troupe::TrialSecret secret;

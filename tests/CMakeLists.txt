@@ -97,3 +97,15 @@ foreach(case
                    ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(PythonSdk.${case} PROPERTIES TIMEOUT 300 LABELS "scenario;python")
 endforeach()
+
+# troupe-tune (tools/tune): real in-process trials through troupe-run score workers, with the
+# system Python's python3-cmaes. A study stopped with kill -9 and run again ends as an unbroken one.
+foreach(case
+    test_a_study_killed_and_run_again_ends_exactly_as_an_unbroken_one
+    test_the_best_parameters_are_a_file_troupe_robot_and_experiments_accept_and_beat_candidate_zero
+    test_bad_input_is_refused_with_a_message_naming_it
+    test_a_horizon_objective_and_a_low_quantile)
+  add_test(NAME Tune.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tune.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(Tune.${case} PROPERTIES TIMEOUT 300 LABELS "scenario;tune")
+endforeach()

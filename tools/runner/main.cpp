@@ -2,7 +2,9 @@
 //   troupe-run trial WORLD --algorithm A --seed S [--robots N] [--params F] [--out DIR]
 //   troupe-run experiment FILE [--jobs J] [--shard K/N] [--out DIR]
 //   troupe-run merge DIR... --out DIR
+//   troupe-run score < requests.jsonl   (one in-process trial per JSON line; a tuner's worker)
 #include "experiment.hpp"
+#include "score_worker.hpp"
 #include "summary.hpp"
 #include "trial_runner.hpp"
 
@@ -22,6 +24,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <thread>
 #include <unistd.h>
@@ -330,6 +333,11 @@ int main(int argc, char** argv) {
     experiment->add_option("--launcher", launcher, std::string(launcher_help) + "; trials then run with ttl=1 outside a private network namespace");
     experiment->add_option("--hosts", hosts, "Hosts for {host}, comma-separated")->delimiter(',');
 
+    app.add_subcommand("score", "Answer trial requests, one JSON object per line on stdin, with their scores on stdout, "
+                                "in process (a tuner's worker; docs/TUNING.md)");
+
+    app.add_subcommand("keys", "Print every world and controller parameter key with its range and default, as JSON");
+
     auto* merge = app.add_subcommand("merge", "Combine result folders (e.g. shards) into one summary");
     std::vector<std::string> dirs;
     std::string merge_out;
@@ -370,6 +378,11 @@ int main(int argc, char** argv) {
                                      "a lane may fail to bind; choose a lower --port-base (docs/PROTOCOL.md, \"Lanes\")\n",
                              port_base, jobs, ephemeral_from);
         }
+        if (app.got_subcommand("keys")) {
+            std::printf("%s\n", key_tables().dump(1).c_str());
+            return 0;
+        }
+        if (app.got_subcommand("score")) return serve_scores(std::cin, std::cout) > 0 ? 1 : 0;
         if (*experiment)
             return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, launcher, hosts);
         return cmd_merge(dirs, merge_out, !no_plots);

@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 namespace troupe::run {
@@ -51,22 +52,30 @@ void set_dotted(YAML::Node root, const std::string& key, double value) {
 
 }  // namespace
 
-std::string prepare_params(const TrialSpec& spec, const std::string& dir) {
+std::string params_as_run(const TrialSpec& spec) {
     bool any = false;
     for (const Setting& s : spec.settings) any = any || !is_world_setting(s.key);
-    if (!any) return spec.params;
+    if (!any) return "";
     YAML::Node params = spec.params.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::LoadFile(spec.params);
     if (!params.IsMap()) params = YAML::Node(YAML::NodeType::Map);
     for (const Setting& s : spec.settings)
         if (!is_world_setting(s.key)) set_dotted(params, s.key, s.value);
+    std::ostringstream out;
+    out << "# " << (spec.params.empty() ? "the default parameters" : spec.params) << " as troupe-run ran them"
+        << (spec.reading.empty() ? "" : " (reading " + spec.reading + ")") << "\n"
+        << params << "\n";
+    return out.str();
+}
+
+std::string prepare_params(const TrialSpec& spec, const std::string& dir) {
+    const std::string text = params_as_run(spec);
+    if (text.empty()) return spec.params;
     const std::string path = (fs::path(dir) / "params.yaml").string();
-    std::ofstream(path) << "# " << (spec.params.empty() ? "the default parameters" : spec.params) << " as troupe-run ran them"
-                        << (spec.reading.empty() ? "" : " (reading " + spec.reading + ")") << "\n"
-                        << params << "\n";
+    std::ofstream(path) << text;
     return path;
 }
 
-std::string prepare_world(const TrialSpec& spec, const std::string& dir, std::vector<std::string>& robot_names) {
+std::string world_as_run(const TrialSpec& spec, std::vector<std::string>& robot_names) {
     YAML::Node world = YAML::LoadFile(spec.world);
     robot_names.clear();
     if (spec.robots > 0) {
@@ -134,10 +143,18 @@ std::string prepare_world(const TrialSpec& spec, const std::string& dir, std::ve
     }
     for (const auto& r : world["robots"]) robot_names.push_back(r["name"].as<std::string>());
     if (spec.robots == 0 && spec.time_limit_s <= 0 && spec.events_yaml.empty() && !world_settings && spec.layout == kOwnLayout)
-        return spec.world;
+        return "";
+    std::ostringstream out;
+    out << "# " << spec.world << " as troupe-run ran it (team, time limit, events, reading or layout set by the experiment)\n"
+        << world << "\n";
+    return out.str();
+}
+
+std::string prepare_world(const TrialSpec& spec, const std::string& dir, std::vector<std::string>& robot_names) {
+    const std::string text = world_as_run(spec, robot_names);
+    if (text.empty()) return spec.world;
     const std::string path = (fs::path(dir) / "world.yaml").string();
-    std::ofstream(path) << "# " << spec.world << " as troupe-run ran it (team, time limit, events, reading or layout set by the experiment)\n"
-                        << world << "\n";
+    std::ofstream(path) << text;
     return path;
 }
 

@@ -64,5 +64,8 @@ std::string prepare_world(const TrialSpec& spec, const std::string& dir, std::ve
 // The parameter file the trial's robots use: the spec's own, or (with the
 // reading's parameter keys set) a copy written into dir as params.yaml.
 std::string prepare_params(const TrialSpec& spec, const std::string& dir);
+// Those copies' text, without writing them: "" when the spec's own file is used as it is.
+std::string world_as_run(const TrialSpec& spec, std::vector<std::string>& robot_names);
+std::string params_as_run(const TrialSpec& spec);
 
 }  // namespace troupe::run

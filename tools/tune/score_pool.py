@@ -1,0 +1,88 @@
+"""A pool of `troupe-run score` workers: in-process trials side by side.
+
+Each worker is one `troupe-run score` process answering one JSON request
+per line (docs/TUNING.md, "The worker"); a thread per worker feeds it from
+one queue, so J workers keep J cores busy with no trial waiting on another.
+"""
+
+import json
+import queue
+import subprocess
+import threading
+
+
+class WorkerError(RuntimeError):
+    """A worker refused a request (its message names what is wrong) or died."""
+
+
+class ScorePool:
+    def __init__(self, troupe_run, jobs):
+        self._workers = [
+            subprocess.Popen([troupe_run, "score"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                             text=True, bufsize=1)
+            for _ in range(jobs)
+        ]
+
+    def close(self):
+        for w in self._workers:
+            if w.poll() is None:
+                w.stdin.close()
+                try:
+                    w.wait(timeout=5)
+                except subprocess.TimeoutExpired:
+                    w.kill()
+
+    def kill(self):
+        for w in self._workers:
+            if w.poll() is None:
+                w.kill()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, value, traceback):
+        if kind is None:
+            self.close()
+        else:
+            self.kill()
+
+    def run(self, requests, on_answer):
+        """Runs every request; on_answer(request, answer) is called, one at a
+        time, as each ends (in no fixed order). Raises WorkerError on the
+        first refused request, after the trials already running end."""
+        todo = queue.Queue()
+        for r in requests:
+            todo.put(r)
+        lock = threading.Lock()
+        failures = []
+
+        def serve(worker):
+            while not failures:
+                try:
+                    request = todo.get_nowait()
+                except queue.Empty:
+                    return
+                try:
+                    worker.stdin.write(json.dumps(request) + "\n")
+                    worker.stdin.flush()
+                    line = worker.stdout.readline()
+                except OSError:
+                    line = ""
+                if not line:
+                    failures.append(f"troupe-run score exited (status {worker.poll()}) on {json.dumps(request)}")
+                    return
+                answer = json.loads(line)
+                if "error" in answer:
+                    failures.append(f"{answer['error']} (request {json.dumps(request)})")
+                    return
+                with lock:
+                    on_answer(request, answer)
+
+        threads = [threading.Thread(target=serve, args=(w,), daemon=True) for w in self._workers]
+        for t in threads:
+            t.start()
+        for t in threads:
+            while t.is_alive():
+                t.join(0.2)  # short joins, so that Ctrl-C reaches the main thread
+        if failures:
+            raise WorkerError(failures[0])
