@@ -1,10 +1,13 @@
 // The experiment runner's pure parts: experiment files and their errors,
 // matrix and seed expansion, resume keys, shards, and summaries.
 #include "experiment.hpp"
+#include "score_worker.hpp"
 #include "summary.hpp"
 #include "trial_runner.hpp"
 
+#include "param_keys.hpp"
 #include "params.hpp"
+#include "world_keys.hpp"
 #include "world_loader.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <unistd.h>
 
 using namespace troupe::run;
@@ -338,4 +342,72 @@ TEST(Launcher, ATemplateNeedsItsCommandAndHostsWhenItNamesOne) {
     EXPECT_NE(check_launcher("ssh {host}", {"a"}), "") << "no {command}";
     EXPECT_NE(check_launcher("ssh {host} {command}", {}), "") << "{host} without hosts";
     EXPECT_NE(check_launcher("", {"a"}), "") << "hosts without a launcher";
+}
+
+TEST(ScoreWorker, AnswersEachLineInOrderAndABadLineWithItsError) {
+    const std::string world = kWorlds + "/env1.yaml";
+    std::istringstream in(
+        "{\"id\": 1, \"world\": \"" + world + "\", \"algorithm\": \"timer\", \"seed\": 3, \"time_limit_s\": 30}\n"
+        "not json\n"
+        "\n"
+        "{\"id\": \"b\", \"world\": \"" + world + "\", \"algorithm\": \"timer\", \"seed\": 3, \"time_limit_s\": 30, "
+        "\"set\": {\"random_walk.forward_mps\": 0.2}, \"horizons_s\": [10]}\n"
+        "{\"id\": 3, \"world\": \"" + world + "\", \"algorithm\": \"timer\", \"seed\": 3, \"set\": {\"robot.max_speed_mps\": 50}}\n"
+        "{\"id\": 4, \"world\": \"" + world + "\", \"algorithm\": \"greedy\", \"seed\": 3}\n"
+        "{\"id\": 5, \"world\": \"" + world + "\", \"algorithm\": \"timer\", \"seed\": 3, \"colour\": 1}\n");
+    std::ostringstream out;
+    EXPECT_EQ(serve_scores(in, out), 4);
+    std::istringstream lines(out.str());
+    std::vector<nlohmann::json> answers;
+    for (std::string line; std::getline(lines, line);) answers.push_back(nlohmann::json::parse(line));
+    ASSERT_EQ(answers.size(), 6u) << out.str();  // the blank line is skipped
+    EXPECT_EQ(answers[0]["id"], 1);
+    EXPECT_EQ(answers[0]["status"], "truncated");
+    EXPECT_EQ(answers[0]["steps"], 300);
+    EXPECT_TRUE(answers[1].contains("error"));
+    EXPECT_EQ(answers[2]["id"], "b");
+    EXPECT_NE(answers[2]["state_hash"], answers[0]["state_hash"]) << "the reading changed the trial";
+    EXPECT_TRUE(answers[2]["util_at"].contains("10"));
+    EXPECT_NE(answers[3]["error"].get<std::string>().find("robot.max_speed_mps: must be from 0.01 to 10"), std::string::npos);
+    EXPECT_TRUE(answers[4].contains("error"));
+    EXPECT_NE(answers[5]["error"].get<std::string>().find("unknown field 'colour'"), std::string::npos);
+}
+
+TEST(ScoreWorker, ATrialScoredInProcessIsTheTrialTheRunnerRuns) {
+    // The same seed, reading and layout through troupe-run trial's path (files) and the worker's (text).
+    const fs::path dir = fs::temp_directory_path() / ("troupe-score-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    TrialSpec spec;
+    spec.world = kWorlds + "/env1.yaml";
+    spec.world_name = "env1";
+    spec.algorithm = "probabilistic";
+    spec.seed = 11;
+    spec.time_limit_s = 60;
+    spec.settings = {{"probabilistic.p_drop.blue", 0.3}, {"gripper.lift_time_s", 0.5}};
+    spec.layout = 2;
+    spec.key = "k";
+    ASSERT_TRUE(run_trial(spec, dir.string(), {"inprocess"}, std::atomic<bool>{false}).ok);
+    std::ifstream in(dir / "results.json");
+    const nlohmann::json results = nlohmann::json::parse(in);
+    const nlohmann::json answer = score_trial({{"world", spec.world}, {"algorithm", "probabilistic"}, {"seed", 11}, {"time_limit_s", 60},
+                                               {"set", {{"probabilistic.p_drop.blue", 0.3}, {"gripper.lift_time_s", 0.5}}}, {"layout", 2}});
+    EXPECT_EQ(answer["state_hash"], results["state_hash"]);
+    EXPECT_EQ(answer["util_final"], results["util_final"]);
+    fs::remove_all(dir);
+}
+
+TEST(ScoreWorker, TheKeyTablesListEveryWorldAndParameterKey) {
+    const nlohmann::json keys = key_tables();
+    int world = 0, params = 0;
+    for (const auto& k : keys) (k["kind"] == "world" ? world : params) += 1;
+    EXPECT_EQ(world, static_cast<int>(troupe::world_number_keys().size()));
+    EXPECT_EQ(params, static_cast<int>(troupe::client::param_keys().size()));
+    bool found = false;
+    for (const auto& k : keys)
+        if (k["key"] == "timer.alarm_steps.green") {
+            found = true;
+            EXPECT_EQ(k["default"], 750);
+            EXPECT_TRUE(k["integer"].get<bool>());
+        }
+    EXPECT_TRUE(found);
 }

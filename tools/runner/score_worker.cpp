@@ -39,8 +39,10 @@ TrialSpec spec_of(const json& request) {
     if (!fs::is_regular_file(spec.world)) throw std::invalid_argument("no such world file: " + spec.world);
     if (!request.contains("algorithm") || !request["algorithm"].is_string()) throw std::invalid_argument("'algorithm' is missing");
     spec.algorithm = request["algorithm"];
-    if (!request.contains("seed") || !request["seed"].is_number_unsigned()) throw std::invalid_argument("'seed' (a whole number >= 0) is missing");
-    spec.seed = request["seed"];
+    if (!request.contains("seed") || !request["seed"].is_number_integer() ||
+        (request["seed"].is_number_integer() && !request["seed"].is_number_unsigned() && request["seed"].get<std::int64_t>() < 0))
+        throw std::invalid_argument("'seed' (a whole number >= 0) is missing");
+    spec.seed = request["seed"].get<std::uint64_t>();
     if (request.contains("params")) {
         spec.params = request["params"].get<std::string>();
         if (!spec.params.empty() && !fs::is_regular_file(spec.params)) throw std::invalid_argument("no such parameter file: " + spec.params);

@@ -1,0 +1,197 @@
+#!/usr/bin/python3
+"""How the study's comparisons move with the readings (docs/READINGS.md).
+
+    tools/readings_report.py RESULTS_DIR [--out DIR]
+
+RESULTS_DIR is a finished run of tools/experiments/readings.yaml (or any
+experiment with readings and layouts). Per world and reading: each
+algorithm's mean Util_Final with a 95 % interval, its rank, and the three
+pairwise differences with 95 % intervals, all from a two-stage bootstrap
+(layouts drawn with replacement, then trials within each drawn layout; the
+two algorithms of a difference share the drawn layouts). A difference
+"keeps its sign" under a reading when its interval lies on the same side of
+0 as under the default reading. Writes DIR/readings_tables.md and
+DIR/figures/readings_signs.png.
+"""
+
+import argparse
+import csv
+import os
+import sys
+from collections import defaultdict
+
+import numpy as np
+
+ALGORITHMS = ("standard", "timer", "probabilistic")
+PAIRS = (("timer", "standard"), ("probabilistic", "standard"), ("probabilistic", "timer"))
+SHORT = {"standard": "S", "timer": "T", "probabilistic": "P"}
+RESAMPLES = 4000
+
+
+def load(path):
+    """{(world, reading, algorithm): {layout: [Util_Final, ...]}} of the trials that ran."""
+    cells = defaultdict(lambda: defaultdict(list))
+    failed = 0
+    with open(path) as f:
+        for row in csv.DictReader(f):
+            if row["status"] == "failed":
+                failed += 1
+                continue
+            layout = row["layout"] or "own"
+            cells[(row["world"], row["reading"] or "default", row["algorithm"])][layout].append(float(row["util_final"]))
+    return cells, failed
+
+
+def matrix(by_layout, layouts):
+    """Layouts x trials; every layout of a cell has the same number of trials."""
+    rows = [sorted(by_layout[l]) for l in layouts]
+    n = min(len(r) for r in rows)
+    return np.array([r[:n] for r in rows])
+
+
+def resampled_means(v, layout_draws, rng):
+    """Means of v (layouts x trials) for each row of layout_draws, trials redrawn within each layout."""
+    b, l = layout_draws.shape
+    t = v.shape[1]
+    trial_draws = rng.integers(0, t, size=(b, l, t))
+    return v[layout_draws[:, :, None], trial_draws].mean(axis=(1, 2))
+
+
+def interval(samples):
+    return float(np.percentile(samples, 2.5)), float(np.percentile(samples, 97.5))
+
+
+def sign(lo, hi):
+    return "+" if lo > 0 else "−" if hi < 0 else "0"
+
+
+def analyse(cells):
+    worlds = sorted({w for w, _, _ in cells})
+    readings = []
+    for _, r, _ in cells:
+        if r not in readings:
+            readings.append(r)
+    if "default" in readings:
+        readings.remove("default")
+        readings.insert(0, "default")
+    out = {}
+    for w in worlds:
+        for r in readings:
+            if not all((w, r, a) in cells for a in ALGORITHMS):
+                continue
+            layouts = sorted(cells[(w, r, ALGORITHMS[0])])
+            v = {a: matrix(cells[(w, r, a)], layouts) for a in ALGORITHMS}
+            rng = np.random.default_rng(12345)  # the same draws for every cell: a report reads the same every run
+            draws = rng.integers(0, len(layouts), size=(RESAMPLES, len(layouts)))
+            means = {a: resampled_means(v[a], draws, rng) for a in ALGORITHMS}
+            entry = {"n": {a: v[a].size for a in ALGORITHMS}, "layouts": len(layouts),
+                     "mean": {a: float(v[a].mean()) for a in ALGORITHMS},
+                     "ci": {a: interval(means[a]) for a in ALGORITHMS}, "diff": {}}
+            for a, b in PAIRS:
+                d = means[a] - means[b]
+                lo, hi = interval(d)
+                entry["diff"][(a, b)] = (float(v[a].mean() - v[b].mean()), lo, hi, sign(lo, hi))
+            entry["rank"] = sorted(ALGORITHMS, key=lambda a: -entry["mean"][a])
+            out[(w, r)] = entry
+    return worlds, readings, out
+
+
+def layout_table(cells, worlds):
+    count = len(next(iter(cells.values())))
+    lines = [f"| world | algorithm | own layout | all {count} layouts | lowest layout | highest layout |", "|---|---|---|---|---|---|"]
+    for w in worlds:
+        for a in ALGORITHMS:
+            by = cells.get((w, "default", a))
+            if not by:
+                continue
+            per = {l: float(np.mean(x)) for l, x in by.items()}
+            low, high = min(per, key=per.get), max(per, key=per.get)
+            allv = np.concatenate([np.array(x) for x in by.values()])
+            lines.append(f"| {w} | {a} | {per.get('own', float('nan')):.1f} | {allv.mean():.1f} | {per[low]:.1f} ({low}) | "
+                         f"{per[high]:.1f} ({high}) |")
+    return lines
+
+
+def tables(worlds, readings, res, cells, failed):
+    lines = []
+    for w in worlds:
+        lines += [f"### {w}", "",
+                  "| reading | Standard | Timer-based | Probabilistic | ranking | T − S | P − S | P − T |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for r in readings:
+            e = res.get((w, r))
+            if not e:
+                continue
+            cols = [f"{e['mean'][a]:.1f} [{e['ci'][a][0]:.1f}, {e['ci'][a][1]:.1f}]" for a in ALGORITHMS]
+            rank = " > ".join(SHORT[a] for a in e["rank"])
+            diffs = []
+            base = res.get((w, "default"))
+            for pair in PAIRS:
+                m, lo, hi, s = e["diff"][pair]
+                changed = base is not None and base["diff"][pair][3] != s
+                text = f"{m:+.1f} [{lo:+.1f}, {hi:+.1f}]"
+                diffs.append(f"**{text}**" if changed else text)
+            lines.append(f"| {r} | " + " | ".join(cols) + f" | {rank} | " + " | ".join(diffs) + " |")
+        lines.append("")
+    lines += ["Bold: the difference's interval is on another side of 0 than under the default reading "
+              "(or spans 0 where the default's does not, or the other way).", ""]
+    lines += ["### The layout alone (default reading)", "", *layout_table(cells, worlds), ""]
+    if failed:
+        lines += [f"{failed} trials failed and are left out.", ""]
+    return lines
+
+
+def figure(worlds, readings, res, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+    rows = [(w, p) for w in worlds for p in PAIRS]
+    grid = np.zeros((len(rows), len(readings)))
+    fig, ax = plt.subplots(figsize=(1.2 + 1.05 * len(readings), 0.9 + 0.36 * len(rows)), dpi=120)
+    code = {"−": 0, "0": 1, "+": 2}
+    for i, (w, p) in enumerate(rows):
+        for j, r in enumerate(readings):
+            e = res.get((w, r))
+            if e is None:
+                grid[i, j] = np.nan
+                continue
+            m, lo, hi, s = e["diff"][p]
+            grid[i, j] = code[s]
+            base = res.get((w, "default"))
+            kept = base is None or base["diff"][p][3] == s
+            ax.text(j, i, f"{m:+.0f}" + ("" if kept else " !"), ha="center", va="center", fontsize=7,
+                    color="black", fontweight="normal" if kept else "bold")
+    ax.imshow(grid, cmap=ListedColormap(["#e8a0a0", "#dddddd", "#9fd49f"]), vmin=0, vmax=2, aspect="auto")
+    ax.set_xticks(range(len(readings)), readings, rotation=35, ha="right", fontsize=8)
+    ax.set_yticks(range(len(rows)), [f"{w}: {SHORT[a]} − {SHORT[b]}" for w, (a, b) in rows], fontsize=8)
+    for k in range(1, len(worlds)):
+        ax.axhline(k * len(PAIRS) - 0.5, color="white", linewidth=2)
+    ax.set_title("Util_Final differences (95 % intervals): green > 0, red < 0, grey spans 0\n! the sign is not the default reading's", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("results", help="the experiment's results folder (with trials.csv)")
+    p.add_argument("--out", default=None, help="where readings_tables.md and figures/ go (default: the results folder)")
+    a = p.parse_args(argv)
+    out = a.out or a.results
+    path = os.path.join(a.results, "trials.csv")
+    if not os.path.exists(path):
+        sys.exit(f"readings_report: no {path} (run the experiment first)")
+    cells, failed = load(path)
+    worlds, readings, res = analyse(cells)
+    if not res:
+        sys.exit("readings_report: no world with all three algorithms under a reading")
+    os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+    with open(os.path.join(out, "readings_tables.md"), "w") as f:
+        f.write("\n".join(tables(worlds, readings, res, cells, failed)))
+    figure(worlds, readings, res, os.path.join(out, "figures", "readings_signs.png"))
+    print(f"readings_report: {os.path.join(out, 'readings_tables.md')}, {os.path.join(out, 'figures', 'readings_signs.png')}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
