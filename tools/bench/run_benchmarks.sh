@@ -74,3 +74,5 @@ rm -rf "$out"
 #    server's monitor URL), and how fluid the page is with 256 robots.
 "$root/tools/bench/viewer_bench.sh" "$build" $(( quick ? 10000 : 30000 )) $(( quick ? 2 : 8 )) | grep -v '^viewer_pair_'
 "$root/tools/in_netns.sh" /usr/bin/python3 "$root/tools/bench/viewer_fps.py" "$build" 256 $(( quick ? 2 : 5 ))
+# troupe-tune's search speed (target: 2,000 env1 trials per 10 minutes on 2 cores).
+for a in timer probabilistic; do "$root/tools/bench/tune_bench.sh" "$build" $a $(( quick ? 100 : 1000 )); done
