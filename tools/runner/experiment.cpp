@@ -281,58 +281,71 @@ ExperimentDef load_experiment_file(const std::string& path) {
                                 fs::path(path).parent_path().string());
 }
 
+namespace {
+
+// The trials of one cell: the cell's fields are set in proto; each trial gets its number, seed and key.
+void add_trials(std::vector<TrialSpec>& out, const ExperimentDef& e, const TrialSpec& proto, std::uint64_t world_hash,
+                std::uint64_t params_hash, const std::string& version) {
+    for (int t = 0; t < e.trials; ++t) {
+        TrialSpec s = proto;
+        s.index = out.size();
+        s.trial = t;
+        // The seed names the cell by its content, not its position in the file; not the
+        // condition, reading or layout, so that these are compared on the same random draws.
+        const std::string cell = s.world_name + "|" + s.algorithm + "|" + fs::path(s.params).filename().string() +
+                                 (s.robots > 0 ? "|r" + std::to_string(s.robots) : "") + "|" + std::to_string(t);
+        s.seed = Stream(e.base_seed, "trial-seed/" + cell).next_u64() >> 1;
+        std::ostringstream what;
+        what << hex16(world_hash) << '|' << s.algorithm << '|' << hex16(params_hash) << '|' << s.seed << '|' << s.robots << '|'
+             << s.time_limit_s << '|' << version;
+        if (!s.condition.empty() || !s.events_yaml.empty()) what << '|' << s.condition << '|' << s.events_yaml;
+        if (!s.reading.empty() || !s.settings.empty()) {
+            what << '|' << s.reading;
+            for (const Setting& set : s.settings) what << '|' << set.key << '=' << number_text_exact(set.value);
+        }
+        if (s.layout != kOwnLayout) what << "|layout=" << s.layout;
+        s.key = s.world_name + "-" + s.algorithm + (s.robots > 0 ? "-r" + std::to_string(s.robots) : "") +
+                (s.condition.empty() ? "" : "-" + s.condition) + (s.reading.empty() ? "" : "-" + s.reading) +
+                (s.layout == kOwnLayout ? "" : "-" + layout_name(s.layout)) + "-t" + std::to_string(t) + "-" +
+                hex16(fnv1a64(what.str()));
+        out.push_back(s);
+    }
+}
+
+}  // namespace
+
 std::vector<TrialSpec> expand(const ExperimentDef& e, const std::string& version) {
     std::vector<TrialSpec> out;
     for (const std::string& world : e.worlds) {
+        TrialSpec cell;
+        cell.world = world;
+        cell.world_name = fs::path(world).stem().string();
+        cell.time_limit_s = e.time_limit_s;
         const std::uint64_t world_hash = hash_file(world);
-        const std::string world_name = fs::path(world).stem().string();
         const int world_robots = world_robot_count(world);
-        for (const std::string& algorithm : e.algorithms)
-            for (const std::string& params : e.params)
-                for (const int robots : e.robots)
-                    for (const ConditionDef& condition : e.conditions)
-                        for (const ReadingDef& reading : e.readings)
+        for (const std::string& algorithm : e.algorithms) {
+            cell.algorithm = algorithm;
+            for (const std::string& params : e.params) {
+                cell.params = params;
+                const std::uint64_t params_hash = hash_file(params);
+                for (const int robots : e.robots) {
+                    cell.robots = robots;
+                    cell.team_size = robots > 0 ? robots : world_robots;
+                    for (const ConditionDef& condition : e.conditions) {
+                        cell.condition = condition.name;
+                        cell.events_yaml = condition.events_yaml;
+                        for (const ReadingDef& reading : e.readings) {
+                            cell.reading = reading.name;
+                            cell.settings = reading.settings;
                             for (const std::int64_t layout : e.layouts) {
-                        const std::uint64_t params_hash = hash_file(params);
-                        for (int t = 0; t < e.trials; ++t) {
-                            TrialSpec s;
-                            s.index = out.size();
-                            s.world = world;
-                            s.world_name = world_name;
-                            s.algorithm = algorithm;
-                            s.params = params;
-                            s.trial = t;
-                            s.robots = robots;
-                            s.team_size = robots > 0 ? robots : world_robots;
-                            s.time_limit_s = e.time_limit_s;
-                            s.condition = condition.name;
-                            s.events_yaml = condition.events_yaml;
-                            s.reading = reading.name;
-                            s.settings = reading.settings;
-                            s.layout = layout;
-                            // The seed names the cell by its content, not its position in the file; not the
-                            // condition, reading or layout, so that these are compared on the same random draws.
-                            const std::string cell = world_name + "|" + algorithm + "|" + fs::path(params).filename().string() +
-                                                     (robots > 0 ? "|r" + std::to_string(robots) : "") + "|" + std::to_string(t);
-                            s.seed = Stream(e.base_seed, "trial-seed/" + cell).next_u64() >> 1;
-                            std::ostringstream what;
-                            what << hex16(world_hash) << '|' << algorithm << '|' << hex16(params_hash) << '|' << s.seed << '|'
-                                 << s.robots << '|' << s.time_limit_s << '|' << version;
-                            if (!condition.name.empty() || !condition.events_yaml.empty())
-                                what << '|' << condition.name << '|' << condition.events_yaml;
-                            if (!reading.name.empty() || !reading.settings.empty()) {
-                                what << '|' << reading.name;
-                                for (const Setting& set : reading.settings) what << '|' << set.key << '=' << number_text_exact(set.value);
+                                cell.layout = layout;
+                                add_trials(out, e, cell, world_hash, params_hash, version);
                             }
-                            if (layout != kOwnLayout) what << "|layout=" << layout;
-                            s.key = world_name + "-" + algorithm + (robots > 0 ? "-r" + std::to_string(robots) : "") +
-                                    (condition.name.empty() ? "" : "-" + condition.name) +
-                                    (reading.name.empty() ? "" : "-" + reading.name) +
-                                    (layout == kOwnLayout ? "" : "-" + layout_name(layout)) + "-t" + std::to_string(t) + "-" +
-                                    hex16(fnv1a64(what.str()));
-                            out.push_back(s);
                         }
                     }
+                }
+            }
+        }
     }
     return out;
 }
