@@ -102,7 +102,8 @@ endforeach()
 # system Python's python3-cmaes. A study stopped with kill -9 and run again ends as an unbroken one.
 foreach(case
     test_a_study_killed_and_run_again_ends_exactly_as_an_unbroken_one
-    test_the_best_parameters_are_a_file_troupe_robot_and_experiments_accept_and_beat_candidate_zero
+    test_the_best_parameters_are_a_file_that_reruns_the_tuned_trials_in_troupe_run
+    test_a_candidate_the_worker_refuses_scores_zero_and_the_search_goes_on
     test_bad_input_is_refused_with_a_message_naming_it
     test_a_horizon_objective_and_a_low_quantile)
   add_test(NAME Tune.${case}

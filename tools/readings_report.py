@@ -5,10 +5,12 @@
 
 RESULTS_DIR is a finished run of tools/experiments/readings.yaml (or any
 experiment with readings and layouts). Per world and reading: each
-algorithm's mean Util_Final with a 95 % interval, its rank, and the three
-pairwise differences with 95 % intervals, all from a two-stage bootstrap
-(layouts drawn with replacement, then trials within each drawn layout; the
-two algorithms of a difference share the drawn layouts). A difference
+algorithm's mean Util_Final (the mean of its layouts' means) with a 95 %
+interval, its rank, and the three pairwise differences with 95 % intervals,
+all from a cluster bootstrap: layouts drawn with replacement, each with all
+its trials (so the interval holds both how trials vary and how layouts do,
+each counted once); the two algorithms of a difference share the drawn
+layouts. A difference
 "keeps its sign" under a reading when its interval lies on the same side of
 0 as under the default reading. Writes DIR/readings_tables.md and
 DIR/figures/readings_signs.png.
@@ -29,7 +31,8 @@ RESAMPLES = 4000
 
 
 def load(path):
-    """{(world, reading, algorithm): {layout: [Util_Final, ...]}} of the trials that ran."""
+    """{(cell, reading, algorithm): {layout: [Util_Final, ...]}} of the trials that ran. A cell is
+    the world, with the parameter file, team size and condition where they are not the default."""
     cells = defaultdict(lambda: defaultdict(list))
     failed = 0
     with open(path) as f:
@@ -37,24 +40,21 @@ def load(path):
             if row["status"] == "failed":
                 failed += 1
                 continue
-            layout = row["layout"] or "own"
-            cells[(row["world"], row["reading"] or "default", row["algorithm"])][layout].append(float(row["util_final"]))
+            cell = row["world"] + "".join(f"/{v}" for v in (row["params"], row["condition"]) if v not in ("", "default"))
+            if row["robots"] != "4":
+                cell += f"/{row['robots']} robots"
+            cells[(cell, row["reading"] or "default", row["algorithm"])][row["layout"] or "own"].append(float(row["util_final"]))
     return cells, failed
 
 
-def matrix(by_layout, layouts):
-    """Layouts x trials; every layout of a cell has the same number of trials."""
-    rows = [sorted(by_layout[l]) for l in layouts]
-    n = min(len(r) for r in rows)
-    return np.array([r[:n] for r in rows])
+def layout_means(by_layout, layouts):
+    """Each layout's mean Util_Final (nan for a layout with no trial)."""
+    return np.array([np.mean(by_layout[l]) if by_layout.get(l) else np.nan for l in layouts])
 
 
-def resampled_means(v, layout_draws, rng):
-    """Means of v (layouts x trials) for each row of layout_draws, trials redrawn within each layout."""
-    b, l = layout_draws.shape
-    t = v.shape[1]
-    trial_draws = rng.integers(0, t, size=(b, l, t))
-    return v[layout_draws[:, :, None], trial_draws].mean(axis=(1, 2))
+def resampled_means(means, layout_draws):
+    """The mean of the drawn layouts' means, for each row of draws."""
+    return np.nanmean(means[layout_draws], axis=1)
 
 
 def interval(samples):
@@ -79,18 +79,17 @@ def analyse(cells):
         for r in readings:
             if not all((w, r, a) in cells for a in ALGORITHMS):
                 continue
-            layouts = sorted(cells[(w, r, ALGORITHMS[0])])
-            v = {a: matrix(cells[(w, r, a)], layouts) for a in ALGORITHMS}
+            layouts = sorted(set().union(*(cells[(w, r, a)].keys() for a in ALGORITHMS)))
+            m = {a: layout_means(cells[(w, r, a)], layouts) for a in ALGORITHMS}
             rng = np.random.default_rng(12345)  # the same draws for every cell: a report reads the same every run
             draws = rng.integers(0, len(layouts), size=(RESAMPLES, len(layouts)))
-            means = {a: resampled_means(v[a], draws, rng) for a in ALGORITHMS}
-            entry = {"n": {a: v[a].size for a in ALGORITHMS}, "layouts": len(layouts),
-                     "mean": {a: float(v[a].mean()) for a in ALGORITHMS},
+            means = {a: resampled_means(m[a], draws) for a in ALGORITHMS}
+            entry = {"n": {a: sum(len(x) for x in cells[(w, r, a)].values()) for a in ALGORITHMS}, "layouts": len(layouts),
+                     "mean": {a: float(np.nanmean(m[a])) for a in ALGORITHMS},
                      "ci": {a: interval(means[a]) for a in ALGORITHMS}, "diff": {}}
             for a, b in PAIRS:
-                d = means[a] - means[b]
-                lo, hi = interval(d)
-                entry["diff"][(a, b)] = (float(v[a].mean() - v[b].mean()), lo, hi, sign(lo, hi))
+                lo, hi = interval(means[a] - means[b])
+                entry["diff"][(a, b)] = (entry["mean"][a] - entry["mean"][b], lo, hi, sign(lo, hi))
             entry["rank"] = sorted(ALGORITHMS, key=lambda a: -entry["mean"][a])
             out[(w, r)] = entry
     return worlds, readings, out

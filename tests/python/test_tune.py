@@ -15,7 +15,7 @@ import unittest
 
 BUILD, SOURCE = sys.argv[1], sys.argv[2]
 TUNE = [sys.executable, os.path.join(SOURCE, "tools", "tune", "troupe_tune.py"), "--bin", os.path.join(BUILD, "bin")]
-SMALL = ["--algorithm", "timer", "--budget", "60", "--seeds", "2", "--eval-seeds", "3", "--jobs", "2", "--no-plot"]
+SMALL = ["--algorithm", "timer", "--budget", "60", "--seeds", "3", "--eval-seeds", "3", "--jobs", "2", "--no-plot"]
 
 
 def tune(out, *extra, check=True):
@@ -38,15 +38,16 @@ class Study(unittest.TestCase):
         p = subprocess.Popen(TUNE + SMALL + ["--out", broken], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         log = os.path.join(broken, "evaluations.jsonl")
         deadline = time.monotonic() + 120
-        while time.monotonic() < deadline and (not os.path.exists(log) or sum(1 for _ in open(log)) < 25):
+        while time.monotonic() < deadline and (not os.path.exists(log) or sum(1 for _ in open(log)) < 30):
             time.sleep(0.05)
         p.send_signal(signal.SIGKILL)  # no chance to tidy up
         p.wait()
         done_before = sum(1 for _ in open(log))
-        self.assertLess(done_before, 60, "killed part way")
+        whole_count = sum(1 for _ in open(os.path.join(whole, "evaluations.jsonl")))
+        self.assertLess(done_before, whole_count, "killed part way")
         second = tune(broken)
-        ran_now = sum(1 for _ in open(log)) - done_before
-        self.assertLess(ran_now, 60, "the second run reused the trials the first had finished")
+        self.assertEqual(sum(1 for _ in open(log)), whole_count,
+                         "the second run ran only what the first had not finished (a half-written line is cut off)")
         a = json.load(open(os.path.join(whole, "tune.json")))
         b = json.load(open(os.path.join(broken, "tune.json")))
         self.assertEqual(a["values"], b["values"], "every candidate and its value")
@@ -54,22 +55,34 @@ class Study(unittest.TestCase):
         self.assertEqual(a["fresh"], b["fresh"])
         self.assertIn("trials per 10 minutes", second.stderr)
 
-    def test_the_best_parameters_are_a_file_troupe_robot_and_experiments_accept_and_beat_candidate_zero(self):
+    def test_the_best_parameters_are_a_file_that_reruns_the_tuned_trials_in_troupe_run(self):
         out = os.path.join(self.dir, "t")
         tune(out)
         summary = json.load(open(os.path.join(out, "tune.json")))
         self.assertEqual(summary["values"][0][0], 0)
         self.assertEqual(summary["study_value"], summary["values"][0][1], "candidate 0 is the study's parameters")
-        self.assertGreaterEqual(summary["best_value"], summary["study_value"])
+        self.assertEqual(summary["best_value"], max(v for _, v in summary["values"]))
         self.assertEqual(len(summary["values"]), summary["candidates"])
         best = os.path.join(out, "best.yaml")
-        # troupe-robot reads it (and refuses a file it cannot read).
+        # troupe-robot reads it as the tuner ran it.
         robot = subprocess.run([os.path.join(BUILD, "bin", "troupe-robot"), "--params", best, "--print-params"],
                                capture_output=True, text=True, timeout=30)
         self.assertEqual(robot.returncode, 0, robot.stderr)
         for key, value in summary["tuned"].items():
             self.assertIn(f"{key}: {value}\n", robot.stdout)
-        # An experiment file takes it as one of its params; the trial runs with the tuned alarms.
+        # A tuning trial of the best candidate, run again by troupe-run with best.yaml, ends in the same state.
+        log = [json.loads(l) for l in open(os.path.join(out, "evaluations.jsonl"))]
+        mine = [e for e in log if e["request"]["id"][0] == summary["best_candidate"] and e["request"]["id"][3] == "tune"]
+        self.assertEqual(len(mine), 3)
+        e = mine[0]
+        trial = subprocess.run([os.path.join(BUILD, "bin", "troupe-run"), "trial", e["request"]["world"], "--engine", "inprocess",
+                                "--algorithm", "timer", "--seed", str(e["request"]["seed"]), "--params", best,
+                                "--out", os.path.join(self.dir, "again")], capture_output=True, text=True, timeout=120)
+        self.assertEqual(trial.returncode, 0, trial.stderr)
+        again = json.load(open(os.path.join(self.dir, "again", "results.json")))
+        self.assertEqual(again["state_hash"], e["answer"]["state_hash"])
+        self.assertEqual(again["util_final"], e["answer"]["util_final"])
+        # An experiment file takes it as one of its params.
         exp = os.path.join(self.dir, "exp.yaml")
         with open(exp, "w") as f:
             f.write(f"name: tuned\nworlds: [{SOURCE}/worlds/env1.yaml]\nalgorithms: [timer]\nparams: [default, {best}]\n"
@@ -89,7 +102,8 @@ class Study(unittest.TestCase):
                              (["--tune", "timer.alarm_steps.green=0:x"], "give the range as KEY=LO:HI"),
                              (["--objective", "speed"], "--objective must be util_final or util_at:H"),
                              (["--statistic", "q200"], "--statistic must be mean or qNN"),
-                             (["--world", "/no/such.yaml"], "no such world file")):
+                             (["--world", "/no/such.yaml"], "no such world file"),
+                             (["--objective", "util_at:900", "--time-limit-s", "600"], "before the horizon")):
             p = tune(os.path.join(self.dir, "bad"), *extra, check=False)
             self.assertEqual(p.returncode, 2, (extra, p.stderr))
             self.assertIn(words, p.stderr, extra)
@@ -100,9 +114,23 @@ class Study(unittest.TestCase):
         # Another study's folder is not taken over.
         out = os.path.join(self.dir, "other")
         tune(out, "--budget", "10")
-        p = tune(out, "--seeds", "3", check=False)
+        p = tune(out, "--seeds", "4", check=False)
         self.assertEqual(p.returncode, 2)
         self.assertIn("holds a study with other settings (seeds)", p.stderr)
+
+    def test_a_candidate_the_worker_refuses_scores_zero_and_the_search_goes_on(self):
+        # Both avoidance turn rates tuned: a candidate with the minimum above the maximum cannot run.
+        out = os.path.join(self.dir, "r")
+        p = tune(out, "--tune", "collision_avoidance.turn_rate_min_dps=0:100", "--tune", "collision_avoidance.turn_rate_max_dps=30:60",
+                 "--budget", "90")
+        summary = json.load(open(os.path.join(out, "tune.json")))
+        log = [json.loads(l) for l in open(os.path.join(out, "evaluations.jsonl"))]
+        refused = {e["request"]["id"][0] for e in log if "error" in e["answer"]}
+        self.assertTrue(refused, "the study's seed proposes some (the search is deterministic)")
+        self.assertIn("could not run (scored 0)", p.stderr)
+        self.assertIn("turn_rate_max_dps must be >= turn_rate_min_dps", p.stderr)
+        self.assertTrue(all(v == 0.0 for n, v in summary["values"] if n in refused))
+        self.assertEqual(len(summary["values"]), summary["candidates"])
 
     def test_a_horizon_objective_and_a_low_quantile(self):
         out = os.path.join(self.dir, "h")

@@ -286,6 +286,18 @@ TEST(RunnerScenario, AReadingAndALayoutChangeTheTrialAlikeOverLcmAndInProcess) {
     EXPECT_EQ(rows[4][column(rows, "layout")], "shuffle5");
 }
 
+TEST(RunnerScenario, AReadingWhoseKeysCannotHoldTogetherIsRefusedBeforeAnyTrialRuns) {
+    // Each key in its range, but the avoidance turn's minimum above its maximum.
+    Scene s;
+    std::ofstream(s.path("exp.yaml")) << "name: crossed\nworlds: [" << TROUPE_SOURCE_DIR << "/worlds/env1.yaml]\n"
+                                      << "algorithms: [timer]\ntrials: 1\nreadings:\n  - name: default\n  - name: crossed\n"
+                                      << "    set: {collision_avoidance.turn_rate_min_dps: 50}\n";
+    EXPECT_EQ(run_experiment(s, s.path("exp.yaml"), "out", {"--engine", "inprocess"}), 2);
+    EXPECT_NE(s.log_text().find("reading crossed"), std::string::npos) << s.log_text();
+    EXPECT_NE(s.log_text().find("turn_rate_max_dps must be >= turn_rate_min_dps"), std::string::npos);
+    EXPECT_FALSE(fs::exists(s.path("out/trials")));
+}
+
 TEST(RunnerScenario, ChaosRobotsAndAServerKilledAtRandomThenResumeCompletesEveryTrialAndChangesNothingFinished) {
     Scene s;
     const std::string file = small_experiment(s, 60, 10);  // 20 trials

@@ -178,6 +178,8 @@ TEST(ExperimentFile, ReadingAndLayoutErrorsNameTheKey) {
     EXPECT_NE(error_of(experiment_text("[timer]", "layouts: [own, -2]\n")).find("layouts[1]: must be 'own' or a shuffle seed"),
               std::string::npos);
     EXPECT_NE(error_of(experiment_text("[timer]", "layouts: [4, 4]\n")).find("'4' is used twice"), std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[timer]", "time_limit_s: 100\nreadings:\n  - name: h\n    set: {time_limit_s: 50}\n"))
+                  .find("the experiment sets time_limit_s already"), std::string::npos);
     EXPECT_THROW(parse_setting("laser.samples"), std::invalid_argument);
     EXPECT_THROW(parse_setting("laser.samples=ten"), std::invalid_argument);
     EXPECT_EQ(parse_setting("laser.samples=90").value, 90.0);

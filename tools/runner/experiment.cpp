@@ -148,6 +148,8 @@ void read_readings(const Reader& r, const YAML::Node& root, ExperimentDef& e) {
                 const std::string where = path + ".set." + key;
                 const double value = r.as<double>(kv.second, where);
                 if (const std::string why = check_setting(key, value); !why.empty()) r.fail(kv.second, where, why);
+                if (key == "time_limit_s" && e.time_limit_s > 0)
+                    r.fail(kv.second, where, "the experiment sets time_limit_s already; set it in one place");
                 reading.settings.push_back({key, value});
             }
         }

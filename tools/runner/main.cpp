@@ -14,6 +14,8 @@
 #include "exit_status.hpp"
 #include "lcm_lanes.hpp"
 #include "number_keys.hpp"
+#include "params.hpp"
+#include "world_loader.hpp"
 
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
@@ -106,6 +108,25 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
         return troupe::kExitUsage;
     }
     std::vector<TrialSpec> trials = expand(e, TROUPE_VERSION);
+    // Each reading and layout, as one trial of it would see its world and parameters: keys that
+    // are each in range can still not hold together (a turn rate's minimum above its maximum).
+    std::set<std::string> checked;
+    for (const TrialSpec& t : trials) {
+        const std::string cell = t.world + "|" + t.params + "|" + t.reading + "|" + std::to_string(t.layout) + "|" + std::to_string(t.robots);
+        if (!checked.insert(cell).second) continue;
+        try {
+            std::vector<std::string> names;
+            const std::string world = world_as_run(t, names);
+            if (!world.empty()) troupe::load_world_text(world, t.world);
+            const std::string params = params_as_run(t);
+            if (!params.empty()) troupe::client::load_params_text(params, t.params.empty() ? "the default parameters" : t.params);
+        } catch (const std::exception& err) {
+            std::fprintf(stderr, "troupe-run: %s: %s%s%s: %s\n", file.c_str(), t.world_name.c_str(),
+                         t.reading.empty() ? "" : (", reading " + t.reading).c_str(),
+                         t.layout == kOwnLayout ? "" : (", layout " + std::to_string(t.layout)).c_str(), err.what());
+            return troupe::kExitUsage;
+        }
+    }
     if (!shard_text.empty()) {
         const auto [k, n] = parse_shard(shard_text);
         trials = shard(trials, k, n);

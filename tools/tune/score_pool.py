@@ -48,8 +48,10 @@ class ScorePool:
 
     def run(self, requests, on_answer):
         """Runs every request; on_answer(request, answer) is called, one at a
-        time, as each ends (in no fixed order). Raises WorkerError on the
-        first refused request, after the trials already running end."""
+        time, as each ends (in no fixed order), with the worker's answer: its
+        scores, or {"error": ...} for a request it refused. Raises WorkerError
+        when a worker dies or anything else goes wrong, after the trials
+        already running end."""
         todo = queue.Queue()
         for r in requests:
             todo.put(r)
@@ -66,17 +68,15 @@ class ScorePool:
                     worker.stdin.write(json.dumps(request) + "\n")
                     worker.stdin.flush()
                     line = worker.stdout.readline()
-                except OSError:
-                    line = ""
-                if not line:
-                    failures.append(f"troupe-run score exited (status {worker.poll()}) on {json.dumps(request)}")
+                    if not line:
+                        failures.append(f"troupe-run score exited (status {worker.poll()}) on {json.dumps(request)}")
+                        return
+                    answer = json.loads(line)
+                    with lock:
+                        on_answer(request, answer)
+                except Exception as e:  # a dead pipe, a garbled line, a failing callback: the run stops, saying why
+                    failures.append(f"{type(e).__name__}: {e} (request {json.dumps(request)})")
                     return
-                answer = json.loads(line)
-                if "error" in answer:
-                    failures.append(f"{answer['error']} (request {json.dumps(request)})")
-                    return
-                with lock:
-                    on_answer(request, answer)
 
         threads = [threading.Thread(target=serve, args=(w,), daemon=True) for w in self._workers]
         for t in threads:

@@ -94,6 +94,8 @@ def parse_args(argv):
     percentile = _number(a.statistic[1:]) if a.statistic.startswith("q") else None
     if a.statistic != "mean" and not (percentile is not None and 0 <= percentile <= 100):
         fail(f"--statistic must be mean or qNN with NN from 0 to 100 (got {a.statistic})")
+    if horizon is not None and 0 < a.time_limit_s < horizon:
+        fail(f"--objective {a.objective}: the trials stop at --time-limit-s {a.time_limit_s:g}, before the horizon")
     if a.out is None:
         names = "+".join(os.path.splitext(os.path.basename(w))[0] for w in a.world)
         a.out = os.path.join("results", "tune", f"{a.algorithm}-{names}")
@@ -151,7 +153,7 @@ def held_settings(args, keys):
         key, sep, value = item.partition("=")
         if not sep or key not in table or _number(value) is None:
             fail(f"--set {item}: give KEY=VALUE with a world or parameter key (troupe-run keys lists them)")
-        held[key] = float(value)
+        held[key] = int(float(value)) if table[key]["integer"] and float(value).is_integer() else float(value)
     return held
 
 
@@ -159,20 +161,22 @@ def requests_for(args, settings, seeds_of, purpose, candidate):
     """The trial requests of one candidate: every world, every seed of the purpose."""
     horizons = [float(args.objective[8:])] if args.objective.startswith("util_at:") else [1800.0, 3600.0]
     out = []
-    for world in args.world:
+    for w, world in enumerate(args.world):
         for k, seed in enumerate(seeds_of(world)):
-            out.append({"id": [candidate, os.path.basename(world), k, purpose], "world": world,
+            out.append({"id": [candidate, w, k, purpose], "world": world,
                         "algorithm": args.algorithm, "seed": seed, "set": settings, "robots": args.robots,
                         "time_limit_s": args.time_limit_s, "horizons_s": horizons})
     return out
 
 
 def trial_value(args, answer):
+    """A trial's score; a refused one (an impossible candidate) scores 0, the metric's least."""
+    if "error" in answer:
+        return 0.0
     if args.objective == "util_final":
         return answer["util_final"]
-    h = args.objective[8:]
-    at = {float(k): v for k, v in answer["util_at"].items()}
-    return at[float(h)]
+    at = {float(k): v for k, v in answer["util_at"].items()}.get(float(args.objective[8:]))
+    return at if at is not None else answer["util_final"]  # a trial that ended before the horizon, as it ended
 
 
 def statistic(args, values):
@@ -233,11 +237,12 @@ class Study:
         self.optimizer = cmaes.CMA(mean=x0, sigma=1 / 6, bounds=np.array([[0.0, 1.0]] * len(space)),
                                    seed=derived_seed(args.seed, "cma") % (2 ** 32))
         self.asked = None      # [(candidate number, x)] of the generation being evaluated
+        self.search_s = 0.0    # wall time spent on candidates told, over every run
         self.told = [{"number": 0, "generation": -1, "x": list(map(float, x0)), "value": None}]  # 0: the study's
         self.save()
 
     def save(self):
-        state = {k: getattr(self, k) for k in ("config", "optimizer", "asked", "told")}
+        state = {k: getattr(self, k) for k in ("config", "optimizer", "asked", "told", "search_s")}
         tmp = self.path + ".tmp"
         with open(tmp, "wb") as f:
             pickle.dump(state, f)
@@ -259,8 +264,9 @@ class Study:
             self.save()
         return self.asked
 
-    def tell(self, values):
+    def tell(self, values, seconds):
         """values: {candidate number: value} for every candidate asked (CMA-ES minimises, troupe maximises)."""
+        self.search_s += seconds
         generation = self.optimizer.generation
         self.optimizer.tell([(np.array(x), -values[n]) for n, x in self.asked])
         self.told += [{"number": n, "generation": generation, "x": x, "value": values[n]} for n, x in self.asked]
@@ -271,6 +277,31 @@ class Study:
         return max((c for c in self.told if c["value"] is not None), key=lambda c: (c["value"], -c["number"]))
 
 
+def build_digest(path):
+    """troupe-run's digest: another build may run other trials, so a study is not resumed across builds."""
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()[:16]
+
+
+def read_log(path):
+    """Every answer of evaluations.jsonl by its request id; the half-written last line of a killed
+    run is cut off first, so that the next answer starts a line of its own."""
+    cache = {}
+    if not os.path.exists(path):
+        return cache
+    with open(path, "rb") as f:
+        data = f.read()
+    whole = data[: data.rfind(b"\n") + 1]
+    if len(whole) != len(data):
+        with open(path, "r+b") as f:
+            f.truncate(len(whole))
+    for line in whole.decode().splitlines():
+        if line.strip():
+            e = json.loads(line)
+            cache[tuple(e["request"]["id"])] = e
+    return cache
+
+
 def main(argv):
     args = parse_args(argv)
     keys = json.loads(subprocess.run([args.troupe_run, "keys"], check=True, capture_output=True, text=True).stdout)
@@ -278,21 +309,15 @@ def main(argv):
     held = held_settings(args, keys)
     config = {"algorithm": args.algorithm, "worlds": args.world, "space": {k: list(v) for k, v in space.items()},
               "set": held, "seeds": args.seeds, "objective": args.objective, "statistic": args.statistic,
-              "time_limit_s": args.time_limit_s, "robots": args.robots, "seed": args.seed}
+              "time_limit_s": args.time_limit_s, "robots": args.robots, "seed": args.seed,
+              "build": build_digest(args.troupe_run)}
     study = Study(args, space, config)
     per_candidate = args.seeds * len(args.world)
     generations = max(1, math.ceil((args.budget // per_candidate - 1) / study.popsize))
     total = (1 + generations * study.popsize) * per_candidate
     log_path = os.path.join(args.out, "evaluations.jsonl")
-    cache = {}
-    if os.path.exists(log_path):
-        with open(log_path) as f:
-            for line in f:
-                try:
-                    e = json.loads(line)
-                except ValueError:
-                    continue  # the half-written last line of a killed run
-                cache[tuple(e["request"]["id"][:3])] = e
+    cache = read_log(log_path)
+    table = {k["key"]: k for k in keys}
     tuning_seeds = lambda world: [derived_seed(args.seed, "tune", os.path.basename(world), k) for k in range(args.seeds)]
 
     def settings_of(x):
@@ -310,70 +335,93 @@ def main(argv):
         progress.best, progress.best_number = b["value"], b["number"]
     started = time.monotonic()
     ran = 0
+    refused = {}  # candidate number -> why its trials were refused
     with ScorePool(args.troupe_run, args.jobs) as pool, open(log_path, "a") as log:
 
-        def evaluate(candidates):
-            """{number: value} of the candidates [(number, x)], from the log where it has them."""
-            nonlocal ran
-            requests, answers = [], {}
-            for number, x in candidates:
-                for r in requests_for(args, settings_of(x), tuning_seeds, "tune", number):
-                    hit = cache.get(tuple(r["id"][:3]))
-                    if hit is not None and hit["request"] == r:
-                        answers[tuple(r["id"][:3])] = hit["answer"]
-                        progress.step()
-                    else:
-                        requests.append(r)
+        def run(requests, on_answer):
+            """Runs the requests the log does not answer already; on_answer(request, answer) for all."""
+            todo = []
+            for r in requests:
+                hit = cache.get(tuple(r["id"]))
+                if hit is not None and hit["request"] == r:
+                    on_answer(r, hit["answer"], False)
+                else:
+                    todo.append(r)
 
-            def on_answer(request, answer):
-                nonlocal ran
-                answers[tuple(request["id"][:3])] = answer
+            def ran_now(request, answer):
                 log.write(json.dumps({"request": request, "answer": answer}) + "\n")
                 log.flush()
-                ran += 1
+                os.fsync(log.fileno())
+                on_answer(request, answer, True)
+
+            pool.run(todo, ran_now)
+
+        def evaluate(candidates):
+            """{number: value} of the candidates [(number, x)]."""
+            answers = {}
+
+            def on_answer(request, answer, new):
+                nonlocal ran
+                number, w, k, _ = request["id"]
+                if "error" in answer:
+                    if number == 0:  # the study's own parameters: the set-up is wrong, not the candidate
+                        raise WorkerError(f"{answer['error']} (request {json.dumps(request)})")
+                    refused.setdefault(number, answer["error"])
+                answers[(number, w, k)] = answer
+                ran += new
                 progress.step()
 
-            pool.run(requests, on_answer)
+            run([r for number, x in candidates for r in requests_for(args, settings_of(x), tuning_seeds, "tune", number)], on_answer)
             values = {}
             for number, _ in candidates:
-                values[number] = statistic(args, [trial_value(args, a) for key, a in answers.items() if key[0] == number])
+                # In world and seed order, whatever order the workers answered in: the same sum every run.
+                mine = [answers[key] for key in sorted(answers) if key[0] == number]
+                values[number] = statistic(args, [trial_value(args, a) for a in mine])
                 if progress.best is None or values[number] > progress.best:
                     progress.best, progress.best_number = values[number], number
             progress.show()
             return values
 
         if study.told[0]["value"] is None:
+            t0 = time.monotonic()
             study.told[0]["value"] = evaluate([(0, study.told[0]["x"])])[0]
+            study.search_s += time.monotonic() - t0
             study.save()
         while study.optimizer.generation < generations:
-            study.tell(evaluate(study.ask(args.seed)))
+            t0 = time.monotonic()
+            candidates = study.ask(args.seed)
+            values = evaluate(candidates)
+            study.tell(values, time.monotonic() - t0)
         progress.show(final=True)
         search_s = time.monotonic() - started
         if ran:
             print(f"troupe-tune: {ran} trials in {search_s:.0f} s with {args.jobs} jobs: "
                   f"{ran / search_s * 600:.0f} trials per 10 minutes", file=sys.stderr)
+        if refused:
+            print(f"troupe-tune: {len(refused)} candidates could not run (scored 0), e.g. candidate "
+                  f"{min(refused)}: {refused[min(refused)]}", file=sys.stderr)
 
         # The best and the study's parameters again, on seeds the search never saw.
         best, baseline = study.best(), study.told[0]
-        fresh = {}
+        fresh = {"tuned": [[] for _ in args.world], "study": [[] for _ in args.world]}
         eval_seeds = lambda world: [derived_seed(args.seed, "evaluate", os.path.basename(world), k) for k in range(args.eval_seeds)]
         requests = []
         for name, c in (("tuned", best), ("study", baseline)):
             requests += requests_for(args, settings_of(c["x"]), eval_seeds, name, c["number"])
         fresh_progress = Progress(len(requests))
+        got = {}
 
-        def on_fresh(request, answer):
-            fresh.setdefault(request["id"][3], {}).setdefault(request["id"][1], []).append((request["id"][2], trial_value(args, answer)))
+        def on_fresh(request, answer, new):
+            got[tuple(request["id"])] = trial_value(args, answer)
             fresh_progress.step()
 
         if requests:
             print("troupe-tune: the best and the study's parameters on fresh seeds", file=sys.stderr)
-            pool.run(requests, on_fresh)
+            run(requests, on_fresh)
             fresh_progress.show(final=True)
-    for per_world in fresh.values():  # in seed order, whatever order the workers answered in
-        for w in per_world:
-            per_world[w] = [v for _, v in sorted(per_world[w])]
-    tune_report.write(args, study, space, settings_of, fresh, per_candidate, search_s)
+        for (number, w, k, purpose) in sorted(got, key=lambda i: (i[3], i[1], i[2])):
+            fresh[purpose][w].append(got[(number, w, k, purpose)])
+    tune_report.write(args, study, space, settings_of, fresh, per_candidate, table)
     print(f"troupe-tune: best {best['value']:.2f} (candidate {best['number']}); parameter file "
           f"{os.path.join(args.out, 'best.yaml')}; table {os.path.join(args.out, 'table.md')}", file=sys.stderr)
     return 0

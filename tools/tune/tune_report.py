@@ -35,19 +35,24 @@ def number(value, integer):
     return str(int(round(value))) if integer else f"{value:.4g}"
 
 
-def write(args, study, space, settings_of, fresh, per_candidate, search_s):
+def write(args, study, space, settings_of, fresh, per_candidate, table):
     best, baseline = study.best(), study.told[0]
     settings = settings_of(best["x"])
     tuned = {key: (int(settings[key]) if space[key][2] else settings[key]) for key in space}
     held = study.config["set"]
     world_names = [os.path.splitext(os.path.basename(w))[0] for w in args.world]
     candidates = len(study.told)
+    search_s = study.search_s
+    world_keys = sorted(k for k in {**held, **tuned} if table[k]["kind"] == "world")
     header = [f"# troupe-tune: {args.algorithm} tuned on {', '.join(world_names)}: {args.statistic} of {args.objective}",
               f"# over {args.seeds} seeds per world; candidate {best['number']} of {candidates}, {best['value']:.2f}",
               f"# (the study's parameters: {baseline['value']:.2f} on the same seeds). docs/TUNING.md"]
-    body = {**{k: v for k, v in held.items()}, **tuned}
+    body = {**held, **tuned}
+    if world_keys:  # a parameter file holds the controllers' keys only
+        header.append("# World keys, not in this file (set them in the world file or with --set): " +
+                      ", ".join(f"{k} = {body[k]}" for k in world_keys))
     with open(os.path.join(args.out, "best.yaml"), "w") as f:
-        f.write("\n".join(header) + "\n" + yaml_text(nested({k: v for k, v in body.items() if _is_param(k)})) + "\n")
+        f.write("\n".join(header) + "\n" + yaml_text(nested({k: v for k, v in body.items() if k not in world_keys})) + "\n")
 
     rows = ["| key | the study's value | tuned | range searched |", "|---|---|---|---|"]
     for key, (lo, hi, integer, default) in space.items():
@@ -55,12 +60,12 @@ def write(args, study, space, settings_of, fresh, per_candidate, search_s):
         rows.append(f"| `{key}` | {number(default, integer)} | {number(tuned[key], integer)}{edge} | "
                     f"{number(lo, integer)} to {number(hi, integer)} |")
     perf = []
-    if fresh:
+    if args.eval_seeds > 0:
         perf = [f"On {args.eval_seeds} fresh seeds per world ({args.objective}, mean ± sd; the difference tuned − study "
                 "with a 95 % bootstrap interval, paired by seed):", "",
                 "| world | the study's parameters | tuned | difference |", "|---|---|---|---|"]
-        for w in world_names:
-            a, b = np.array(fresh["study"][w + ".yaml"]), np.array(fresh["tuned"][w + ".yaml"])
+        for i, w in enumerate(world_names):
+            a, b = np.array(fresh["study"][i]), np.array(fresh["tuned"][i])
             lo, hi = bootstrap.mean_interval(b - a, seed=7)
             perf.append(f"| {w} | {a.mean():.1f} ± {_sd(a):.1f} | {b.mean():.1f} ± {_sd(b):.1f} | "
                         f"{b.mean() - a.mean():+.1f} [{lo:+.1f}, {hi:+.1f}] |")
@@ -87,14 +92,6 @@ def write(args, study, space, settings_of, fresh, per_candidate, search_s):
 
 def _sd(values):
     return float(values.std(ddof=1)) if len(values) > 1 else 0.0
-
-
-def _is_param(key):
-    return key.split(".")[0] not in WORLD_SECTIONS
-
-
-# A world key's first part (troupe-run keys); world keys held by --set are not parameter-file keys.
-WORLD_SECTIONS = {"time_step_s", "time_limit_s", "physics_substeps", "arena", "pucks", "robot", "laser", "camera", "gripper"}
 
 
 def plot(args, values, per_candidate, study_value, world_names):
