@@ -62,6 +62,22 @@ std::string range_text(const NumberKey<Def>& k) {
     return number_text(k.min) + " to " + number_text(k.max) + (k.unit.empty() ? "" : " " + std::string(k.unit));
 }
 
+// "" when x may be k's value, else why not: out of its range, or a fraction for a whole-number key.
+template <class Def>
+std::string value_error(const NumberKey<Def>& k, double x) {
+    if (!(x >= k.min && x <= k.max)) return "must be from " + range_text(k) + " (got " + number_text(x) + ")";
+    if (k.integer && x != std::floor(x)) return "must be a whole number (got " + number_text(x) + ")";
+    return "";
+}
+
+// The key of that dotted name ("laser.max_range_m") in a table, or nullptr.
+template <class Def>
+const NumberKey<Def>* find_key(std::span<const NumberKey<Def>> keys, std::string_view path) {
+    for (const auto& k : keys)
+        if (k.path == path) return &k;
+    return nullptr;
+}
+
 // The names of a section's keys in the table (for only_keys), after extra ones.
 template <class Def>
 std::vector<std::string> keys_of(std::span<const NumberKey<Def>> keys, std::string_view section, std::vector<std::string> extra = {}) {
@@ -82,7 +98,7 @@ void read_number_keys(const StrictYamlReader<Error>& r, const YAML::Node& n, std
         double x = 0;
         if (k.integer) x = static_cast<double>(r.template as<long long>(v, path));
         else x = r.template as<double>(v, path);
-        if (!(x >= k.min && x <= k.max)) r.fail(v, path, "must be from " + range_text(k) + " (got " + number_text(x) + ")");
+        if (const std::string why = value_error(k, x); !why.empty()) r.fail(v, path, why);
         k.set(def, x);
     }
 }

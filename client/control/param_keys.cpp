@@ -56,11 +56,7 @@ const ParamKey kKeys[] = {
 
 std::span<const ParamKey> param_keys() { return kKeys; }
 
-const ParamKey* find_param_key(std::string_view path) {
-    for (const ParamKey& k : kKeys)
-        if (k.path == path) return &k;
-    return nullptr;
-}
+const ParamKey* find_param_key(std::string_view path) { return find_key<ControllerParams>(kKeys, path); }
 
 std::string param_keys_markdown() { return markdown_rows<ControllerParams>(kKeys, ControllerParams{}); }
 

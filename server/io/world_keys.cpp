@@ -56,6 +56,8 @@ const WorldKey kKeys[] = {
 
 std::span<const WorldKey> world_number_keys() { return kKeys; }
 
+const WorldKey* find_world_key(std::string_view path) { return find_key(world_number_keys(), path); }
+
 std::string world_keys_markdown() {
     WorldDef defaults;
     defaults.arena = {std::nan(""), std::nan("")};  // required: no default

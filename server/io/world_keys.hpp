@@ -9,12 +9,15 @@
 
 #include <span>
 #include <string>
+#include <string_view>
 
 namespace troupe {
 
 using WorldKey = NumberKey<WorldDef>;
 
 std::span<const WorldKey> world_number_keys();
+// The key of that dotted name ("laser.max_range_m"), or nullptr.
+const WorldKey* find_world_key(std::string_view path);
 
 // The table's rows for docs/WORLDS.md, with the defaults of WorldDef.
 std::string world_keys_markdown();

@@ -183,21 +183,11 @@ void read_layouts(const Reader& r, const YAML::Node& root, ExperimentDef& e) {
 
 }  // namespace
 
-bool is_world_setting(const std::string& key) {
-    for (const WorldKey& k : world_number_keys())
-        if (k.path == key) return true;
-    return false;
-}
+bool is_world_setting(const std::string& key) { return find_world_key(key) != nullptr; }
 
 std::string check_setting(const std::string& key, double value) {
-    auto in_range = [&](const auto& k) -> std::string {
-        if (!(value >= k.min && value <= k.max)) return "must be from " + range_text(k) + " (got " + number_text(value) + ")";
-        if (k.integer && value != std::floor(value)) return "must be a whole number (got " + number_text(value) + ")";
-        return "";
-    };
-    for (const WorldKey& k : world_number_keys())
-        if (k.path == key) return in_range(k);
-    if (const client::ParamKey* k = client::find_param_key(key)) return in_range(*k);
+    if (const WorldKey* k = find_world_key(key)) return value_error(*k, value);
+    if (const client::ParamKey* k = client::find_param_key(key)) return value_error(*k, value);
     return "'" + key + "' is neither a world key (troupe-server --world-keys) nor a parameter key (troupe-robot --param-keys)";
 }
 
