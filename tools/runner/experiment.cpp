@@ -61,6 +61,18 @@ WorldDef world_as_run(const std::string& path, int robots, double time_limit_s) 
     return w;
 }
 
+// The name of an axis's entry (a condition, a reading): it becomes part of
+// folder names and cells, so it is required, plain and unique in its list.
+std::string entry_name(const Reader& r, const YAML::Node& entry, const std::string& path, std::set<std::string>& names) {
+    const std::string name = r.get<std::string>(entry, path, "name", "");
+    if (name.empty()) r.fail(entry, path + ".name", "missing");
+    for (char ch : name)
+        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+            r.fail(entry["name"], path + ".name", "may hold only letters, digits, '_' and '-'");
+    if (!names.insert(name).second) r.fail(entry["name"], path + ".name", "'" + name + "' is used twice");
+    return name;
+}
+
 // events: (for every trial) and conditions: [{name, events}], each list
 // checked against every world and team size of the experiment, so an error
 // names this file's line.
@@ -96,12 +108,7 @@ void read_conditions(const Reader& r, const YAML::Node& root, ExperimentDef& e) 
         const std::string path = "conditions[" + std::to_string(i) + "]";
         r.only_keys(list[i], path, {"name", "events"});
         ConditionDef c;
-        c.name = r.get<std::string>(list[i], path, "name", "");
-        if (c.name.empty()) r.fail(list[i], path + ".name", "missing");
-        for (char ch : c.name)
-            if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
-                r.fail(list[i]["name"], path + ".name", "may hold only letters, digits, '_' and '-'");
-        if (!names.insert(c.name).second) r.fail(list[i]["name"], path + ".name", "'" + c.name + "' is used twice");
+        c.name = entry_name(r, list[i], path, names);
         if (list[i]["events"].IsDefined() && !root["events"].IsDefined()) {
             c.events_yaml = checked(list[i]["events"]);
         } else if (list[i]["events"].IsDefined()) {
@@ -117,15 +124,6 @@ void read_conditions(const Reader& r, const YAML::Node& root, ExperimentDef& e) 
     }
 }
 
-// A name of an axis's entry: it becomes part of folder names and cells.
-void check_name(const Reader& r, const YAML::Node& n, const std::string& path) {
-    const std::string name = n.IsDefined() ? r.as<std::string>(n, path) : "";
-    if (name.empty()) r.fail(n, path, "missing");
-    for (char ch : name)
-        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
-            r.fail(n, path, "may hold only letters, digits, '_' and '-'");
-}
-
 // readings: [{name, set: {key: value, ...}}]; each key a world or parameter key, in its range.
 void read_readings(const Reader& r, const YAML::Node& root, ExperimentDef& e) {
     const YAML::Node list = root["readings"];
@@ -136,10 +134,8 @@ void read_readings(const Reader& r, const YAML::Node& root, ExperimentDef& e) {
     for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string path = "readings[" + std::to_string(i) + "]";
         r.only_keys(list[i], path, {"name", "set"});
-        check_name(r, list[i]["name"], path + ".name");
         ReadingDef reading;
-        reading.name = list[i]["name"].as<std::string>();
-        if (!names.insert(reading.name).second) r.fail(list[i]["name"], path + ".name", "'" + reading.name + "' is used twice");
+        reading.name = entry_name(r, list[i], path, names);
         const YAML::Node set = list[i]["set"];
         if (set.IsDefined() && !set.IsNull()) {
             if (!set.IsMap()) r.fail(set, path + ".set", "must be a mapping of world or parameter keys to values");
