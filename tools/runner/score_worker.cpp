@@ -70,12 +70,8 @@ TrialSpec spec_of(const json& request) {
 json score_trial(const json& request) {
     const TrialSpec spec = spec_of(request);
     std::vector<std::string> names;
-    const std::string world_text = world_as_run(spec, names);
-    const WorldDef world = world_text.empty() ? load_world_file(spec.world) : load_world_text(world_text, spec.world);
-    const std::string params_text = params_as_run(spec);
-    const client::ControllerParams params = !params_text.empty() ? client::load_params_text(params_text, spec.params)
-                                            : spec.params.empty()  ? client::ControllerParams{}
-                                                                   : client::load_params_file(spec.params);
+    const WorldDef world = world_of(spec, names);
+    const client::ControllerParams params = params_of(spec);
     TrialOptions options;
     if (request.contains("horizons_s")) {
         const json& h = request["horizons_s"];

@@ -67,6 +67,17 @@ std::string params_as_run(const TrialSpec& spec) {
     return out.str();
 }
 
+WorldDef world_of(const TrialSpec& spec, std::vector<std::string>& robot_names) {
+    const std::string text = world_as_run(spec, robot_names);
+    return text.empty() ? load_world_file(spec.world) : load_world_text(text, spec.world);
+}
+
+client::ControllerParams params_of(const TrialSpec& spec) {
+    const std::string text = params_as_run(spec);
+    if (!text.empty()) return client::load_params_text(text, spec.params.empty() ? "the default parameters" : spec.params);
+    return spec.params.empty() ? client::ControllerParams{} : client::load_params_file(spec.params);
+}
+
 std::string prepare_params(const TrialSpec& spec, const std::string& dir) {
     const std::string text = params_as_run(spec);
     if (text.empty()) return spec.params;

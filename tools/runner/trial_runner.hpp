@@ -10,6 +10,8 @@
 #pragma once
 
 #include "experiment.hpp"
+#include "params.hpp"
+#include "world_def.hpp"
 
 #include <atomic>
 #include <string>
@@ -67,5 +69,9 @@ std::string prepare_params(const TrialSpec& spec, const std::string& dir);
 // Those copies' text, without writing them: "" when the spec's own file is used as it is.
 std::string world_as_run(const TrialSpec& spec, std::vector<std::string>& robot_names);
 std::string params_as_run(const TrialSpec& spec);
+// The world and parameters the trial runs with, loaded from that text (or the
+// spec's own files); throws the loaders' errors, naming file, line and key.
+WorldDef world_of(const TrialSpec& spec, std::vector<std::string>& robot_names);
+client::ControllerParams params_of(const TrialSpec& spec);
 
 }  // namespace troupe::run
