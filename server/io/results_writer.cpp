@@ -83,7 +83,7 @@ json pucks_of(const Trial& trial) {
 
 }  // namespace
 
-std::string results_json(const Trial& trial, const TrialInfo& info) {
+json results_document(const Trial& trial, const TrialInfo& info) {
     const Simulation& sim = trial.sim();
     const SequentialUtility& m = sim.metric();
     const WorldDef& w = trial.world();
@@ -143,7 +143,11 @@ std::string results_json(const Trial& trial, const TrialInfo& info) {
         {"robot_detaches", detaches},
         {"state_hash", hex16(sim.state_hash())},
     };
-    return out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+    return out;
+}
+
+std::string results_json(const Trial& trial, const TrialInfo& info) {
+    return results_document(trial, info).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 std::string world_file_hash(const std::string& path) {

@@ -6,6 +6,8 @@
 
 #include "trial.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <map>
 #include <string>
@@ -21,6 +23,8 @@ struct TrialInfo {
     std::map<std::string, std::int64_t> counters;  // the server's: rejected messages by kind, detaches, ...
 };
 
+// The results as a JSON document, and as the file's text.
+nlohmann::json results_document(const Trial& trial, const TrialInfo& info);
 std::string results_json(const Trial& trial, const TrialInfo& info);
 
 // The world file's digest as results.json records it ("" when it cannot be read).

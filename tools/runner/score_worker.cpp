@@ -91,7 +91,7 @@ json score_trial(const json& request) {
     info.mode = "inprocess";
     info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     info.stepping_wall_time_s = info.wall_time_s;
-    const json results = json::parse(results_json(trial.trial(), info));
+    const json results = results_document(trial.trial(), info);
     json answer = {{"id", request.value("id", json())},
                    {"status", results["status"]},
                    {"util_final", results["util_final"]},
