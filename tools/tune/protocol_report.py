@@ -66,10 +66,8 @@ def searches(tunes):
                 continue
             per = len(t["worlds"]) * t["seeds"]
             fresh = t["fresh"]
-            # Per world, in the order of the tune's worlds (older tune.json files keyed them by file name).
-            per_world = lambda v: v if isinstance(v, list) else [v[w + ".yaml"] for w in t["worlds"]]
-            study = np.concatenate([np.array(v) for v in per_world(fresh["study"])])
-            tuned = np.concatenate([np.array(v) for v in per_world(fresh["tuned"])])
+            study = np.concatenate([np.array(v) for v in fresh["study"]])  # per world, all worlds
+            tuned = np.concatenate([np.array(v) for v in fresh["tuned"]])
             lo, hi = bootstrap.mean_interval(tuned - study, seed=7)
             lines.append(f"| {label} | {a} | {t['candidates']} × {per} | {t['search_s'] / 60:.1f} min | "
                          f"{t['best_value']:.1f} ({t['study_value']:.1f}) | {study.mean():.1f} | {tuned.mean():.1f} | "

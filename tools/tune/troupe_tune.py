@@ -23,11 +23,10 @@ import hashlib
 import json
 import math
 import os
+import pickle
 import subprocess
 import sys
 import time
-
-import pickle
 
 import cmaes
 import numpy as np
@@ -54,6 +53,11 @@ def fail(message):
 def derived_seed(*parts):
     """A 63-bit seed named by its parts, the same on every machine."""
     return int.from_bytes(hashlib.sha256("/".join(map(str, parts)).encode()).digest()[:8], "big") >> 1
+
+
+def trial_seeds(seed, purpose, count):
+    """world -> its count trial seeds for a purpose ("tune": every candidate's; "evaluate": the fresh ones)."""
+    return lambda world: [derived_seed(seed, purpose, os.path.basename(world), k) for k in range(count)]
 
 
 def parse_args(argv):
@@ -318,7 +322,7 @@ def main(argv):
     log_path = os.path.join(args.out, "evaluations.jsonl")
     cache = read_log(log_path)
     table = {k["key"]: k for k in keys}
-    tuning_seeds = lambda world: [derived_seed(args.seed, "tune", os.path.basename(world), k) for k in range(args.seeds)]
+    tuning_seeds = trial_seeds(args.seed, "tune", args.seeds)
 
     def settings_of(x):
         """A candidate (a point of the unit cube) as the keys it sets, whole numbers rounded."""
@@ -404,7 +408,7 @@ def main(argv):
         # The best and the study's parameters again, on seeds the search never saw.
         best, baseline = study.best(), study.told[0]
         fresh = {"tuned": [[] for _ in args.world], "study": [[] for _ in args.world]}
-        eval_seeds = lambda world: [derived_seed(args.seed, "evaluate", os.path.basename(world), k) for k in range(args.eval_seeds)]
+        eval_seeds = trial_seeds(args.seed, "evaluate", args.eval_seeds)
         requests = []
         for name, c in (("tuned", best), ("study", baseline)):
             requests += requests_for(args, settings_of(c["x"]), eval_seeds, name, c["number"])
