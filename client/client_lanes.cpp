@@ -7,7 +7,7 @@ namespace troupe::client {
 
 ClientLanes::ClientLanes(lcm::LCM& base, std::string base_url, std::string data_url)
     : base_(base), base_url_(std::move(base_url)), data_url_(std::move(data_url)) {
-    if (!data_url_.empty()) data_ = std::make_unique<lcm::LCM>(with_receive_buffer(data_url_, kLaneReceiveBufferBytes));
+    if (!data_url_.empty()) data_ = std::make_unique<LaneReceiver>(with_receive_buffer(data_url_, kLaneReceiveBufferBytes));
 }
 
 bool ClientLanes::good(std::string& why) const {
@@ -16,7 +16,7 @@ bool ClientLanes::good(std::string& why) const {
         return false;
     }
     if (data_ && !data_->good()) {
-        why = "cannot open the data lane at '" + data_url_ + "'";
+        why = "cannot open the data lane: " + data_->error();
         return false;
     }
     return true;
@@ -44,6 +44,6 @@ lcm::LCM& ClientLanes::command(const std::string& url) { return publish_lane(com
 
 lcm::LCM& ClientLanes::state(const std::string& url) { return publish_lane(state_, url, state_lane_url(base_url_), base_); }
 
-int ClientLanes::handle(int timeout_ms) { return handle_any({data_.get(), &base_}, timeout_ms); }
+int ClientLanes::handle(int timeout_ms) { return handle_any({&base_}, {data_.get()}, timeout_ms); }
 
 }  // namespace troupe::client

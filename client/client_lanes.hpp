@@ -5,6 +5,8 @@
 // the protocol of one URL. The robots of one process share these instances.
 #pragma once
 
+#include "lane_receiver.hpp"
+
 #include <lcm/lcm-cpp.hpp>
 
 #include <memory>
@@ -23,7 +25,8 @@ public:
     bool good(std::string& why) const;
 
     lcm::LCM& control() { return base_; }
-    lcm::LCM* data() { return data_.get(); }
+    // The data lane, read in the handling thread (lane_receiver.hpp); null without one.
+    LaneReceiver* data() { return data_.get(); }
     const std::string& data_url() const { return data_url_; }
 
     // Where to send commands, given the command URL of an attach reply: the
@@ -40,7 +43,7 @@ private:
     lcm::LCM& base_;
     std::string base_url_;
     std::string data_url_;
-    std::unique_ptr<lcm::LCM> data_;
+    std::unique_ptr<LaneReceiver> data_;
     std::unique_ptr<lcm::LCM> command_;
     std::unique_ptr<lcm::LCM> state_;
 };

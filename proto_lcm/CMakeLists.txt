@@ -36,7 +36,11 @@ target_include_directories(troupe_proto INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 add_library(troupe_auth STATIC message_auth.cpp)
 target_include_directories(troupe_auth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(troupe_auth PUBLIC PkgConfig::SODIUM)
-target_link_libraries(troupe_proto INTERFACE PkgConfig::LCM troupe_auth)
+# Lanes read without LCM's receive thread (lane_receiver.hpp).
+add_library(troupe_lane_receiver STATIC lane_receiver.cpp)
+target_include_directories(troupe_lane_receiver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(troupe_lane_receiver PUBLIC PkgConfig::LCM troupe::common)
+target_link_libraries(troupe_proto INTERFACE PkgConfig::LCM troupe_auth troupe_lane_receiver)
 
 if(TROUPE_BUILD_JAVA)
   find_package(Java 11 COMPONENTS Development)

@@ -3,9 +3,12 @@
 // fingerprint, a throw) as garbled rather than trusting it.
 #pragma once
 
+#include "lane_receiver.hpp"
+
 #include <lcm/lcm-cpp.hpp>
 #include <poll.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
@@ -27,23 +30,34 @@ bool decode_message(const lcm::ReceiveBuffer* rbuf, Msg& msg) {
     return decode_message(rbuf->data, rbuf->data_size, msg);
 }
 
-// Waits up to timeout_ms for traffic on any of the LCM instances given (null
-// ones are skipped) and handles one message from each that has some; returns
-// how many were handled. A process on a trial's lanes hears several URLs.
-inline int handle_any(std::initializer_list<lcm::LCM*> instances, int timeout_ms) {
-    pollfd fds[8];
-    lcm::LCM* polled[8];
+// Waits up to timeout_ms for traffic on any of the LCM instances and lanes given
+// (null ones are skipped) and handles what came: one message from each LCM
+// instance that has some, every datagram waiting on each lane. Returns how many
+// were handled. A process on a trial's lanes hears several URLs.
+inline int handle_any(std::initializer_list<lcm::LCM*> instances, std::initializer_list<LaneReceiver*> lanes, int timeout_ms) {
+    constexpr nfds_t kMaxPolled = 8;
+    pollfd fds[kMaxPolled];
+    lcm::LCM* polled_lcm[kMaxPolled] = {};
+    LaneReceiver* polled_lane[kMaxPolled] = {};
     nfds_t n = 0;
     for (lcm::LCM* l : instances)
-        if (l && n < 8) {
-            polled[n] = l;
+        if (l && n < kMaxPolled) {
+            polled_lcm[n] = l;
             fds[n++] = {l->getFileno(), POLLIN, 0};
         }
-    if (n == 1) return polled[0]->handleTimeout(timeout_ms) > 0 ? 1 : 0;
+    for (LaneReceiver* l : lanes)
+        if (l && n < kMaxPolled) {
+            polled_lane[n] = l;
+            fds[n++] = {l->getFileno(), POLLIN, 0};
+        }
+    if (n == 1 && polled_lcm[0]) return polled_lcm[0]->handleTimeout(timeout_ms) > 0 ? 1 : 0;
     if (n == 0 || ::poll(fds, n, timeout_ms) <= 0) return 0;
     int handled = 0;
-    for (nfds_t k = 0; k < n; ++k)
-        if (fds[k].revents & POLLIN) handled += polled[k]->handle() == 0;
+    for (nfds_t k = 0; k < n; ++k) {
+        if (!(fds[k].revents & POLLIN)) continue;
+        if (polled_lcm[k]) handled += polled_lcm[k]->handle() == 0;
+        else handled += std::max(0, polled_lane[k]->handle());
+    }
     return handled;
 }
 

@@ -3,6 +3,7 @@
 #include "atomic_file.hpp"
 #include "event_log.hpp"
 #include "exit_status.hpp"
+#include "lane_receiver.hpp"
 #include "lcm_codec.hpp"
 #include "lcm_lanes.hpp"
 #include "receive.hpp"
@@ -61,8 +62,9 @@ struct ArenaServer::Impl {
     // out on its own data lane, opened when it first asks.
     std::string command_url;                       // "" = no lanes (the base URL is not udpm, or --no-lanes)
     std::string state_url;
-    std::unique_ptr<lcm::LCM> command_lane;
-    std::unique_ptr<lcm::LCM> state_lane;          // only when STATE is recorded or mirrored: nobody else need wake for it
+    // The lanes the server hears are read in its own thread (lane_receiver.hpp): no hand-off per datagram.
+    std::unique_ptr<LaneReceiver> command_lane;
+    std::unique_ptr<LaneReceiver> state_lane;      // only when STATE is recorded or mirrored: nobody else need wake for it
     std::vector<std::unique_ptr<lcm::LCM>> data_lanes;
     ServerCounters counters;
     // With a trial secret: the highest supervisor message number taken from each sender (against replays).
@@ -98,12 +100,12 @@ struct ArenaServer::Impl {
         if (opt.lanes) {
             command_url = command_lane_url(opt.lcm_url);
             if (!command_url.empty()) {
-                command_lane = std::make_unique<lcm::LCM>(with_receive_buffer(command_url, kLaneReceiveBufferBytes));
-                if (!command_lane->good()) throw std::runtime_error("cannot open the command lane at '" + command_url + "'");
+                command_lane = std::make_unique<LaneReceiver>(with_receive_buffer(command_url, kLaneReceiveBufferBytes));
+                if (!command_lane->good()) throw std::runtime_error("cannot open the command lane: " + command_lane->error());
                 state_url = state_lane_url(opt.lcm_url);
                 if (recording || mirror()) {
-                    state_lane = std::make_unique<lcm::LCM>(with_receive_buffer(state_url, kLaneReceiveBufferBytes));
-                    if (!state_lane->good()) throw std::runtime_error("cannot open the state lane at '" + state_url + "'");
+                    state_lane = std::make_unique<LaneReceiver>(with_receive_buffer(state_url, kLaneReceiveBufferBytes));
+                    if (!state_lane->good()) throw std::runtime_error("cannot open the state lane: " + state_lane->error());
                 }
             }
             data_lanes.resize(kMaxDataLanes);
@@ -191,8 +193,9 @@ struct ArenaServer::Impl {
         // The robots' STATE is only for watching: the server hears it when it records or mirrors.
         const bool hear_state = recording || mirror();
         if (hear_state) deepen(lcm.subscribe(opt.channel_prefix + "/[^/]+/STATE", &Impl::on_state, this));
-        if (command_lane) deepen(command_lane->subscribe(opt.channel_prefix + "/[^/]+/CMD", &Impl::on_command, this));
-        if (state_lane) deepen(state_lane->subscribe(opt.channel_prefix + "/[^/]+/STATE", &Impl::on_state, this));
+        // The lanes queue in the kernel's socket buffer (kLaneReceiveBufferBytes), not in LCM's 30-message queues.
+        if (command_lane) command_lane->subscribe(opt.channel_prefix + "/[^/]+/CMD", &Impl::on_command, this);
+        if (state_lane) state_lane->subscribe(opt.channel_prefix + "/[^/]+/STATE", &Impl::on_state, this);
         if (monitor) monitor->subscribe(channel("SUPERVISOR"), &Impl::on_supervisor, this);
     }
 
@@ -464,7 +467,20 @@ struct ArenaServer::Impl {
 
     // Waits up to timeout_ms for traffic on the trial's LCM, its lanes and the monitor's (those
     // there are) and handles what came; returns how many messages were handled.
-    int handle(int timeout_ms) { return handle_any({&lcm, command_lane.get(), state_lane.get(), monitor.get()}, timeout_ms); }
+    int handle(int timeout_ms) {
+        const int handled = handle_any({&lcm, monitor.get()}, {command_lane.get(), state_lane.get()}, timeout_ms);
+        count_lane_garbage();
+        return handled;
+    }
+    // Datagrams on the lanes that are not whole LCM messages count as garbled (LCM drops them unseen on the base URL).
+    std::int64_t lane_garbage_counted = 0;
+    void count_lane_garbage() {
+        std::int64_t seen = 0;
+        for (const LaneReceiver* lane : {command_lane.get(), state_lane.get()})
+            if (lane) seen += lane->counters().not_lcm + lane->counters().fragments;
+        counters.garbled += seen - lane_garbage_counted;
+        lane_garbage_counted = seen;
+    }
 
     void drain() {
         while (handle(0) > 0) {}

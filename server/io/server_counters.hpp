@@ -11,7 +11,7 @@ namespace troupe {
 
 struct ServerCounters {
     // Rejected messages (trial_status_t.rejected_messages is their sum).
-    std::int64_t garbled = 0;        // does not decode as its channel's type, or an unknown supervisor action
+    std::int64_t garbled = 0;        // does not decode as its channel's type, an unknown supervisor action, or on a lane not an LCM message
     std::int64_t foreign_trial = 0;  // names another trial
     std::int64_t unknown_robot = 0;  // names a robot not in the world, or arrived on another robot's channel
     std::int64_t stale_step = 0;     // lock-step: a command for a step other than the current one (and not a repeat)

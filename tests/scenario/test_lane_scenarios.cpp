@@ -11,7 +11,13 @@
 
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <thread>
@@ -78,7 +84,63 @@ struct Listener {
     }
 };
 
+// Sends datagrams that are not LCM messages to lane ports of a URL's group, from a thread of its own, until stopped.
+struct GarbageSender {
+    std::atomic<bool> done{false};
+    std::atomic<int> sent{0};
+    std::thread thread;
+    GarbageSender(const std::string& url, std::vector<int> ports) {
+        thread = std::thread([this, url, ports] {
+            const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+            const unsigned char ttl = 0;
+            ::setsockopt(fd, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);
+            sockaddr_in to{};
+            to.sin_family = AF_INET;
+            ::inet_pton(AF_INET, troupe::parse_udpm_url(url)->group.c_str(), &to.sin_addr);
+            // Too short; a foreign magic; LCM's magic with a channel that never ends; a fragment.
+            const std::vector<std::vector<std::uint8_t>> kinds{
+                {0x4c, 0x43},
+                {0xde, 0xad, 0xbe, 0xef, 0, 0, 0, 1, 'T', 0, 1, 2},
+                {0x4c, 0x43, 0x30, 0x32, 0, 0, 0, 1, 'T', 'R', 'O', 'U', 'P', 'E'},
+                {0x4c, 0x43, 0x30, 0x33, 0, 0, 0, 1, 0, 0, 0, 9, 0, 0, 0, 0, 0, 0, 0, 2, 'T', 0, 1}};
+            for (std::size_t k = 0; !done; ++k) {
+                to.sin_port = htons(static_cast<std::uint16_t>(ports[k % ports.size()]));
+                const auto& d = kinds[k % kinds.size()];
+                if (::sendto(fd, d.data(), d.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) > 0) ++sent;
+                std::this_thread::sleep_for(500us);
+            }
+            ::close(fd);
+        });
+    }
+    ~GarbageSender() { stop(); }
+    void stop() {
+        done = true;
+        if (thread.joinable()) thread.join();
+    }
+};
+
 }  // namespace
+
+TEST(LaneScenario, DatagramsOnTheLanesThatAreNotLcmAreCountedAndLeaveTheTrialAsItWas) {
+    Scene s;
+    const std::string world = env1_with_limit(s, 100);
+    const std::vector<std::pair<std::string, int>> processes{{"robot0", 0}, {"robot1", 1}, {"robot2", 2}, {"robot3", 3}};
+    json clean = run(s, world, "clean.json", processes);
+    const auto port = [&](const std::string& url) { return troupe::parse_udpm_url(url)->port; };
+    GarbageSender garbage(s.url(), {port(troupe::command_lane_url(s.url())), port(troupe::data_lane_url(s.url(), 0)),
+                                    port(troupe::data_lane_url(s.url(), 2))});
+    json flooded = run(s, world, "flooded.json", processes);
+    garbage.stop();
+    EXPECT_GT(garbage.sent.load(), 100);
+    // The server reads the command lane itself: what it heard there and could not take is garbled.
+    EXPECT_GT(flooded["counters"]["garbled"].get<int>(), 0);
+    EXPECT_EQ(flooded["counters"]["detaches_deadline"], 0) << "robots on a flooded data lane kept up";
+    flooded["counters"].erase("garbled");
+    clean["counters"].erase("garbled");
+    flooded.erase("rejected_messages");
+    clean.erase("rejected_messages");
+    EXPECT_EQ(clean.dump(), flooded.dump()) << "the same trial, bit for bit";
+}
 
 TEST(LaneScenario, ATrialOnDataLanesIsTheSameTrialAsOnOneUrlBitForBit) {
     Scene s;

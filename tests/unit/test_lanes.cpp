@@ -1,8 +1,16 @@
-// Lanes (common/lcm_lanes.hpp) and the server's robot table (server/io/robot_links.hpp).
+// Lanes (common/lcm_lanes.hpp), the lane receiver's datagram handling
+// (proto_lcm/lane_receiver.hpp) and the server's robot table (server/io/robot_links.hpp).
+#include "lane_receiver.hpp"
 #include "lcm_lanes.hpp"
 #include "robot_links.hpp"
 
+#include <troupe_lcm/robot_cmd_t.hpp>
+
 #include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
 
 using troupe::RobotLinks;
 
@@ -91,4 +99,93 @@ TEST(RobotLinks, TheRoundCountsDownTheAttachedRobotsStillToAnswer) {
     EXPECT_EQ(links.awaiting(), 3);
     EXPECT_EQ(links[1].lane, 0);
     EXPECT_EQ(links[3].lane, 2);
+}
+
+namespace {
+
+// An LCM short message as it travels: "LC02", a sequence number, the channel, NUL, the payload.
+std::vector<std::uint8_t> lcm_datagram(const std::string& channel, const std::vector<std::uint8_t>& payload,
+                                       std::uint32_t magic = 0x4c433032) {
+    std::vector<std::uint8_t> d(8 + channel.size() + 1 + payload.size(), 0);
+    for (int k = 0; k < 4; ++k) d[static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(magic >> (24 - 8 * k));
+    d[7] = 7;  // the sequence number
+    std::size_t at = 8;
+    for (char c : channel) d[at++] = static_cast<std::uint8_t>(c);
+    ++at;  // the channel's NUL
+    for (std::uint8_t b : payload) d[at++] = b;
+    return d;
+}
+
+}  // namespace
+
+TEST(LaneReceiver, TakesAnLcmShortMessageApartIntoChannelAndPayload) {
+    const auto d = lcm_datagram("TROUPE/robot0/CMD", {1, 2, 3});
+    const troupe::LcmDatagram m = troupe::parse_lcm_datagram(d.data(), d.size());
+    ASSERT_EQ(m.kind, troupe::LcmDatagram::Kind::Message);
+    EXPECT_EQ(m.channel, "TROUPE/robot0/CMD");
+    ASSERT_EQ(m.payload_size, 3u);
+    EXPECT_EQ(m.payload[0], 1);
+    EXPECT_EQ(m.payload[2], 3);
+    const auto empty = lcm_datagram("C", {});
+    EXPECT_EQ(troupe::parse_lcm_datagram(empty.data(), empty.size()).payload_size, 0u) << "an empty payload is a message";
+}
+
+TEST(LaneReceiver, RefusesWhatIsNotAWholeLcmMessage) {
+    using Kind = troupe::LcmDatagram::Kind;
+    const auto kind = [](const std::vector<std::uint8_t>& d) { return troupe::parse_lcm_datagram(d.data(), d.size()).kind; };
+    EXPECT_EQ(kind({}), Kind::NotLcm);
+    EXPECT_EQ(kind({0x4c, 0x43, 0x30, 0x32, 0, 0, 0}), Kind::NotLcm) << "shorter than the header";
+    EXPECT_EQ(kind(lcm_datagram("C", {1}, 0x12345678)), Kind::NotLcm) << "a foreign magic";
+    EXPECT_EQ(kind(lcm_datagram("C", {1}, 0x4c433033)), Kind::Fragment) << "LC03: a fragment of a large message";
+    EXPECT_EQ(kind(lcm_datagram("", {1})), Kind::NotLcm) << "no channel";
+    EXPECT_EQ(kind(lcm_datagram(std::string(63, 'c'), {1})), Kind::Message) << "LCM's longest channel";
+    EXPECT_EQ(kind(lcm_datagram(std::string(64, 'c'), {1})), Kind::NotLcm) << "a channel longer than LCM allows";
+    auto unterminated = lcm_datagram("TROUPE/robot0/CMD", {});
+    unterminated.pop_back();
+    EXPECT_EQ(kind(unterminated), Kind::NotLcm) << "the channel never ends";
+}
+
+TEST(LaneReceiver, HandsEachMessageToTheSubscriptionsItsWholeChannelMatchesAndCountsTheRest) {
+    troupe::LaneReceiver lane("memq://");  // no socket: datagrams are handed in by hand
+    EXPECT_FALSE(lane.good());
+    EXPECT_NE(lane.error().find("memq://"), std::string::npos) << lane.error();
+    std::vector<std::string> commands, everything;
+    lane.subscribe("TROUPE/[^/]+/CMD", [&](const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+        troupe_lcm::robot_cmd_t cmd{};
+        ASSERT_GE(cmd.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)), 0);
+        EXPECT_EQ(rbuf->recv_utime, 1234);
+        commands.push_back(channel + "@" + std::to_string(cmd.header.step));
+    });
+    lane.subscribe(".*", [&](const lcm::ReceiveBuffer*, const std::string& channel) { everything.push_back(channel); });
+
+    troupe_lcm::robot_cmd_t cmd{};
+    cmd.header.step = 42;
+    std::vector<std::uint8_t> payload(static_cast<std::size_t>(cmd.getEncodedSize()));
+    cmd.encode(payload.data(), 0, static_cast<int>(payload.size()));
+    const auto ok = lcm_datagram("TROUPE/robot3/CMD", payload);
+    EXPECT_TRUE(lane.dispatch(ok.data(), ok.size(), 1234));
+    const auto other = lcm_datagram("TROUPE/robot3/CMDX", payload);  // matched whole, not by prefix
+    EXPECT_TRUE(lane.dispatch(other.data(), other.size(), 1234));
+    const auto garbage = lcm_datagram("TROUPE/robot3/CMD", payload, 0xdeadbeef);
+    EXPECT_FALSE(lane.dispatch(garbage.data(), garbage.size(), 1234));
+    const auto fragment = lcm_datagram("TROUPE/robot3/CMD", payload, 0x4c433033);
+    EXPECT_FALSE(lane.dispatch(fragment.data(), fragment.size(), 1234));
+    EXPECT_EQ(commands, std::vector<std::string>{"TROUPE/robot3/CMD@42"});
+    EXPECT_EQ(everything, (std::vector<std::string>{"TROUPE/robot3/CMD", "TROUPE/robot3/CMDX"}));
+    EXPECT_EQ(lane.counters().not_lcm, 1);
+    EXPECT_EQ(lane.counters().fragments, 1);
+
+    troupe::LaneReceiver deaf("memq://");
+    deaf.subscribe("TROUPE/robot0/DATA", [](const lcm::ReceiveBuffer*, const std::string&) { FAIL() << "not its channel"; });
+    EXPECT_FALSE(deaf.dispatch(ok.data(), ok.size(), 0));
+    EXPECT_EQ(deaf.counters().unheard, 1);
+}
+
+TEST(LaneReceiver, AnUrlWithoutAMulticastGroupIsRefusedNamingIt) {
+    for (const std::string url : {"udpm://10.0.0.1:7450?ttl=0", "udpm://not-an-address:7450", "tcpq://localhost:7700"}) {
+        troupe::LaneReceiver lane(url);
+        EXPECT_FALSE(lane.good()) << url;
+        EXPECT_NE(lane.error().find(url), std::string::npos) << lane.error();
+        EXPECT_EQ(lane.handle(), -1);
+    }
 }

@@ -6,6 +6,10 @@
 //   --lanes on:  each process hears its messages on its own port (a data lane),
 //                replies go to one port only the "server" hears (the command lane)
 //   --lanes off: every message on the one URL (every process hears everything)
+//   --lanes direct: as on, with every lane read in the handling thread
+//                (troupe::LaneReceiver, as troupe-server and troupe-robot read
+//                theirs) instead of through LCM's receive thread
+#include "lane_receiver.hpp"
 #include "lcm_lanes.hpp"
 
 #include <CLI/CLI.hpp>
@@ -19,6 +23,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -51,14 +56,39 @@ struct Echo {
     }
 };
 
-int run_process(const std::string& base, const std::string& data_url, const std::string& cmd_url, int k) {
+// Where a process hears its messages: an LCM instance, or a lane read directly.
+class Inbox {
+public:
+    Inbox(lcm::LCM& lcm, const std::string& direct_url) : lcm_(lcm) {
+        if (!direct_url.empty()) lane_ = std::make_unique<troupe::LaneReceiver>(direct_url);
+    }
+    template <class H>
+    void subscribe(const std::string& channel, void (H::*fn)(const lcm::ReceiveBuffer*, const std::string&), H* object) {
+        if (lane_) lane_->subscribe(channel, fn, object);
+        else lcm_.subscribe(channel, fn, object);
+    }
+    void wait(int timeout_ms) {
+        if (!lane_) {
+            lcm_.handleTimeout(timeout_ms);
+            return;
+        }
+        pollfd fd{lane_->getFileno(), POLLIN, 0};
+        if (::poll(&fd, 1, timeout_ms) > 0) lane_->handle();
+    }
+
+private:
+    lcm::LCM& lcm_;
+    std::unique_ptr<troupe::LaneReceiver> lane_;
+};
+
+int run_process(const std::string& base, const std::string& data_url, const std::string& cmd_url, int k, bool direct) {
     lcm::LCM control(base);
-    lcm::LCM data(data_url.empty() ? base : data_url);
+    lcm::LCM data(data_url.empty() || direct ? base : data_url);
     lcm::LCM command(cmd_url.empty() ? base : cmd_url);
-    lcm::LCM& in = data_url.empty() ? control : data;
+    Inbox in(data_url.empty() ? control : data, direct ? data_url : "");
     Echo echo{cmd_url.empty() ? &control : &command, "R" + std::to_string(k) + "/CMD"};
     in.subscribe("R" + std::to_string(k) + "/DATA", &Echo::on_data, &echo);
-    while (!echo.quit) in.handleTimeout(1000);
+    while (!echo.quit) in.wait(1000);
     return 0;
 }
 
@@ -72,22 +102,24 @@ int main(int argc, char** argv) {
     app.add_option("--rounds", rounds, "Rounds")->capture_default_str();
     app.add_option("--bytes", bytes, "Bytes of each process's message")->capture_default_str();
     app.add_option("--lcm-url", url, "Base LCM URL")->capture_default_str();
-    app.add_option("--lanes", lanes, "on: a data lane per process; off: one URL")->check(CLI::IsMember({"on", "off"}));
+    app.add_option("--lanes", lanes, "on: a data lane per process; off: one URL; direct: lanes read without LCM's receive thread")
+        ->check(CLI::IsMember({"on", "off", "direct"}));
     CLI11_PARSE(app, argc, argv);
-    const bool on = lanes == "on";
+    const bool direct = lanes == "direct";
+    const bool on = lanes != "off";
     const std::string cmd_url = on ? troupe::command_lane_url(url) : "";
 
     std::vector<pid_t> children;
     for (int k = 0; k < processes; ++k) {
         const pid_t pid = fork();
-        if (pid == 0) _exit(run_process(url, on ? troupe::data_lane_url(url, k) : "", cmd_url, k));
+        if (pid == 0) _exit(run_process(url, on ? troupe::data_lane_url(url, k) : "", cmd_url, k, direct));
         children.push_back(pid);
     }
     lcm::LCM control(url);
-    std::unique_ptr<lcm::LCM> command = on ? std::make_unique<lcm::LCM>(cmd_url) : nullptr;
+    std::unique_ptr<lcm::LCM> command = on && !direct ? std::make_unique<lcm::LCM>(cmd_url) : nullptr;
     std::vector<std::unique_ptr<lcm::LCM>> data;
     for (int k = 0; k < processes; ++k) data.push_back(on ? std::make_unique<lcm::LCM>(troupe::data_lane_url(url, k)) : nullptr);
-    lcm::LCM& replies_in = on ? *command : control;
+    Inbox replies_in(command ? *command : control, direct ? cmd_url : "");
     Counter counter;
     replies_in.subscribe("R[0-9]+/CMD", &Counter::on_reply, &counter);
     std::vector<std::string> channels;
@@ -101,7 +133,7 @@ int main(int argc, char** argv) {
         for (int k = 0; k < processes; ++k)
             (on ? *data[static_cast<std::size_t>(k)] : control).publish(channels[static_cast<std::size_t>(k)], message.data(), static_cast<unsigned>(message.size()));
         const auto give_up = Clock::now() + std::chrono::milliseconds(200);
-        while (counter.replies < processes && Clock::now() < give_up) replies_in.handleTimeout(50);
+        while (counter.replies < processes && Clock::now() < give_up) replies_in.wait(50);
         return counter.replies == processes;
     };
     // Warm up until every process answers (they subscribe after the fork).
@@ -123,7 +155,7 @@ int main(int argc, char** argv) {
         kill(pid, SIGKILL);
         waitpid(pid, &status, WNOHANG);
     }
-    const std::string key = "lcm_floor_" + std::string(on ? "lanes" : "onegroup") + "_" + std::to_string(processes) + "p";
+    const std::string key = "lcm_floor_" + std::string(direct ? "direct" : on ? "lanes" : "onegroup") + "_" + std::to_string(processes) + "p";
     std::printf("%s_rounds_per_s: %.0f\n", key.c_str(), rounds / wall);
     std::printf("%s_lost_rounds: %d\n", key.c_str(), lost);
     return 0;

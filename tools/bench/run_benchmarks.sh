@@ -26,14 +26,15 @@ done
 # 4. The full lock-step path over LCM: a troupe-server and 4 robot processes,
 #    scripted, then each study algorithm (a whole env1 trial, to its end), each
 #    process on its own data lane; the scripted run again on one URL; and the
-#    floor: LCM's own round (one message out to each process, one reply back).
+#    floor: LCM's own round (one message out to each process, one reply back),
+#    on lanes, on one URL, and on lanes read directly as troupe reads them.
 "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 2000 : 20000 )) scripted
 "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 2000 : 20000 )) scripted off
 for a in standard timer probabilistic; do
   "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 3000 : 18000 )) $a
 done
 for p in 4 16; do
-  for l in on off; do
+  for l in on off direct; do
     "$root/tools/in_netns.sh" "$bin/troupe-bench-lcm-floor" --processes $p --rounds $(( quick ? 2000 : 20000 )) --lanes $l | grep -v lost_rounds
   done
 done
