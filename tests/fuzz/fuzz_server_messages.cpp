@@ -1,7 +1,9 @@
 // libFuzzer: every message troupe-server accepts, as bytes off the wire, decoded
 // and then handled as the server handles it (a command applied and stepped, a
-// supervisor event scheduled and applied, a pose set). The first byte picks
-// the channel's type. Nothing here may crash, hang or trip a sanitizer.
+// supervisor event scheduled and applied, a pose set), and a whole datagram as
+// the server's lane socket reads it. The first byte picks the channel's type.
+// Nothing here may crash, hang or trip a sanitizer.
+#include "lane_receiver.hpp"
 #include "lcm_codec.hpp"
 #include "lcm_lanes.hpp"
 #include "message_auth.hpp"
@@ -14,7 +16,9 @@
 #include <troupe_lcm/robot_state_t.hpp>
 #include <troupe_lcm/supervisor_cmd_t.hpp>
 
+#include <algorithm>
 #include <cstddef>
+#include <string>
 #include <cstdint>
 
 namespace {
@@ -44,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::uint8_t* body = data + 1;
     const std::size_t n = size - 1;
     troupe::Trial trial(world, 1);
-    switch (data[0] % 5) {
+    switch (data[0] % 6) {
         case 0: {
             troupe_lcm::attach_request_t m{};
             if (!troupe::decode_message(body, n, m)) break;
@@ -88,6 +92,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 4: {
             troupe_lcm::robot_state_t m{};
             (void)troupe::decode_message(body, n, m);
+            break;
+        }
+        case 5: {
+            // A datagram on the command lane: taken apart as LCM's wire format, then a command as in case 1.
+            troupe::LaneReceiver lane("memq://");
+            lane.subscribe("TROUPE/[^/]+/CMD", [&](const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+                troupe_lcm::robot_cmd_t m{};
+                if (!troupe::decode_message(rbuf, m) || channel != "TROUPE/" + m.header.robot + "/CMD") return;
+                trial.set_command(std::max(0, trial.sim().robot_index(m.header.robot)), troupe::decode_command(m), m.behaviour);
+                run(trial, 5);
+            });
+            (void)lane.dispatch(body, n, 0);
             break;
         }
     }

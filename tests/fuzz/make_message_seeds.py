@@ -52,6 +52,9 @@ def main():
     cmd.gripper.action = cmd.gripper.CLOSE
     cmd.behaviour = "random_walk"
     write("fuzz_server_messages", "robot_cmd", 1, cmd)
+    # The same command as a datagram on the command lane: LCM's short-message header ("LC02", a sequence number, the channel, NUL).
+    with open(os.path.join(here, "fuzz_server_messages", "lane_robot_cmd"), "wb") as f:
+        f.write(bytes([5]) + b"LC02" + (9).to_bytes(4, "big") + b"TROUPE/robot0/CMD\0" + cmd.encode())
     d = detach_t()
     d.header, d.from_server, d.reason = header(), False, "leaving"
     write("fuzz_server_messages", "detach", 2, d)
