@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
         }
     }
 
-    lcm::LCM lcm(url);
+    lcm::LCM lcm(troupe::base_url_to_open(url));
     if (!lcm_ok(lcm, url, "troupe-robot")) return 1;
     if (data_lane >= 0) data_url = troupe::data_lane_url(url, data_lane);
     if (data_lane >= 0 && data_url.empty()) {

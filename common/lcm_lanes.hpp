@@ -94,6 +94,15 @@ inline std::string with_receive_buffer(const std::string& url, int bytes) {
 }
 inline constexpr int kLaneReceiveBufferBytes = 4 << 20;
 
+// The URL a process opens its base LCM instance at: on udpm with the lanes' receive buffer,
+// since at the start every process hears every robot's attach reply there at once (1,024
+// replies overflow the kernel's default buffer and are asked for again). The lanes are still
+// derived from the URL as given.
+inline std::string base_url_to_open(const std::string& url) {
+    const std::string effective = effective_lcm_url(url);
+    return parse_udpm_url(effective) ? with_receive_buffer(effective, kLaneReceiveBufferBytes) : url;
+}
+
 // Which data lane of base the URL is (-1: none). A server accepts no other
 // data URL from an attach request: a message cannot make it open arbitrary sockets.
 inline int data_lane_of(const std::string& base, const std::string& url) {

@@ -40,6 +40,15 @@ TEST(Lanes, TheDefaultUrlIsLcmsOwn) {
     EXPECT_EQ(troupe::command_lane_url(""), "udpm://239.255.76.67:7668?ttl=0");
 }
 
+TEST(Lanes, TheBaseUrlIsOpenedWithTheLanesReceiveBufferUnlessTheUserChoseOne) {
+    EXPECT_EQ(troupe::base_url_to_open("udpm://239.255.76.67:7450?ttl=0"), "udpm://239.255.76.67:7450?ttl=0&recv_buf_size=4194304");
+    EXPECT_EQ(troupe::base_url_to_open("udpm://239.255.76.67:7450"), "udpm://239.255.76.67:7450?recv_buf_size=4194304");
+    EXPECT_EQ(troupe::base_url_to_open("udpm://239.255.76.67:7450?recv_buf_size=1000"), "udpm://239.255.76.67:7450?recv_buf_size=1000");
+    EXPECT_EQ(troupe::base_url_to_open("memq://"), "memq://") << "only udpm has a kernel buffer to size";
+    ::unsetenv("LCM_DEFAULT_URL");
+    EXPECT_EQ(troupe::base_url_to_open(""), "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304") << "LCM's default URL";
+}
+
 TEST(Lanes, OnlyTheTrialsOwnDataLanesAreRecognised) {
     const std::string base = "udpm://239.255.76.67:7450?ttl=0";
     EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7453?ttl=0"), 0);
