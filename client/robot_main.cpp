@@ -1,5 +1,6 @@
 // troupe-robot: runs the behaviour-based controller of one or more robots,
 // each seeing only its own devices over LCM.
+#include "channel_prefix.hpp"
 #include "control/controller.hpp"
 #include "control/param_keys.hpp"
 #include "control/state_message.hpp"
@@ -78,6 +79,10 @@ int main(int argc, char** argv) {
     bool print_params = false;
     app.add_flag("--print-params", print_params, "Print every numeric parameter as read (--params over the defaults) and exit");
     CLI11_PARSE(app, argc, argv);
+    if (const std::string why = troupe::channel_prefix_error(prefix); !why.empty()) {
+        std::fprintf(stderr, "troupe-robot: --channel-prefix: %s\n", why.c_str());
+        return troupe::kExitUsage;
+    }
     if (print_keys) {
         std::fputs(param_keys_markdown().c_str(), stdout);
         return troupe::kExitOk;
@@ -122,7 +127,7 @@ int main(int argc, char** argv) {
         }
     }
 
-    lcm::LCM lcm(troupe::base_url_to_open(url));
+    lcm::LCM lcm(troupe::url_to_listen_on(url));
     if (!lcm_ok(lcm, url, "troupe-robot")) return 1;
     if (data_lane >= 0) data_url = troupe::data_lane_url(url, data_lane);
     if (data_lane >= 0 && data_url.empty()) {

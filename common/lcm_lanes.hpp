@@ -94,11 +94,12 @@ inline std::string with_receive_buffer(const std::string& url, int bytes) {
 }
 inline constexpr int kLaneReceiveBufferBytes = 4 << 20;
 
-// The URL a process opens its base LCM instance at: on udpm with the lanes' receive buffer,
-// since at the start every process hears every robot's attach reply there at once (1,024
-// replies overflow the kernel's default buffer and are asked for again). The lanes are still
-// derived from the URL as given.
-inline std::string base_url_to_open(const std::string& url) {
+// The URL to open an LCM instance that listens at: on udpm with the lanes' receive buffer.
+// Where a burst arrives while the receiving thread waits for a core, the kernel's default
+// buffer (208 KiB) overflows: every robot's attach reply, heard by every process at the
+// start (1,024 of them are asked for again), or a log played at full speed to a viewer.
+// Lanes are still derived from the URL as given.
+inline std::string url_to_listen_on(const std::string& url) {
     const std::string effective = effective_lcm_url(url);
     return parse_udpm_url(effective) ? with_receive_buffer(effective, kLaneReceiveBufferBytes) : url;
 }

@@ -5,7 +5,7 @@
 // datagram costs two thread wake-ups. In lock-step each process waits for
 // every datagram of a round (the server for each robot's CMD, a robot for its
 // DATA), so on a machine with few cores that hand-off is a large part of a
-// round. A LaneReceiver hears one udpm URL itself: poll its fileno(), then
+// round. A LaneReceiver hears one udpm URL itself: poll its getFileno(), then
 // handle() reads every datagram waiting and calls the matching handlers at once.
 //
 // It speaks LCM's UDP multicast wire format (a short message: magic "LC02",
@@ -55,8 +55,8 @@ public:
     int getFileno() const { return fd_; }
 
     // Calls handler for every message whose whole channel matches the regular
-    // expression (POSIX extended, as lcm::LCM::subscribe). Subscribe before
-    // handling: a handler must not subscribe.
+    // expression (POSIX extended, as lcm::LCM::subscribe; std::regex_error for
+    // one that is not). Subscribe before handling: a handler must not subscribe.
     void subscribe(const std::string& channel_regex, Handler handler);
     template <class H>
     void subscribe(const std::string& channel_regex, void (H::*fn)(const lcm::ReceiveBuffer*, const std::string&), H* object) {

@@ -1,4 +1,5 @@
 // troupe-server: loads a world file and serves the trial over LCM.
+#include "channel_prefix.hpp"
 #include "arena_server.hpp"
 #include "exit_status.hpp"
 #include "message_auth.hpp"
@@ -64,6 +65,10 @@ int main(int argc, char** argv) {
     app.add_flag("--quiet", opt.quiet, "Print only errors");
     app.set_version_flag("--version", TROUPE_VERSION);
     CLI11_PARSE(app, argc, argv);
+    if (const std::string why = troupe::channel_prefix_error(opt.channel_prefix); !why.empty()) {
+        std::fprintf(stderr, "troupe-server: --channel-prefix: %s\n", why.c_str());
+        return troupe::kExitUsage;
+    }
     if (print_keys) {
         std::fputs(troupe::world_keys_markdown().c_str(), stdout);
         return troupe::kExitOk;

@@ -90,7 +90,7 @@ struct ArenaServer::Impl {
     Clock::time_point stepping_started = Clock::now();  // after the wait for robots
 
     Impl(const WorldDef& world, ServerOptions o)
-        : trial(world, o.seed), sim(trial.sim()), opt(std::move(o)), lcm(base_url_to_open(opt.lcm_url)), links(opt.channel_prefix) {
+        : trial(world, o.seed), sim(trial.sim()), opt(std::move(o)), lcm(url_to_listen_on(opt.lcm_url)), links(opt.channel_prefix) {
         if (!opt.record_path.empty()) recording = std::make_unique<EventLogWriter>(opt.record_path);
         if (!opt.monitor_url.empty()) {
             monitor = std::make_unique<lcm::LCM>(opt.monitor_url);

@@ -178,6 +178,20 @@ TEST(Scenario, GarbageOnEveryChannelIsCountedAndNeverCrashesTheServer) {
     EXPECT_EQ(r["counters"]["detaches_deadline"], 0) << "garbage must not starve the real robot";
 }
 
+TEST(Scenario, AChannelPrefixThatIsNotAPlainNameIsRefusedAtTheCommandLineNamingIt) {
+    Scene s;
+    // A prefix goes into LCM's subscription patterns (regular expressions): "A(" would subscribe to nothing.
+    for (const std::string program : {"troupe-server", "troupe-robot", "troupe-scripted-robot"}) {
+        std::vector<std::string> args{kBin + "/" + program, "--lcm-url", s.url(), "--channel-prefix", "A("};
+        if (program == "troupe-server") args.insert(args.begin() + 1, troupe::test::kEnv1);
+        else args.insert(args.end(), {"--robot", "robot0"});
+        Process p(args, s.log());
+        EXPECT_EQ(p.wait_for(5s), 2) << program << "\n" << s.log_text();
+    }
+    EXPECT_NE(s.log_text().find("troupe-server: --channel-prefix: 'A(' may hold only letters"), std::string::npos) << s.log_text();
+    EXPECT_NE(s.log_text().find("troupe-robot: --channel-prefix: 'A('"), std::string::npos) << s.log_text();
+}
+
 TEST(Scenario, SignalWritesResultsMarkedIncomplete) {
     Scene s;
     const std::string world = s.write_world("w.yaml", one_robot_world(600));

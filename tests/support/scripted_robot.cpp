@@ -1,5 +1,7 @@
 // troupe-scripted-robot: a test robot process driven by a script, not by a
 // study algorithm. It attaches over LCM like any robot and answers every step.
+#include "channel_prefix.hpp"
+#include "exit_status.hpp"
 #include "lcm_lanes.hpp"
 #include "robot_link.hpp"
 #include "scripted_pilot.hpp"
@@ -37,6 +39,10 @@ int main(int argc, char** argv) {
     std::string secret_file;
     app.add_option("--secret-file", secret_file, "Sign what it sends with this trial secret");
     CLI11_PARSE(app, argc, argv);
+    if (const std::string why = troupe::channel_prefix_error(prefix); !why.empty()) {
+        std::fprintf(stderr, "troupe-scripted-robot: --channel-prefix: %s\n", why.c_str());
+        return troupe::kExitUsage;
+    }
     const troupe::TrialSecret secret = secret_file.empty() ? troupe::TrialSecret{} : troupe::TrialSecret::from_file(secret_file);
 
     lcm::LCM lcm(url);

@@ -1,5 +1,6 @@
 // Lanes (common/lcm_lanes.hpp), the lane receiver's datagram handling
 // (proto_lcm/lane_receiver.hpp) and the server's robot table (server/io/robot_links.hpp).
+#include "channel_prefix.hpp"
 #include "lane_receiver.hpp"
 #include "lcm_lanes.hpp"
 #include "robot_links.hpp"
@@ -40,13 +41,24 @@ TEST(Lanes, TheDefaultUrlIsLcmsOwn) {
     EXPECT_EQ(troupe::command_lane_url(""), "udpm://239.255.76.67:7668?ttl=0");
 }
 
-TEST(Lanes, TheBaseUrlIsOpenedWithTheLanesReceiveBufferUnlessTheUserChoseOne) {
-    EXPECT_EQ(troupe::base_url_to_open("udpm://239.255.76.67:7450?ttl=0"), "udpm://239.255.76.67:7450?ttl=0&recv_buf_size=4194304");
-    EXPECT_EQ(troupe::base_url_to_open("udpm://239.255.76.67:7450"), "udpm://239.255.76.67:7450?recv_buf_size=4194304");
-    EXPECT_EQ(troupe::base_url_to_open("udpm://239.255.76.67:7450?recv_buf_size=1000"), "udpm://239.255.76.67:7450?recv_buf_size=1000");
-    EXPECT_EQ(troupe::base_url_to_open("memq://"), "memq://") << "only udpm has a kernel buffer to size";
+TEST(Lanes, AListeningUrlIsOpenedWithTheLanesReceiveBufferUnlessTheUserChoseOne) {
+    EXPECT_EQ(troupe::url_to_listen_on("udpm://239.255.76.67:7450?ttl=0"), "udpm://239.255.76.67:7450?ttl=0&recv_buf_size=4194304");
+    EXPECT_EQ(troupe::url_to_listen_on("udpm://239.255.76.67:7450"), "udpm://239.255.76.67:7450?recv_buf_size=4194304");
+    EXPECT_EQ(troupe::url_to_listen_on("udpm://239.255.76.67:7450?recv_buf_size=1000"), "udpm://239.255.76.67:7450?recv_buf_size=1000");
+    EXPECT_EQ(troupe::url_to_listen_on("memq://"), "memq://") << "only udpm has a kernel buffer to size";
     ::unsetenv("LCM_DEFAULT_URL");
-    EXPECT_EQ(troupe::base_url_to_open(""), "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304") << "LCM's default URL";
+    EXPECT_EQ(troupe::url_to_listen_on(""), "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304") << "LCM's default URL";
+}
+
+TEST(ChannelPrefix, IsAPlainNameOrRefusedSayingWhy) {
+    EXPECT_EQ(troupe::channel_prefix_error("TROUPE"), "");
+    EXPECT_EQ(troupe::channel_prefix_error("trial_7-b"), "");
+    EXPECT_NE(troupe::channel_prefix_error(""), "");
+    EXPECT_NE(troupe::channel_prefix_error("A(").find("'A('"), std::string::npos);
+    EXPECT_NE(troupe::channel_prefix_error("A.*"), "") << "a pattern, not a name";
+    EXPECT_NE(troupe::channel_prefix_error("A/B"), "");
+    EXPECT_EQ(troupe::channel_prefix_error(std::string(32, 'P')), "");
+    EXPECT_NE(troupe::channel_prefix_error(std::string(33, 'P')).find("longer than 32"), std::string::npos);
 }
 
 TEST(Lanes, OnlyTheTrialsOwnDataLanesAreRecognised) {

@@ -1,5 +1,7 @@
 #include "live_source.hpp"
 
+#include "lcm_lanes.hpp"
+
 #include <troupe_lcm/supervisor_cmd_t.hpp>
 
 #include <chrono>
@@ -19,7 +21,7 @@ double wall_s() {
 
 LiveSource::LiveSource(const std::string& url, const std::string& inspect_url, const std::string& channel_prefix,
                        Scene& scene, std::mutex& scene_mutex, TrialSecret secret)
-    : lcm_(url), inspect_url_(inspect_url), prefix_(channel_prefix), scene_(scene), scene_mutex_(scene_mutex),
+    : lcm_(url_to_listen_on(url)), inspect_url_(inspect_url), prefix_(channel_prefix), scene_(scene), scene_mutex_(scene_mutex),
       signer_(std::move(secret)) {
     if (!lcm_.good()) throw std::runtime_error("cannot open LCM at '" + url + "' (is there a multicast route?)");
     // Only what the page shows: not the robots' commands, nor attach traffic.
@@ -46,7 +48,7 @@ void LiveSource::run(const std::atomic<bool>& stop) {
         while (!stop && lcm_.handleTimeout(0) > 0) {}
         if (!inspect_url_.empty()) {
             if (detail_wanted_ && !inspect_) {
-                inspect_ = std::make_unique<lcm::LCM>(inspect_url_);
+                inspect_ = std::make_unique<lcm::LCM>(url_to_listen_on(inspect_url_));
                 if (inspect_->good())
                     inspect_->subscribe(prefix_ + "/[^/]+/(DATA|STATE)", &LiveSource::on_message, this)->setQueueCapacity(kBatchQueue);
                 else inspect_.reset();

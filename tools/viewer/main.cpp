@@ -3,6 +3,7 @@
 //   troupe-view [--lcm-url URL] [--channel-prefix P] [--port N]     live: join a trial's LCM traffic
 //   troupe-view --replay LOG [--speed X]                             replay a recorded trial, with a time slider
 //   troupe-view render LOG --out trial.mp4|trial.gif|frame.png [--from S --to S --fps N --speed X]
+#include "channel_prefix.hpp"
 #include "exit_status.hpp"
 #include "live_source.hpp"
 #include "log_index.hpp"
@@ -60,6 +61,10 @@ int main(int argc, char** argv) {
     render_cmd->add_option("--speed", ro.speed, "Simulated seconds per second of the clip")->capture_default_str()->check(CLI::PositiveNumber);
     render_cmd->add_option("--width", ro.width_px, "Image width, pixels")->capture_default_str()->check(CLI::Range(64, 4096));
     CLI11_PARSE(app, argc, argv);
+    if (const std::string why = troupe::channel_prefix_error(prefix); !why.empty()) {
+        std::fprintf(stderr, "troupe-view: --channel-prefix: %s\n", why.c_str());
+        return troupe::kExitUsage;
+    }
 
     try {
         if (*render_cmd) {
