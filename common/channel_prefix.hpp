@@ -3,7 +3,8 @@
 // expressions, so it must be a plain name.
 #pragma once
 
-#include <cctype>
+#include "plain_name.hpp"
+
 #include <cstddef>
 #include <string>
 
@@ -16,9 +17,8 @@ inline std::string channel_prefix_error(const std::string& prefix) {
     if (prefix.empty()) return "the channel prefix is empty";
     if (prefix.size() > kMaxChannelPrefixChars)
         return "'" + prefix + "' is longer than " + std::to_string(kMaxChannelPrefixChars) + " characters";
-    for (unsigned char c : prefix)
-        if (!(std::isalnum(c) || c == '_' || c == '-'))
-            return "'" + prefix + "' may hold only letters, digits, '_' and '-' (it is part of LCM's channel patterns)";
+    if (!is_plain_name(prefix))
+        return "'" + prefix + "' may hold only letters, digits, '_' and '-' (it is part of LCM's channel patterns)";
     return "";
 }
 

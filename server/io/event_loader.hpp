@@ -12,6 +12,7 @@
 //   - {at_s: 100, event: puck_remove, pucks: 5}
 #pragma once
 
+#include "plain_name.hpp"
 #include "strict_yaml.hpp"
 #include "world_def.hpp"
 
@@ -129,9 +130,8 @@ std::vector<WorldEvent> read_events(const StrictYamlReader<Error>& r, const YAML
             case EventKind::RobotJoin:
                 allow({"robot", "to"});
                 robot_name();
-                for (char ch : e.robot)
-                    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
-                        r.fail(n["robot"], path + ".robot", "may hold only letters, digits, '_' and '-' (it is part of LCM channel names)");
+                if (!is_plain_name(e.robot))
+                    r.fail(n["robot"], path + ".robot", "may hold only letters, digits, '_' and '-' (it is part of LCM channel names)");
                 if (robots.count(e.robot)) r.fail(n["robot"], path + ".robot", "'" + e.robot + "' is in the world already");
                 robots.insert(e.robot);
                 placement(true, true);

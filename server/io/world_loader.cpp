@@ -1,6 +1,7 @@
 #include "world_loader.hpp"
 
 #include "event_loader.hpp"
+#include "plain_name.hpp"
 #include "world_keys.hpp"
 #include "strict_yaml.hpp"
 
@@ -101,9 +102,8 @@ void read_robots(const Reader& r, const YAML::Node& root, WorldDef& w, std::vect
         RobotDef robot;
         robot.name = r.get<std::string>(list[i], p, "name", "");
         if (robot.name.empty()) r.fail(list[i], p + ".name", "missing");
-        for (char ch : robot.name)
-            if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
-                r.fail(list[i]["name"], p + ".name", "may hold only letters, digits, '_' and '-' (it is part of LCM channel names)");
+        if (!is_plain_name(robot.name))
+            r.fail(list[i]["name"], p + ".name", "may hold only letters, digits, '_' and '-' (it is part of LCM channel names)");
         for (std::size_t j = 0; j < w.robots.size(); ++j)
             if (w.robots[j].name == robot.name) r.fail(list[i]["name"], p + ".name", "'" + robot.name + "' is used twice");
         if (!list[i]["x_m"].IsDefined() || !list[i]["y_m"].IsDefined()) r.fail(list[i], p, "needs x_m and y_m");

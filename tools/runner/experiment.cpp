@@ -4,6 +4,7 @@
 #include "event_loader.hpp"
 #include "hash.hpp"
 #include "param_keys.hpp"
+#include "plain_name.hpp"
 #include "world_keys.hpp"
 #include "world_loader.hpp"
 #include "rng.hpp"
@@ -66,9 +67,7 @@ WorldDef world_as_run(const std::string& path, int robots, double time_limit_s) 
 std::string entry_name(const Reader& r, const YAML::Node& entry, const std::string& path, std::set<std::string>& names) {
     const std::string name = r.get<std::string>(entry, path, "name", "");
     if (name.empty()) r.fail(entry, path + ".name", "missing");
-    for (char ch : name)
-        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
-            r.fail(entry["name"], path + ".name", "may hold only letters, digits, '_' and '-'");
+    if (!is_plain_name(name)) r.fail(entry["name"], path + ".name", "may hold only letters, digits, '_' and '-'");
     if (!names.insert(name).second) r.fail(entry["name"], path + ".name", "'" + name + "' is used twice");
     return name;
 }
@@ -217,9 +216,7 @@ static ExperimentDef read_experiment(const std::string& yaml_text, const std::st
     ExperimentDef e;
     e.name = r.get<std::string>(root, "", "name", "");
     if (e.name.empty()) r.fail(root, "name", "missing (it names the results folder)");
-    for (char ch : e.name)
-        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
-            r.fail(root["name"], "name", "may hold only letters, digits, '_' and '-'");
+    if (!is_plain_name(e.name)) r.fail(root["name"], "name", "may hold only letters, digits, '_' and '-'");
     auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).lexically_normal().string(); };
     // Without throwing: a path the system refuses (too long, say) is as missing as an absent file.
     auto is_file = [](const std::string& p) {
