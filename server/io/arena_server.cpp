@@ -6,6 +6,7 @@
 #include "lane_receiver.hpp"
 #include "lcm_codec.hpp"
 #include "lcm_lanes.hpp"
+#include "plain_name.hpp"
 #include "receive.hpp"
 #include "robot_links.hpp"
 #include "server_counters.hpp"
@@ -37,10 +38,7 @@ using Clock = std::chrono::steady_clock;
 // A behaviour name as the record keeps it: a robot may send anything, but the
 // record holds short plain names (at most 32 of letters, digits, '_', '-').
 std::string_view behaviour_name(const std::string& name) {
-    if (name.size() > 32) return "(unnamed)";
-    for (unsigned char ch : name)
-        if (!(std::isalnum(ch) || ch == '_' || ch == '-')) return "(unnamed)";
-    return name;
+    return name.size() <= 32 && is_plain_name(name) ? std::string_view(name) : "(unnamed)";
 }
 
 int ms_until(Clock::time_point t) {
@@ -418,8 +416,9 @@ struct ArenaServer::Impl {
         encode_status(trial, state_override >= 0 ? state_override : paused ? T::PAUSED : T::RUNNING, attached_count(),
                       end_reason, s);
         s.header.trial_id = trial_id;
-        s.rejected_messages = counters.rejected();
-        s.clamped_commands = counters.clamped;
+        const ServerCounters c = reported_counters();
+        s.rejected_messages = c.rejected();
+        s.clamped_commands = c.clamped;
         publish_for_observers(channel("STATUS"), s);
     }
 
@@ -467,19 +466,14 @@ struct ArenaServer::Impl {
 
     // Waits up to timeout_ms for traffic on the trial's LCM, its lanes and the monitor's (those
     // there are) and handles what came; returns how many messages were handled.
-    int handle(int timeout_ms) {
-        const int handled = handle_any({&lcm, monitor.get()}, {command_lane.get(), state_lane.get()}, timeout_ms);
-        count_lane_garbage();
-        return handled;
-    }
-    // Datagrams on the lanes that are not whole LCM messages count as garbled (LCM drops them unseen on the base URL).
-    std::int64_t lane_garbage_counted = 0;
-    void count_lane_garbage() {
-        std::int64_t seen = 0;
+    int handle(int timeout_ms) { return handle_any({&lcm, monitor.get()}, {command_lane.get(), state_lane.get()}, timeout_ms); }
+    // The counters as reported: datagrams on the lanes that are not whole LCM messages count as
+    // garbled (LCM drops them unseen on the base URL).
+    ServerCounters reported_counters() const {
+        ServerCounters c = counters;
         for (const LaneReceiver* lane : {command_lane.get(), state_lane.get()})
-            if (lane) seen += lane->counters().not_lcm + lane->counters().fragments;
-        counters.garbled += seen - lane_garbage_counted;
-        lane_garbage_counted = seen;
+            if (lane) c.garbled += lane->counters().not_lcm + lane->counters().fragments;
+        return c;
     }
 
     void drain() {
@@ -682,7 +676,7 @@ int ArenaServer::run(const std::atomic<bool>& stop) {
     info.mode = s.opt.mode == ClockMode::LockStep ? "lockstep" : "realtime";
     info.wall_time_s = std::chrono::duration<double>(Clock::now() - s.started).count();
     info.stepping_wall_time_s = std::chrono::duration<double>(Clock::now() - s.stepping_started).count();
-    info.counters = s.counters.by_name();
+    info.counters = s.reported_counters().by_name();
     const std::string end_reason(name_of(s.trial.end_reason()));
 
     // The end, said three times a little apart (the final state with it, when
