@@ -117,9 +117,9 @@ def _number(text):
         return None
 
 
-def search_space(args, keys):
-    """{key: (low, high, integer, study's value)} from --tune, or the algorithm's default space."""
-    table = {k["key"]: k for k in keys}
+def search_space(args, table):
+    """{key: (low, high, integer, study's value)} from --tune, or the algorithm's default space
+    (table: troupe-run keys by key)."""
     wanted = {}
     if not args.tune:
         if args.algorithm not in DEFAULT_SPACES:
@@ -150,8 +150,7 @@ def search_space(args, keys):
     return space
 
 
-def held_settings(args, keys):
-    table = {k["key"]: k for k in keys}
+def held_settings(args, table):
     held = {}
     for item in args.set:
         key, sep, value = item.partition("=")
@@ -309,8 +308,9 @@ def read_log(path):
 def main(argv):
     args = parse_args(argv)
     keys = json.loads(subprocess.run([args.troupe_run, "keys"], check=True, capture_output=True, text=True).stdout)
-    space = search_space(args, keys)
-    held = held_settings(args, keys)
+    table = {k["key"]: k for k in keys}
+    space = search_space(args, table)
+    held = held_settings(args, table)
     config = {"algorithm": args.algorithm, "worlds": args.world, "space": {k: list(v) for k, v in space.items()},
               "set": held, "seeds": args.seeds, "objective": args.objective, "statistic": args.statistic,
               "time_limit_s": args.time_limit_s, "robots": args.robots, "seed": args.seed,
@@ -321,7 +321,6 @@ def main(argv):
     total = (1 + generations * study.popsize) * per_candidate
     log_path = os.path.join(args.out, "evaluations.jsonl")
     cache = read_log(log_path)
-    table = {k["key"]: k for k in keys}
     tuning_seeds = trial_seeds(args.seed, "tune", args.seeds)
 
     def settings_of(x):
