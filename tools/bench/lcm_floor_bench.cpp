@@ -83,9 +83,10 @@ private:
 
 int run_process(const std::string& base, const std::string& data_url, const std::string& cmd_url, int k, bool direct) {
     lcm::LCM control(base);
-    lcm::LCM data(data_url.empty() || direct ? base : data_url);
+    // The data lane through LCM, unless there is none or it is read directly.
+    const auto data = data_url.empty() || direct ? nullptr : std::make_unique<lcm::LCM>(data_url);
     lcm::LCM command(cmd_url.empty() ? base : cmd_url);
-    Inbox in(data_url.empty() ? control : data, direct ? data_url : "");
+    Inbox in(data ? *data : control, direct ? data_url : "");
     Echo echo{cmd_url.empty() ? &control : &command, "R" + std::to_string(k) + "/CMD"};
     in.subscribe("R" + std::to_string(k) + "/DATA", &Echo::on_data, &echo);
     while (!echo.quit) in.wait(1000);
