@@ -1,5 +1,6 @@
 // troupe-robot: runs the behaviour-based controller of one or more robots,
 // each seeing only its own devices over LCM.
+#include "cli_parse.hpp"
 #include "channel_prefix.hpp"
 #include "control/controller.hpp"
 #include "control/param_keys.hpp"
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
     app.add_flag("--param-keys", print_keys, "Print the table of the parameter file's numeric keys (docs/CONTROLLERS.md) and exit");
     bool print_params = false;
     app.add_flag("--print-params", print_params, "Print every numeric parameter as read (--params over the defaults) and exit");
-    CLI11_PARSE(app, argc, argv);
+    TROUPE_CLI_PARSE(app, argc, argv)
     if (const std::string why = troupe::channel_prefix_error(prefix); !why.empty()) {
         std::fprintf(stderr, "troupe-robot: --channel-prefix: %s\n", why.c_str());
         return troupe::kExitUsage;

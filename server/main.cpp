@@ -1,4 +1,5 @@
 // troupe-server: loads a world file and serves the trial over LCM.
+#include "cli_parse.hpp"
 #include "channel_prefix.hpp"
 #include "arena_server.hpp"
 #include "exit_status.hpp"
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
                    "Take attach requests, commands, detaches and supervisor messages only with a MAC of this secret (docs/PROTOCOL.md, \"Authentication\")");
     app.add_flag("--quiet", opt.quiet, "Print only errors");
     app.set_version_flag("--version", TROUPE_VERSION);
-    CLI11_PARSE(app, argc, argv);
+    TROUPE_CLI_PARSE(app, argc, argv)
     if (const std::string why = troupe::channel_prefix_error(opt.channel_prefix); !why.empty()) {
         std::fprintf(stderr, "troupe-server: --channel-prefix: %s\n", why.c_str());
         return troupe::kExitUsage;

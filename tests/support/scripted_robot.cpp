@@ -1,5 +1,6 @@
 // troupe-scripted-robot: a test robot process driven by a script, not by a
 // study algorithm. It attaches over LCM like any robot and answers every step.
+#include "cli_parse.hpp"
 #include "channel_prefix.hpp"
 #include "exit_status.hpp"
 #include "lcm_lanes.hpp"
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
     app.add_flag("--wait", wait, "Keep waiting and re-attaching when the server goes silent");
     std::string secret_file;
     app.add_option("--secret-file", secret_file, "Sign what it sends with this trial secret");
-    CLI11_PARSE(app, argc, argv);
+    TROUPE_CLI_PARSE(app, argc, argv)
     if (const std::string why = troupe::channel_prefix_error(prefix); !why.empty()) {
         std::fprintf(stderr, "troupe-scripted-robot: --channel-prefix: %s\n", why.c_str());
         return troupe::kExitUsage;

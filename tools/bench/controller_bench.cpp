@@ -2,6 +2,7 @@
 // arbitration, behaviour) per robot-step, and whole in-process env1 trials
 // (troupe::InProcessTrial, to their end), for each algorithm. Prints
 // "key: value" lines (docs/PERFORMANCE.md).
+#include "cli_parse.hpp"
 #include "inprocess_trial.hpp"
 #include "lcm_codec.hpp"
 #include "world_loader.hpp"
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
     int trials = 3;
     app.add_option("--world", world_path, "World file")->required();
     app.add_option("--trials", trials, "Trials per algorithm")->capture_default_str();
-    CLI11_PARSE(app, argc, argv);
+    TROUPE_CLI_PARSE(app, argc, argv)
     const troupe::WorldDef world = troupe::load_world_file(world_path);
 
     for (const std::string& algorithm : troupe::client::algorithm_names()) {

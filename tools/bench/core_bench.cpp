@@ -3,6 +3,7 @@
 // Prints one "key: value" line per figure (keys in docs/PERFORMANCE.md).
 //   troupe-bench-core --world worlds/env1.yaml --steps 20000
 //   troupe-bench-core --robots 256 --steps 500     (a proportionally larger arena)
+#include "cli_parse.hpp"
 #include "bench_worlds.hpp"
 #include "scripted_pilot.hpp"
 #include "simulation.hpp"
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
     app.add_option("--world", world_path, "World file to run");
     app.add_option("--robots", robots, "Instead of a world: N robots in a proportionally larger arena");
     app.add_option("--steps", steps, "Steps to time")->capture_default_str();
-    CLI11_PARSE(app, argc, argv);
+    TROUPE_CLI_PARSE(app, argc, argv)
     if (world_path.empty() == (robots == 0)) {
         std::fprintf(stderr, "troupe-bench-core: give exactly one of --world or --robots\n");
         return 2;

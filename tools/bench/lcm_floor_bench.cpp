@@ -9,6 +9,7 @@
 //   --lanes direct: as on, with every lane read in the handling thread
 //                (troupe::LaneReceiver, as troupe-server and troupe-robot read
 //                theirs) instead of through LCM's receive thread
+#include "cli_parse.hpp"
 #include "lane_receiver.hpp"
 #include "lcm_lanes.hpp"
 
@@ -105,7 +106,7 @@ int main(int argc, char** argv) {
     app.add_option("--lcm-url", url, "Base LCM URL")->capture_default_str();
     app.add_option("--lanes", lanes, "on: a data lane per process; off: one URL; direct: lanes read without LCM's receive thread")
         ->check(CLI::IsMember({"on", "off", "direct"}));
-    CLI11_PARSE(app, argc, argv);
+    TROUPE_CLI_PARSE(app, argc, argv)
     const bool direct = lanes == "direct";
     const bool on = lanes != "off";
     const std::string cmd_url = on ? troupe::command_lane_url(url) : "";

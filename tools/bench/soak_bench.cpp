@@ -4,6 +4,7 @@
 // Prints trials per second and resident memory after the first tenth of the
 // trials and at the end (docs/PERFORMANCE.md). Not a test: it measures.
 //   troupe-bench-soak --world worlds/env1.yaml --trials 1000
+#include "cli_parse.hpp"
 #include "inprocess_trial.hpp"
 #include "rng.hpp"
 #include "world_loader.hpp"
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
     app.add_option("--world", world_path, "World file")->required();
     app.add_option("--trials", trials, "Trials to run")->capture_default_str();
     app.add_option("--time-limit-s", time_limit_s, "Each trial's time limit")->capture_default_str();
-    CLI11_PARSE(app, argc, argv);
+    TROUPE_CLI_PARSE(app, argc, argv)
     troupe::WorldDef world = troupe::load_world_file(world_path);
     world.time_limit_s = time_limit_s;
     const char* algorithms[] = {"standard", "timer", "probabilistic"};

@@ -3,6 +3,7 @@
 //   troupe-run experiment FILE [--jobs J] [--shard K/N] [--out DIR]
 //   troupe-run merge DIR... --out DIR
 //   troupe-run score < requests.jsonl   (one in-process trial per JSON line; a tuner's worker)
+#include "cli_parse.hpp"
 #include "experiment.hpp"
 #include "score_worker.hpp"
 #include "summary.hpp"
@@ -365,7 +366,7 @@ int main(int argc, char** argv) {
     merge->add_option("dirs", dirs, "Result folders")->required()->check(CLI::ExistingDirectory);
     merge->add_option("--out", merge_out, "Folder for the merged results")->required();
 
-    CLI11_PARSE(app, argc, argv);
+    TROUPE_CLI_PARSE(app, argc, argv)
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, nullptr);

@@ -3,6 +3,7 @@
 //   troupe-view [--lcm-url URL] [--channel-prefix P] [--port N]     live: join a trial's LCM traffic
 //   troupe-view --replay LOG [--speed X]                             replay a recorded trial, with a time slider
 //   troupe-view render LOG --out trial.mp4|trial.gif|frame.png [--from S --to S --fps N --speed X]
+#include "cli_parse.hpp"
 #include "channel_prefix.hpp"
 #include "exit_status.hpp"
 #include "live_source.hpp"
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
     render_cmd->add_option("--fps", ro.fps, "Frames per second of the clip")->capture_default_str()->check(CLI::Range(1.0, 120.0));
     render_cmd->add_option("--speed", ro.speed, "Simulated seconds per second of the clip")->capture_default_str()->check(CLI::PositiveNumber);
     render_cmd->add_option("--width", ro.width_px, "Image width, pixels")->capture_default_str()->check(CLI::Range(64, 4096));
-    CLI11_PARSE(app, argc, argv);
+    TROUPE_CLI_PARSE(app, argc, argv)
     if (const std::string why = troupe::channel_prefix_error(prefix); !why.empty()) {
         std::fprintf(stderr, "troupe-view: --channel-prefix: %s\n", why.c_str());
         return troupe::kExitUsage;
