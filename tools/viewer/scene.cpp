@@ -72,6 +72,7 @@ bool Scene::take(const std::string& channel, const void* data, std::size_t size,
         if (!decode_message(data, size, g)) return false;
         if (geometry_ && geometry_->header.trial_id != g.header.trial_id) clear();
         geometry_ = std::move(g);
+        forget_robots_not_in_geometry();
         return true;
     }
     if (channel == p + "WORLD") {
@@ -88,7 +89,10 @@ bool Scene::take(const std::string& channel, const void* data, std::size_t size,
         if (has_snapshot() && h.trial_id != trial_id()) {
             const auto g = geometry_;
             clear();
-            if (g && g->header.trial_id == h.trial_id) geometry_ = g;
+            if (g && g->header.trial_id == h.trial_id) {
+                geometry_ = g;
+                forget_robots_not_in_geometry();
+            }
         }
         if (rate_wall_s_ < 0 || wall_time_s - rate_wall_s_ >= 1.0 || h.step < rate_step_) {
             if (rate_wall_s_ >= 0 && wall_time_s > rate_wall_s_ && h.step >= rate_step_)
@@ -108,12 +112,10 @@ bool Scene::take(const std::string& channel, const void* data, std::size_t size,
         return true;
     }
     if (const auto robot = robot_of(channel, "DATA")) {
-        data_[*robot].assign(static_cast<const std::uint8_t*>(data), static_cast<const std::uint8_t*>(data) + size);
-        return true;
+        return keep(data_, *robot, data, size);
     }
     if (const auto robot = robot_of(channel, "STATE")) {
-        states_[*robot].assign(static_cast<const std::uint8_t*>(data), static_cast<const std::uint8_t*>(data) + size);
-        return true;
+        return keep(states_, *robot, data, size);
     }
     return false;
 }
@@ -134,8 +136,33 @@ void Scene::decode_snapshot() const {
     snapshot_raw_.clear();
 }
 
+bool Scene::keep(std::map<std::string, std::vector<std::uint8_t>>& latest, const std::string& robot, const void* data,
+                 std::size_t size) {
+    auto it = latest.find(robot);
+    if (it == latest.end()) {
+        const bool known = geometry_ ? robot_names_.count(robot) > 0 : latest.size() < kMaxRobotsBeforeGeometry;
+        if (!known) {
+            ++ignored_robot_messages_;
+            return false;
+        }
+        it = latest.emplace(robot, std::vector<std::uint8_t>{}).first;
+    }
+    it->second.assign(static_cast<const std::uint8_t*>(data), static_cast<const std::uint8_t*>(data) + size);
+    return true;
+}
+
+void Scene::forget_robots_not_in_geometry() {
+    robot_names_.clear();
+    for (int i = 0; i < geometry_->robots_count && i < static_cast<int>(geometry_->robot_names.size()); ++i)
+        robot_names_.insert(geometry_->robot_names[static_cast<std::size_t>(i)]);
+    for (auto* latest : {&data_, &states_})
+        for (auto it = latest->begin(); it != latest->end();)
+            it = robot_names_.count(it->first) > 0 ? std::next(it) : latest->erase(it);
+}
+
 void Scene::clear() {
     geometry_.reset();
+    robot_names_.clear();
     snapshot_.reset();
     snapshot_raw_.clear();
     raw_step_ = -1;

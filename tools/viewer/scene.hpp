@@ -19,10 +19,15 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 namespace troupe::view {
+
+// Robots whose DATA and STATE are kept before the geometry names the trial's own: past it, a
+// message on a new robot's channel is ignored and counted (after the geometry, only its robots are kept).
+inline constexpr std::size_t kMaxRobotsBeforeGeometry = 1024;
 
 // What one page asked to see.
 struct FrameOptions {
@@ -47,6 +52,10 @@ public:
     const std::optional<troupe_lcm::world_geometry_t>& geometry() const { return geometry_; }
     // The latest snapshot, decoded when first asked for (snapshots may come every step; frames 30 times a second).
     const std::optional<troupe_lcm::world_snapshot_t>& snapshot() const;
+    // DATA and STATE of a robot the trial has not (or past kMaxRobotsBeforeGeometry), ignored.
+    std::uint64_t ignored_robot_messages() const { return ignored_robot_messages_; }
+    // Robots whose DATA or STATE is kept.
+    std::size_t robots_kept() const { return data_.size() + states_.size(); }
     // Simulation steps per wall second over the last second or so ("" before that).
     double steps_per_s() const { return steps_per_s_; }
 
@@ -66,6 +75,9 @@ public:
 private:
     nlohmann::json selected_json(int robot) const;
     std::optional<std::string> robot_of(const std::string& channel, const std::string& suffix) const;
+    // Keeps the bytes of a robot's message when the robot is one of the trial's (or, before the geometry, while few are known).
+    bool keep(std::map<std::string, std::vector<std::uint8_t>>& latest, const std::string& robot, const void* data, std::size_t size);
+    void forget_robots_not_in_geometry();
 
     std::string prefix_;
     std::optional<troupe_lcm::world_geometry_t> geometry_;
@@ -76,6 +88,8 @@ private:
     std::map<std::string, std::vector<std::uint8_t>> data_;    // robot name -> latest robot_data_t bytes
     std::map<std::string, std::vector<std::uint8_t>> states_;  // robot name -> latest robot_state_t bytes
     mutable std::vector<std::array<double, 2>> util_history_;  // (sim time s, Util_Final), one point per decoded snapshot
+    std::set<std::string> robot_names_;  // the geometry's
+    std::uint64_t ignored_robot_messages_ = 0;
     bool history_fixed_ = false;
     std::int64_t raw_trial_id_ = 0, raw_step_ = -1;  // of snapshot_raw_, read from its header without decoding the rest
     double rate_wall_s_ = -1.0;
