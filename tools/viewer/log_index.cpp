@@ -1,20 +1,43 @@
 #include "log_index.hpp"
 
+#include "input_file.hpp"
 #include "receive.hpp"
 
 #include <troupe_lcm/world_snapshot_t.hpp>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 namespace troupe::view {
 
-LogIndex::LogIndex(const std::string& path, const std::string& channel_prefix)
-    : prefix_(channel_prefix), log_(path, "r") {
+namespace {
+
+constexpr std::uint8_t kEventSync[4] = {0xED, 0xA1, 0xDA, 0x01};  // every event of an LCM log begins so
+
+// path, once it is known to be a regular file of a sane size (LCM's reader would block on a FIFO
+// and read a device for ever).
+const std::string& checked(const std::string& path) {
+    check_input_file(path, kMaxLogFileBytes, "the log");
+    return path;
+}
+
+}  // namespace
+
+LogIndex::LogIndex(const std::string& path, const std::string& channel_prefix, const std::atomic<bool>* stop)
+    : prefix_(channel_prefix), log_(checked(path), "r") {
     if (!log_.good()) throw std::runtime_error(path + ": cannot read the log");
-    const std::string world = prefix_ + "/WORLD", geometry = prefix_ + "/GEOMETRY";
     FILE* f = log_.getFilePtr();
+    // LCM's reader skips what is not an event, byte by byte, to the end: a file that does not begin
+    // with one is not a log, and is refused before that.
+    std::uint8_t head[4] = {};
+    if (std::fread(head, 1, sizeof head, f) != sizeof head || std::memcmp(head, kEventSync, sizeof head) != 0)
+        throw std::runtime_error(path + ": not an LCM log (it does not begin with an event)");
+    fseeko(f, 0, SEEK_SET);
+    const std::string world = prefix_ + "/WORLD", geometry = prefix_ + "/GEOMETRY";
     while (true) {
+        if (stop != nullptr && *stop) throw LogInterrupted(path + ": indexing stopped by a signal");
         const long long offset = ftello(f);
         const lcm::LogEvent* e = log_.readNextEvent();
         if (e == nullptr) break;

@@ -2,18 +2,29 @@
 // --record` writes it), indexed by step: where each world snapshot is in the
 // file, its simulated time and Util, and the trial's geometry. Replay and
 // render read a step's state through it without holding the log in memory.
+// Only a regular file that begins with an LCM event is read: a device, a
+// FIFO or a file of zeros is refused at once, and indexing stops when asked.
 #pragma once
 
 #include "scene.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace troupe::view {
+
+// The largest log indexed: far above any trial's (38 MB for a 13-minute env1 trial), far below a disk's.
+inline constexpr std::uintmax_t kMaxLogFileBytes = std::uintmax_t{64} << 30;
+
+struct LogInterrupted : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
 
 class LogIndex {
 public:
@@ -24,9 +35,10 @@ public:
         long long offset = 0;  // where its event starts in the file
     };
 
-    // Reads the whole log once. Throws std::runtime_error when it cannot be
-    // read or holds no world snapshot of prefix (of its first trial, when it holds several).
-    LogIndex(const std::string& path, const std::string& channel_prefix);
+    // Reads the whole log once. Throws std::runtime_error when it cannot be read, is not
+    // a regular file (InputFileError), is not an LCM log, or holds no world snapshot of prefix
+    // (of its first trial, when it holds several); LogInterrupted when stop is set meanwhile.
+    LogIndex(const std::string& path, const std::string& channel_prefix, const std::atomic<bool>* stop = nullptr);
 
     const std::vector<Snapshot>& snapshots() const { return snapshots_; }
     std::int64_t first_step() const { return snapshots_.front().step; }
