@@ -27,7 +27,8 @@ target_include_directories(troupe_unit_tests PRIVATE support)
 target_link_libraries(troupe_unit_tests PRIVATE troupe::inprocess troupe::runner GTest::gtest_main)
 target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET troupe_viewer)
-  target_sources(troupe_unit_tests PRIVATE unit/test_viewer_scene.cpp unit/test_viewer_log_index.cpp)
+  target_sources(troupe_unit_tests PRIVATE unit/test_viewer_scene.cpp unit/test_viewer_guard.cpp
+                 unit/test_viewer_page_messages.cpp unit/test_viewer_log_index.cpp)
   target_link_libraries(troupe_unit_tests PRIVATE troupe_viewer)
 endif()
 gtest_discover_tests(troupe_unit_tests DISCOVERY_TIMEOUT 30)
@@ -76,6 +77,20 @@ if(TARGET troupe-view)
       Recorded.test_render_writes_a_clip_ffprobe_confirms_and_a_still_of_a_known_world_state)
     add_test(NAME Viewer.${case}
              COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer.py
+                     ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
+    set_tests_properties(Viewer.${case} PROPERTIES TIMEOUT 180 LABELS "scenario;viewer")
+  endforeach()
+  # Its HTTP port under attack and misuse (tests/viewer/test_viewer_guard.py).
+  foreach(case
+      Origin.test_a_page_of_another_origin_cannot_pause_or_end_a_trial_and_the_viewers_own_page_can
+      Limits.test_pages_past_the_limit_are_refused_and_the_page_is_still_served
+      Limits.test_an_oversized_message_closes_only_its_page_and_memory_stays_bounded
+      Limits.test_slow_requests_do_not_stop_the_page_being_served
+      Messages.test_malformed_live_messages_are_answered_counted_and_the_viewer_lives
+      Messages.test_malformed_replay_messages_are_answered_and_a_good_seek_still_works
+      Files.test_replay_and_render_refuse_a_device_a_fifo_and_a_file_of_zeros_at_once)
+    add_test(NAME Viewer.${case}
+             COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer_guard.py
                      ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
     set_tests_properties(Viewer.${case} PROPERTIES TIMEOUT 180 LABELS "scenario;viewer")
   endforeach()

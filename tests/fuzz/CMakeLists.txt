@@ -1,5 +1,6 @@
 # libFuzzer harnesses (clang: configure with the "fuzz" preset). Each decode
-# path of the server, the robot and the viewer, and each loader (world,
+# path of the server, the robot and the viewer (and what a page and an HTTP
+# request bring the viewer), and each loader (world,
 # events, parameters, experiment), under AddressSanitizer and UBSan. Seed
 # corpora in corpus/<harness>/; tools/troupe fuzz runs each for a bounded time.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -15,6 +16,8 @@ endfunction()
 troupe_fuzzer(fuzz_server_messages troupe::server_io)
 troupe_fuzzer(fuzz_robot_messages troupe::control)
 troupe_fuzzer(fuzz_viewer_messages troupe::viewer)
+troupe_fuzzer(fuzz_viewer_page_messages troupe::viewer)
+troupe_fuzzer(fuzz_viewer_http troupe::viewer)
 troupe_fuzzer(fuzz_world_file troupe::server_io)
 troupe_fuzzer(fuzz_events troupe::server_io)
 troupe_fuzzer(fuzz_params_file troupe::control)

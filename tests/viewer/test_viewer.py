@@ -9,6 +9,7 @@ own under ctest (tools/in_netns.sh).
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -66,15 +67,21 @@ class Scratch:
         return server
 
     def viewer(self, http_port, *args):
+        """Starts troupe-view; returns the address it printed (with the run's token)."""
         p = self.start(f"{BIN}/troupe-view", "--port", str(http_port), *args)
         deadline = time.time() + 10
         while time.time() < deadline:
+            said = re.search(rf"open (http://[^ \n]*:{http_port}/[^ \n]*)", self.log_text())
             try:
                 http_json(f"http://127.0.0.1:{http_port}/frame.json")
-                return p
+                if said:
+                    return said.group(1)
             except OSError:
-                time.sleep(0.1)
-        raise AssertionError("troupe-view did not serve its page")
+                pass
+            if p.poll() is not None:
+                break
+            time.sleep(0.1)
+        raise AssertionError("troupe-view did not serve its page\n" + self.log_text())
 
     def log_text(self):
         self.log.flush()
@@ -150,8 +157,8 @@ class Live(ViewerTest):
 
     def test_the_page_follows_a_lock_step_trial_and_pause_stops_the_server(self):
         server = self.s.trial(pace=20)
-        self.s.viewer(8811, "--lcm-url", self.s.url)
-        self.browser = cdp.Browser("http://127.0.0.1:8811/", debug_port=9311)
+        page = self.s.viewer(8811, "--lcm-url", self.s.url)
+        self.browser = cdp.Browser(page, debug_port=9311)
         self.browser.wait_for("troupe.geometry && troupe.frame && troupe.frame.robots && troupe.frame.step > 20")
         a = self.step_shown()
         time.sleep(1.0)
@@ -195,8 +202,8 @@ class Live(ViewerTest):
 
     def test_clicking_a_robot_shows_its_readings_conditions_and_network_row(self):
         self.s.trial(pace=10)
-        self.s.viewer(8812, "--lcm-url", self.s.url)
-        self.browser = cdp.Browser("http://127.0.0.1:8812/", debug_port=9312)
+        page = self.s.viewer(8812, "--lcm-url", self.s.url)
+        self.browser = cdp.Browser(page, debug_port=9312)
         self.browser.wait_for("troupe.frame && troupe.frame.robots && troupe.frame.step > 5")
         x, y = self.browser.evaluate("troupe.pagePixel(troupe.frame.robots.x[2], troupe.frame.robots.y[2])")
         for kind in ("mousePressed", "mouseReleased"):
@@ -211,8 +218,8 @@ class Live(ViewerTest):
     def test_on_the_monitor_url_the_page_watches_pauses_and_inspects_without_joining_the_trial(self):
         monitor = "udpm://239.255.76.68:7819?ttl=0"
         server = self.s.trial(pace=20, extra=("--monitor-url", monitor))
-        self.s.viewer(8819, "--lcm-url", monitor, "--inspect-url", self.s.url)
-        self.browser = cdp.Browser("http://127.0.0.1:8819/", debug_port=9319)
+        page = self.s.viewer(8819, "--lcm-url", monitor, "--inspect-url", self.s.url)
+        self.browser = cdp.Browser(page, debug_port=9319)
         self.browser.wait_for("troupe.geometry && troupe.frame && troupe.frame.robots && troupe.frame.step > 20")
         self.assertIsNone(self.browser.evaluate("troupe.frame.selected || null"))
         self.browser.evaluate("troupe.selected = 1; troupe.cmd({cmd: 'select', robot: 1})")
@@ -280,8 +287,8 @@ class Recorded(ViewerTest):
 
     def test_replay_seek_shows_the_recorded_frame_of_that_step(self):
         log, r = self.record("inprocess", seed=11, limit_s=60)
-        self.s.viewer(8814, "--replay", log)
-        self.browser = cdp.Browser("http://127.0.0.1:8814/", debug_port=9314)
+        page = self.s.viewer(8814, "--replay", log)
+        self.browser = cdp.Browser(page, debug_port=9314)
         self.browser.wait_for("troupe.frame && troupe.frame.replay && troupe.frame.clock")
         self.browser.click_element("rpause")
         target = 432

@@ -11,7 +11,7 @@ target_link_libraries(troupe_civetweb INTERFACE ${CIVETWEB_LIBRARY} ${CMAKE_DL_L
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Threads REQUIRED)
 
-add_library(troupe_viewer STATIC scene.cpp web_server.cpp live_source.cpp log_index.cpp replay_source.cpp render.cpp)
+add_library(troupe_viewer STATIC scene.cpp http_guard.cpp page_messages.cpp web_server.cpp live_source.cpp log_index.cpp replay_source.cpp render.cpp)
 add_library(troupe::viewer ALIAS troupe_viewer)
 target_include_directories(troupe_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(troupe_viewer PUBLIC troupe::proto troupe::common nlohmann_json::nlohmann_json

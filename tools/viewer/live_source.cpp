@@ -1,6 +1,7 @@
 #include "live_source.hpp"
 
 #include "lcm_lanes.hpp"
+#include "page_messages.hpp"
 
 #include <troupe_lcm/supervisor_cmd_t.hpp>
 
@@ -80,21 +81,23 @@ void LiveSource::publish_supervisor(std::int8_t action, std::int32_t steps, std:
     lcm_.publish(prefix_ + "/SUPERVISOR", &cmd);
 }
 
-bool LiveSource::command(const nlohmann::json& cmd) {
+std::string LiveSource::command(const nlohmann::json& msg) {
     using S = troupe_lcm::supervisor_cmd_t;
-    const std::string what = cmd.value("cmd", "");
+    using K = LiveCommand::Kind;
+    const LiveCommand c = parse_live_command(msg);
     std::int64_t trial = 0;
     {
         std::lock_guard<std::mutex> lock(scene_mutex_);
         trial = scene_.trial_id();
     }
-    if (trial == 0) return false;  // no trial heard yet
-    if (what == "pause") publish_supervisor(S::PAUSE, 0, trial);
-    else if (what == "resume") publish_supervisor(S::RESUME, 0, trial);
-    else if (what == "step") publish_supervisor(S::STEP, std::max(1, cmd.value("steps", 1)), trial);
-    else if (what == "end") publish_supervisor(S::END_TRIAL, 0, trial);
-    else return false;
-    return true;
+    if (trial == 0) return "no trial heard yet";
+    switch (c.kind) {
+        case K::Pause: publish_supervisor(S::PAUSE, 0, trial); break;
+        case K::Resume: publish_supervisor(S::RESUME, 0, trial); break;
+        case K::Step: publish_supervisor(S::STEP, c.steps, trial); break;
+        case K::End: publish_supervisor(S::END_TRIAL, 0, trial); break;
+    }
+    return "";
 }
 
 }  // namespace troupe::view

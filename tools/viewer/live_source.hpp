@@ -28,7 +28,7 @@ public:
     // while it has not been heard.
     void run(const std::atomic<bool>& stop);
 
-    bool command(const nlohmann::json& cmd) override;
+    std::string command(const nlohmann::json& cmd) override;
     void want_detail(bool wanted) override { detail_wanted_ = wanted; }
 
 private:

@@ -3,6 +3,11 @@
 //   troupe-view [--lcm-url URL] [--channel-prefix P] [--port N]     live: join a trial's LCM traffic
 //   troupe-view --replay LOG [--speed X]                             replay a recorded trial, with a time slider
 //   troupe-view render LOG --out trial.mp4|trial.gif|frame.png [--from S --to S --fps N --speed X]
+// The address it prints carries the run's token: only a page opened from it
+// may pause, step or end the trial (docs/VIEWER.md, "Who may do what").
+// Exit status: 0 when stopped by a signal after serving, 1 for any failure
+// (a log that cannot be read, a port in use, an unexpected error), 2 for a
+// bad command line.
 #include "cli_parse.hpp"
 #include "channel_prefix.hpp"
 #include "exit_status.hpp"
@@ -24,6 +29,48 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
+
+// Runs body on a thread of its own; what it throws stops the viewer and is reported by report().
+class Worker {
+public:
+    template <class F>
+    explicit Worker(F body) : thread_([this, body] {
+        try {
+            body();
+        } catch (const std::exception& e) {
+            error_ = e.what();
+            g_stop = true;
+        } catch (...) {
+            error_ = "an unknown error";
+            g_stop = true;
+        }
+    }) {}
+    ~Worker() {
+        if (thread_.joinable()) {  // left by an exception: stop the body before the thread goes
+            g_stop = true;
+            thread_.join();
+        }
+    }
+    Worker(const Worker&) = delete;
+    Worker& operator=(const Worker&) = delete;
+    // Joins; the error it ended with, "" when none.
+    std::string join() {
+        thread_.join();
+        return error_;
+    }
+
+private:
+    std::string error_;
+    std::thread thread_;
+};
+
+// After serving: the counts of what was refused, then the status.
+int finish(const troupe::view::WebServer& server, const std::string& error) {
+    std::fprintf(stderr, "troupe-view: refused or ignored: %s\n", server.stats_line().c_str());
+    if (error.empty()) return troupe::kExitOk;
+    std::fprintf(stderr, "troupe-view: %s\n", error.c_str());
+    return troupe::kExitFailure;
+}
 
 std::string page_dir() {
     const auto bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
@@ -81,17 +128,17 @@ int main(int argc, char** argv) {
         }
         Scene scene(prefix);
         std::mutex scene_mutex;
+        web.token = make_token();
         if (!replay.empty()) {
-            LogIndex log(replay, prefix);
+            LogIndex log(replay, prefix, &g_stop);
             ReplaySource source(log, scene, scene_mutex, speed);
             WebServer server(web, scene, scene_mutex, source, true);
             std::printf("troupe-view: replaying %s (steps %lld to %lld); open %s\n", replay.c_str(),
                         static_cast<long long>(log.first_step()), static_cast<long long>(log.last_step()), server.url().c_str());
             std::fflush(stdout);
-            std::thread clock([&] { source.run(g_stop); });
+            Worker clock([&] { source.run(g_stop); });
             server.run(g_stop);
-            clock.join();
-            return troupe::kExitOk;
+            return finish(server, clock.join());
         }
         LiveSource source(url, inspect_url, prefix, scene, scene_mutex,
                           secret_file.empty() ? troupe::TrialSecret{} : troupe::TrialSecret::from_file(secret_file));
@@ -99,12 +146,14 @@ int main(int argc, char** argv) {
         std::printf("troupe-view: watching %s on %s; open %s\n", prefix.c_str(), url.empty() ? "LCM's default URL" : url.c_str(),
                     server.url().c_str());
         std::fflush(stdout);
-        std::thread lcm_thread([&] { source.run(g_stop); });
+        Worker lcm_thread([&] { source.run(g_stop); });
         server.run(g_stop);
-        lcm_thread.join();
-        return troupe::kExitOk;
+        return finish(server, lcm_thread.join());
     } catch (const std::exception& e) {
         std::fprintf(stderr, "troupe-view: %s\n", e.what());
+        return troupe::kExitFailure;
+    } catch (...) {
+        std::fprintf(stderr, "troupe-view: an unknown error\n");
         return troupe::kExitFailure;
     }
 }

@@ -1,5 +1,7 @@
 #include "replay_source.hpp"
 
+#include "page_messages.hpp"
+
 #include <chrono>
 #include <thread>
 
@@ -35,29 +37,32 @@ void ReplaySource::run(const std::atomic<bool>& stop) {
     }
 }
 
-bool ReplaySource::command(const nlohmann::json& cmd) {
-    const std::string what = cmd.value("cmd", "");
+std::string ReplaySource::command(const nlohmann::json& msg) {
+    using K = ReplayCommand::Kind;
+    const ReplayCommand c = parse_replay_command(msg);
     std::lock_guard<std::mutex> lock(clock_mutex_);
-    if (what == "play" || what == "resume") {
-        if (time_s_ >= log_.snapshots().back().sim_time_s) time_s_ = log_.snapshots().front().sim_time_s;
-        playing_ = true;
-    } else if (what == "pause") {
-        playing_ = false;
-    } else if (what == "seek") {
-        const std::size_t i = log_.at_or_before(cmd.value("step", static_cast<std::int64_t>(0)));
-        time_s_ = log_.snapshots()[i].sim_time_s;
-        show(i);
-    } else if (what == "step") {
-        playing_ = false;
-        const std::size_t i = std::min(log_.snapshots().size() - 1, (shown_ == static_cast<std::size_t>(-1) ? 0 : shown_ + 1));
-        time_s_ = log_.snapshots()[i].sim_time_s;
-        show(i);
-    } else if (what == "speed") {
-        speed_ = std::clamp(cmd.value("x", speed_), 0.01, 1e6);
-    } else {
-        return false;
+    switch (c.kind) {
+        case K::Play:
+            if (time_s_ >= log_.snapshots().back().sim_time_s) time_s_ = log_.snapshots().front().sim_time_s;
+            playing_ = true;
+            break;
+        case K::Pause: playing_ = false; break;
+        case K::Seek: {
+            const std::size_t i = log_.at_or_before(c.step);
+            time_s_ = log_.snapshots()[i].sim_time_s;
+            show(i);
+            break;
+        }
+        case K::Step: {
+            playing_ = false;
+            const std::size_t i = std::min(log_.snapshots().size() - 1, (shown_ == static_cast<std::size_t>(-1) ? 0 : shown_ + 1));
+            time_s_ = log_.snapshots()[i].sim_time_s;
+            show(i);
+            break;
+        }
+        case K::Speed: speed_ = c.speed; break;
     }
-    return true;
+    return "";
 }
 
 nlohmann::json ReplaySource::frame_extra() const {

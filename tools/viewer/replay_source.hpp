@@ -18,7 +18,7 @@ public:
     // Advances the clock and loads the step it reaches, until stop is set.
     void run(const std::atomic<bool>& stop);
 
-    bool command(const nlohmann::json& cmd) override;
+    std::string command(const nlohmann::json& cmd) override;
     nlohmann::json frame_extra() const override;
 
 private:

@@ -40,16 +40,36 @@ const $ = (id) => document.getElementById(id);
 const arena = $("arena");
 const chart = $("chart");
 
+// The run's token, from the address troupe-view printed: without it the page may watch, not control.
+const token = new URLSearchParams(location.search).get("token") || "";
+
 function connect() {
-  const socket = new WebSocket(`ws://${location.host}/ws`);
+  const socket = new WebSocket(`ws://${location.host}/ws` + (token ? `?token=${encodeURIComponent(token)}` : ""));
   troupe.socket = socket;
-  socket.onopen = () => { socket.send(JSON.stringify({ cmd: "hello" })); sendOptions(); $("state").textContent = "connected"; };
-  socket.onclose = () => { $("state").textContent = "disconnected (retrying)"; setTimeout(connect, 1000); };
+  let opened = false;
+  socket.onopen = () => {
+    opened = true;
+    socket.send(JSON.stringify({ cmd: "hello" })); sendOptions();
+    $("link").textContent = token ? "connected" : "connected (watching only: open the address troupe-view printed to control)";
+  };
+  socket.onclose = (event) => {
+    if (opened) {
+      $("link").textContent = event.reason ? `closed: ${event.reason} (retrying)` : "disconnected (retrying)";
+    } else {
+      // Refused before it opened: say why when the viewer is there to ask.
+      fetch("/stats.json").then((r) => r.json()).then((s) => {
+        $("link").textContent = s.pages >= s.max_pages
+          ? `refused: troupe-view serves at most ${s.max_pages} pages at once (retrying)` : "disconnected (retrying)";
+      }).catch(() => { $("link").textContent = "disconnected (retrying)"; });
+    }
+    setTimeout(connect, 1000);
+  };
   socket.onmessage = (event) => {
     const m = JSON.parse(event.data);
     if (m.type === "geometry" && m.known) onGeometry(m);
     else if (m.type === "util") troupe.util = { t: m.t, util: m.util };
     else if (m.type === "frame") onFrame(m);
+    else if (m.type === "error") { troupe.lastError = m; $("link").textContent = `refused: ${m.error}`; }
   };
 }
 
