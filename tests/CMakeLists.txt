@@ -67,7 +67,16 @@ endif()
 # headless Chromium over its DevTools protocol (tests/viewer). One ctest per
 # case, each in a network namespace of its own.
 if(TARGET troupe-view)
-  foreach(case
+  # Each case of a script in tests/viewer, as Viewer.<class>.<test>.
+  function(troupe_viewer_cases script)
+    foreach(case ${ARGN})
+      add_test(NAME Viewer.${case}
+               COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/${script}
+                       ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
+      set_tests_properties(Viewer.${case} PROPERTIES TIMEOUT 180 LABELS "scenario;viewer")
+    endforeach()
+  endfunction()
+  troupe_viewer_cases(test_viewer.py
       Live.test_the_page_follows_a_lock_step_trial_and_pause_stops_the_server
       Live.test_clicking_a_robot_shows_its_readings_conditions_and_network_row
       Live.test_on_the_monitor_url_the_page_watches_pauses_and_inspects_without_joining_the_trial
@@ -75,13 +84,8 @@ if(TARGET troupe-view)
       Recorded.test_an_in_process_recording_is_the_same_trial
       Recorded.test_replay_seek_shows_the_recorded_frame_of_that_step
       Recorded.test_render_writes_a_clip_ffprobe_confirms_and_a_still_of_a_known_world_state)
-    add_test(NAME Viewer.${case}
-             COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer.py
-                     ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
-    set_tests_properties(Viewer.${case} PROPERTIES TIMEOUT 180 LABELS "scenario;viewer")
-  endforeach()
-  # Its HTTP port under attack and misuse (tests/viewer/test_viewer_guard.py).
-  foreach(case
+  # Its HTTP port under attack and misuse.
+  troupe_viewer_cases(test_viewer_guard.py
       Origin.test_a_page_of_another_origin_cannot_pause_or_end_a_trial_and_the_viewers_own_page_can
       Limits.test_pages_past_the_limit_are_refused_and_the_page_is_still_served
       Limits.test_an_oversized_message_closes_only_its_page_and_memory_stays_bounded
@@ -89,11 +93,6 @@ if(TARGET troupe-view)
       Messages.test_malformed_live_messages_are_answered_counted_and_the_viewer_lives
       Messages.test_malformed_replay_messages_are_answered_and_a_good_seek_still_works
       Files.test_replay_and_render_refuse_a_device_a_fifo_and_a_file_of_zeros_at_once)
-    add_test(NAME Viewer.${case}
-             COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer_guard.py
-                     ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
-    set_tests_properties(Viewer.${case} PROPERTIES TIMEOUT 180 LABELS "scenario;viewer")
-  endforeach()
 endif()
 
 # The Python SDK (client/python), in the venv tools/troupe makes: its example forager and

@@ -114,7 +114,13 @@ class Origin(GuardTest):
                     "                      ws.send(JSON.stringify({cmd: 'end'})); };"
                     "  ws.onclose = (e) => seen.push('closed');"
                     "}</script>")
-        handler = lambda *a, **k: http.server.SimpleHTTPRequestHandler(*a, directory=site, **k)  # noqa: E731
+        class Quiet(http.server.SimpleHTTPRequestHandler):
+            def __init__(self, *a, **k):
+                super().__init__(*a, directory=site, **k)
+
+            def log_message(self, *args):
+                pass
+        handler = Quiet
         other = http.server.ThreadingHTTPServer(("127.0.0.1", 8931), handler)
         threading.Thread(target=other.serve_forever, daemon=True).start()
         try:
