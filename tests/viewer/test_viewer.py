@@ -51,8 +51,8 @@ class Scratch:
         self.log = open(os.path.join(self.dir, "log.txt"), "w")
         self.processes = []
 
-    def start(self, *argv):
-        p = subprocess.Popen(list(argv), stdout=self.log, stderr=subprocess.STDOUT)
+    def start(self, *argv, env=None):
+        p = subprocess.Popen(list(argv), stdout=self.log, stderr=subprocess.STDOUT, env=env)
         self.processes.append(p)
         return p
 
@@ -66,9 +66,9 @@ class Scratch:
                    "--seed", str(seed), "--lcm-url", self.url)
         return server
 
-    def viewer(self, http_port, *args):
+    def viewer(self, http_port, *args, env=None):
         """Starts troupe-view; returns the address it printed (with the run's token)."""
-        p = self.start(f"{BIN}/troupe-view", "--port", str(http_port), *args)
+        p = self.start(f"{BIN}/troupe-view", "--port", str(http_port), *args, env=env)
         deadline = time.time() + 10
         while time.time() < deadline:
             said = re.search(rf"open (http://[^ \n]*:{http_port}/[^ \n]*)", self.log_text())

@@ -210,7 +210,10 @@ class Limits(GuardTest):
 
     def test_an_oversized_message_closes_only_its_page_and_memory_stays_bounded(self):
         self.s.trial(pace=10)
-        page = self.s.viewer(8833, "--lcm-url", self.s.url)
+        # Under AddressSanitizer (tools/troupe asan) freed blocks are held back for a while (256 MB by
+        # default) before they are returned, which this test would count as kept: a small hold.
+        env = dict(os.environ, ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", "") + ":quarantine_size_mb=8")
+        page = self.s.viewer(8833, "--lcm-url", self.s.url, env=env)
         viewer = self.s.processes[-1]
         before = rss_kb(viewer.pid)
 
@@ -235,6 +238,7 @@ class Limits(GuardTest):
         self.assertEqual(frames, 2)
         self.assertEqual(self.stats(8833)["oversized_messages"], 4)
         grown_mb = (rss_kb(viewer.pid) - before) / 1024
+        print(f"after four 50 MB messages the viewer holds {grown_mb:.1f} MB more", file=sys.stderr)
         self.assertLess(grown_mb, 60, f"after four 50 MB messages the viewer holds {grown_mb:.0f} MB more")
         self.assertIsNone(viewer.poll())
 
