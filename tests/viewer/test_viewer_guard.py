@@ -222,7 +222,7 @@ class Limits(GuardTest):
                 codes = []
                 for _ in range(4):
                     big = await websockets.connect(ws_url(page), max_size=2**24)
-                    await big.send("{" + " " * (50 << 20) + "}")
+                    await big.send("{" + " " * (25 << 20) + "}")
                     try:
                         while True:
                             await asyncio.wait_for(big.recv(), timeout=10)
@@ -238,8 +238,8 @@ class Limits(GuardTest):
         self.assertEqual(frames, 2)
         self.assertEqual(self.stats(8833)["oversized_messages"], 4)
         grown_mb = (rss_kb(viewer.pid) - before) / 1024
-        print(f"after four 50 MB messages the viewer holds {grown_mb:.1f} MB more", file=sys.stderr)
-        self.assertLess(grown_mb, 60, f"after four 50 MB messages the viewer holds {grown_mb:.0f} MB more")
+        print(f"after four 25 MB messages the viewer holds {grown_mb:.1f} MB more", file=sys.stderr)
+        self.assertLess(grown_mb, 40, f"after four 25 MB messages the viewer holds {grown_mb:.0f} MB more")
         self.assertIsNone(viewer.poll())
 
     def test_slow_requests_do_not_stop_the_page_being_served(self):

@@ -23,6 +23,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <malloc.h>
 #include <thread>
 
 namespace {
@@ -119,6 +120,10 @@ int main(int argc, char** argv) {
             LogIndex log(log_path, prefix);
             return render(log, prefix, ro);
         }
+        // civetweb reads a WebSocket frame whole into one block before the viewer can refuse it. Blocks
+        // of a MiB or more are mapped on their own, so the memory of a refused big message goes back to
+        // the system when it is freed (glibc would keep one under 32 MiB in the reading thread's heap).
+        mallopt(M_MMAP_THRESHOLD, 1 << 20);
         std::signal(SIGINT, on_signal);
         std::signal(SIGTERM, on_signal);
         web.document_root = page_dir();
