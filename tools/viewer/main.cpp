@@ -5,9 +5,10 @@
 //   troupe-view render LOG --out trial.mp4|trial.gif|frame.png [--from S --to S --fps N --speed X]
 // The address it prints carries the run's token: only a page opened from it
 // may pause, step or end the trial (docs/VIEWER.md, "Who may do what").
-// Exit status: 0 when stopped by a signal after serving, 1 for any failure
-// (a log that cannot be read, a port in use, an unexpected error), 2 for a
-// bad command line.
+// Exit status (docs/PROTOCOL.md): 0 when stopped by a signal after serving or
+// when render wrote its file; 1 for any failure, each with a message (a log
+// that cannot be read, a port in use, an error on any thread); 2 for a bad
+// command line.
 #include "cli_parse.hpp"
 #include "channel_prefix.hpp"
 #include "exit_status.hpp"
