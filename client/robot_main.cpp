@@ -9,6 +9,7 @@
 
 #include "exit_status.hpp"
 #include "lcm_lanes.hpp"
+#include "main_guard.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -43,7 +44,8 @@ void publish_state(Robot& r, const troupe_lcm::robot_data_t& data) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// main's body; main below runs it inside run_main (common/main_guard.hpp).
+static int program_main(int argc, char** argv) {
     CLI::App app{"troupe-robot: behaviour-based foraging controllers (Standard, Timer-based, Probabilistic).\n"
                  "Each robot attaches to a troupe-server, reads its own devices every step and answers with a command."};
     std::string robot, robots_csv, algorithm, params_path, url, prefix = "TROUPE";
@@ -201,4 +203,8 @@ int main(int argc, char** argv) {
     }
     for (Robot& r : robots) r.link->detach(g_stop ? "stopped by a signal" : "leaving");
     return exit_code;
+}
+
+int main(int argc, char** argv) {
+    return troupe::run_main("troupe-robot", [&] { return program_main(argc, argv); });
 }

@@ -6,6 +6,7 @@
 #include "message_auth.hpp"
 #include "world_keys.hpp"
 #include "world_loader.hpp"
+#include "main_guard.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -18,7 +19,8 @@ std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 }  // namespace
 
-int main(int argc, char** argv) {
+// main's body; main below runs it inside run_main (common/main_guard.hpp).
+static int program_main(int argc, char** argv) {
     CLI::App app{"troupe-server: simulates a troupe world in Box2D and serves each robot's devices over LCM.\n"
                  "Lock-step (default) waits for every attached robot's command each step; real time steps at\n"
                  "wall-clock pace. See docs/PROTOCOL.md for channels and messages."};
@@ -119,4 +121,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "troupe-server: %s\n", e.what());
         return troupe::kExitFailure;
     }
+}
+
+int main(int argc, char** argv) {
+    return troupe::run_main("troupe-server", [&] { return program_main(argc, argv); });
 }

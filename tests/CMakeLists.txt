@@ -22,7 +22,8 @@ add_executable(troupe_unit_tests
   unit/test_obstacle.cpp
   unit/test_world_events.cpp
   unit/test_lanes.cpp
-  unit/test_message_auth.cpp)
+  unit/test_message_auth.cpp
+  unit/test_main_guard.cpp)
 target_include_directories(troupe_unit_tests PRIVATE support)
 target_link_libraries(troupe_unit_tests PRIVATE troupe::inprocess troupe::runner GTest::gtest_main)
 target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -41,12 +42,22 @@ add_executable(troupe_scenario_tests
   scenario/test_robot_scenarios.cpp
   scenario/test_runner_scenarios.cpp
   scenario/test_lane_scenarios.cpp
-  scenario/test_protocol_scenarios.cpp)
+  scenario/test_protocol_scenarios.cpp
+  scenario/test_program_tops.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::inprocess nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE
   TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TROUPE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-robot troupe-run)
+# The optional programs' tops are tested where they are built.
+if(TARGET troupe-view)
+  add_dependencies(troupe_scenario_tests troupe-view)
+  target_compile_definitions(troupe_scenario_tests PRIVATE TROUPE_HAVE_VIEW)
+endif()
+if(TROUPE_BUILD_BENCHMARKS)  # tools/bench is added after this folder
+  add_dependencies(troupe_scenario_tests troupe-bench-core troupe-bench-controllers troupe-bench-soak)
+  target_compile_definitions(troupe_scenario_tests PRIVATE TROUPE_HAVE_BENCH)
+endif()
 set_target_properties(troupe_scenario_tests PROPERTIES
   CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tools/in_netns.sh)
 gtest_discover_tests(troupe_scenario_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS scenario)

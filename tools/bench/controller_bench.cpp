@@ -6,6 +6,7 @@
 #include "inprocess_trial.hpp"
 #include "lcm_codec.hpp"
 #include "world_loader.hpp"
+#include "main_guard.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -31,7 +32,8 @@ std::vector<troupe::client::Readings> sample_readings(const troupe::WorldDef& wo
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// main's body; main below runs it inside run_main (common/main_guard.hpp).
+static int program_main(int argc, char** argv) {
     CLI::App app{"troupe-bench-controllers: controller decision cost and in-process trials"};
     std::string world_path;
     int trials = 3;
@@ -69,4 +71,8 @@ int main(int argc, char** argv) {
         std::printf("inprocess_%s_mean_util_final: %.1f\n", a, util / trials);
     }
     return 0;
+}
+
+int main(int argc, char** argv) {
+    return troupe::run_main("troupe-bench-controllers", [&] { return program_main(argc, argv); });
 }

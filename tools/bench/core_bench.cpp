@@ -8,6 +8,7 @@
 #include "scripted_pilot.hpp"
 #include "simulation.hpp"
 #include "world_loader.hpp"
+#include "main_guard.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -16,7 +17,8 @@
 #include <cstdio>
 #include <sys/resource.h>
 
-int main(int argc, char** argv) {
+// main's body; main below runs it inside run_main (common/main_guard.hpp).
+static int program_main(int argc, char** argv) {
     CLI::App app{"troupe-bench-core: in-process simulation core throughput"};
     std::string world_path;
     int robots = 0;
@@ -61,4 +63,8 @@ int main(int argc, char** argv) {
     std::printf("%s_pilot_share: %.3f\n", tag, pilot_s / wall);
     std::printf("%s_peak_rss_mib: %.1f\n", tag, static_cast<double>(usage.ru_maxrss) / 1024.0);
     return 0;
+}
+
+int main(int argc, char** argv) {
+    return troupe::run_main("troupe-bench-core", [&] { return program_main(argc, argv); });
 }

@@ -12,6 +12,7 @@
 #include "cli_parse.hpp"
 #include "lane_receiver.hpp"
 #include "lcm_lanes.hpp"
+#include "main_guard.hpp"
 
 #include <CLI/CLI.hpp>
 #include <lcm/lcm-cpp.hpp>
@@ -96,7 +97,8 @@ int run_process(const std::string& base, const std::string& data_url, const std:
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// main's body; main below runs it inside run_main (common/main_guard.hpp).
+static int program_main(int argc, char** argv) {
     CLI::App app{"troupe-bench-lcm-floor: LCM's lock-step round floor (one message out to each process, one reply back)"};
     int processes = 4, rounds = 20000, bytes = 900;
     std::string url = "udpm://239.255.76.67:7460?ttl=0", lanes = "on";
@@ -161,4 +163,8 @@ int main(int argc, char** argv) {
     std::printf("%s_rounds_per_s: %.0f\n", key.c_str(), rounds / wall);
     std::printf("%s_lost_rounds: %d\n", key.c_str(), lost);
     return 0;
+}
+
+int main(int argc, char** argv) {
+    return troupe::run_main("troupe-bench-lcm-floor", [&] { return program_main(argc, argv); });
 }

@@ -9,6 +9,7 @@
 // the server's check (docs/PROTOCOL.md, "Authentication").
 #include "bench_worlds.hpp"
 #include "lcm_codec.hpp"
+#include "main_guard.hpp"
 #include "message_auth.hpp"
 #include "receive.hpp"
 #include "robot_links.hpp"
@@ -122,4 +123,13 @@ void CommandMac(benchmark::State& state) {
 BENCHMARK(CommandMac)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LockStepRound)->Arg(4)->Arg(64)->Arg(1024)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LinearLookup)->Arg(4)->Arg(64)->Arg(1024)->Unit(benchmark::kMicrosecond);
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN's work, inside run_main: an exception ends it with a message.
+int main(int argc, char** argv) {
+    return troupe::run_main("troupe-bench-round", [&] {
+        benchmark::Initialize(&argc, argv);
+        if (benchmark::ReportUnrecognizedArguments(argc, argv)) return troupe::kExitUsage;
+        benchmark::RunSpecifiedBenchmarks();
+        benchmark::Shutdown();
+        return troupe::kExitOk;
+    });
+}

@@ -8,6 +8,7 @@
 #include "inprocess_trial.hpp"
 #include "rng.hpp"
 #include "world_loader.hpp"
+#include "main_guard.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -63,7 +64,8 @@ std::vector<troupe::WorldEvent> random_events(const troupe::WorldDef& w, std::ui
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// main's body; main below runs it inside run_main (common/main_guard.hpp).
+static int program_main(int argc, char** argv) {
     CLI::App app{"troupe-bench-soak: many in-process trials with random world events; throughput and memory over time"};
     std::string world_path;
     int trials = 1000;
@@ -109,4 +111,8 @@ int main(int argc, char** argv) {
     std::printf("soak_rss_growth_mib: %.1f\n", rss_end - rss_warm);
     std::printf("soak_peak_rss_mib: %.1f\n", peak_mib());
     return 0;
+}
+
+int main(int argc, char** argv) {
+    return troupe::run_main("troupe-bench-soak", [&] { return program_main(argc, argv); });
 }

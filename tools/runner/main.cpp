@@ -17,6 +17,7 @@
 #include "number_keys.hpp"
 #include "params.hpp"
 #include "world_loader.hpp"
+#include "main_guard.hpp"
 
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
@@ -28,6 +29,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <new>
 #include <set>
 #include <thread>
 #include <unistd.h>
@@ -291,7 +293,8 @@ int cmd_merge(const std::vector<std::string>& dirs, const std::string& out, bool
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// main's body; main below runs it inside run_main (common/main_guard.hpp).
+static int program_main(int argc, char** argv) {
     CLI::App app{"troupe-run: runs troupe trials and experiments and summarises their results (docs/EXPERIMENTS.md)"};
     app.require_subcommand(1);
     bool no_plots = false;
@@ -408,8 +411,14 @@ int main(int argc, char** argv) {
         if (*experiment)
             return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, launcher, hosts);
         return cmd_merge(dirs, merge_out, !no_plots);
+    } catch (const std::bad_alloc&) {
+        throw;  // run_main's to report
     } catch (const std::exception& e) {
         std::fprintf(stderr, "troupe-run: %s\n", e.what());
         return troupe::kExitUsage;
     }
+}
+
+int main(int argc, char** argv) {
+    return troupe::run_main("troupe-run", [&] { return program_main(argc, argv); });
 }

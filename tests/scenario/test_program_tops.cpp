@@ -1,0 +1,74 @@
+// Every program's top, as a user meets it: a bad command line exits with the
+// documented status 2 (not CLI11's own numbers) and --help with 0; an error
+// nothing below main caught ends the program with its name, what went wrong
+// and a documented status, never a signal (docs/PROTOCOL.md, "Exit statuses").
+#include "scenario.hpp"
+
+#include "exit_status.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+using troupe::test::Process;
+using troupe::test::Scene;
+using troupe::test::kBin;
+using namespace std::chrono_literals;
+
+namespace {
+
+int exit_status(const Scene& s, const std::vector<std::string>& args) {
+    Process p(args, s.log());
+    return p.wait_for(20s);
+}
+
+struct BadLines {
+    std::string program;
+    std::vector<std::vector<std::string>> lines;  // each exits kExitUsage
+};
+
+}  // namespace
+
+TEST(ProgramTop, EveryBadCommandLineExitsTwoAndHelpExitsZero) {
+    Scene s;
+    const std::string world = troupe::test::kEnv1;
+    std::vector<BadLines> programs{
+        {"troupe-server",
+         {{"--no-such-option"}, {world, "--seed"}, {world, "--deadline-ms", "-5"}, {world, "--seed", "x"}}},
+        {"troupe-robot",
+         {{"--no-such-option"}, {"--robot", "r", "--lcm-url"}, {"--robot", "r", "--algorithm", "timer", "--data-lane", "9999"},
+          {"--robot", "r", "--algorithm", "no-such-algorithm"}}},
+        {"troupe-run",
+         {{"--no-such-option"}, {"trial", "--algorithm", "timer", "--seed", "1"}, {"experiment"},
+          {"trial", world, "--algorithm", "timer", "--seed", "1", "--layout", "-3"}, {"no-such-subcommand"}}},
+#ifdef TROUPE_HAVE_VIEW
+        {"troupe-view", {{"--no-such-option"}, {"render"}, {"--port", "70000"}, {"--fps", "0"}}},
+#endif
+    };
+    for (const BadLines& p : programs) {
+        for (const auto& line : p.lines) {
+            std::vector<std::string> args{kBin + "/" + p.program};
+            args.insert(args.end(), line.begin(), line.end());
+            std::string shown;
+            for (const auto& a : line) shown += " " + a;
+            EXPECT_EQ(exit_status(s, args), troupe::kExitUsage) << p.program << shown << "\n" << s.log_text();
+        }
+        EXPECT_EQ(exit_status(s, {kBin + "/" + p.program, "--help"}), troupe::kExitOk) << p.program << " --help";
+    }
+}
+
+#ifdef TROUPE_HAVE_BENCH
+// A benchmark's world loader throws for a world that is not there; nothing in
+// the benchmark caught it, and it ended in std::terminate (status 134).
+TEST(ProgramTop, ABenchmarkGivenAMissingWorldNamesItAndExitsWithAStatusNotASignal) {
+    Scene s;
+    const std::string missing = s.path("no-such-world.yaml");
+    for (const std::string program : {"troupe-bench-core", "troupe-bench-controllers", "troupe-bench-soak"}) {
+        std::ofstream(s.log(), std::ios::trunc).close();
+        EXPECT_EQ(exit_status(s, {kBin + "/" + program, "--world", missing}), troupe::kExitFailure) << program << "\n"
+                                                                                                     << s.log_text();
+        EXPECT_NE(s.log_text().find(program + ": " + missing), std::string::npos) << s.log_text();
+    }
+}
+#endif
