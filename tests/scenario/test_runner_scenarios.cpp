@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -352,4 +353,104 @@ TEST(RunnerScenario, ShardsMergeIntoTheWholeExperiment) {
     ASSERT_EQ(merge.wait_for(60s), 0) << s.log_text();
     ASSERT_EQ(run_experiment(s, file, "whole"), 0) << s.log_text();
     EXPECT_EQ(without_wall_time(s.path("all/trials.csv")), without_wall_time(s.path("whole/trials.csv")));
+}
+
+namespace {
+
+// Cuts a file to half its length, as a full disk or an interrupted copy leaves it.
+void cut_in_half(const fs::path& file) { fs::resize_file(file, fs::file_size(file) / 2); }
+
+// The trial folders below root/trials (not the .partial ones), by name.
+std::vector<fs::path> trial_folders(const std::string& root) {
+    std::vector<fs::path> out;
+    for (const auto& e : fs::directory_iterator(fs::path(root) / "trials"))
+        if (e.is_directory() && e.path().extension() != ".partial") out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+// Whether every trial folder below root whose trial.json says ok holds a results.json that parses.
+::testing::AssertionResult every_ok_trial_is_whole(const std::string& root) {
+    for (const fs::path& t : trial_folders(root)) {
+        std::ifstream m(t / "trial.json");
+        const json meta = json::parse(m, nullptr, false);
+        if (meta.is_discarded()) return ::testing::AssertionFailure() << t << ": trial.json does not parse";
+        if (meta["status"] != "ok") continue;
+        std::ifstream r(t / "results.json");
+        if (!r || json::parse(r, nullptr, false).is_discarded())
+            return ::testing::AssertionFailure() << t << ": trial.json says ok beside a results.json cut short";
+    }
+    return ::testing::AssertionSuccess();
+}
+
+std::uintmax_t folder_bytes(const std::string& root) {
+    std::uintmax_t n = 0;
+    for (const auto& e : fs::recursive_directory_iterator(root))
+        if (e.is_regular_file()) n += e.file_size();
+    return n;
+}
+
+}  // namespace
+
+// The folder merged into sits on a small tmpfs (a mount namespace of the test's
+// own): the disk fills during the copy. Every trial that arrived is whole, and
+// once there is room the same merge gives the source's results, none counted 0.
+TEST(RunnerScenario, AMergeOntoAFullDiskLeavesNoHalfTrialAndTheNextMergeRepairsIt) {
+    Scene s;
+    ASSERT_EQ(run_experiment(s, small_experiment(s, 300, 3), "src", {"--engine", "inprocess"}), 0) << s.log_text();
+    const std::uintmax_t bytes = folder_bytes(s.path("src/trials"));
+    const std::uintmax_t disk = std::max<std::uintmax_t>(16384, bytes / 2 / 4096 * 4096);
+    fs::create_directories(s.path("disk"));
+    std::ofstream(s.path("merge.sh")) << "set -u\n"
+        << "mount -t tmpfs -o size=" << disk << " tmpfs \"$1\" || exit 90\n"
+        << "\"$2\" --no-plots merge \"$3\" --out \"$1/m\"; echo $? > \"$4/rc-full\"\n"
+        << "cp -a \"$1/m\" \"$4/after-full\"\n"
+        << "mount -o remount,size=64m \"$1\" || exit 91\n"
+        << "\"$2\" --no-plots merge \"$3\" --out \"$1/m\"; echo $? > \"$4/rc-room\"\n"
+        << "cp -a \"$1/m\" \"$4/after-room\"\n";
+    Process p({"/usr/bin/unshare", "-m", "/bin/sh", s.path("merge.sh"), s.path("disk"), kBin + "/troupe-run", s.path("src"),
+               s.dir.string()},
+              s.log());
+    ASSERT_EQ(p.wait_for(120s), 0) << "the mount namespace and tmpfs (root is needed)\n" << s.log_text();
+    EXPECT_EQ(s.text_of("rc-full"), "1\n") << "a merge that could not copy fails\n" << s.log_text();
+    EXPECT_NE(s.log_text().find("No space left on device"), std::string::npos) << s.log_text();
+    ASSERT_TRUE(fs::exists(s.path("after-full/trials")));
+    EXPECT_LT(trial_folders(s.path("after-full")).size(), trial_folders(s.path("src")).size()) << "the disk was not full";
+    EXPECT_TRUE(every_ok_trial_is_whole(s.path("after-full")));
+    for (const auto& e : fs::directory_iterator(s.path("after-full/trials")))
+        EXPECT_EQ(e.path().extension(), "") << "a temporary copy was left behind: " << e.path();
+    EXPECT_EQ(s.text_of("rc-room"), "0\n") << s.log_text();
+    EXPECT_EQ(without_wall_time(s.path("after-room/trials.csv")), without_wall_time(s.path("src/trials.csv")));
+}
+
+TEST(RunnerScenario, ASourceTrialWithCutShortResultsIsLeftOutOfAMergeNotCountedAsZero) {
+    Scene s;
+    ASSERT_EQ(run_experiment(s, small_experiment(s, 300), "src", {"--engine", "inprocess"}), 0) << s.log_text();
+    const fs::path cut = trial_folders(s.path("src")).at(0);
+    cut_in_half(cut / "results.json");
+    Process merge({kBin + "/troupe-run", "--no-plots", "merge", s.path("src"), "--out", s.path("m")}, s.log());
+    EXPECT_EQ(merge.wait_for(60s), 1) << "a merge that left a trial out says so\n" << s.log_text();
+    EXPECT_NE(s.log_text().find("leaving out " + cut.string() + ": trial.json says ok but results.json does not parse"),
+              std::string::npos)
+        << s.log_text();
+    EXPECT_FALSE(fs::exists(fs::path(s.path("m/trials")) / cut.filename()));
+    const auto rows = read_csv(s.path("m/trials.csv"));
+    ASSERT_EQ(rows.size(), 1u + 3u) << "the three whole trials, and not the cut one";
+    for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i][column(rows, "key")], cut.filename().string());
+}
+
+// What experiment's resume sees: a trial whose results.json was cut short is not done, and is run again.
+TEST(RunnerScenario, ATrialWithCutShortResultsIsNotDoneAndTheNextRunRedoesIt) {
+    Scene s;
+    const std::string file = small_experiment(s, 300);
+    ASSERT_EQ(run_experiment(s, file, "out", {"--engine", "inprocess"}), 0) << s.log_text();
+    const fs::path cut = trial_folders(s.path("out")).at(0);
+    const std::string whole = Scene::text_of_file((cut / "results.json").string());
+    cut_in_half(cut / "results.json");
+    const auto log_before = s.log_text().size();
+    ASSERT_EQ(run_experiment(s, file, "out", {"--engine", "inprocess"}), 0) << s.log_text();
+    const std::string second = s.log_text().substr(log_before);
+    EXPECT_NE(second.find("3 already done, 1 to run"), std::string::npos) << second;
+    const json again = json::parse(Scene::text_of_file((cut / "results.json").string()));
+    EXPECT_EQ(again["state_hash"], json::parse(whole)["state_hash"]) << "the trial run again is the same trial";
 }

@@ -270,25 +270,42 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
     return failed > 0 ? 1 : 0;
 }
 
+// Each trial folder arrives whole or not at all (copied beside its place, flushed, renamed);
+// a trial whose results are damaged is left out with a message, and the status says so.
 int cmd_merge(const std::vector<std::string>& dirs, const std::string& out, bool plots) {
     const fs::path trials_dir = fs::path(out) / "trials";
     fs::create_directories(trials_dir);
-    int copied = 0;
+    int copied = 0, left_out = 0;
     for (const std::string& d : dirs)
         for (const TrialRecord& r : read_trials(d)) {
             const fs::path from = r.dir;
+            if (r.damaged) {
+                std::fprintf(stderr, "troupe-run: merge: leaving out %s: %s\n", from.string().c_str(), r.reason.c_str());
+                ++left_out;
+                continue;
+            }
             const fs::path to = trials_dir / from.filename();
             if (fs::exists(to)) {
-                // Keep one copy of a trial; an ok one wins over a failed one.
-                try { if (read_trial(to.string()).ok() || !r.ok()) continue; } catch (...) {}
-                fs::remove_all(to);
+                // Keep one copy of a trial; an ok one wins over a failed one, and a whole one over a damaged one.
+                bool keep = false;
+                try {
+                    const TrialRecord there = read_trial(to.string());
+                    keep = !there.damaged && (there.ok() || !r.ok());
+                } catch (const std::exception&) {
+                }
+                if (keep) continue;
             }
-            fs::copy(from, to, fs::copy_options::recursive);
+            // The temporary's name ends in .partial: no reader takes it for a trial.
+            troupe::copy_folder_atomically(from, to, trials_dir / (from.filename().string() + ".merging.partial"));
             ++copied;
         }
     std::fprintf(stderr, "troupe-run: merged %d trial folders from %zu result folders into %s\n", copied, dirs.size(), out.c_str());
     write_outputs(out, "Merged results", nullptr, {}, plots);
-    return 0;
+    if (left_out > 0) {
+        std::fprintf(stderr, "troupe-run: merge: %d damaged trial folders left out (run their experiment again to redo them)\n", left_out);
+        return troupe::kExitFailure;
+    }
+    return troupe::kExitOk;
 }
 
 }  // namespace
@@ -413,6 +430,12 @@ static int program_main(int argc, char** argv) {
         return cmd_merge(dirs, merge_out, !no_plots);
     } catch (const std::bad_alloc&) {
         throw;  // run_main's to report
+    } catch (const troupe::FileWriteError& e) {
+        std::fprintf(stderr, "troupe-run: %s\n", e.what());
+        return troupe::kExitFailure;
+    } catch (const fs::filesystem_error& e) {
+        std::fprintf(stderr, "troupe-run: %s\n", e.what());
+        return troupe::kExitFailure;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "troupe-run: %s\n", e.what());
         return troupe::kExitUsage;

@@ -79,6 +79,25 @@ std::set<double> horizons_of(const Rows& rows) {
     return out;
 }
 
+// "" when res holds what every trial's results file holds, else what is missing.
+std::string results_problem(const json& res) {
+    static const std::set<std::string> outcomes{"done", "truncated", "ended", "interrupted"};
+    if (!res.is_object()) return "results.json is not an object";
+    if (!res.contains("status") || !res["status"].is_string() || !outcomes.count(res["status"].get<std::string>()))
+        return "results.json has no trial status";
+    for (const char* key : {"util_final", "steps", "sim_time_s"})
+        if (!res.contains(key) || !res[key].is_number()) return std::string("results.json has no number ") + key;
+    if (!res.contains("deposits") || !res["deposits"].is_array()) return "results.json has no deposits";
+    if (!res.contains("colours") || !res["colours"].is_object()) return "results.json has no colours";
+    for (const char* colour : kColourNames) {
+        const json& c = res["colours"].contains(colour) ? res["colours"][colour] : json();
+        if (!c.is_object() || !c.contains("home") || !c["home"].is_number_integer() || !c.contains("total") ||
+            !c["total"].is_number_integer())
+            return std::string("results.json has no count of ") + colour + " pucks";
+    }
+    return "";
+}
+
 void read_results(const json& res, TrialRecord& r) {
     r.outcome = res.value("status", "");
     r.util_final = res.value("util_final", 0.0);
@@ -136,10 +155,26 @@ TrialRecord read_trial(const std::string& dir) {
     r.condition = meta.value("condition", "");
     r.reading = meta.value("reading", "");
     r.layout = meta.value("layout", "");
+    // A trial that reported holds a whole results file: one cut short (a full disk, a copy
+    // interrupted) makes the trial not done, so it is re-run or replaced, never counted as 0.
+    std::string damage;
     std::ifstream res_in(fs::path(dir) / "results.json");
-    if (!res_in) return r;
-    const json res = json::parse(res_in, nullptr, false);
-    if (!res.is_discarded()) read_results(res, r);
+    const json res = res_in ? json::parse(res_in, nullptr, false) : json(json::value_t::discarded);
+    if (!res_in) damage = "no results.json";
+    else if (res.is_discarded()) damage = "results.json does not parse (cut short?)";
+    else damage = results_problem(res);
+    if (damage.empty()) {
+        try {
+            read_results(res, r);
+        } catch (const json::exception& e) {
+            damage = std::string("results.json: ") + e.what();
+        }
+    }
+    if (!damage.empty() && r.ok()) {
+        r.run_status = "failed";
+        r.reason = "trial.json says ok but " + damage;
+        r.damaged = true;
+    }
     return r;
 }
 

@@ -38,13 +38,16 @@ struct TrialRecord {
     long steps = 0;
     double sim_time_s = 0, wall_time_s = 0;
     std::string dir;             // the trial's folder
+    bool damaged = false;        // trial.json said ok but results.json is missing, cut short or incomplete (then failed)
 
     bool ok() const { return run_status == "ok"; }
     // trials.csv's status: "failed", or the outcome.
     std::string status() const { return ok() ? outcome : "failed"; }
 };
 
-// Reads DIR/trial.json and DIR/results.json (when present).
+// Reads DIR/trial.json and DIR/results.json. A trial whose trial.json says ok
+// but whose results.json is missing, does not parse or lacks a key every
+// results file holds is read as failed and damaged, with the reason.
 TrialRecord read_trial(const std::string& dir);
 // Every trial folder below root/trials (kept as *.failed too), in index order.
 std::vector<TrialRecord> read_trials(const std::string& root);
