@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <map>
 #include <random>
 #include <set>
@@ -453,4 +454,23 @@ TEST(RunnerScenario, ATrialWithCutShortResultsIsNotDoneAndTheNextRunRedoesIt) {
     EXPECT_NE(second.find("3 already done, 1 to run"), std::string::npos) << second;
     const json again = json::parse(Scene::text_of_file((cut / "results.json").string()));
     EXPECT_EQ(again["state_hash"], json::parse(whole)["state_hash"]) << "the trial run again is the same trial";
+}
+
+// troupe-run started with umask 000: the folders and files of an experiment over LCM
+// (its own, the server's results, the logs) are still not writable by others.
+TEST(RunnerScenario, UnderUmaskZeroNothingTheRunnerWritesIsWritableByOthers) {
+    Scene s;
+    std::ofstream(s.path("exp.yaml")) << "name: one\nworlds: [" << TROUPE_SOURCE_DIR << "/worlds/env1.yaml]\n"
+                                      << "algorithms: [timer]\ntrials: 1\nbase_seed: 4\ntime_limit_s: 30\n";
+    Process p({"/bin/sh", "-c", "umask 000 && exec \"$0\" \"$@\"", kBin + "/troupe-run", "--no-plots", "experiment",
+               s.path("exp.yaml"), "--out", s.path("out"), "--port-base", std::to_string(s.port)},
+              s.log());
+    ASSERT_EQ(p.wait_for(120s), 0) << s.log_text();
+    int seen = 0;
+    for (const auto& e : fs::recursive_directory_iterator(s.path("out"))) {
+        const auto mode = static_cast<unsigned>(fs::symlink_status(e.path()).permissions());
+        EXPECT_EQ(mode & 022u, 0u) << e.path() << " has mode " << std::oct << mode;
+        ++seen;
+    }
+    EXPECT_GE(seen, 6) << "trials/, the trial's folder, results.json, trial.json, trial.log, trials.csv, ...";
 }

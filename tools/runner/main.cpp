@@ -31,6 +31,7 @@
 #include <iostream>
 #include <new>
 #include <set>
+#include <sys/stat.h>
 #include <thread>
 #include <unistd.h>
 
@@ -387,6 +388,8 @@ static int program_main(int argc, char** argv) {
     merge->add_option("--out", merge_out, "Folder for the merged results")->required();
 
     TROUPE_CLI_PARSE(app, argc, argv)
+    // Results are not writable by others, whatever the umask (the secret stays owner-only).
+    ::umask(::umask(0) | 022);
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, nullptr);
