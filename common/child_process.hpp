@@ -1,6 +1,8 @@
 // A child process: started with its output appended to a log file, in a
 // process group of its own (so it and everything it starts can be signalled
-// at once), waited for with a timeout, killed on destruction if still running.
+// at once), waited for with a timeout, killed on destruction if still running,
+// and killed by the kernel when the thread that started it dies, even of
+// SIGKILL (so no server or robot outlives the runner that started it).
 // Used by the experiment runner and by the scenario tests.
 #pragma once
 
@@ -9,6 +11,7 @@
 #include <cstdlib>
 #include <fcntl.h>
 #include <string>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -18,11 +21,17 @@ namespace troupe {
 
 class Process {
 public:
-    // Starts argv[0] with its output appended to log_path.
-    Process(const std::vector<std::string>& argv, const std::string& log_path) {
+    // Starts argv[0] with its output appended to log_path. The descriptors in
+    // inherit (opened close-on-exec) stay open in the child under their numbers.
+    Process(const std::vector<std::string>& argv, const std::string& log_path, const std::vector<int>& inherit = {}) {
+        const pid_t parent = ::getpid();
         pid_ = ::fork();
         if (pid_ == 0) {
+            // SIGKILL when the parent dies; if it died before this line, at once.
+            ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+            if (::getppid() != parent) ::_exit(127);
             ::setpgid(0, 0);
+            for (const int fd : inherit) ::fcntl(fd, F_SETFD, 0);
             const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
             if (fd >= 0) { ::dup2(fd, 1); ::dup2(fd, 2); }
             std::vector<char*> args;

@@ -39,18 +39,22 @@ TrialSecret TrialSecret::from_text(std::string text, const std::string& where) {
     return s;
 }
 
-void TrialSecret::write_fresh(const std::string& path) {
+std::string TrialSecret::fresh_text() {
     need_sodium();
     unsigned char raw[32];
     randombytes_buf(raw, sizeof raw);
     char hex[2 * sizeof raw + 1];
     sodium_bin2hex(hex, sizeof hex, raw, sizeof raw);
+    return std::string(hex, 2 * sizeof raw) + "\n";
+}
+
+void TrialSecret::write_fresh(const std::string& path) {
+    const std::string text = fresh_text();
     // Created anew, readable by its owner only from the first byte (no window with the umask's mode).
     ::unlink(path.c_str());
     const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, S_IRUSR | S_IWUSR);
     if (fd < 0) throw std::runtime_error("cannot create the secret file '" + path + "': " + std::strerror(errno));
-    hex[2 * sizeof raw] = '\n';
-    const bool ok = ::write(fd, hex, sizeof hex) == static_cast<ssize_t>(sizeof hex);
+    const bool ok = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
     if (::close(fd) != 0 || !ok) throw std::runtime_error("cannot write the secret file '" + path + "'");
 }
 

@@ -22,7 +22,9 @@ public:
     static TrialSecret from_file(const std::string& path);
     // The key given as text (trailing whitespace dropped); throws when shorter than kMinBytes.
     static TrialSecret from_text(std::string text, const std::string& where = "the secret");
-    // Writes a fresh random secret (64 hex digits), readable by its owner only; throws on failure.
+    // A fresh random secret's text: 64 hex digits and a newline.
+    static std::string fresh_text();
+    // Writes a fresh random secret (fresh_text()), readable by its owner only; throws on failure.
     static void write_fresh(const std::string& path);
 
     bool empty() const { return key_.empty(); }

@@ -474,3 +474,95 @@ TEST(RunnerScenario, UnderUmaskZeroNothingTheRunnerWritesIsWritableByOthers) {
     }
     EXPECT_GE(seen, 6) << "trials/, the trial's folder, results.json, trial.json, trial.log, trials.csv, ...";
 }
+
+namespace {
+
+// The pids of troupe-server and troupe-robot processes (with runners: troupe-run trial too)
+// whose command line holds marker, alive (not zombies).
+std::set<pid_t> trial_processes(const std::string& marker, bool with_runners = false) {
+    std::set<pid_t> out;
+    for (const auto& e : fs::directory_iterator("/proc")) {
+        const std::string name = e.path().filename().string();
+        if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+        std::string cmdline = Scene::text_of_file((e.path() / "cmdline").string());
+        std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+        const bool ours = cmdline.find(marker) != std::string::npos &&
+                          (cmdline.find("/troupe-server ") != std::string::npos || cmdline.find("/troupe-robot ") != std::string::npos ||
+                           (with_runners && cmdline.find("/troupe-run trial ") != std::string::npos));
+        const std::string stat = Scene::text_of_file((e.path() / "stat").string());
+        const auto paren = stat.rfind(')');
+        const bool zombie = paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] == 'Z';
+        if (ours && !zombie) out.insert(std::stoi(name));
+    }
+    return out;
+}
+
+bool any_file_named(const std::string& root, const std::string& name) {
+    for (const auto& e : fs::recursive_directory_iterator(root))
+        if (e.path().filename() == name) return true;
+    return false;
+}
+
+}  // namespace
+
+// SIGKILL leaves troupe-run no time to clean up: the kernel ends its server and
+// robots with it, and the trial's secret was never a file on disk.
+TEST(RunnerScenario, ASigkilledRunnerTakesItsServerAndRobotsWithItAndLeavesNoSecret) {
+    Scene s;
+    const std::string url = s.url();
+    // Robots that crawl and a long time limit: the trial runs for minutes unless it is killed.
+    Process run({kBin + "/troupe-run", "trial", troupe::test::kEnv1, "--algorithm", "timer", "--seed", "3", "--set",
+                 "robot.max_speed_mps=0.01", "--set", "time_limit_s=100000", "--out", s.path("trial"), "--lcm-url", url},
+                s.log());
+    std::set<pid_t> seen;
+    for (int i = 0; i < 1000 && seen.size() < 5; ++i) {
+        seen = trial_processes(url);
+        std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_EQ(seen.size(), 5u) << "the server and four robots\n" << s.log_text();
+    std::this_thread::sleep_for(500ms);  // the trial under way
+    EXPECT_TRUE(run.running());
+    EXPECT_FALSE(any_file_named(s.path("trial"), "secret")) << "the secret is not on disk even while the trial runs";
+    run.kill(SIGKILL);  // troupe-run alone: its children are in process groups of their own
+    EXPECT_EQ(run.wait_for(5s), 128 + SIGKILL);
+    std::set<pid_t> left = trial_processes(url);
+    for (int i = 0; i < 500 && !left.empty(); ++i) {
+        std::this_thread::sleep_for(10ms);
+        left = trial_processes(url);
+    }
+    EXPECT_TRUE(left.empty()) << left.size() << " of the trial's processes outlived troupe-run";
+    for (const pid_t pid : left) ::kill(pid, SIGKILL);  // only those this test started
+    EXPECT_FALSE(any_file_named(s.path("trial"), "secret"));
+    EXPECT_FALSE(fs::exists(s.path("trial/results.json"))) << "the server ran on to the trial's end";
+}
+
+// The same through experiment: its troupe-run trial process (in a network
+// namespace of its own) dies with it, and so that trial's server and robots.
+TEST(RunnerScenario, ASigkilledExperimentLeavesNoTrialRunning) {
+    Scene s;
+    std::ofstream(s.path("exp.yaml")) << "name: slow\nworlds: [" << TROUPE_SOURCE_DIR << "/worlds/env1.yaml]\n"
+                                      << "algorithms: [timer]\ntrials: 1\nbase_seed: 4\ntime_limit_s: 100000\n"
+                                      << "readings: [{name: crawl, set: {robot.max_speed_mps: 0.01}}]\n";
+    const std::string marker = ":" + std::to_string(s.port) + "?ttl=0";
+    Process run({kBin + "/troupe-run", "--no-plots", "experiment", s.path("exp.yaml"), "--out", s.path("out"), "--port-base",
+                 std::to_string(s.port), "--jobs", "1"},
+                s.log());
+    std::set<pid_t> seen;
+    for (int i = 0; i < 1000 && seen.size() < 5; ++i) {
+        seen = trial_processes(marker);
+        std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_EQ(seen.size(), 5u) << s.log_text();
+    std::this_thread::sleep_for(300ms);  // the trial under way
+    EXPECT_TRUE(run.running());
+    run.kill(SIGKILL);
+    EXPECT_EQ(run.wait_for(5s), 128 + SIGKILL);
+    std::set<pid_t> left = trial_processes(marker, true);
+    for (int i = 0; i < 500 && !left.empty(); ++i) {
+        std::this_thread::sleep_for(10ms);
+        left = trial_processes(marker, true);
+    }
+    EXPECT_TRUE(left.empty()) << left.size() << " of the trial's processes (its troupe-run trial among them) outlived troupe-run";
+    for (const pid_t pid : left) ::kill(pid, SIGKILL);
+    EXPECT_FALSE(any_file_named(s.path("out"), "secret"));
+}

@@ -19,13 +19,18 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <thread>
+#include <unistd.h>
 
 namespace troupe::run {
 
@@ -180,6 +185,56 @@ bool was_detached(const std::string& results_path, const std::string& robot) {
     return r.is_discarded() || !r.contains("robot_detaches") || r["robot_detaches"].value(robot, 0) > 0;
 }
 
+// The trial's secret where its processes read it. Here, in memory (a memfd)
+// that the server and robots inherit and read as /proc/self/fd/N: no file on
+// disk, and the secret is gone once every process holding it is, however
+// troupe-run ends. Through a launcher the robots may run on other hosts, so the
+// secret is a file in the trial folder (owner-only), removed at the trial's end.
+class SecretForChildren {
+public:
+    SecretForChildren() = default;
+    SecretForChildren(SecretForChildren&& other) noexcept { *this = std::move(other); }
+    SecretForChildren& operator=(SecretForChildren&& other) noexcept {
+        std::swap(fd_, other.fd_);
+        std::swap(path_, other.path_);
+        std::swap(file_, other.file_);
+        return *this;
+    }
+    ~SecretForChildren() {
+        if (fd_ >= 0) ::close(fd_);
+        std::error_code ignored;
+        if (!file_.empty()) fs::remove(file_, ignored);
+    }
+
+    static SecretForChildren in_memory() {
+        SecretForChildren s;
+        s.fd_ = ::memfd_create("troupe-trial-secret", MFD_CLOEXEC);
+        if (s.fd_ < 0) throw std::runtime_error(std::string("cannot create the trial's secret in memory: ") + std::strerror(errno));
+        const std::string text = TrialSecret::fresh_text();
+        if (::fchmod(s.fd_, S_IRUSR | S_IWUSR) != 0 || ::write(s.fd_, text.data(), text.size()) != static_cast<ssize_t>(text.size()))
+            throw std::runtime_error(std::string("cannot write the trial's secret in memory: ") + std::strerror(errno));
+        s.path_ = "/proc/self/fd/" + std::to_string(s.fd_);
+        return s;
+    }
+    static SecretForChildren on_disk(const std::string& path) {
+        SecretForChildren s;
+        s.file_ = path;  // removed however the trial ends, even when writing it failed half way
+        TrialSecret::write_fresh(path);
+        s.path_ = path;
+        return s;
+    }
+
+    // What --secret-file names in the server's and robots' command lines.
+    const std::string& path() const { return path_; }
+    // The descriptors those processes must inherit.
+    std::vector<int> inherit() const { return fd_ >= 0 ? std::vector<int>{fd_} : std::vector<int>{}; }
+
+private:
+    int fd_ = -1;
+    std::string path_;
+    std::string file_;
+};
+
 struct EngineResult {
     std::string reason;  // "" when the trial ran and reported
     nlohmann::json exits = nlohmann::json::object();  // process exit statuses (lcm)
@@ -189,22 +244,22 @@ struct EngineResult {
 // trial's world events say (the server announces each on <prefix>/EVENT).
 class RobotProcesses {
 public:
-    RobotProcesses(const TrialSpec& spec, const RunOptions& opt, std::string log, std::string secret_file)
-        : spec_(spec), opt_(opt), log_(std::move(log)), secret_file_(std::move(secret_file)) {}
+    RobotProcesses(const TrialSpec& spec, const RunOptions& opt, std::string log, const SecretForChildren& secret)
+        : spec_(spec), opt_(opt), log_(std::move(log)), secret_(secret) {}
 
     void start(const std::string& name) {
         // Each process on its own data lane (common/lcm_lanes.hpp): it hears only its own readings.
         const int lane = static_cast<int>(processes_.size()) % kMaxDataLanes;
         std::vector<std::string> args{opt_.bin_dir + "/troupe-robot", "--robot", name, "--algorithm", spec_.algorithm,
                                       "--seed", std::to_string(spec_.seed), "--lcm-url", opt_.lcm_url,
-                                      "--data-lane", std::to_string(lane), "--secret-file", secret_file_};
+                                      "--data-lane", std::to_string(lane), "--secret-file", secret_.path()};
         if (!opt_.record) args.push_back("--no-state");  // STATE is for watching and recording
         if (!spec_.params.empty()) args.insert(args.end(), {"--params", spec_.params});
         if (!opt_.launcher.empty()) {
             const std::string host = opt_.hosts.empty() ? "" : opt_.hosts[processes_.size() % opt_.hosts.size()];
             args = {"/bin/sh", "-c", launch_command(opt_.launcher, host, args)};
         }
-        processes_.push_back({name, std::make_unique<Process>(args, log_), false, -1});
+        processes_.push_back({name, std::make_unique<Process>(args, log_, secret_.inherit()), false, -1});
     }
 
     void on_event(const lcm::ReceiveBuffer* rbuf, const std::string&) {
@@ -247,7 +302,7 @@ private:
     const TrialSpec& spec_;
     const RunOptions& opt_;
     std::string log_;
-    std::string secret_file_;
+    const SecretForChildren& secret_;
     std::vector<Entry> processes_;
 };
 
@@ -268,21 +323,13 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
     const std::string results = (fs::path(dir) / "results.json").string();
     EngineResult out;
     // A fresh secret for every trial: only its own server and robots can act on it (docs/PROTOCOL.md, "Authentication").
-    const std::string secret = (fs::path(dir) / kTrialSecretFile).string();
+    SecretForChildren secret;
     try {
-        TrialSecret::write_fresh(secret);
+        secret = opt.launcher.empty() ? SecretForChildren::in_memory() : SecretForChildren::on_disk((fs::path(dir) / kTrialSecretFile).string());
     } catch (const std::exception& e) {
         out.reason = e.what();
         return out;
     }
-    // Removed however the trial ends: of no use once it is over.
-    struct RemoveAtEnd {
-        std::string path;
-        ~RemoveAtEnd() {
-            std::error_code ignored;
-            fs::remove(path, ignored);
-        }
-    } remove_secret{secret};
     RobotProcesses robots(spec, opt, log, secret);
     // Listening for the trial's world events (before anything can happen) only when some need a
     // process started or killed: a listener in the trial's multicast group receives all its
@@ -299,10 +346,10 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
     const std::string log_file = (fs::path(dir) / kTrialLogFile).string();
     std::vector<std::string> server_args{opt.bin_dir + "/troupe-server", world, "--seed", std::to_string(spec.seed),
                                          "--results", results, "--lcm-url", opt.lcm_url, "--quiet", "--status-every", "50",
-                                         "--snapshot-every", "0", "--secret-file", secret};
+                                         "--snapshot-every", "0", "--secret-file", secret.path()};
     // Recording: the server writes what it sends and receives, so no datagram is missing from the log.
     if (opt.record) server_args.insert(server_args.end(), {"--record", log_file});
-    Process server(server_args, log);
+    Process server(server_args, log, secret.inherit());
     for (const std::string& name : names) robots.start(name);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(opt.timeout_s);
     bool timed_out = false;

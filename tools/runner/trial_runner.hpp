@@ -43,7 +43,9 @@ std::string check_launcher(const std::string& launcher, const std::vector<std::s
 
 // The log a recorded trial leaves beside its results.
 inline const char* kTrialLogFile = "trial.lcmlog";
-inline const char* kTrialSecretFile = "secret";  // the trial's fresh secret, readable by its owner only
+// The trial's fresh secret, readable by its owner only, in the trial folder while a trial
+// through a launcher runs; other trials over LCM keep theirs in memory only.
+inline const char* kTrialSecretFile = "secret";
 
 struct TrialOutcome {
     bool ok = false;
