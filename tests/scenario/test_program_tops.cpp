@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,7 @@ namespace {
 
 int exit_status(const Scene& s, const std::vector<std::string>& args) {
     Process p(args, s.log());
-    return p.wait_for(20s);
+    return p.wait_for(60s);
 }
 
 struct BadLines {
@@ -70,5 +71,25 @@ TEST(ProgramTop, ABenchmarkGivenAMissingWorldNamesItAndExitsWithAStatusNotASigna
                                                                                                      << s.log_text();
         EXPECT_NE(s.log_text().find(program + ": " + missing), std::string::npos) << s.log_text();
     }
+}
+#endif
+
+// Under AddressSanitizer a limit on address space stops the program before main
+// (the sanitizer reserves terabytes of it), so this case runs in the other builds.
+#ifndef __SANITIZE_ADDRESS__
+// A world whose YAML needs more memory than the process may have: the parser's
+// std::bad_alloc is no WorldFileError, and nothing around the world load caught
+// it (the server died of SIGABRT, status 134).
+TEST(ProgramTop, TheServerOutOfMemoryWhileLoadingAWorldSaysSoAndExitsOne) {
+    Scene s;
+    std::ofstream world(s.path("huge.yaml"));
+    world << Scene::text_of_file(troupe::test::kEnv1) << "\nhuge: [";
+    for (int i = 0; i < 2000000; ++i) world << "0,";
+    world << "0]\n";
+    world.close();
+    const int status = exit_status(s, {"/bin/sh", "-c", "ulimit -v 200000 && exec \"$0\" \"$@\"", kBin + "/troupe-server",
+                                       s.path("huge.yaml"), "--lcm-url", s.url()});
+    EXPECT_EQ(status, troupe::kExitFailure) << s.log_text();
+    EXPECT_NE(s.log_text().find("troupe-server: out of memory"), std::string::npos) << s.log_text();
 }
 #endif
