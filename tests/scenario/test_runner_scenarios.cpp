@@ -440,6 +440,20 @@ TEST(RunnerScenario, ASourceTrialWithCutShortResultsIsLeftOutOfAMergeNotCountedA
     for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i][column(rows, "key")], cut.filename().string());
 }
 
+// A folder merged into by a merge that was cut short (as one before whole-folder copies could leave it).
+TEST(RunnerScenario, ADestinationTrialWithCutShortResultsIsReplacedByTheNextMerge) {
+    Scene s;
+    ASSERT_EQ(run_experiment(s, small_experiment(s, 300), "src", {"--engine", "inprocess"}), 0) << s.log_text();
+    const fs::path half = fs::path(s.path("m/trials")) / trial_folders(s.path("src")).at(1).filename();
+    fs::create_directories(half.parent_path());
+    fs::copy(trial_folders(s.path("src")).at(1), half, fs::copy_options::recursive);
+    cut_in_half(half / "results.json");
+    Process merge({kBin + "/troupe-run", "--no-plots", "merge", s.path("src"), "--out", s.path("m")}, s.log());
+    ASSERT_EQ(merge.wait_for(60s), 0) << s.log_text();
+    EXPECT_TRUE(every_ok_trial_is_whole(s.path("m")));
+    EXPECT_EQ(without_wall_time(s.path("m/trials.csv")), without_wall_time(s.path("src/trials.csv")));
+}
+
 // What experiment's resume sees: a trial whose results.json was cut short is not done, and is run again.
 TEST(RunnerScenario, ATrialWithCutShortResultsIsNotDoneAndTheNextRunRedoesIt) {
     Scene s;
