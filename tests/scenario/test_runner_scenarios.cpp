@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <map>
 #include <random>
 #include <set>
@@ -352,4 +354,229 @@ TEST(RunnerScenario, ShardsMergeIntoTheWholeExperiment) {
     ASSERT_EQ(merge.wait_for(60s), 0) << s.log_text();
     ASSERT_EQ(run_experiment(s, file, "whole"), 0) << s.log_text();
     EXPECT_EQ(without_wall_time(s.path("all/trials.csv")), without_wall_time(s.path("whole/trials.csv")));
+}
+
+namespace {
+
+// Cuts a file to half its length, as a full disk or an interrupted copy leaves it.
+void cut_in_half(const fs::path& file) { fs::resize_file(file, fs::file_size(file) / 2); }
+
+// The trial folders below root/trials (not the .partial ones), by name.
+std::vector<fs::path> trial_folders(const std::string& root) {
+    std::vector<fs::path> out;
+    for (const auto& e : fs::directory_iterator(fs::path(root) / "trials"))
+        if (e.is_directory() && e.path().extension() != ".partial") out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+// Whether every trial folder below root whose trial.json says ok holds a results.json that parses.
+::testing::AssertionResult every_ok_trial_is_whole(const std::string& root) {
+    for (const fs::path& t : trial_folders(root)) {
+        std::ifstream m(t / "trial.json");
+        const json meta = json::parse(m, nullptr, false);
+        if (meta.is_discarded()) return ::testing::AssertionFailure() << t << ": trial.json does not parse";
+        if (meta["status"] != "ok") continue;
+        std::ifstream r(t / "results.json");
+        if (!r || json::parse(r, nullptr, false).is_discarded())
+            return ::testing::AssertionFailure() << t << ": trial.json says ok beside a results.json cut short";
+    }
+    return ::testing::AssertionSuccess();
+}
+
+std::uintmax_t folder_bytes(const std::string& root) {
+    std::uintmax_t n = 0;
+    for (const auto& e : fs::recursive_directory_iterator(root))
+        if (e.is_regular_file()) n += e.file_size();
+    return n;
+}
+
+}  // namespace
+
+// The folder merged into sits on a small tmpfs (a mount namespace of the test's
+// own): the disk fills during the copy. Every trial that arrived is whole, and
+// once there is room the same merge gives the source's results, none counted 0.
+TEST(RunnerScenario, AMergeOntoAFullDiskLeavesNoHalfTrialAndTheNextMergeRepairsIt) {
+    Scene s;
+    ASSERT_EQ(run_experiment(s, small_experiment(s, 300, 3), "src", {"--engine", "inprocess"}), 0) << s.log_text();
+    const std::uintmax_t bytes = folder_bytes(s.path("src/trials"));
+    const std::uintmax_t disk = std::max<std::uintmax_t>(16384, bytes / 2 / 4096 * 4096);
+    fs::create_directories(s.path("disk"));
+    std::ofstream(s.path("merge.sh")) << "set -u\n"
+        << "mount -t tmpfs -o size=" << disk << " tmpfs \"$1\" || exit 90\n"
+        << "\"$2\" --no-plots merge \"$3\" --out \"$1/m\"; echo $? > \"$4/rc-full\"\n"
+        << "cp -a \"$1/m\" \"$4/after-full\"\n"
+        << "mount -o remount,size=64m \"$1\" || exit 91\n"
+        << "\"$2\" --no-plots merge \"$3\" --out \"$1/m\"; echo $? > \"$4/rc-room\"\n"
+        << "cp -a \"$1/m\" \"$4/after-room\"\n";
+    Process p({"/usr/bin/unshare", "-m", "/bin/sh", s.path("merge.sh"), s.path("disk"), kBin + "/troupe-run", s.path("src"),
+               s.dir.string()},
+              s.log());
+    ASSERT_EQ(p.wait_for(120s), 0) << "the mount namespace and tmpfs (root is needed)\n" << s.log_text();
+    EXPECT_EQ(s.text_of("rc-full"), "1\n") << "a merge that could not copy fails\n" << s.log_text();
+    EXPECT_NE(s.log_text().find("No space left on device"), std::string::npos) << s.log_text();
+    ASSERT_TRUE(fs::exists(s.path("after-full/trials")));
+    EXPECT_LT(trial_folders(s.path("after-full")).size(), trial_folders(s.path("src")).size()) << "the disk was not full";
+    EXPECT_TRUE(every_ok_trial_is_whole(s.path("after-full")));
+    for (const auto& e : fs::directory_iterator(s.path("after-full/trials")))
+        EXPECT_EQ(e.path().extension(), "") << "a temporary copy was left behind: " << e.path();
+    EXPECT_EQ(s.text_of("rc-room"), "0\n") << s.log_text();
+    EXPECT_EQ(without_wall_time(s.path("after-room/trials.csv")), without_wall_time(s.path("src/trials.csv")));
+}
+
+TEST(RunnerScenario, ASourceTrialWithCutShortResultsIsLeftOutOfAMergeNotCountedAsZero) {
+    Scene s;
+    ASSERT_EQ(run_experiment(s, small_experiment(s, 300), "src", {"--engine", "inprocess"}), 0) << s.log_text();
+    const fs::path cut = trial_folders(s.path("src")).at(0);
+    cut_in_half(cut / "results.json");
+    Process merge({kBin + "/troupe-run", "--no-plots", "merge", s.path("src"), "--out", s.path("m")}, s.log());
+    EXPECT_EQ(merge.wait_for(60s), 1) << "a merge that left a trial out says so\n" << s.log_text();
+    EXPECT_NE(s.log_text().find("leaving out " + cut.string() + ": trial.json says ok but results.json does not parse"),
+              std::string::npos)
+        << s.log_text();
+    EXPECT_FALSE(fs::exists(fs::path(s.path("m/trials")) / cut.filename()));
+    const auto rows = read_csv(s.path("m/trials.csv"));
+    ASSERT_EQ(rows.size(), 1u + 3u) << "the three whole trials, and not the cut one";
+    for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_NE(rows[i][column(rows, "key")], cut.filename().string());
+}
+
+// A folder merged into by a merge that was cut short (as one before whole-folder copies could leave it).
+TEST(RunnerScenario, ADestinationTrialWithCutShortResultsIsReplacedByTheNextMerge) {
+    Scene s;
+    ASSERT_EQ(run_experiment(s, small_experiment(s, 300), "src", {"--engine", "inprocess"}), 0) << s.log_text();
+    const fs::path half = fs::path(s.path("m/trials")) / trial_folders(s.path("src")).at(1).filename();
+    fs::create_directories(half.parent_path());
+    fs::copy(trial_folders(s.path("src")).at(1), half, fs::copy_options::recursive);
+    cut_in_half(half / "results.json");
+    Process merge({kBin + "/troupe-run", "--no-plots", "merge", s.path("src"), "--out", s.path("m")}, s.log());
+    ASSERT_EQ(merge.wait_for(60s), 0) << s.log_text();
+    EXPECT_TRUE(every_ok_trial_is_whole(s.path("m")));
+    EXPECT_EQ(without_wall_time(s.path("m/trials.csv")), without_wall_time(s.path("src/trials.csv")));
+}
+
+// What experiment's resume sees: a trial whose results.json was cut short is not done, and is run again.
+TEST(RunnerScenario, ATrialWithCutShortResultsIsNotDoneAndTheNextRunRedoesIt) {
+    Scene s;
+    const std::string file = small_experiment(s, 300);
+    ASSERT_EQ(run_experiment(s, file, "out", {"--engine", "inprocess"}), 0) << s.log_text();
+    const fs::path cut = trial_folders(s.path("out")).at(0);
+    const std::string whole = Scene::text_of_file((cut / "results.json").string());
+    cut_in_half(cut / "results.json");
+    const auto log_before = s.log_text().size();
+    ASSERT_EQ(run_experiment(s, file, "out", {"--engine", "inprocess"}), 0) << s.log_text();
+    const std::string second = s.log_text().substr(log_before);
+    EXPECT_NE(second.find("3 already done, 1 to run"), std::string::npos) << second;
+    const json again = json::parse(Scene::text_of_file((cut / "results.json").string()));
+    EXPECT_EQ(again["state_hash"], json::parse(whole)["state_hash"]) << "the trial run again is the same trial";
+}
+
+// troupe-run started with umask 000: the folders and files of an experiment over LCM
+// (its own, the server's results, the logs) are still not writable by others.
+TEST(RunnerScenario, UnderUmaskZeroNothingTheRunnerWritesIsWritableByOthers) {
+    Scene s;
+    std::ofstream(s.path("exp.yaml")) << "name: one\nworlds: [" << TROUPE_SOURCE_DIR << "/worlds/env1.yaml]\n"
+                                      << "algorithms: [timer]\ntrials: 1\nbase_seed: 4\ntime_limit_s: 30\n";
+    Process p({"/bin/sh", "-c", "umask 000 && exec \"$0\" \"$@\"", kBin + "/troupe-run", "--no-plots", "experiment",
+               s.path("exp.yaml"), "--out", s.path("out"), "--port-base", std::to_string(s.port)},
+              s.log());
+    ASSERT_EQ(p.wait_for(120s), 0) << s.log_text();
+    int seen = 0;
+    for (const auto& e : fs::recursive_directory_iterator(s.path("out"))) {
+        const auto mode = static_cast<unsigned>(fs::symlink_status(e.path()).permissions());
+        EXPECT_EQ(mode & 022u, 0u) << e.path() << " has mode " << std::oct << mode;
+        ++seen;
+    }
+    EXPECT_GE(seen, 6) << "trials/, the trial's folder, results.json, trial.json, trial.log, trials.csv, ...";
+}
+
+namespace {
+
+// The pids of troupe-server and troupe-robot processes (with runners: troupe-run trial too)
+// whose command line holds marker, alive (not zombies).
+std::set<pid_t> trial_processes(const std::string& marker, bool with_runners = false) {
+    std::set<pid_t> out;
+    for (const auto& e : fs::directory_iterator("/proc")) {
+        const std::string name = e.path().filename().string();
+        if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+        std::string cmdline = Scene::text_of_file((e.path() / "cmdline").string());
+        std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+        const bool ours = cmdline.find(marker) != std::string::npos &&
+                          (cmdline.find("/troupe-server ") != std::string::npos || cmdline.find("/troupe-robot ") != std::string::npos ||
+                           (with_runners && cmdline.find("/troupe-run trial ") != std::string::npos));
+        const std::string stat = Scene::text_of_file((e.path() / "stat").string());
+        const auto paren = stat.rfind(')');
+        const bool zombie = paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] == 'Z';
+        if (ours && !zombie) out.insert(std::stoi(name));
+    }
+    return out;
+}
+
+bool any_file_named(const std::string& root, const std::string& name) {
+    for (const auto& e : fs::recursive_directory_iterator(root))
+        if (e.path().filename() == name) return true;
+    return false;
+}
+
+}  // namespace
+
+// SIGKILL leaves troupe-run no time to clean up: the kernel ends its server and
+// robots with it, and the trial's secret was never a file on disk.
+TEST(RunnerScenario, ASigkilledRunnerTakesItsServerAndRobotsWithItAndLeavesNoSecret) {
+    Scene s;
+    const std::string url = s.url();
+    // Robots that crawl and a long time limit: the trial runs for minutes unless it is killed.
+    Process run({kBin + "/troupe-run", "trial", troupe::test::kEnv1, "--algorithm", "timer", "--seed", "3", "--set",
+                 "robot.max_speed_mps=0.01", "--set", "time_limit_s=100000", "--out", s.path("trial"), "--lcm-url", url},
+                s.log());
+    std::set<pid_t> seen;
+    for (int i = 0; i < 1000 && seen.size() < 5; ++i) {
+        seen = trial_processes(url);
+        std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_EQ(seen.size(), 5u) << "the server and four robots\n" << s.log_text();
+    std::this_thread::sleep_for(500ms);  // the trial under way
+    EXPECT_TRUE(run.running());
+    EXPECT_FALSE(any_file_named(s.path("trial"), "secret")) << "the secret is not on disk even while the trial runs";
+    run.kill(SIGKILL);  // troupe-run alone: its children are in process groups of their own
+    EXPECT_EQ(run.wait_for(5s), 128 + SIGKILL);
+    std::set<pid_t> left = trial_processes(url);
+    for (int i = 0; i < 500 && !left.empty(); ++i) {
+        std::this_thread::sleep_for(10ms);
+        left = trial_processes(url);
+    }
+    EXPECT_TRUE(left.empty()) << left.size() << " of the trial's processes outlived troupe-run";
+    for (const pid_t pid : left) ::kill(pid, SIGKILL);  // only those this test started
+    EXPECT_FALSE(any_file_named(s.path("trial"), "secret"));
+    EXPECT_FALSE(fs::exists(s.path("trial/results.json"))) << "the server ran on to the trial's end";
+}
+
+// The same through experiment: its troupe-run trial process (in a network
+// namespace of its own) dies with it, and so that trial's server and robots.
+TEST(RunnerScenario, ASigkilledExperimentLeavesNoTrialRunning) {
+    Scene s;
+    std::ofstream(s.path("exp.yaml")) << "name: slow\nworlds: [" << TROUPE_SOURCE_DIR << "/worlds/env1.yaml]\n"
+                                      << "algorithms: [timer]\ntrials: 1\nbase_seed: 4\ntime_limit_s: 100000\n"
+                                      << "readings: [{name: crawl, set: {robot.max_speed_mps: 0.01}}]\n";
+    const std::string marker = ":" + std::to_string(s.port) + "?ttl=0";
+    Process run({kBin + "/troupe-run", "--no-plots", "experiment", s.path("exp.yaml"), "--out", s.path("out"), "--port-base",
+                 std::to_string(s.port), "--jobs", "1"},
+                s.log());
+    std::set<pid_t> seen;
+    for (int i = 0; i < 1000 && seen.size() < 5; ++i) {
+        seen = trial_processes(marker);
+        std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_EQ(seen.size(), 5u) << s.log_text();
+    std::this_thread::sleep_for(300ms);  // the trial under way
+    EXPECT_TRUE(run.running());
+    run.kill(SIGKILL);
+    EXPECT_EQ(run.wait_for(5s), 128 + SIGKILL);
+    std::set<pid_t> left = trial_processes(marker, true);
+    for (int i = 0; i < 500 && !left.empty(); ++i) {
+        std::this_thread::sleep_for(10ms);
+        left = trial_processes(marker, true);
+    }
+    EXPECT_TRUE(left.empty()) << left.size() << " of the trial's processes (its troupe-run trial among them) outlived troupe-run";
+    for (const pid_t pid : left) ::kill(pid, SIGKILL);
+    EXPECT_FALSE(any_file_named(s.path("out"), "secret"));
 }

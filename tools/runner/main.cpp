@@ -17,6 +17,7 @@
 #include "number_keys.hpp"
 #include "params.hpp"
 #include "world_loader.hpp"
+#include "main_guard.hpp"
 
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
@@ -28,7 +29,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <new>
 #include <set>
+#include <sys/stat.h>
 #include <thread>
 #include <unistd.h>
 
@@ -268,30 +271,48 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
     return failed > 0 ? 1 : 0;
 }
 
+// Each trial folder arrives whole or not at all (copied beside its place, flushed, renamed);
+// a trial whose results are damaged is left out with a message, and the status says so.
 int cmd_merge(const std::vector<std::string>& dirs, const std::string& out, bool plots) {
     const fs::path trials_dir = fs::path(out) / "trials";
     fs::create_directories(trials_dir);
-    int copied = 0;
+    int copied = 0, left_out = 0;
     for (const std::string& d : dirs)
         for (const TrialRecord& r : read_trials(d)) {
             const fs::path from = r.dir;
+            if (r.damaged) {
+                std::fprintf(stderr, "troupe-run: merge: leaving out %s: %s\n", from.string().c_str(), r.reason.c_str());
+                ++left_out;
+                continue;
+            }
             const fs::path to = trials_dir / from.filename();
             if (fs::exists(to)) {
-                // Keep one copy of a trial; an ok one wins over a failed one.
-                try { if (read_trial(to.string()).ok() || !r.ok()) continue; } catch (...) {}
-                fs::remove_all(to);
+                // Keep one copy of a trial; an ok one wins over a failed one, and a whole one over a damaged one.
+                bool keep = false;
+                try {
+                    const TrialRecord there = read_trial(to.string());
+                    keep = !there.damaged && (there.ok() || !r.ok());
+                } catch (const std::exception&) {
+                }
+                if (keep) continue;
             }
-            fs::copy(from, to, fs::copy_options::recursive);
+            // The temporary's name ends in .partial: no reader takes it for a trial.
+            troupe::copy_folder_atomically(from, to, trials_dir / (from.filename().string() + ".merging.partial"));
             ++copied;
         }
     std::fprintf(stderr, "troupe-run: merged %d trial folders from %zu result folders into %s\n", copied, dirs.size(), out.c_str());
     write_outputs(out, "Merged results", nullptr, {}, plots);
-    return 0;
+    if (left_out > 0) {
+        std::fprintf(stderr, "troupe-run: merge: %d damaged trial folders left out (run their experiment again to redo them)\n", left_out);
+        return troupe::kExitFailure;
+    }
+    return troupe::kExitOk;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// main's body; main below runs it inside run_main (common/main_guard.hpp).
+static int program_main(int argc, char** argv) {
     CLI::App app{"troupe-run: runs troupe trials and experiments and summarises their results (docs/EXPERIMENTS.md)"};
     app.require_subcommand(1);
     bool no_plots = false;
@@ -367,6 +388,8 @@ int main(int argc, char** argv) {
     merge->add_option("--out", merge_out, "Folder for the merged results")->required();
 
     TROUPE_CLI_PARSE(app, argc, argv)
+    // Results are not writable by others, whatever the umask (the secret stays owner-only).
+    ::umask(::umask(0) | 022);
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, nullptr);
@@ -408,8 +431,20 @@ int main(int argc, char** argv) {
         if (*experiment)
             return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, launcher, hosts);
         return cmd_merge(dirs, merge_out, !no_plots);
+    } catch (const std::bad_alloc&) {
+        throw;  // run_main's to report
+    } catch (const troupe::FileWriteError& e) {
+        std::fprintf(stderr, "troupe-run: %s\n", e.what());
+        return troupe::kExitFailure;
+    } catch (const fs::filesystem_error& e) {
+        std::fprintf(stderr, "troupe-run: %s\n", e.what());
+        return troupe::kExitFailure;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "troupe-run: %s\n", e.what());
         return troupe::kExitUsage;
     }
+}
+
+int main(int argc, char** argv) {
+    return troupe::run_main("troupe-run", [&] { return program_main(argc, argv); });
 }
