@@ -5,6 +5,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -24,8 +25,10 @@ constexpr std::size_t kMaxChannelBytes = 63;          // LCM's longest channel n
 constexpr std::size_t kMaxDatagramBytes = 65536;
 // Channels remembered with their matches; past this (a flood of made-up names) each is matched anew.
 constexpr std::size_t kMaxCachedChannels = 4096;
-// Datagrams one handle() reads at most, so that other sockets polled beside this one are not starved.
+// Datagrams one handle() reads at most, and for how long, so that other sockets polled beside this
+// one are not starved, nor the caller's own timers under a flood (each datagram costs its handlers' checks).
 constexpr int kMaxDatagramsPerHandle = 4096;
+constexpr auto kMaxHandleTime = std::chrono::milliseconds(5);
 
 std::uint32_t read_be32(const std::uint8_t* p) {
     return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]};
@@ -74,6 +77,7 @@ LaneReceiver::LaneReceiver(const std::string& url) : buffer_(kMaxDatagramBytes) 
     }
     if (const int bytes = receive_buffer_option(u->options); bytes > 0)
         ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes);  // the kernel caps it at net.core.rmem_max
+    ::setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one);       // each datagram then says how many were dropped
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     addr.sin_addr.s_addr = htonl(INADDR_ANY);
@@ -157,10 +161,25 @@ bool LaneReceiver::dispatch(const std::uint8_t* datagram, std::size_t size, std:
 int LaneReceiver::handle() {
     if (fd_ < 0) return -1;
     int handled = 0;
+    iovec data{buffer_.data(), buffer_.size()};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(std::uint32_t))];
+    const auto started = std::chrono::steady_clock::now();
     for (int n = 0; n < kMaxDatagramsPerHandle; ++n) {
-        const ssize_t got = ::recv(fd_, buffer_.data(), buffer_.size(), MSG_DONTWAIT);
+        if (n % 32 == 31 && std::chrono::steady_clock::now() - started > kMaxHandleTime) break;
+        msghdr msg{};
+        msg.msg_iov = &data;
+        msg.msg_iovlen = 1;
+        msg.msg_control = control;
+        msg.msg_controllen = sizeof control;
+        const ssize_t got = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
         if (got < 0) break;  // EAGAIN: nothing more waiting (any other error: the next poll says so again)
         ++counters_.datagrams;
+        for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c))
+            if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+                std::uint32_t drops = 0;  // the socket's drops so far, when this datagram was queued
+                std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
+                counters_.dropped = std::max<std::int64_t>(counters_.dropped, drops);
+            }
         handled += dispatch(buffer_.data(), static_cast<std::size_t>(got), now_us());
     }
     return handled;

@@ -13,7 +13,10 @@
 // (SO_REUSEADDR, the wildcard address, the URL's recv_buf_size), so LCM's own
 // tools and processes bound to the same URL hear the same traffic beside it.
 // Fragmented messages (over 64 KiB; no troupe message on a lane is) and
-// datagrams that are not LCM are counted and dropped. Sending stays with LCM.
+// datagrams that are not LCM are counted and dropped. The kernel says how many
+// datagrams it dropped for a full receive buffer (SO_RXQ_OVFL), so that a
+// reader knows when what it waits for may have been among them (a flood).
+// Sending stays with LCM.
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
@@ -75,6 +78,7 @@ public:
         std::int64_t not_lcm = 0;     // too short, a foreign magic, no channel end: dropped
         std::int64_t fragments = 0;   // part of a fragmented message: dropped
         std::int64_t unheard = 0;     // a channel nobody here subscribed to
+        std::int64_t dropped = 0;     // dropped by the kernel, its receive buffer full (as of the last datagram read)
     };
     const Counters& counters() const { return counters_; }
 

@@ -84,11 +84,15 @@ struct ArenaServer::Impl {
     std::int64_t paced_steps = 0;
     // The geometry is also repeated now and then, for a viewer or a log that joins late.
     static constexpr std::int64_t kGeometryEverySteps = 1000;
+    // A lock-step round this long says RUNNING on STATUS (and again as often), so that robots waiting for
+    // the next step do not take the server for gone (their silence rule: 2 s in troupe-robot).
+    static constexpr auto kLongRound = std::chrono::milliseconds(500);
+    static constexpr auto kDrainBudget = std::chrono::milliseconds(20);
     Clock::time_point started = Clock::now();
     Clock::time_point stepping_started = Clock::now();  // after the wait for robots
 
     Impl(const WorldDef& world, ServerOptions o)
-        : trial(world, o.seed), sim(trial.sim()), opt(std::move(o)), lcm(url_to_listen_on(opt.lcm_url)), links(opt.channel_prefix) {
+        : trial(world, o.seed), sim(trial.sim()), opt(std::move(o)), lcm(url_to_listen_on(opt.lcm_url)), links(opt.channel_prefix, !opt.secret.empty()) {
         if (!opt.record_path.empty()) recording = std::make_unique<EventLogWriter>(opt.record_path);
         if (!opt.monitor_url.empty()) {
             monitor = std::make_unique<lcm::LCM>(opt.monitor_url);
@@ -221,6 +225,9 @@ struct ArenaServer::Impl {
         if (!authentic) {
             ++counters.bad_mac;
             reply.accepted = false;
+            // Naming no trial: a robot that signs its requests then knows the refusal is not for
+            // its own (anyone may send an unsigned request with a nonce heard on the wire).
+            reply.trial_id = 0;
             reply.reason = "the attach request has no valid MAC: this trial takes robots with its secret only (--secret-file)";
         } else if (i < 0) {
             ++counters.unknown_robot;
@@ -229,11 +236,12 @@ struct ArenaServer::Impl {
         } else if (trial.finished()) {
             reply.accepted = false;
             reply.reason = "the trial is over";
-        } else if (!opt.secret.empty() && links.was_replaced(i, req.client_nonce)) {
-            // A signed request of an attachment a newer one replaced, sent again: it must not take the robot back.
+        } else if (!opt.secret.empty() && links.has_ended(i, req.client_nonce)) {
+            // A signed request of an attachment that has ended, sent again: one attachment per nonce,
+            // so a recorded request neither takes the robot back nor revives a robot whose process is gone.
             ++counters.replayed;
             reply.accepted = false;
-            reply.reason = "this nonce's attachment was replaced by a newer one";
+            reply.reason = "this nonce's attachment has ended (detached, or replaced by a newer one): each attachment takes a fresh nonce";
         } else {
             const bool was_attached = links[i].attached;
             const int lane = open_data_lane(req.data_url);
@@ -473,11 +481,17 @@ struct ArenaServer::Impl {
         ServerCounters c = counters;
         for (const LaneReceiver* lane : {command_lane.get(), state_lane.get()})
             if (lane) c.garbled += lane->counters().not_lcm + lane->counters().fragments;
+        c.dropped = command_lane_drops();
         return c;
     }
 
+    std::int64_t command_lane_drops() const { return command_lane ? command_lane->counters().dropped : 0; }
+
+    // What is waiting now, for a bounded time: under a flood something is always waiting, and a
+    // drain to the end would keep the server from its robots for as long as the flood lasts.
     void drain() {
-        while (handle(0) > 0) {}
+        const auto until = Clock::now() + kDrainBudget;
+        while (handle(0) > 0 && Clock::now() < until) {}
     }
 
     // Returns false when stopped while paused.
@@ -493,17 +507,23 @@ struct ArenaServer::Impl {
         return !stop && !trial.finished();
     }
 
-    void wait_for_robots(const std::atomic<bool>& stop) {
+    // Handles traffic, saying WAITING on STATUS, until arrived() or --start-wait-ms is over; returns arrived().
+    template <class Arrived>
+    bool wait_until(const std::atomic<bool>& stop, Arrived arrived) {
         const auto give_up = Clock::now() + std::chrono::milliseconds(opt.start_wait_ms);
         auto next_status = Clock::now();
-        while (!stop && !trial.finished() && attached_count() < sim.robot_count() && Clock::now() < give_up) {
+        while (!stop && !trial.finished() && !arrived() && Clock::now() < give_up) {
             if (Clock::now() >= next_status) {
                 publish_status(troupe_lcm::trial_status_t::WAITING);
                 next_status = Clock::now() + std::chrono::milliseconds(200);
             }
             handle(std::max(1, std::min(50, ms_until(give_up))));
         }
-        if (attached_count() < sim.robot_count())
+        return arrived();
+    }
+
+    void wait_for_robots(const std::atomic<bool>& stop) {
+        if (!wait_until(stop, [&] { return attached_count() >= sim.robot_count(); }))
             log("starting with " + std::to_string(attached_count()) + " of " + std::to_string(sim.robot_count()) +
                 " robots attached; the rest may attach late");
     }
@@ -511,18 +531,35 @@ struct ArenaServer::Impl {
     // Waits (as at the start) for one robot that joined, or that recovers from a kill, to attach:
     // in lock-step it takes part from the step it entered at, so the trial stays the same.
     void wait_for_robot(int i, const std::atomic<bool>& stop) {
-        const auto give_up = Clock::now() + std::chrono::milliseconds(opt.start_wait_ms);
-        auto next_status = Clock::now();
-        while (!stop && !links[i].attached && Clock::now() < give_up) {
-            if (Clock::now() >= next_status) {
-                publish_status(troupe_lcm::trial_status_t::WAITING);
-                next_status = Clock::now() + std::chrono::milliseconds(200);
-            }
-            handle(std::max(1, std::min(50, ms_until(give_up))));
-        }
-        if (!links[i].attached)
+        if (!wait_until(stop, [&] { return links[i].attached; }))
             log("robot " + sim.world().robots[static_cast<std::size_t>(i)].name + " did not attach within " +
                 std::to_string(opt.start_wait_ms) + " ms; going on without it (it may attach late)");
+    }
+
+    // No robot attached, and one missing that no scripted kill took away (it never came, missed a
+    // deadline, or left): stepping would simulate an empty world, in lock-step at full speed to the
+    // time limit. A robot killed by an event is the trial's own design (it may be started again).
+    bool team_gone() const {
+        if (attached_count() > 0) return false;
+        for (int i = 0; i < static_cast<int>(links.size()); ++i)
+            if (!links[i].killed) return true;
+        return false;
+    }
+
+    // Whether the trial has robots to go on with: when the team is gone the server waits for one to
+    // attach (wait: up to --start-wait-ms, as at the start; not again right after the start's own
+    // wait), and when none comes the trial ends as NoRobots, never simulated on to its time limit.
+    bool keep_team(const std::atomic<bool>& stop, bool wait) {
+        if (!team_gone()) return true;
+        if (wait) {
+            log("no robot attached at step " + std::to_string(sim.step_index()) + "; waiting up to " +
+                std::to_string(opt.start_wait_ms) + " ms for one to attach");
+            if (wait_until(stop, [&] { return attached_count() > 0; })) return true;
+        }
+        if (stop || trial.finished()) return false;
+        log("no robot attached at step " + std::to_string(sim.step_index()) + ": the trial ends");
+        trial.end(TrialEnd::NoRobots);
+        return false;
     }
 
     // The world events applied at the start of the current step: each announced on
@@ -541,9 +578,11 @@ struct ArenaServer::Impl {
                 team_grew();
                 if (opt.mode == ClockMode::LockStep) wait_for_robot(a.robot, stop);
             } else if (a.event.kind == EventKind::RobotFail && a.event.mode == FailMode::Kill) {
+                links[a.robot].killed = true;
                 if (links[a.robot].attached)
                     detach(a.robot, "robot_fail (kill) at step " + std::to_string(a.step), true);
             } else if (a.event.kind == EventKind::RobotRecover && a.event.mode == FailMode::Kill) {
+                links[a.robot].killed = false;
                 if (opt.mode == ClockMode::LockStep) wait_for_robot(a.robot, stop);
             }
         }
@@ -556,18 +595,34 @@ struct ArenaServer::Impl {
         stepping_started = Clock::now();
         if (opt.snapshot_every > 0 || opt.snapshot_hz > 0.0) publish_snapshot();
         record_snapshot();
+        if (!keep_team(stop, false)) return;
         while (!stop && !trial.finished()) {
             if (!wait_while_paused(stop)) break;
             drain();  // late attaches, supervisor commands
+            if (!keep_team(stop, true)) break;
             links.begin_round();
             const int team = static_cast<int>(links.size());
             for (int i = 0; i < team; ++i)
                 if (links[i].attached) publish_data(i);
             round_open = true;
-            const auto deadline = Clock::now() + std::chrono::milliseconds(opt.deadline_ms);
+            auto deadline = Clock::now() + std::chrono::milliseconds(opt.deadline_ms);
             auto resend_at = Clock::now() + std::chrono::milliseconds(opt.resend_ms);
+            auto status_at = Clock::now() + kLongRound;
+            std::int64_t drops = command_lane_drops();
             while (!stop && !trial.finished() && links.awaiting() > 0) {  // END_TRIAL ends the round too
-                if (ms_until(deadline) <= 0) break;
+                if (ms_until(deadline) <= 0) {
+                    // The kernel dropped commands on the lane meanwhile (a flood): a missing answer may have
+                    // been among them, so the deadline runs again. Only a deadline without loss detaches, at
+                    // this very step, as it would have without the flood.
+                    if (command_lane_drops() == drops) break;
+                    drops = command_lane_drops();
+                    deadline = Clock::now() + std::chrono::milliseconds(opt.deadline_ms);
+                }
+                if (Clock::now() >= status_at) {
+                    // A long round (a slow robot, a flood): the robots that have answered hear the server still.
+                    publish_status();
+                    status_at = Clock::now() + kLongRound;
+                }
                 if (Clock::now() >= resend_at) {
                     // UDP may lose a datagram either way; a robot that has
                     // answered this step repeats its command on a repeat.
@@ -578,7 +633,7 @@ struct ArenaServer::Impl {
                         }
                     resend_at = Clock::now() + std::chrono::milliseconds(opt.resend_ms);
                 }
-                handle(std::max(1, std::min(ms_until(deadline), ms_until(resend_at))));
+                handle(std::max(1, std::min({ms_until(deadline), ms_until(resend_at), ms_until(status_at)})));
             }
             if (stop || trial.finished()) break;
             for (int i = 0; links.awaiting() > 0 && i < team; ++i)
@@ -623,8 +678,13 @@ struct ArenaServer::Impl {
         stepping_started = next;
         if (opt.snapshot_every > 0 || opt.snapshot_hz > 0.0) publish_snapshot();
         record_snapshot();
+        if (!keep_team(stop, false)) return;
         while (!stop && !trial.finished()) {
             if (!wait_while_paused(stop)) break;
+            if (team_gone()) {
+                if (!keep_team(stop, true)) break;
+                next = Clock::now();  // the wait is not time to catch up on
+            }
             for (int i = 0; i < static_cast<int>(links.size()); ++i)
                 if (links[i].attached) publish_data(i);
             round_open = true;
@@ -698,7 +758,8 @@ int ArenaServer::run(const std::atomic<bool>& stop) {
             return kExitFailure;
         }
     }
-    return s.trial.end_reason() == TrialEnd::Interrupted ? kExitServerStopped : 0;
+    // Stopped before the trial could end (a signal, or no robot left): its results are marked interrupted.
+    return status_of(s.trial.end_reason()) == "interrupted" ? kExitServerStopped : kExitOk;
 }
 
 }  // namespace troupe

@@ -111,7 +111,7 @@ json results_document(const Trial& trial, const TrialInfo& info) {
         {"seed", trial.seed()},
         {"mode", info.mode},
         {"status", status_of(trial.end_reason())},
-        {"complete", trial.finished() && trial.end_reason() != TrialEnd::Interrupted},
+        {"complete", trial.finished() && status_of(trial.end_reason()) != "interrupted"},
         {"end_reason", name_of(trial.end_reason())},
         {"steps", sim.step_index()},
         {"time_step_s", w.time_step_s},

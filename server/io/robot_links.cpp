@@ -1,7 +1,5 @@
 #include "robot_links.hpp"
 
-#include <algorithm>
-
 namespace troupe {
 
 void RobotLinks::add(const std::string& robot) {
@@ -32,10 +30,7 @@ bool RobotLinks::attach(int i, std::int64_t client_nonce, int lane, Clock::time_
         else if (!link.answered) --awaiting_;
         link.answered = true;  // it takes part from the next round on: it owes nothing for this one
         link.answered_step = -1;
-        if (link.client_nonce != 0 && link.client_nonce != client_nonce) {
-            link.replaced_nonces.push_back(link.client_nonce);
-            if (link.replaced_nonces.size() > kKeptNonces) link.replaced_nonces.erase(link.replaced_nonces.begin());
-        }
+        if (link.attached) end_attachment(link);  // replaced by a new one
     }
     link.attached = true;
     link.client_nonce = client_nonce;
@@ -44,14 +39,18 @@ bool RobotLinks::attach(int i, std::int64_t client_nonce, int lane, Clock::time_
     return fresh;
 }
 
-bool RobotLinks::was_replaced(int i, std::int64_t nonce) const {
-    const auto& old = (*this)[i].replaced_nonces;
-    return std::find(old.begin(), old.end(), nonce) != old.end();
+bool RobotLinks::has_ended(int i, std::int64_t nonce) const {
+    return (*this)[i].ended_nonces.count(nonce) > 0;
+}
+
+void RobotLinks::end_attachment(Link& link) {
+    if (keep_ended_nonces_) link.ended_nonces.insert(link.client_nonce);
 }
 
 void RobotLinks::detach(int i) {
     Link& link = (*this)[i];
     if (!link.attached) return;
+    end_attachment(link);
     if (!link.answered) --awaiting_;
     link.attached = false;
     link.answered = false;

@@ -1,8 +1,9 @@
 // The server's side of every robot's link: attached or not, answered the
-// current lock-step round or not, its client's nonce, its channel names and
-// its data lane. A robot is found by name or by command channel in constant
-// time, and a countdown says how many attached robots the round still waits
-// for, so the server's work per round is linear in the team.
+// current lock-step round or not, its client's nonce (and, with a trial
+// secret, the nonces of its attachments that have ended), its channel names
+// and its data lane. A robot is found by name or by command channel in
+// constant time, and a countdown says how many attached robots the round
+// still waits for, so the server's work per round is linear in the team.
 #pragma once
 
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace troupe {
@@ -26,7 +28,10 @@ public:
         Clock::time_point last_command{};
         std::int64_t answered_step = -1;
         std::int64_t first_step = 0;      // the step of the attachment's first DATA (its reply's step)
-        std::vector<std::int64_t> replaced_nonces;  // nonces of earlier attachments, newest last (at most kKeptNonces)  // lock-step: the step of the last command accepted from it
+        // The nonces of its attachments that have ended (detached or replaced), kept when the links
+        // keep them: one attachment per nonce, so that a recorded attach request cannot bring the robot back.
+        std::unordered_set<std::int64_t> ended_nonces;
+        bool killed = false;  // a scripted robot_fail (kill) took its process, and no robot_recover has yet
         // Lock-step: its commands refused in the round in progress (wrong trial, wrong step, ...),
         // and why the last one was, so that a robot detached at its deadline is told why.
         int refused_in_round = 0;
@@ -35,9 +40,10 @@ public:
         std::string data_channel;  // <prefix>/<robot>/DATA, built once
     };
 
-    static constexpr std::size_t kKeptNonces = 64;
-
-    explicit RobotLinks(std::string channel_prefix) : prefix_(std::move(channel_prefix)) {}
+    // keep_ended_nonces: remember every ended attachment's nonce (with a trial secret, where only a
+    // holder of the secret makes attachments, so the sets grow with the trial's own attachments alone).
+    explicit RobotLinks(std::string channel_prefix, bool keep_ended_nonces = false)
+        : prefix_(std::move(channel_prefix)), keep_ended_nonces_(keep_ended_nonces) {}
 
     // Robots are added in the world's order (and as they join): index i is the simulation's robot i.
     void add(const std::string& robot);
@@ -52,8 +58,8 @@ public:
     // round in progress. Returns whether it is a new attachment (not a repeat of the current one's request).
     bool attach(int i, std::int64_t client_nonce, int lane, Clock::time_point now);
     void detach(int i);
-    // Whether nonce is one of robot i's earlier attachments (replaced by a newer one).
-    bool was_replaced(int i, std::int64_t nonce) const;
+    // Whether nonce is one of robot i's attachments that have ended (kept ones only).
+    bool has_ended(int i, std::int64_t nonce) const;
     int attached_count() const { return attached_; }
 
     // A new lock-step round: every attached robot owes a command.
@@ -72,7 +78,10 @@ private:
     };
     using Index = std::unordered_map<std::string, int, Hash, std::equal_to<>>;
 
+    void end_attachment(Link& link);
+
     std::string prefix_;
+    bool keep_ended_nonces_;
     std::vector<Link> links_;
     Index by_name_;
     Index by_command_channel_;

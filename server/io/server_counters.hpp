@@ -30,6 +30,7 @@ struct ServerCounters {
     std::int64_t detaches_requested = 0;  // the robot said it was leaving
     std::int64_t resent = 0;              // lock-step: readings published again to a robot that had not answered
     std::int64_t repeated = 0;            // lock-step: a robot's command repeated for a step it had already answered (ignored, not an error)
+    std::int64_t dropped = 0;             // datagrams the kernel dropped on the command lane, its receive buffer full (a flood, or a burst)
 
     std::int64_t rejected() const { return garbled + foreign_trial + unknown_robot + stale_step + not_attached + bad_mac + replayed; }
 
@@ -50,10 +51,11 @@ struct ServerCounters {
                 {"watchdog_stops", watchdog_stops},
                 {"detaches_requested", detaches_requested},
                 {"resent", resent},
-                {"repeated", repeated}};
+                {"repeated", repeated},
+                {"dropped", dropped}};
     }
 };
 // A field added above must be named in by_name() too.
-static_assert(sizeof(ServerCounters) == 17 * sizeof(std::int64_t), "name every counter in by_name()");
+static_assert(sizeof(ServerCounters) == 18 * sizeof(std::int64_t), "name every counter in by_name()");
 
 }  // namespace troupe

@@ -9,6 +9,7 @@ std::string_view name_of(TrialEnd end) {
         case TrialEnd::TimeLimit: return "time_limit";
         case TrialEnd::Supervisor: return "supervisor";
         case TrialEnd::Interrupted: return "signal";
+        case TrialEnd::NoRobots: return "no_robots";
     }
     return "running";
 }
@@ -19,7 +20,8 @@ std::string_view status_of(TrialEnd end) {
         case TrialEnd::AllPucksHome: return "done";
         case TrialEnd::TimeLimit: return "truncated";
         case TrialEnd::Supervisor: return "ended";
-        case TrialEnd::Interrupted: return "interrupted";
+        case TrialEnd::Interrupted:
+        case TrialEnd::NoRobots: return "interrupted";
     }
     return "running";
 }

@@ -43,9 +43,10 @@ enum class TrialEnd : std::uint8_t {
     TimeLimit,     // the safety net: the trial is truncated
     Supervisor,    // ended on request (supervisor END_TRIAL)
     Interrupted,   // stopped from outside before it could end (a signal)
+    NoRobots,      // stopped before it could end: every robot gone, none back within the wait for robots
 };
 
-// "running", "all_pucks_home", "time_limit", "supervisor", "signal".
+// "running", "all_pucks_home", "time_limit", "supervisor", "signal", "no_robots".
 std::string_view name_of(TrialEnd end);
 // What the trial's outcome is called in results.json and trials.csv:
 // "running", "done", "truncated", "ended", "interrupted".
