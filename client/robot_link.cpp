@@ -34,10 +34,15 @@ RobotLink::RobotLink(ClientLanes& lanes, LinkOptions options)
 
 void RobotLink::start_attach() {
     state_ = LinkState::Attaching;
+    // A nonce per attachment: with a secret the server takes an ended attachment's nonce never
+    // again, so that a recorded request cannot bring a robot back.
+    client_nonce_ = random_nonce();
     trial_id_ = 0;
     last_step_ = -1;
     answered_step_ = -1;
     error_.clear();
+    mac_refusal_.clear();
+    attach_started_ = Clock::now();
     send_request();
 }
 
@@ -53,6 +58,12 @@ void RobotLink::send_request() {
 
 void RobotLink::tick() {
     const auto now = Clock::now();
+    if (state_ == LinkState::Attaching && !mac_refusal_.empty() && now - attach_started_ > std::chrono::milliseconds(opt_.attach_timeout_ms)) {
+        // Nothing but refusals of the MAC for so long: not someone else's unsigned request, but this robot's own.
+        state_ = LinkState::Refused;
+        error_ = "every attach request was refused for its MAC (" + mac_refusal_ + "); is --secret-file the trial's secret?";
+        return;
+    }
     if (state_ == LinkState::Attaching && now - last_request_ > std::chrono::milliseconds(250)) send_request();
     if (state_ == LinkState::Attached && silent_ms() > opt_.silence_timeout_ms) {
         state_ = LinkState::Detached;
@@ -68,6 +79,12 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     troupe_lcm::attach_reply_t reply{};
     if (!decode_message(rbuf, reply) || reply.robot != opt_.robot || reply.client_nonce != client_nonce_) return;
     if (state_ != LinkState::Attaching) return;
+    if (!reply.accepted && reply.trial_id == 0 && !opt_.secret.empty()) {
+        // A refusal naming no trial answers a request whose MAC did not verify. This link signs its
+        // requests, so it may answer another process's unsigned one with this nonce: keep asking.
+        mac_refusal_ = reply.reason;
+        return;
+    }
     if (!reply.accepted) {
         state_ = LinkState::Refused;
         error_ = reply.reason;
@@ -89,6 +106,9 @@ void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     if (state_ != LinkState::Attached) return;
     troupe_lcm::robot_data_t msg{};
     if (!decode_message(rbuf, msg) || msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) return;
+    // Any DATA of the trial for this robot is the server heard, a step sent again included: under a
+    // flood of the command lane the server may send one step many times before the answer gets through.
+    last_heard_ = Clock::now();
     if (msg.header.step == answered_step_) {  // our command was lost: say it again
         command_lcm_->publish(cmd_channel_, &cmd_);
         return;
@@ -98,7 +118,6 @@ void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     data_ = std::move(msg);
     last_step_ = data_.header.step;
     fresh_ = true;
-    last_heard_ = Clock::now();
 }
 
 void RobotLink::on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {

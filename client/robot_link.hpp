@@ -27,6 +27,9 @@ struct LinkOptions {
     std::string robot;             // robot name from the world file
     int silence_timeout_ms = 2000; // no data for this long: the server is gone or has restarted
     TrialSecret secret;            // empty: send no MACs; else sign attach requests, commands and detaches with it
+    // With a secret: how long refusals of the request's MAC are taken for someone else's doing
+    // (an unsigned request with this robot's nonce) before the link gives up (its secret is wrong).
+    int attach_timeout_ms = 10000;
 };
 
 enum class LinkState {
@@ -43,7 +46,7 @@ public:
     RobotLink(const RobotLink&) = delete;
     RobotLink& operator=(const RobotLink&) = delete;
 
-    // Sends an attach request now and again every 250 ms until answered.
+    // Sends an attach request, with a nonce of its own, now and again every 250 ms until answered.
     void start_attach();
     // Keeps the attach handshake going and notices a silent server; call often.
     void tick();
@@ -87,7 +90,8 @@ private:
     LinkOptions opt_;
     LinkState state_ = LinkState::Detached;
     std::string error_;
-    std::int64_t client_nonce_;
+    std::int64_t client_nonce_;  // the attachment's: drawn afresh for each (docs/PROTOCOL.md, "Attach")
+    std::string mac_refusal_;    // with a secret: the reason of a refusal of the request's MAC, heard while attaching
     std::int64_t trial_id_ = 0;
     bool lockstep_ = true;
     double time_step_s_ = 0.1;
@@ -97,7 +101,7 @@ private:
     std::int64_t first_step_ = 0;      // the reply's step: the first DATA of the attachment
     std::int64_t answered_step_ = -1;  // step of the last command sent
     bool fresh_ = false;
-    std::chrono::steady_clock::time_point last_heard_{}, last_request_{};
+    std::chrono::steady_clock::time_point last_heard_{}, last_request_{}, attach_started_{};
     std::string cmd_channel_;
     troupe_lcm::robot_cmd_t cmd_{};
 };

@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
     for (const std::string& n : names) {
         Robot r;
         r.name = n;
-        r.link = std::make_unique<RobotLink>(lanes, LinkOptions{prefix, n, silence_ms, secret});
+        r.link = std::make_unique<RobotLink>(lanes, LinkOptions{prefix, n, silence_ms, secret, attach_timeout_ms});
         r.state_channel = prefix + "/" + n + "/STATE";
         r.attach_started = std::chrono::steady_clock::now();
         r.link->start_attach();

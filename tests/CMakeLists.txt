@@ -5,6 +5,10 @@ add_executable(troupe-scripted-robot support/scripted_robot.cpp)
 target_include_directories(troupe-scripted-robot PRIVATE support)
 target_link_libraries(troupe-scripted-robot PRIVATE troupe::client CLI11::CLI11)
 
+# A sender of refused robot commands, for the scenario tests that flood a trial.
+add_executable(troupe-test-flood support/flood_sender.cpp)
+target_link_libraries(troupe-test-flood PRIVATE troupe::client CLI11::CLI11)
+
 add_executable(troupe_unit_tests
   unit/test_geometry.cpp
   unit/test_metric.cpp
@@ -41,12 +45,13 @@ add_executable(troupe_scenario_tests
   scenario/test_robot_scenarios.cpp
   scenario/test_runner_scenarios.cpp
   scenario/test_lane_scenarios.cpp
-  scenario/test_protocol_scenarios.cpp)
+  scenario/test_protocol_scenarios.cpp
+  scenario/test_flood_scenarios.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::inprocess nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE
   TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TROUPE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-robot troupe-run)
+add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-test-flood troupe-robot troupe-run)
 set_target_properties(troupe_scenario_tests PROPERTIES
   CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tools/in_netns.sh)
 gtest_discover_tests(troupe_scenario_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS scenario)
@@ -91,6 +96,8 @@ foreach(case
     Restart.test_the_python_robot_killed_and_restarted_attaches_again
     Leave.test_a_robot_on_a_data_lane_that_detaches_from_its_step_function_leaves_cleanly
     Supervise.test_a_supervisor_with_the_secret_pauses_steps_and_ends_the_trial_and_one_without_is_ignored
+    Attach.test_an_unsigned_request_with_the_robots_nonce_sent_first_does_not_turn_it_away
+    Attach.test_a_robot_detached_at_its_deadline_attaches_again_with_a_fresh_nonce
     Api)
   add_test(NAME PythonSdk.${case}
            COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh ${TROUPE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sdk.py

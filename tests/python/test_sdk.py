@@ -270,6 +270,69 @@ class Restart(SdkCase):
         self.assertGreater(py["steps_reported"] - killed_at, 1000, "it answered for most of the trial after coming back")
 
 
+class Attach(SdkCase):
+    PORT = 24677
+
+    def secret(self):
+        with open(self.s.path("secret"), "w") as f:
+            f.write(os.urandom(32).hex() + "\n")
+        return self.s.path("secret")
+
+    def test_an_unsigned_request_with_the_robots_nonce_sent_first_does_not_turn_it_away(self):
+        from troupe_lcm import attach_request_t
+        s = self.s
+        secret = self.secret()
+        world = s.world(open_world(20, "pucks: {list: [{x_m: 4.5, y_m: 4.5, colour: red}]}\n"
+                                       "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 0}\n"))
+        # The robot first: it asks while no server is there, and an attacker hears its nonce.
+        robot = s.python_robot("robot0", "--secret-file", secret)
+        lc = lcm.LCM(s.url)
+        heard = []
+        lc.subscribe("TROUPE/ATTACH", lambda channel, data: heard.append(attach_request_t.decode(data)))
+        until = time.monotonic() + 10
+        while not heard and time.monotonic() < until:
+            lc.handle_timeout(50)
+        self.assertTrue(heard, s.log_text())
+        forged = attach_request_t()
+        forged.robot, forged.client_nonce = "robot0", heard[0].client_nonce  # no MAC
+        for _ in range(20):
+            lc.publish("TROUPE/ATTACH", forged.encode())
+            time.sleep(0.005)
+        server = s.server(world, "--secret-file", secret)
+        for _ in range(300):  # the first requests the server hears are the attacker's
+            lc.publish("TROUPE/ATTACH", forged.encode())
+            time.sleep(0.005)
+        self.assertEqual(server.wait(timeout=60), 0, s.log_text()[-3000:])
+        self.assertEqual(robot.wait(timeout=10), 0, "the robot took the refusal of the forged request for its own")
+        r = s.results()
+        self.assertGreaterEqual(r["counters"]["bad_mac"], 1)
+        self.assertEqual(r["counters"]["attaches"], 1)
+        self.assertEqual(robot_of(r, "robot0")["steps_reported"], r["steps"])
+
+    def test_a_robot_detached_at_its_deadline_attaches_again_with_a_fresh_nonce(self):
+        s = self.s
+        secret = self.secret()
+        world = s.world(open_world(30, "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 0}\n"))
+        server = s.server(world, "--secret-file", secret, "--deadline-ms", "300", "--pace", "20")
+        robot = troupe.Robot("robot0", lcm_url=s.url, secret_file=secret, reattach=True)
+        nonces, steps = [], []
+
+        def step(readings):
+            steps.append(readings.step)
+            if len(steps) == 20:
+                time.sleep(1.0)  # past its deadline: detached, then attached again
+            return troupe.Command(vx=0.0, behaviour="random_walk")
+
+        self.assertEqual(robot.run(step, on_attach=lambda a: nonces.append(robot.nonce)), troupe.EXIT_OK, robot.error)
+        self.assertEqual(server.wait(timeout=60), 0, s.log_text()[-3000:])
+        self.assertEqual(len(nonces), 2, "attached twice")
+        self.assertNotEqual(nonces[0], nonces[1], "each attachment its own nonce")
+        r = s.results()
+        self.assertEqual(r["counters"]["attaches"], 2)
+        self.assertEqual(r["counters"]["detaches_deadline"], 1)
+        self.assertEqual(r["counters"]["replayed"], 0)
+
+
 class Api(unittest.TestCase):
     def test_data_lane_urls_follow_the_protocol(self):
         self.assertEqual(troupe.data_lane_url("udpm://239.255.76.67:7667?ttl=1", 2), "udpm://239.255.76.67:7672?ttl=1")

@@ -16,12 +16,15 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 using nlohmann::json;
@@ -299,6 +302,15 @@ TEST(ProtocolScenario, WithASecretARobotWithoutItIsRefusedAndToldWhy) {
     Process robot({kBin + "/troupe-robot", "--robot", "robot0", "--algorithm", "standard", "--lcm-url", s.url()}, s.log());
     EXPECT_EQ(robot.wait_for(10s), troupe::kExitUsage) << s.log_text();
     EXPECT_NE(s.log_text().find("no valid MAC"), std::string::npos) << s.log_text();
+    // With the wrong secret its refusals name no trial, so it keeps asking (they might answer someone
+    // else's unsigned request with its nonce) until its attach timeout, then says what is wrong; with --wait too.
+    troupe::TrialSecret::write_fresh(s.path("wrong-secret"));
+    Process wrong({kBin + "/troupe-robot", "--robot", "robot1", "--algorithm", "standard", "--lcm-url", s.url(), "--secret-file",
+                   s.path("wrong-secret"), "--attach-timeout-ms", "1500", "--wait"},
+                  s.log());
+    EXPECT_EQ(wrong.wait_for(10s), troupe::kExitUsage) << s.log_text();
+    EXPECT_NE(s.log_text().find("robot1: every attach request was refused for its MAC"), std::string::npos) << s.log_text();
+    EXPECT_NE(s.log_text().find("is --secret-file the trial's secret?"), std::string::npos) << s.log_text();
     server.kill(SIGTERM);
     EXPECT_EQ(server.wait_for(10s), troupe::kExitServerStopped);
     EXPECT_GE(s.results("r.json")["counters"]["bad_mac"].get<int>(), 1);
@@ -352,4 +364,170 @@ TEST(ProtocolScenario, WithASecretReplayedAttachesDetachesAndRealTimeCommandsAre
     EXPECT_EQ(r["counters"]["detaches_requested"], 0) << "the old goodbye ended the new attachment";
     EXPECT_EQ(r["counters"]["attaches"], 2);
     EXPECT_EQ(r["counters"]["bad_mac"], 0);
+}
+
+namespace {
+
+// Every attach request robot1's processes send, as sent (a recording an attacker could replay).
+struct AttachRecorder {
+    lcm::LCM lcm;
+    std::mutex mutex;
+    std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>> requests;  // the first of each nonce
+    std::vector<troupe_lcm::attach_reply_t> replies;
+    std::atomic<bool> done{false};
+    std::thread listener;
+
+    explicit AttachRecorder(const std::string& url) : lcm(url) {
+        lcm.subscribe("TROUPE/ATTACH", &AttachRecorder::on_request, this);
+        lcm.subscribe("TROUPE/ATTACH_REPLY", &AttachRecorder::on_reply, this);
+        listener = std::thread([this] { while (!done) lcm.handleTimeout(20); });
+    }
+    ~AttachRecorder() {
+        done = true;
+        listener.join();
+    }
+    void on_request(const lcm::ReceiveBuffer* rbuf, const std::string&, const troupe_lcm::attach_request_t* m) {
+        if (m->robot != "robot1") return;
+        std::lock_guard<std::mutex> lock(mutex);
+        for (const auto& r : requests)
+            if (r.first == m->client_nonce) return;
+        const auto* b = static_cast<const std::uint8_t*>(rbuf->data);
+        requests.emplace_back(m->client_nonce, std::vector<std::uint8_t>(b, b + rbuf->data_size));
+    }
+    void on_reply(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::attach_reply_t* m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (m->robot == "robot1") replies.push_back(*m);
+    }
+    std::size_t nonces() {
+        std::lock_guard<std::mutex> lock(mutex);
+        return requests.size();
+    }
+};
+
+}  // namespace
+
+// With a secret every attachment has a nonce of its own, and a request of one that has ended never
+// attaches again: a robot process with --wait that is detached at its deadline comes back with a
+// fresh nonce, and once it is killed, its recorded requests, sent again, are refused and counted
+// (they once re-attached the gone robot each time, a deadline lost each).
+TEST(ProtocolScenario, WithASecretARecordedAttachRequestOfAGoneRobotIsRefusedForGood) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", kTwoRobots);
+    troupe::TrialSecret::write_fresh(s.path("secret"));
+    const troupe::TrialSecret secret = troupe::TrialSecret::from_file(s.path("secret"));
+    AttachRecorder recorder(s.url());
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path("r.json"), "--seed", "3",
+                    "--secret-file", s.path("secret"), "--deadline-ms", "300", "--start-wait-ms", "5000", "--pace", "20"},
+                   s.log());
+    const auto robot = [&](const std::string& name) {
+        return std::make_unique<Process>(std::vector<std::string>{kBin + "/troupe-scripted-robot", "--robot", name, "--lcm-url",
+                                                                  s.url(), "--mode", "wander", "--wait", "--secret-file",
+                                                                  s.path("secret")},
+                                         s.log());
+    };
+    auto robot0 = robot("robot0");
+    auto robot1 = robot("robot1");
+    ASSERT_TRUE(s.wait_for_log("robot robot1 attached", 10s)) << s.log_text();
+    std::this_thread::sleep_for(300ms);
+
+    // Stopped past its deadline, then let go: it is detached, and attaches again with a new nonce.
+    robot1->kill(SIGSTOP);
+    ASSERT_TRUE(s.wait_for_log("robot robot1 detached", 5s)) << s.log_text();
+    robot1->kill(SIGCONT);
+    for (int k = 0; k < 200 && recorder.nonces() < 2; ++k) std::this_thread::sleep_for(20ms);
+    ASSERT_EQ(recorder.nonces(), 2u) << "a fresh nonce for the new attachment\n" << s.log_text();
+    std::this_thread::sleep_for(500ms);
+    ASSERT_TRUE(robot1->running()) << "its new attachment was refused\n" << s.log_text();
+
+    // Gone for good: killed, and detached at its deadline.
+    robot1->kill(SIGKILL);
+    robot1->wait_for(2s);
+    const auto detaches = [&] {
+        const std::string log = s.log_text();
+        int n = 0;
+        for (auto at = log.find("robot robot1 detached"); at != std::string::npos; at = log.find("robot robot1 detached", at + 1)) ++n;
+        return n;
+    };
+    for (int k = 0; k < 250 && detaches() < 2; ++k) std::this_thread::sleep_for(20ms);
+    ASSERT_EQ(detaches(), 2) << s.log_text();
+    lcm::LCM lcm(s.url());
+    const auto requests = [&] {
+        std::lock_guard<std::mutex> lock(recorder.mutex);
+        return recorder.requests;
+    }();
+    for (int round = 0; round < 3; ++round) {
+        for (const auto& r : requests) lcm.publish("TROUPE/ATTACH", r.second.data(), static_cast<unsigned>(r.second.size()));
+        std::this_thread::sleep_for(400ms);
+    }
+    {
+        std::lock_guard<std::mutex> lock(recorder.mutex);
+        int refused = 0;
+        for (const auto& reply : recorder.replies)
+            if (!reply.accepted && reply.reason.find("has ended") != std::string::npos) ++refused;
+        EXPECT_EQ(refused, 6) << "each replay answered with a refusal";
+    }
+
+    troupe::SupervisorSigner supervisor(secret);
+    troupe_lcm::supervisor_cmd_t end{};
+    end.trial_id = [&] {
+        std::lock_guard<std::mutex> lock(recorder.mutex);
+        return recorder.replies.front().trial_id;
+    }();
+    end.action = troupe_lcm::supervisor_cmd_t::END_TRIAL;
+    supervisor.sign(end);
+    lcm.publish("TROUPE/SUPERVISOR", &end);
+    ASSERT_EQ(server.wait_for(20s), 0) << s.log_text();
+    EXPECT_EQ(robot0->wait_for(5s), 0);
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["counters"]["attaches"], 3) << "robot0, robot1, robot1 again: no replay attached";
+    EXPECT_EQ(r["counters"]["replayed"], 6);
+    EXPECT_EQ(r["robot_detaches"]["robot1"], 2);
+    EXPECT_EQ(r["counters"]["detaches_deadline"], 2);
+}
+
+// An unsigned attach request carrying a signed robot's nonce (heard on the wire), sent before the
+// robot's own, is refused for its MAC, and the refusal names no trial: the robot, which signs its
+// requests, does not take it for its own, attaches, and the trial completes (it once exited 2).
+TEST(ProtocolScenario, WithASecretAnUnsignedRequestWithARobotsNonceSentFirstDoesNotTurnTheRobotAway) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml",
+        "name: protocol\ntime_limit_s: 20\narena: {width_m: 6, height_m: 6}\n"
+        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
+        "pucks: {list: [{x_m: 4, y_m: 4, colour: red}]}\n"
+        "robots:\n  - {name: robot1, x_m: 4, y_m: 1.5, heading_deg: 0}\n");
+    troupe::TrialSecret::write_fresh(s.path("secret"));
+    AttachRecorder recorder(s.url());
+    // The robot first: it asks while no server is there yet, and the attacker hears its nonce.
+    Process robot({kBin + "/troupe-robot", "--robot", "robot1", "--algorithm", "standard", "--lcm-url", s.url(),
+                   "--secret-file", s.path("secret")},
+                  s.log());
+    for (int k = 0; k < 200 && recorder.nonces() == 0; ++k) std::this_thread::sleep_for(20ms);
+    ASSERT_EQ(recorder.nonces(), 1u) << s.log_text();
+    troupe_lcm::attach_request_t forged{};
+    forged.robot = "robot1";
+    forged.client_nonce = recorder.requests.front().first;
+    lcm::LCM lcm(s.url());
+    for (int k = 0; k < 20; ++k) {  // well ahead of the robot's next request (every 250 ms)
+        lcm.publish("TROUPE/ATTACH", &forged);
+        std::this_thread::sleep_for(5ms);
+    }
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path("r.json"), "--seed", "3",
+                    "--secret-file", s.path("secret")},
+                   s.log());
+    for (int k = 0; k < 300; ++k) {  // the first requests the server hears are the attacker's
+        lcm.publish("TROUPE/ATTACH", &forged);
+        std::this_thread::sleep_for(5ms);
+    }
+    ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+    EXPECT_EQ(robot.wait_for(10s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_TRUE(r["complete"].get<bool>());
+    EXPECT_EQ(r["counters"]["attaches"], 1);
+    EXPECT_GE(r["counters"]["bad_mac"].get<int>(), 1) << "the forged requests were refused";
+    EXPECT_EQ(r["robots"][0]["steps_reported"], r["steps"]) << "the robot drove the whole trial";
+    std::lock_guard<std::mutex> lock(recorder.mutex);
+    for (const auto& reply : recorder.replies)
+        if (!reply.accepted) {
+            EXPECT_EQ(reply.trial_id, 0) << "a refusal of a request's MAC names no trial";
+        }
 }

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "troupe-scripted-robot: %s\n", why.c_str());
         return 2;
     }
-    troupe::client::RobotLink link(lanes, {prefix, robot, 2000, secret});
+    troupe::client::RobotLink link(lanes, {prefix, robot, 2000, secret, attach_timeout_ms});
     std::optional<troupe::test::FetchPilot> fetch;
     if (mode == "fetch") fetch.emplace(tx, ty, home_x);
 

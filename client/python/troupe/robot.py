@@ -35,6 +35,10 @@ EXIT_OK, EXIT_FAILURE, EXIT_REFUSED, EXIT_SERVER_GONE = 0, 1, 2, 4
 _ATTACH_REPEAT_S = 0.25
 
 
+def _fresh_nonce() -> int:
+    return secrets.randbits(63) or 1
+
+
 def data_lane_url(base_url: str, lane: int) -> str:
     """The URL of data lane `lane` of a trial whose base URL is udpm://GROUP:PORT?OPTIONS (port + 3 + lane)."""
     parts = urlsplit(base_url)
@@ -59,8 +63,10 @@ class Robot:
         self.data_url = data_lane_url(lcm_url, data_lane) if data_lane is not None else ""
         self.data_lcm = lcm.LCM(self.data_url) if self.data_url else None
         self.command_lcm = self.lcm
-        # The nonce comes from the operating system, never from a seeded stream (docs/PROTOCOL.md, "Attach").
-        self.nonce = secrets.randbits(63)
+        # The nonce comes from the operating system, never from a seeded stream, and is drawn afresh
+        # for every attachment (docs/PROTOCOL.md, "Attach").
+        self.nonce = _fresh_nonce()
+        self._mac_refusal = ""  # with a secret: a refusal of the request's MAC heard while attaching
         self.attachment: Optional[Attachment] = None
         self.error = ""
         self._replies = []
@@ -97,12 +103,19 @@ class Robot:
 
     def attach(self) -> int:
         self.attachment, self._over, self._replies = None, None, []
+        # With a secret the server takes an ended attachment's nonce never again: each attachment its own.
+        self.nonce, self._mac_refusal = _fresh_nonce(), ""
         self._last_step = self._answered_step = -1
         self._newest, self._last_cmd = None, None  # nothing of an earlier attachment carries over
         give_up = time.monotonic() + self.attach_timeout_s
         next_request = 0.0
         while not self._replies:
             now = time.monotonic()
+            if now > give_up and self._mac_refusal:
+                # Nothing but refusals of the MAC for so long: not someone else's unsigned request, but ours.
+                self.error = (f"every attach request was refused for its MAC ({self._mac_refusal}); "
+                              "is secret_file the trial's secret?")
+                return EXIT_REFUSED
             if now > give_up:
                 self.error = "no server answered the attach request"
                 return EXIT_SERVER_GONE
@@ -178,8 +191,14 @@ class Robot:
 
     def _on_reply(self, channel, raw):
         r = decode_or_none(attach_reply_t, raw)
-        if r is not None and r.robot == self.name and r.client_nonce == self.nonce and self.attachment is None:
-            self._replies.append(r)
+        if r is None or r.robot != self.name or r.client_nonce != self.nonce or self.attachment is not None:
+            return
+        if self.key and not r.accepted and r.trial_id == 0:
+            # A refusal naming no trial answers a request whose MAC did not verify: ours are signed, so it may
+            # answer someone else's unsigned request with our nonce. Keep asking (attach() gives up in time).
+            self._mac_refusal = r.reason
+            return
+        self._replies.append(r)
 
     def _on_data(self, channel, raw):
         a, d = self.attachment, decode_or_none(robot_data_t, raw)
