@@ -26,7 +26,7 @@ public:
         bool answered = false;
         std::int64_t client_nonce = 0;
         Clock::time_point last_command{};
-        std::int64_t answered_step = -1;
+        std::int64_t answered_step = -1;  // lock-step: the step of the last command accepted from it
         std::int64_t first_step = 0;      // the step of the attachment's first DATA (its reply's step)
         // The nonces of its attachments that have ended (detached or replaced), kept when the links
         // keep them: one attachment per nonce, so that a recorded attach request cannot bring the robot back.

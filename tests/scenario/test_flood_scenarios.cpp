@@ -17,11 +17,10 @@ using nlohmann::json;
 using troupe::test::Process;
 using troupe::test::Scene;
 using troupe::test::kBin;
+using troupe::test::kEnv1;
 using namespace std::chrono_literals;
 
 namespace {
-
-const std::string kEnv1 = std::string(TROUPE_SOURCE_DIR) + "/worlds/env1.yaml";
 
 // `troupe-run trial` of env1 as a user runs it (a fresh secret, four troupe-robot processes, unpaced).
 std::unique_ptr<Process> start_trial(const Scene& s, const std::string& out, std::vector<std::string> extra = {}) {
