@@ -122,6 +122,32 @@ TEST(RobotLinks, TheRoundCountsDownTheAttachedRobotsStillToAnswer) {
     EXPECT_EQ(links[3].lane, 2);
 }
 
+TEST(RobotLinks, WithEndedNoncesKeptAnAttachmentThatEndedOrWasReplacedIsRememberedAndTheCurrentOneIsNot) {
+    RobotLinks links("P", true);  // a trial with a secret
+    links.add("robot0");
+    links.add("robot1");
+    const auto now = RobotLinks::Clock::now();
+    EXPECT_TRUE(links.attach(0, 11, -1, now));
+    EXPECT_FALSE(links.attach(0, 11, -1, now));
+    EXPECT_FALSE(links.has_ended(0, 11)) << "the attachment in progress";
+    EXPECT_TRUE(links.attach(0, 22, -1, now)) << "another process takes the robot over";
+    EXPECT_TRUE(links.has_ended(0, 11));
+    links.detach(0);
+    EXPECT_TRUE(links.has_ended(0, 22)) << "a detached attachment has ended too";
+    EXPECT_FALSE(links.has_ended(1, 22)) << "nonces are each robot's own";
+}
+
+TEST(RobotLinks, WithoutEndedNoncesKeptTheSameNonceAttachesAgainAfterADetach) {
+    RobotLinks links("P");
+    links.add("robot0");
+    const auto now = RobotLinks::Clock::now();
+    EXPECT_TRUE(links.attach(0, 7, -1, now));
+    links.detach(0);
+    EXPECT_FALSE(links.has_ended(0, 7));
+    EXPECT_TRUE(links.attach(0, 7, -1, now)) << "a new attachment";
+    EXPECT_EQ(links.attached_count(), 1);
+}
+
 namespace {
 
 // An LCM short message as it travels: "LC02", a sequence number, the channel, NUL, the payload.
