@@ -7,6 +7,7 @@
 #include <troupe_lcm/detach_t.hpp>
 #include <troupe_lcm/trial_status_t.hpp>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace troupe::client {
@@ -15,6 +16,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr int kReplyQueue = 4096;
+constexpr int kRequestEveryMs = 250;  // an attach request again, until answered
 
 }  // namespace
 
@@ -58,13 +60,15 @@ void RobotLink::send_request() {
 
 void RobotLink::tick() {
     const auto now = Clock::now();
-    if (state_ == LinkState::Attaching && !mac_refusal_.empty() && now - attach_started_ > std::chrono::milliseconds(opt_.attach_timeout_ms)) {
+    // A request period before the attach timeout, so that a caller timing the attach itself hears why.
+    const auto refused_for_long = std::chrono::milliseconds(std::max(0, opt_.attach_timeout_ms - kRequestEveryMs));
+    if (state_ == LinkState::Attaching && !mac_refusal_.empty() && now - attach_started_ > refused_for_long) {
         // Nothing but refusals of the MAC for so long: not someone else's unsigned request, but this robot's own.
         state_ = LinkState::Refused;
         error_ = "every attach request was refused for its MAC (" + mac_refusal_ + "); is --secret-file the trial's secret?";
         return;
     }
-    if (state_ == LinkState::Attaching && now - last_request_ > std::chrono::milliseconds(250)) send_request();
+    if (state_ == LinkState::Attaching && now - last_request_ > std::chrono::milliseconds(kRequestEveryMs)) send_request();
     if (state_ == LinkState::Attached && silent_ms() > opt_.silence_timeout_ms) {
         state_ = LinkState::Detached;
         error_ = "no data from the server for " + std::to_string(opt_.silence_timeout_ms) + " ms";

@@ -28,7 +28,8 @@ struct LinkOptions {
     int silence_timeout_ms = 2000; // no data for this long: the server is gone or has restarted
     TrialSecret secret;            // empty: send no MACs; else sign attach requests, commands and detaches with it
     // With a secret: how long refusals of the request's MAC are taken for someone else's doing
-    // (an unsigned request with this robot's nonce) before the link gives up (its secret is wrong).
+    // (an unsigned request with this robot's nonce) before the link gives up, a request period
+    // (250 ms) short of it (its secret is then the wrong one).
     int attach_timeout_ms = 10000;
 };
 
