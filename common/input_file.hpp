@@ -66,9 +66,12 @@ inline void check_input_file(const std::string& path, std::uintmax_t max_bytes, 
 }
 
 // The whole of a regular file of at most max_bytes; throws InputFileError naming what and path otherwise.
-inline std::string read_input_file(const std::string& path, std::uintmax_t max_bytes, const std::string& what) {
+// With info, also what fstat said of the file read (its owner and mode, for a secret).
+inline std::string read_input_file(const std::string& path, std::uintmax_t max_bytes, const std::string& what,
+                                   struct stat* info = nullptr) {
     struct stat st {};
     const int fd = detail::open_regular_file(path, max_bytes, what, st);
+    if (info) *info = st;
     std::string text;
     text.reserve(static_cast<std::size_t>(st.st_size));
     char buf[65536];

@@ -94,7 +94,7 @@ void read_number_keys(const StrictYamlReader<Error>& r, const YAML::Node& n, std
         if (k.section() != section) continue;
         const std::string key(k.key()), path(k.path);
         const YAML::Node v = n[key];
-        if (!v.IsDefined() || v.IsNull()) continue;
+        if (!v.IsDefined()) continue;  // null is not the default: as() refuses it
         double x = 0;
         if (k.integer) x = static_cast<double>(r.template as<long long>(v, path));
         else x = r.template as<double>(v, path);

@@ -1,13 +1,15 @@
 // A strict reader of YAML configuration files (world files, controller
 // parameter files): every key must be known, every value of the right type,
-// and every error names the file, line, column and dotted key.
+// and every error names the file, line, column and dotted key. A key given
+// as null (`~`, or nothing after the colon) is an error too, never a silent
+// default: leave the key out to take its default.
 #pragma once
+
+#include "input_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <sstream>
 #include <string>
@@ -51,12 +53,18 @@ public:
     template <class T>
     T get(const YAML::Node& map, const std::string& path, const char* key, T fallback) const {
         const YAML::Node v = map[key];
-        if (!v.IsDefined() || v.IsNull()) return fallback;
+        if (!v.IsDefined()) return fallback;
         return as<T>(v, join(path, key));
+    }
+
+    // Fails when v is null: a key written with no value does not mean its default.
+    void not_null(const YAML::Node& v, const std::string& path) const {
+        if (v.IsDefined() && v.IsNull()) fail(v, path, "has no value (null); give one, or leave the key out for its default");
     }
 
     template <class T>
     T as(const YAML::Node& v, const std::string& path) const {
+        not_null(v, path);
         if (!v.IsScalar()) fail(v, path, std::string("must be ") + type_name<T>());
         try {
             T out = v.as<T>();
@@ -131,20 +139,22 @@ auto guard_yaml(const std::string& name, F&& load) -> decltype(load()) {
     }
 }
 
-// The whole file as text, or Error("path: cannot open the <what>").
+// The whole file as text (a regular file of at most kMaxTextFileBytes), or
+// Error("the <what> 'path' is a FIFO, not a regular file"), "... cannot open: ...", ...
 template <class Error>
 std::string read_config_file(const std::string& path, const std::string& what) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": cannot open the " + what + " (not a file)");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path + ": cannot open the " + what);
     try {
-        std::ostringstream text;
-        text << in.rdbuf();
-        return text.str();
-    } catch (const std::exception& e) {
-        throw Error(path + ": cannot read the " + what + ": " + e.what());
+        return read_input_file(path, kMaxTextFileBytes, "the " + what);
+    } catch (const InputFileError& e) {
+        throw Error(e.what());
     }
+}
+
+// The file read as read_config_file reads it, then parsed as parse_strict_yaml parses it
+// (for a loader that edits the YAML before the strict reader sees it).
+template <class Error>
+YAML::Node load_config_file(const std::string& path, const std::string& what) {
+    return parse_strict_yaml<Error>(read_config_file<Error>(path, what), path);
 }
 
 }  // namespace troupe

@@ -35,7 +35,7 @@ target_include_directories(troupe_proto INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 # The trial secret's MACs (message_auth.hpp): libsodium's HMAC-SHA256.
 add_library(troupe_auth STATIC message_auth.cpp)
 target_include_directories(troupe_auth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(troupe_auth PUBLIC PkgConfig::SODIUM)
+target_link_libraries(troupe_auth PUBLIC PkgConfig::SODIUM PRIVATE troupe::common)
 # Lanes read without LCM's receive thread (lane_receiver.hpp).
 add_library(troupe_lane_receiver STATIC lane_receiver.cpp)
 target_include_directories(troupe_lane_receiver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

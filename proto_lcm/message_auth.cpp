@@ -1,12 +1,13 @@
 #include "message_auth.hpp"
 
+#include "input_file.hpp"
+
 #include <sodium.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <fcntl.h>
-#include <fstream>
-#include <iterator>
 #include <stdexcept>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -23,9 +24,19 @@ void need_sodium() {
 }  // namespace
 
 TrialSecret TrialSecret::from_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot read the secret file '" + path + "'");
-    return from_text(std::string(std::istreambuf_iterator<char>(in), {}), "the secret in '" + path + "'");
+    struct stat st {};
+    std::string text = read_input_file(path, kMaxSecretFileBytes, "the secret file", &st);
+    // As ssh treats a private key: a secret others may read, or that another user owns, is no secret.
+    if (st.st_uid != ::geteuid())
+        throw std::runtime_error("the secret file '" + path + "' belongs to user " + std::to_string(st.st_uid) +
+                                 ", not to this process's user (" + std::to_string(::geteuid()) + "); a secret is taken only from its owner's file");
+    if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
+        char mode[8];
+        std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+        throw std::runtime_error("the secret file '" + path + "' has mode " + mode +
+                                 ": others than its owner may read it, so it is refused (run chmod 600 " + path + ")");
+    }
+    return from_text(std::move(text), "the secret in '" + path + "'");
 }
 
 TrialSecret TrialSecret::from_text(std::string text, const std::string& where) {

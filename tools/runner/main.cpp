@@ -16,6 +16,7 @@
 #include "lcm_lanes.hpp"
 #include "number_keys.hpp"
 #include "params.hpp"
+#include "strict_yaml.hpp"
 #include "world_loader.hpp"
 
 #include <CLI/CLI.hpp>
@@ -383,7 +384,7 @@ int main(int argc, char** argv) {
             if (spec.key.empty()) spec.key = spec.world_name + "-" + spec.algorithm + "-s" + std::to_string(spec.seed);
             if (trial_out.empty()) trial_out = (fs::path("results") / ("trial-" + spec.key)).string();
             if (!events_file.empty()) {
-                const YAML::Node n = YAML::LoadFile(events_file);
+                const YAML::Node n = troupe::load_config_file<std::runtime_error>(events_file, "events file");
                 const YAML::Node list = n.IsMap() ? n["events"] : n;
                 YAML::Emitter out;
                 out << list;

@@ -11,6 +11,7 @@
 #include "params.hpp"
 #include "receive.hpp"
 #include "results_writer.hpp"
+#include "strict_yaml.hpp"
 #include "world_loader.hpp"
 
 #include <lcm/lcm-cpp.hpp>
@@ -56,7 +57,7 @@ std::string params_as_run(const TrialSpec& spec) {
     bool any = false;
     for (const Setting& s : spec.settings) any = any || !is_world_setting(s.key);
     if (!any) return "";
-    YAML::Node params = spec.params.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::LoadFile(spec.params);
+    YAML::Node params = spec.params.empty() ? YAML::Node(YAML::NodeType::Map) : load_config_file<client::ParamsFileError>(spec.params, "parameter file");
     if (!params.IsMap()) params = YAML::Node(YAML::NodeType::Map);
     for (const Setting& s : spec.settings)
         if (!is_world_setting(s.key)) set_dotted(params, s.key, s.value);
@@ -87,7 +88,7 @@ std::string prepare_params(const TrialSpec& spec, const std::string& dir) {
 }
 
 std::string world_as_run(const TrialSpec& spec, std::vector<std::string>& robot_names) {
-    YAML::Node world = YAML::LoadFile(spec.world);
+    YAML::Node world = load_config_file<WorldFileError>(spec.world, "world file");
     robot_names.clear();
     if (spec.robots > 0) {
         // N robots on the start line: the x and heading of the world's first
