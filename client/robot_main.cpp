@@ -117,6 +117,11 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "troupe-robot: give --robot NAME or --robots A,B,...\n");
         return 2;
     }
+    for (const std::string& n : names)
+        if (const std::string why = troupe::robot_name_error(prefix, n); !why.empty()) {
+            std::fprintf(stderr, "troupe-robot: %s: %s\n", robot.empty() ? "--robots" : "--robot", why.c_str());
+            return troupe::kExitUsage;
+        }
 
     troupe::TrialSecret secret;
     if (!secret_file.empty()) {

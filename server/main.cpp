@@ -110,6 +110,16 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "troupe-server: %s\n", e.what());
         return 2;
     }
+    // Every robot the trial may have, at the start or by a join, must have channels LCM takes under this prefix.
+    std::vector<std::string> names;
+    for (const troupe::RobotDef& r : world.robots) names.push_back(r.name);
+    for (const troupe::WorldEvent& e : world.events)
+        if (e.kind == troupe::EventKind::RobotJoin) names.push_back(e.robot);
+    for (const std::string& name : names)
+        if (const std::string why = troupe::robot_name_error(opt.channel_prefix, name); !why.empty()) {
+            std::fprintf(stderr, "troupe-server: %s: %s\n", world_path.c_str(), why.c_str());
+            return troupe::kExitUsage;
+        }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     try {
