@@ -12,6 +12,7 @@
 //   - {at_s: 100, event: puck_remove, pucks: 5}
 #pragma once
 
+#include "channel_prefix.hpp"
 #include "plain_name.hpp"
 #include "strict_yaml.hpp"
 #include "world_def.hpp"
@@ -23,12 +24,27 @@
 
 namespace troupe {
 
+inline constexpr std::size_t kMaxEventSourceBytes = 64;  // an event's `source:` (it goes into the results)
+
+// A robot's name, in a world's robots or a robot_join event: plain, and short enough that
+// its channels fit LCM's limit under a one-character prefix (a server checks it again under
+// its own prefix: channel_prefix.hpp).
+template <class Error>
+void check_robot_name(const StrictYamlReader<Error>& r, const YAML::Node& at, const std::string& path, const std::string& name) {
+    if (!is_plain_name(name)) r.fail(at, path, "may hold only letters, digits, '_' and '-' (it is part of LCM channel names)");
+    if (name.size() > kMaxRobotNameChars)
+        r.fail(at, path, "is " + std::to_string(name.size()) + " characters; a robot's name has at most " +
+                             std::to_string(kMaxRobotNameChars) + ", fewer under a longer channel prefix (PREFIX/NAME" +
+                             std::string(kLongestRobotChannelSuffix) + " must fit LCM's " + std::to_string(kMaxLcmChannelChars) + ")");
+}
+
 template <class Error>
 std::vector<WorldEvent> read_events(const StrictYamlReader<Error>& r, const YAML::Node& list, const WorldDef& w,
                                     const std::string& default_source) {
     using Reader = StrictYamlReader<Error>;
     std::vector<WorldEvent> out;
-    if (!list.IsDefined() || list.IsNull()) return out;
+    if (!list.IsDefined()) return out;
+    r.not_null(list, "events");
     if (!list.IsSequence()) r.fail(list, "events", "must be a list of events (docs/WORLDS.md, \"Events\")");
     std::set<std::string> robots;  // the robots there are, as the events go by
     for (const RobotDef& robot : w.robots) robots.insert(robot.name);
@@ -40,10 +56,15 @@ std::vector<WorldEvent> read_events(const StrictYamlReader<Error>& r, const YAML
         r.only_keys(n, path, {"at_s", "at_step", "event", "robot", "mode", "pucks", "colour", "to", "source"});
         WorldEvent e;
         e.source = r.template get<std::string>(n, path, "source", default_source);
+        if (e.source.size() > kMaxEventSourceBytes)
+            r.fail(n["source"], path + ".source", "is " + std::to_string(e.source.size()) + " bytes; at most " +
+                                                     std::to_string(kMaxEventSourceBytes) + " are taken");
         if (n["at_s"].IsDefined() == n["at_step"].IsDefined()) r.fail(n, path, "give its time as at_s or as at_step (one of them)");
         if (n["at_s"].IsDefined()) {
             const double t = r.non_negative(n, path, "at_s", 0.0);
-            e.step = std::llround(t / w.time_step_s);
+            // Compared as a double first: a time past the limit (1e300 s) does not fit a step number.
+            const double step = std::round(t / w.time_step_s);
+            e.step = step < static_cast<double>(limit) ? static_cast<std::int64_t>(step) : limit;
         } else {
             e.step = r.template get<std::int64_t>(n, path, "at_step", 0);
             if (e.step < 0) r.fail(n["at_step"], path + ".at_step", "must be >= 0");
@@ -130,8 +151,7 @@ std::vector<WorldEvent> read_events(const StrictYamlReader<Error>& r, const YAML
             case EventKind::RobotJoin:
                 allow({"robot", "to"});
                 robot_name();
-                if (!is_plain_name(e.robot))
-                    r.fail(n["robot"], path + ".robot", "may hold only letters, digits, '_' and '-' (it is part of LCM channel names)");
+                check_robot_name(r, n["robot"], path + ".robot", e.robot);
                 if (robots.count(e.robot)) r.fail(n["robot"], path + ".robot", "'" + e.robot + "' is in the world already");
                 robots.insert(e.robot);
                 placement(true, true);

@@ -1,5 +1,6 @@
 #include "world_loader.hpp"
 
+#include "channel_prefix.hpp"
 #include "event_loader.hpp"
 #include "plain_name.hpp"
 #include "world_keys.hpp"
@@ -8,8 +9,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
 #include <sstream>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace troupe {
 
@@ -56,14 +60,16 @@ void read_pucks(const Reader& r, const YAML::Node& n, WorldDef& w, std::vector<Y
         if (!counts.IsDefined()) r.fail(n, path, "a grid needs counts: {red: N, green: N, blue: N}");
         r.only_keys(counts, "pucks.counts", {"red", "green", "blue"});
         std::array<int, kColourCount> c{};
+        std::int64_t total = 0;  // three counts of up to 2^31 - 1 each: their sum needs 64 bits
         for (Colour colour : kColours) {
             const std::string key(name_of(colour));
             c[index_of(colour)] = r.get<int>(counts, "pucks.counts", key.c_str(), 0);
             if (c[index_of(colour)] < 0)
                 r.fail(counts[key], "pucks.counts." + key, "must be >= 0 (got " + std::to_string(c[index_of(colour)]) + ")");
+            total += c[index_of(colour)];
         }
-        if (c[0] + c[1] + c[2] > columns * rows)
-            r.fail(grid, "pucks.grid", std::to_string(c[0] + c[1] + c[2]) + " pucks do not fit " + std::to_string(columns) +
+        if (total > std::int64_t{columns} * rows)
+            r.fail(grid, "pucks.grid", std::to_string(total) + " pucks (pucks.counts) do not fit " + std::to_string(columns) +
                                            " x " + std::to_string(rows) + " cells");
         const auto seed = r.get<std::uint64_t>(n, path, "shuffle_seed", 1);
         w.pucks = lay_out_puck_grid(region, columns, rows, c, seed);
@@ -96,16 +102,15 @@ void read_robots(const Reader& r, const YAML::Node& root, WorldDef& w, std::vect
     const YAML::Node list = root["robots"];
     if (!list.IsDefined()) return;
     if (!list.IsSequence()) r.fail(list, "robots", "must be a list of {name, x_m, y_m, heading_deg}");
+    std::unordered_set<std::string> names;  // a hash set: a world of a million robots loads in linear time
     for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string p = "robots[" + std::to_string(i) + "]";
         r.only_keys(list[i], p, {"name", "x_m", "y_m", "heading_deg"});
         RobotDef robot;
         robot.name = r.get<std::string>(list[i], p, "name", "");
         if (robot.name.empty()) r.fail(list[i], p + ".name", "missing");
-        if (!is_plain_name(robot.name))
-            r.fail(list[i]["name"], p + ".name", "may hold only letters, digits, '_' and '-' (it is part of LCM channel names)");
-        for (std::size_t j = 0; j < w.robots.size(); ++j)
-            if (w.robots[j].name == robot.name) r.fail(list[i]["name"], p + ".name", "'" + robot.name + "' is used twice");
+        check_robot_name(r, list[i]["name"], p + ".name", robot.name);
+        if (!names.insert(robot.name).second) r.fail(list[i]["name"], p + ".name", "'" + robot.name + "' is used twice");
         if (!list[i]["x_m"].IsDefined() || !list[i]["y_m"].IsDefined()) r.fail(list[i], p, "needs x_m and y_m");
         robot.start.x_m = r.get<double>(list[i], p, "x_m", 0.0);
         robot.start.y_m = r.get<double>(list[i], p, "y_m", 0.0);
@@ -124,18 +129,24 @@ void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML:
     for (std::size_t i = 0; i < w.pucks.size(); ++i)
         bodies.push_back({{w.pucks[i].x_m, w.pucks[i].y_m}, w.puck_model.radius_m, "pucks[" + std::to_string(i) + "]", puck_marks[i]});
     for (const Body& b : bodies) require_inside(r, b.mark, b.what, w.arena, b.at.x(), b.at.y(), b.radius);
-    // Sort-and-sweep along x keeps this linear-ish for the large scale worlds.
-    std::vector<std::size_t> order(bodies.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bodies[a].at.x() < bodies[b].at.x(); });
-    const double widest = std::max(w.robot_model.radius_m, w.puck_model.radius_m) * 2;
-    for (std::size_t a = 0; a < order.size(); ++a)
-        for (std::size_t b = a + 1; b < order.size() && bodies[order[b]].at.x() - bodies[order[a]].at.x() < widest; ++b) {
-            const Body& p = bodies[std::min(order[a], order[b])];
-            const Body& q = bodies[std::max(order[a], order[b])];
-            if ((p.at - q.at).norm() < p.radius + q.radius)
-                r.fail(q.mark, q.what, "overlaps " + p.what);
-        }
+    // A hash grid of cells as wide as the widest body: two bodies that overlap lie in the same or
+    // neighbouring cells, so the check is linear however the bodies lie (a long start line at one x too).
+    const double cell_m = std::max(w.robot_model.radius_m, w.puck_model.radius_m) * 2;
+    auto cell_key = [](std::int64_t cx, std::int64_t cy) { return static_cast<std::uint64_t>(cx) << 32 | static_cast<std::uint32_t>(cy); };
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+        const Body& q = bodies[i];
+        const auto cx = static_cast<std::int64_t>(std::floor(q.at.x() / cell_m));
+        const auto cy = static_cast<std::int64_t>(std::floor(q.at.y() / cell_m));
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+            for (std::int64_t dy = -1; dy <= 1; ++dy) {
+                const auto near = cells.find(cell_key(cx + dx, cy + dy));
+                if (near == cells.end()) continue;
+                for (const std::size_t j : near->second)
+                    if ((bodies[j].at - q.at).norm() < bodies[j].radius + q.radius) r.fail(q.mark, q.what, "overlaps " + bodies[j].what);
+            }
+        cells[cell_key(cx, cy)].push_back(i);
+    }
 }
 
 WorldDef read_world(const YAML::Node& root, const Reader& r) {
@@ -144,6 +155,9 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
     r.only_keys(root, "", {"name", "time_step_s", "time_limit_s", "physics_substeps", "arena", "walls", "home", "pucks",
                            "robot", "robots", "laser", "camera", "gripper", "events"});
     w.name = r.get<std::string>(root, "", "name", w.name);
+    if (w.name.size() > kMaxWorldNameBytes)
+        r.fail(root["name"], "name", "is " + std::to_string(w.name.size()) + " bytes; a world's name has at most " +
+                                         std::to_string(kMaxWorldNameBytes) + " (it goes into every GEOMETRY message)");
     read_number_keys(r, root, "", world_number_keys(), w);
 
     const YAML::Node arena = root["arena"];

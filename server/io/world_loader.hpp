@@ -8,6 +8,7 @@
 
 #include "world_def.hpp"
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -18,6 +19,9 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+inline constexpr std::size_t kMaxWorldNameBytes = 256;  // the world's `name:` (sent in every GEOMETRY)
+
+// A regular file of at most kMaxTextFileBytes (common/input_file.hpp): a FIFO or a device is an error at once.
 WorldDef load_world_file(const std::string& path);
 // name is used in messages in place of a path.
 WorldDef load_world_text(const std::string& yaml_text, const std::string& name);

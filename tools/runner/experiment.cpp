@@ -62,12 +62,49 @@ WorldDef world_as_run(const std::string& path, int robots, double time_limit_s) 
     return w;
 }
 
+// A name that goes into folder names (the experiment's, a condition's, a reading's): a
+// trial's folder joins several of them, and a folder's name has at most 255 bytes.
+void check_name_length(const Reader& r, const YAML::Node& at, const std::string& path, const std::string& name) {
+    if (name.size() > kMaxExperimentNameChars)
+        r.fail(at, path, "is " + std::to_string(name.size()) + " characters; at most " + std::to_string(kMaxExperimentNameChars) +
+                             " are taken (it goes into folder names)");
+}
+
+// The trials the matrix holds: trials × worlds × algorithms × parameter files × team sizes ×
+// conditions × readings × layouts, multiplied in 64 bits and refused past kMaxExperimentTrials
+// before anything is expanded (each factor is at most a list's length, the product so far at
+// most the limit, so no step overflows).
+void check_trial_count(const Reader& r, const YAML::Node& root, const ExperimentDef& e) {
+    std::int64_t total = e.trials;
+    std::string product = std::to_string(e.trials) + " trials";
+    auto times = [&](std::size_t n, const char* what) {
+        if (n <= 1) return;
+        total *= static_cast<std::int64_t>(n);
+        product += " x " + std::to_string(n) + " " + what;
+        if (total > kMaxExperimentTrials)
+            r.fail(root, "(top level)", product + " make more than " + std::to_string(kMaxExperimentTrials) +
+                                            " trials; split the experiment into several files");
+    };
+    auto length = [&](const char* key) {
+        const YAML::Node n = root[key];
+        return n.IsDefined() && n.IsSequence() ? n.size() : std::size_t{1};
+    };
+    times(e.worlds.size(), "worlds");
+    times(e.algorithms.size(), "algorithms");
+    times(e.params.size(), "parameter files");
+    times(e.robots.size(), "team sizes");
+    times(length("conditions"), "conditions");
+    times(length("readings"), "readings");
+    times(length("layouts"), "layouts");
+}
+
 // The name of an axis's entry (a condition, a reading): it becomes part of
 // folder names and cells, so it is required, plain and unique in its list.
 std::string entry_name(const Reader& r, const YAML::Node& entry, const std::string& path, std::set<std::string>& names) {
     const std::string name = r.get<std::string>(entry, path, "name", "");
     if (name.empty()) r.fail(entry, path + ".name", "missing");
     if (!is_plain_name(name)) r.fail(entry["name"], path + ".name", "may hold only letters, digits, '_' and '-'");
+    check_name_length(r, entry["name"], path + ".name", name);
     if (!names.insert(name).second) r.fail(entry["name"], path + ".name", "'" + name + "' is used twice");
     return name;
 }
@@ -77,7 +114,8 @@ std::string entry_name(const Reader& r, const YAML::Node& entry, const std::stri
 // names this file's line.
 void read_conditions(const Reader& r, const YAML::Node& root, ExperimentDef& e) {
     auto checked = [&](const YAML::Node& list) {
-        if (!list.IsDefined() || list.IsNull()) return std::string();
+        if (!list.IsDefined()) return std::string();
+        r.not_null(list, "events");
         for (const std::string& world : e.worlds)
             for (int robots : e.robots) {
                 WorldDef w;
@@ -136,7 +174,8 @@ void read_readings(const Reader& r, const YAML::Node& root, ExperimentDef& e) {
         ReadingDef reading;
         reading.name = entry_name(r, list[i], path, names);
         const YAML::Node set = list[i]["set"];
-        if (set.IsDefined() && !set.IsNull()) {
+        r.not_null(set, path + ".set");
+        if (set.IsDefined()) {
             if (!set.IsMap()) r.fail(set, path + ".set", "must be a mapping of world or parameter keys to values");
             for (const auto& kv : set) {
                 const std::string key = kv.first.as<std::string>();
@@ -172,7 +211,7 @@ void read_layouts(const Reader& r, const YAML::Node& root, ExperimentDef& e) {
         e.layouts.push_back(layout);
     }
     for (const std::string& world : e.worlds)
-        if (e.layouts != std::vector<std::int64_t>{kOwnLayout} && !YAML::LoadFile(world)["pucks"]["grid"].IsDefined())
+        if (e.layouts != std::vector<std::int64_t>{kOwnLayout} && !load_config_file<ExperimentFileError>(world, "world file")["pucks"]["grid"].IsDefined())
             r.fail(list, "layouts", "needs worlds whose pucks are a grid (pucks.grid); " + world + " lists its pucks");
 }
 
@@ -217,6 +256,7 @@ static ExperimentDef read_experiment(const std::string& yaml_text, const std::st
     e.name = r.get<std::string>(root, "", "name", "");
     if (e.name.empty()) r.fail(root, "name", "missing (it names the results folder)");
     if (!is_plain_name(e.name)) r.fail(root["name"], "name", "may hold only letters, digits, '_' and '-'");
+    check_name_length(r, root["name"], "name", e.name);
     auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).lexically_normal().string(); };
     // Without throwing: a path the system refuses (too long, say) is as missing as an absent file.
     auto is_file = [](const std::string& p) {
@@ -255,6 +295,7 @@ static ExperimentDef read_experiment(const std::string& yaml_text, const std::st
     }
     e.time_limit_s = r.non_negative(root, "", "time_limit_s", 0.0);
     if (e.time_limit_s > 1e7) r.fail(root["time_limit_s"], "time_limit_s", "must be from 0 to 1e+07 s (0: the world's own)");
+    check_trial_count(r, root, e);
     read_conditions(r, root, e);
     read_readings(r, root, e);
     read_layouts(r, root, e);
@@ -337,9 +378,9 @@ std::vector<TrialSpec> expand(const ExperimentDef& e, const std::string& version
 
 int world_robot_count(const std::string& world_path) {
     try {
-        const YAML::Node robots = YAML::LoadFile(world_path)["robots"];
+        const YAML::Node robots = load_config_file<ExperimentFileError>(world_path, "world file")["robots"];
         return robots.IsSequence() ? static_cast<int>(robots.size()) : 0;
-    } catch (const YAML::Exception&) {
+    } catch (const std::exception&) {
         return 0;  // the server reports a bad world file with its line and key
     }
 }

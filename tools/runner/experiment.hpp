@@ -4,6 +4,7 @@
 // beyond reading the experiment file and hashing the files it names.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,9 @@ class ExperimentFileError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
 };
+
+inline constexpr std::int64_t kMaxExperimentTrials = 1000000;  // trials an experiment file may expand to
+inline constexpr std::size_t kMaxExperimentNameChars = 64;     // its name, and each condition's and reading's
 
 // One way the world changes during a trial (another axis of the matrix):
 // the experiment's own events plus the condition's, as the YAML list of
