@@ -97,6 +97,14 @@ def open_world(time_limit_s, rest):
             "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n" + rest)
 
 
+def write_secret(path, text):
+    """Writes a secret file as troupe keeps one: created anew, readable by its owner only."""
+    if os.path.exists(path):
+        os.unlink(path)
+    with os.fdopen(os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600), "w") as f:
+        f.write(text)
+
+
 def robot_of(results, name):
     return next(r for r in results["robots"] if r["name"] == name)
 
@@ -121,8 +129,7 @@ class Env1(SdkCase):
         s = self.s
         with open(os.path.join(SOURCE, "worlds", "env1.yaml")) as f:
             env1 = s.world(f.read())
-        with open(s.path("secret"), "w") as f:
-            f.write(os.urandom(32).hex() + "\n")
+        write_secret(s.path("secret"), os.urandom(32).hex() + "\n")
         server = s.server(env1, "--secret-file", s.path("secret"))
         python = s.python_robot("robot0", "--secret-file", s.path("secret"))
         others = [s.troupe_robot(f"robot{i}", "--secret-file", s.path("secret")) for i in (1, 2, 3)]
@@ -203,8 +210,7 @@ class Supervise(SdkCase):
 
     def test_a_supervisor_with_the_secret_pauses_steps_and_ends_the_trial_and_one_without_is_ignored(self):
         s = self.s
-        with open(s.path("secret"), "w") as f:
-            f.write(os.urandom(32).hex() + "\n")
+        write_secret(s.path("secret"), os.urandom(32).hex() + "\n")
         world = s.world(open_world(600, "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 0}\n"))
         server = s.server(world, "--secret-file", s.path("secret"), "--pace", "20")
         s.troupe_robot("robot0", "--secret-file", s.path("secret"))
@@ -286,10 +292,28 @@ class Api(unittest.TestCase):
 
     def test_a_short_secret_is_a_clear_error(self):
         d = tempfile.mkdtemp()
-        with open(os.path.join(d, "s"), "w") as f:
-            f.write("short\n")
+        write_secret(os.path.join(d, "s"), "short\n")
         with self.assertRaisesRegex(ValueError, "5 bytes; at least 16"):
             troupe.read_secret(os.path.join(d, "s"))
+        shutil.rmtree(d)
+
+    def test_a_secret_file_is_refused_when_others_may_read_it_or_it_is_not_a_regular_file(self):
+        d = tempfile.mkdtemp()
+        path = os.path.join(d, "s")
+        write_secret(path, os.urandom(32).hex() + "\n")
+        self.assertEqual(len(troupe.read_secret(path)), 64)
+        os.chmod(path, 0o644)
+        with self.assertRaisesRegex(ValueError, "has mode 0644.*chmod 600 " + path):
+            troupe.read_secret(path)
+        fifo = os.path.join(d, "fifo")
+        os.mkfifo(fifo, 0o600)
+        with self.assertRaisesRegex(ValueError, "is not a regular file"):  # at once: the open does not wait for a writer
+            troupe.read_secret(fifo)
+        with self.assertRaisesRegex(ValueError, "is not a regular file"):
+            troupe.read_secret("/dev/zero")
+        write_secret(path, "k" * 5000)
+        with self.assertRaisesRegex(ValueError, "5000 bytes; at most 4096"):
+            troupe.read_secret(path)
         shutil.rmtree(d)
 
 

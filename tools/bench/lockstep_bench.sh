@@ -19,7 +19,7 @@ trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$dir"' EXIT
 sed "s/^time_limit_s:.*/time_limit_s: $(awk "BEGIN{print $steps/10}")/" "$root/worlds/env1.yaml" >"$dir/world.yaml"
 url="udpm://239.255.76.67:7450?ttl=0"
 auth=()
-if [[ $secret == on ]]; then head -c 32 /dev/urandom | od -An -tx1 | tr -d ' \n' >"$dir/secret"; auth=(--secret-file "$dir/secret"); fi
+if [[ $secret == on ]]; then (umask 077; head -c 32 /dev/urandom | od -An -tx1 | tr -d ' \n' >"$dir/secret"); auth=(--secret-file "$dir/secret"); fi
 "$build/bin/troupe-server" "$dir/world.yaml" --lcm-url "$url" --results "$dir/r.json" --quiet --snapshot-every 0 --status-every 100 --seed 1 "${auth[@]}" &
 server=$!
 for i in 0 1 2 3; do
