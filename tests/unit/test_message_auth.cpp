@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -20,6 +21,25 @@ namespace {
 // A file of this test process's own (release and sanitizer builds may run side by side).
 std::string scratch(const std::string& name) {
     return (fs::temp_directory_path() / ("troupe-auth-" + std::to_string(::getpid()) + "-" + name)).string();
+}
+
+// Writes text as a secret file is kept: readable by its owner only.
+std::string write_secret(const std::string& name, const std::string& text) {
+    const std::string path = scratch(name);
+    ::unlink(path.c_str());
+    std::ofstream(path) << text;
+    ::chmod(path.c_str(), 0600);
+    return path;
+}
+
+// The message TrialSecret::from_file refuses path with ("" when it takes it).
+std::string refusal_of(const std::string& path) {
+    try {
+        TrialSecret::from_file(path);
+    } catch (const std::runtime_error& e) {
+        return e.what();
+    }
+    return "";
 }
 
 troupe_lcm::robot_cmd_t a_command() {
@@ -66,8 +86,8 @@ TEST(TrialSecret, AnotherSecretsMacDoesNotVerify) {
 // the LCM encoding with an empty mac: the expected value below was computed with Python's hmac
 // and lcm-gen's Python types (what the Python SDK does), so both sides agree.
 TEST(TrialSecret, TheMacIsHmacSha256OfTheEncodingAsPythonComputesIt) {
-    std::ofstream(scratch("c1")) << "0123456789abcdef0123456789abcdef\n";
-    std::ofstream(scratch("c2")) << "0123456789abcdef0123456789abcdef";
+    write_secret("c1", "0123456789abcdef0123456789abcdef\n");
+    write_secret("c2", "0123456789abcdef0123456789abcdef");
     troupe_lcm::robot_cmd_t one = a_command(), two = a_command();
     TrialSecret::from_file(scratch("c1")).sign(one);
     TrialSecret::from_file(scratch("c2")).sign(two);
@@ -82,7 +102,7 @@ TEST(TrialSecret, TheMacIsHmacSha256OfTheEncodingAsPythonComputesIt) {
 }
 
 TEST(TrialSecret, AShortOrMissingSecretIsAClearError) {
-    std::ofstream(scratch("short")) << "tooshort\n";
+    write_secret("short", "tooshort\n");
     try {
         TrialSecret::from_file(scratch("short"));
         FAIL() << "a secret of 8 bytes was taken";
@@ -117,4 +137,46 @@ TEST(SupervisorSigner, NumbersRiseAndEverySignedMessageVerifies) {
     EXPECT_LT(a.sequence, b.sequence);
     EXPECT_TRUE(secret.verify(a));
     EXPECT_TRUE(secret.verify(b));
+}
+
+// /dev/zero was read until memory ran out, and a FIFO blocked for ever.
+TEST(TrialSecret, AFifoADeviceOrAnOversizedFileIsRefusedAtOnce) {
+    const std::string fifo = scratch("fifo");
+    ::unlink(fifo.c_str());
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_NE(refusal_of(fifo).find("the secret file '" + fifo + "' is a FIFO, not a regular file"), std::string::npos) << refusal_of(fifo);
+    EXPECT_NE(refusal_of("/dev/zero").find("'/dev/zero' is a character device"), std::string::npos) << refusal_of("/dev/zero");
+    EXPECT_NE(refusal_of("/dev/null").find("'/dev/null' is a character device"), std::string::npos);
+    const std::string big = write_secret("big", std::string(5000, 'k'));
+    EXPECT_NE(refusal_of(big).find("is 5000 bytes; at most 4096 are read"), std::string::npos) << refusal_of(big);
+    ::unlink(fifo.c_str());
+}
+
+// As ssh refuses a private key others can read: a secret readable by the group or the world is no secret.
+TEST(TrialSecret, ASecretOthersMayReadIsRefusedWithTheChmodThatMendsIt) {
+    const std::string path = write_secret("open", "0123456789abcdef0123456789abcdef\n");
+    EXPECT_EQ(refusal_of(path), "");
+    for (const mode_t mode : {0644, 0640, 0604, 0660, 0602}) {
+        ASSERT_EQ(::chmod(path.c_str(), mode), 0);
+        char octal[8];
+        std::snprintf(octal, sizeof octal, "%04o", static_cast<unsigned>(mode));
+        const std::string why = refusal_of(path);
+        EXPECT_NE(why.find("the secret file '" + path + "' has mode " + octal), std::string::npos) << why;
+        EXPECT_NE(why.find("(run chmod 600 " + path + ")"), std::string::npos) << why;
+    }
+    ASSERT_EQ(::chmod(path.c_str(), 0400), 0);
+    EXPECT_EQ(refusal_of(path), "") << "read-only for its owner is fine";
+}
+
+// A file another user owns is refused even with mode 0600 (root's own files, seen by a non-root test, are the case at hand).
+TEST(TrialSecret, ASecretOwnedByAnotherUserIsRefused) {
+    if (::geteuid() == 0) {
+        const std::string path = write_secret("theirs", "0123456789abcdef0123456789abcdef\n");
+        ASSERT_EQ(::chown(path.c_str(), 65534, 65534), 0);
+        const std::string why = refusal_of(path);
+        EXPECT_NE(why.find("belongs to user 65534, not to this process's user (0)"), std::string::npos) << why;
+    } else {
+        // /etc/passwd is root's, and world-readable: the owner is what is refused first.
+        EXPECT_NE(refusal_of("/etc/passwd").find("belongs to user 0"), std::string::npos) << refusal_of("/etc/passwd");
+    }
 }

@@ -1,6 +1,7 @@
 // The controller parameter file: defaults, overrides, and its errors.
 #include "param_keys.hpp"
 #include "params.hpp"
+#include "special_files.hpp"
 
 #include <gtest/gtest.h>
 
@@ -75,4 +76,20 @@ TEST(ParamKeys, TheDocsListEveryTunableAsTheTableHasIt) {
     find_param_key("probabilistic.p_drop.blue")->set(p, 0.3);
     EXPECT_DOUBLE_EQ(p.probabilistic.p_drop[2], 0.3);
     EXPECT_EQ(find_param_key("no.such.key"), nullptr);
+}
+
+// Null (`~`, or nothing after the colon) used to mean the key's default, silently.
+TEST(ControllerParams, AKeyGivenAsNullIsAnErrorNotItsDefault) {
+    EXPECT_NE(error_of("random_walk: {forward_mps: ~}\n").find("p.yaml:1:28: random_walk.forward_mps: has no value (null)"),
+              std::string::npos) << error_of("random_walk: {forward_mps: ~}\n");
+    EXPECT_NE(error_of("timer:\n  alarm_steps:\n    green:\n").find("timer.alarm_steps.green: has no value (null)"), std::string::npos)
+        << error_of("timer:\n  alarm_steps:\n    green:\n");
+    EXPECT_NE(error_of("collision_avoidance: {obstacle_in: null}\n").find("collision_avoidance.obstacle_in: has no value"), std::string::npos);
+    EXPECT_NE(error_of("home: {x_min_m: ~, x_max_m: 1, y_min_m: 0, y_max_m: 1}\n").find("home.x_min_m: has no value"), std::string::npos);
+    EXPECT_EQ(error_of(""), "") << "an empty file is every default";
+}
+
+// A parameter file that is not a regular file: a FIFO blocked for ever, /dev/null passed as an empty file.
+TEST(ControllerParams, AFifoOrADeviceIsAClearErrorAtOnce) {
+    troupe::test::expect_special_files_refused<ParamsFileError>("parameter file", [](const std::string& path) { load_params_file(path); });
 }

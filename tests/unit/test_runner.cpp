@@ -9,6 +9,7 @@
 #include "params.hpp"
 #include "world_keys.hpp"
 #include "world_loader.hpp"
+#include "special_files.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -412,4 +413,45 @@ TEST(ScoreWorker, TheKeyTablesListEveryWorldAndParameterKey) {
             EXPECT_TRUE(k["integer"].get<bool>());
         }
     EXPECT_TRUE(found);
+}
+
+// The axes multiply: a file of a few lines could ask for more trials than memory holds.
+TEST(ExperimentFile, AMatrixOfMoreThanAMillionTrialsIsRefusedBeforeItIsExpanded) {
+    EXPECT_EQ(error_of("name: t\nworlds: [env1.yaml, env2.yaml]\nalgorithms: [standard, timer]\ntrials: 250000\n"), "");
+    const std::string msg = error_of("name: t\nworlds: [env1.yaml, env2.yaml]\nalgorithms: [standard, timer]\ntrials: 250001\n");
+    EXPECT_NE(msg.find("250001 trials x 2 worlds x 2 algorithms make more than 1000000 trials"), std::string::npos) << msg;
+    std::string layouts = "layouts: [own";
+    for (int i = 1; i < 2000; ++i) layouts += ", " + std::to_string(i);
+    const std::string big = error_of("name: t\nworlds: [env1.yaml]\nalgorithms: [standard]\ntrials: 1000\nrobots: [1, 2, 3, 4]\n" + layouts + "]\n");
+    EXPECT_NE(big.find("1000 trials x 4 team sizes x 2000 layouts make more than 1000000 trials"), std::string::npos) << big;
+}
+
+TEST(ExperimentFile, AKeyGivenAsNullIsAnErrorNotItsDefault) {
+    EXPECT_NE(error_of(experiment_text("[standard]", "robots: ~\n")).find("robots: has no value (null)"), std::string::npos)
+        << error_of(experiment_text("[standard]", "robots: ~\n"));
+    EXPECT_NE(error_of("name: t\nworlds: [env1.yaml]\nalgorithms: [standard]\ntrials: ~\n").find("trials: has no value (null)"),
+              std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[standard]", "time_limit_s:\n")).find("time_limit_s: has no value (null)"), std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[standard]", "events: ~\n")).find("events: has no value (null)"), std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[standard]", "readings: [{name: a, set: ~}]\n")).find("readings[0].set: has no value (null)"),
+              std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[standard]", "readings: [{name: a, set: {random_walk.forward_mps: ~}}]\n"))
+                  .find("readings[0].set.random_walk.forward_mps: has no value (null)"),
+              std::string::npos);
+}
+
+TEST(ExperimentFile, NamesThatGoIntoFolderNamesHaveBoundedLengths) {
+    EXPECT_EQ(error_of("name: " + std::string(64, 'n') + "\nworlds: [env1.yaml]\nalgorithms: [standard]\n"), "");
+    EXPECT_NE(error_of("name: " + std::string(65, 'n') + "\nworlds: [env1.yaml]\nalgorithms: [standard]\n")
+                  .find("name: is 65 characters; at most 64 are taken"),
+              std::string::npos);
+    EXPECT_NE(error_of(experiment_text("[standard]", "readings: [{name: " + std::string(65, 'r') + "}]\n"))
+                  .find("readings[0].name: is 65 characters"),
+              std::string::npos);
+}
+
+// An experiment file that is not a regular file: a FIFO blocked for ever.
+TEST(ExperimentFile, AFifoOrADeviceIsAClearErrorAtOnce) {
+    troupe::test::expect_special_files_refused<ExperimentFileError>("experiment file",
+                                                                    [](const std::string& path) { load_experiment_file(path); });
 }

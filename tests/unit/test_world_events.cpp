@@ -191,3 +191,21 @@ TEST(WorldEvents, AnEventThatCannotApplyIsRecordedWithItsReason) {
     EXPECT_EQ(t.events_applied()[0].outcome, "r0 has not failed");
     EXPECT_EQ(t.events_applied()[0].event.source, "supervisor");
 }
+
+// A time too large for a step number rounded to the lowest int64 and passed the limit check.
+TEST(WorldEventsFile, ATimeFarPastTheLimitIsRefusedNotWrappedToANegativeStep) {
+    for (const std::string t : {"1e300", "1e18", "9.3e17"}) {
+        const std::string events = "  - {at_s: " + t + ", event: robot_fail, robot: r0}\n";
+        EXPECT_NE(error_of(events).find("events[0].at_s: lies at or past the world's time limit"), std::string::npos) << t << ": " << error_of(events);
+    }
+    EXPECT_NE(error_of("  - {at_step: 9223372036854775807, event: robot_fail, robot: r0}\n").find("at or past the world's time limit"),
+              std::string::npos);
+    EXPECT_EQ(with_events("  - {at_s: 99.9, event: robot_fail, robot: r0}\n").events[0].step, 999);
+}
+
+TEST(WorldEventsFile, AnEventKeyGivenAsNullIsAnError) {
+    EXPECT_NE(error_of("  - {at_s: ~, event: robot_fail, robot: r0}\n").find("events[0].at_s: has no value (null)"), std::string::npos)
+        << error_of("  - {at_s: ~, event: robot_fail, robot: r0}\n");
+    EXPECT_NE(error_of("  - {at_s: 1, event: robot_fail, robot: r0, mode: ~}\n").find("events[0].mode: has no value (null)"), std::string::npos);
+    EXPECT_NE(error_of("  - {at_s: 1, event: robot_fail, robot: ~}\n").find("events[0].robot: has no value (null)"), std::string::npos);
+}

@@ -2,9 +2,12 @@
 // class of bad input is refused with a message naming file, line and key.
 #include "world_keys.hpp"
 #include "world_loader.hpp"
+#include "special_files.hpp"
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -177,4 +180,88 @@ TEST(WorldLoaderErrors, AKeyThatIsNotAPlainNameIsAnErrorNotACrash) {
     expect_error("? :\n", "bad.yaml:1:", "a key must be a plain name");
     expect_error(kMinimal + "laser: {? [1, 2] : 3}\n", "laser", "a key must be a plain name");
     expect_error(kMinimal + "events:\n  - !!u{!1vv: 1}\n", "bad.yaml:", "");
+}
+
+// Three counts whose int sum wraps below the grid's cells passed the check and asked for 2^31 pucks.
+TEST(WorldLoaderErrors, PuckCountsWhoseSumOverflowsAnIntAreRefusedNotAllocated) {
+    expect_error(kMinimal + "pucks:\n  grid: {x_min_m: 1, x_max_m: 3, y_min_m: 1, y_max_m: 3, columns: 2, rows: 2}\n"
+                            "  counts: {red: 2147483647, green: 1, blue: 0}\n",
+                 "bad.yaml:5:", "pucks.grid: 2147483648 pucks (pucks.counts) do not fit 2 x 2 cells");
+    expect_error(kMinimal + "pucks:\n  grid: {x_min_m: 1, x_max_m: 3, y_min_m: 1, y_max_m: 3, columns: 2, rows: 2}\n"
+                            "  counts: {red: 2147483647, green: 2147483647, blue: 2147483647}\n",
+                 "pucks.grid", "6442450941 pucks");
+}
+
+// Null (`~`, or nothing after the colon) used to mean the key's default, silently.
+TEST(WorldLoaderErrors, AKeyGivenAsNullIsAnErrorNotItsDefault) {
+    expect_error("name: t\narena: {width_m: ~, height_m: 4}\nhome: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 4}\n",
+                 "bad.yaml:2:18: arena.width_m", "has no value (null)");
+    expect_error("name: t\narena:\n  width_m:\n  height_m: 4\nhome: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 4}\n",
+                 "arena.width_m", "has no value (null)");
+    expect_error(kMinimal + "laser: {samples: ~}\n", "laser.samples", "has no value (null)");
+    expect_error(kMinimal + "time_step_s: null\n", "time_step_s", "has no value (null)");
+    expect_error("name: ~\narena: {width_m: 4, height_m: 4}\nhome: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 4}\n", "name",
+                 "has no value (null)");
+    expect_error(kMinimal + "robots: [{name: a, x_m: 2, y_m: 2, heading_deg: ~}]\n", "robots[0].heading_deg", "has no value (null)");
+    expect_error("arena: {width_m: 4, height_m: 4}\nhome: {x_min_m: ~, x_max_m: 1, y_min_m: 0, y_max_m: 4}\n", "home.x_min_m",
+                 "has no value (null)");
+    expect_error(kMinimal + "events: ~\n", "events", "has no value (null)");
+    expect_error(kMinimal + "camera: {occlusion: ~}\n", "camera.occlusion", "has no value (null)");
+}
+
+TEST(WorldLoaderErrors, NamesHaveBoundedLengths) {
+    const std::string arena = "arena: {width_m: 4, height_m: 4}\nhome: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 4}\n";
+    EXPECT_EQ(error_of("name: " + std::string(256, 'w') + "\n" + arena), "");
+    expect_error("name: " + std::string(257, 'w') + "\n" + arena, "bad.yaml:1:7: name", "is 257 bytes; a world's name has at most 256");
+    // PREFIX/NAME/STATE in LCM's 63 characters: 55 under the shortest prefix (a server checks its own).
+    EXPECT_EQ(error_of(kMinimal + "robots: [{name: " + std::string(55, 'r') + ", x_m: 2, y_m: 2}]\n"), "");
+    expect_error(kMinimal + "robots: [{name: " + std::string(56, 'r') + ", x_m: 2, y_m: 2}]\n", "robots[0].name",
+                 "is 56 characters; a robot's name has at most 55");
+    expect_error(kMinimal + "events:\n  - {at_s: 1, event: robot_join, robot: " + std::string(56, 'r') + ", to: random}\n",
+                 "events[0].robot", "is 56 characters; a robot's name has at most 55");
+    expect_error(kMinimal + "robots: [{name: a, x_m: 2, y_m: 2}]\nevents:\n  - {at_s: 1, event: robot_fail, robot: a, source: " +
+                     std::string(65, 's') + "}\n",
+                 "events[0].source", "is 65 bytes; at most 64");
+}
+
+// Robots in a generated square of side n (0.5 m apart), named r0, r1, ...; extra goes at the end of the list.
+std::string robot_square(int n, const std::string& extra = "") {
+    std::string text = "name: big\narena: {width_m: " + std::to_string(n * 0.5 + 1) + ", height_m: " + std::to_string(n * 0.5 + 1) +
+                       "}\nhome: {x_min_m: 0, x_max_m: 0.2, y_min_m: 0, y_max_m: 1}\nrobots:\n";
+    for (int i = 0; i < n * n; ++i)
+        text += "  - {name: r" + std::to_string(i) + ", x_m: " + std::to_string(1 + (i % n) * 0.5) + ", y_m: " +
+                std::to_string(1 + (i / n) * 0.5) + "}\n";
+    return text + extra;
+}
+
+// The duplicate check compared every name with every other: 100,000 robots took 80 s.
+TEST(WorldLoader, AHundredThousandRobotsLoadAndADuplicateAtTheEndIsFound) {
+    const int side = 317;  // 100,489 robots
+    const std::string text = robot_square(side);
+    const auto started = std::chrono::steady_clock::now();
+    const WorldDef w = load_world_text(text, "big.yaml");
+    const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    EXPECT_EQ(w.robots.size(), static_cast<std::size_t>(side * side));
+    EXPECT_EQ(w.robots.back().name, "r" + std::to_string(side * side - 1));
+    std::printf("loaded %zu robots in %.2f s\n", w.robots.size(), load_s);
+    const std::string dup = "  - {name: r17, x_m: 0.5, y_m: " + std::to_string(side * 0.5 + 0.5) + "}\n";
+    const std::string msg = error_of(robot_square(side, dup));
+    EXPECT_NE(msg.find("robots[" + std::to_string(side * side) + "].name: 'r17' is used twice"), std::string::npos) << msg;
+}
+
+// Overlaps are found by a hash grid: bodies in one column at one x (a start line) and neighbours across cells.
+TEST(WorldLoaderErrors, OverlapsAreFoundAlongALongColumnAndAcrossGridCells) {
+    std::string column = "name: c\narena: {width_m: 100, height_m: 100}\nhome: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 1}\nrobots:\n";
+    for (int i = 0; i < 150; ++i) column += "  - {name: r" + std::to_string(i) + ", x_m: 50, y_m: " + std::to_string(2 + i * 0.5) + "}\n";
+    EXPECT_EQ(error_of(column), "");
+    expect_error(column + "  - {name: late, x_m: 50.1, y_m: 39.9}\n", "robots[150] (late)", "overlaps robots[76] (r76)");
+    // Robots of radius 0.15 m (cells of 0.3 m) 0.22 m apart across a cell's edge, and 0.28 m apart across a corner.
+    expect_error(kMinimal + "robots: [{name: a, x_m: 1.02, y_m: 2}, {name: b, x_m: 0.8, y_m: 2}]\n", "robots[1] (b)", "overlaps robots[0] (a)");
+    expect_error(kMinimal + "robots: [{name: a, x_m: 1.35, y_m: 1.35}, {name: b, x_m: 1.55, y_m: 1.55}]\n", "robots[1] (b)", "overlaps robots[0] (a)");
+    EXPECT_EQ(error_of(kMinimal + "robots: [{name: a, x_m: 1.02, y_m: 2}, {name: b, x_m: 0.7, y_m: 2}]\n"), "");
+}
+
+// A world file that is not a regular file was opened and read as a stream (a FIFO blocked for ever).
+TEST(WorldLoaderErrors, AFifoOrADeviceIsAClearErrorAtOnce) {
+    troupe::test::expect_special_files_refused<WorldFileError>("world file", [](const std::string& path) { load_world_file(path); });
 }
