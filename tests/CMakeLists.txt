@@ -49,7 +49,8 @@ add_executable(troupe_scenario_tests
   scenario/test_lane_scenarios.cpp
   scenario/test_protocol_scenarios.cpp
   scenario/test_program_tops.cpp
-  scenario/test_flood_scenarios.cpp)
+  scenario/test_flood_scenarios.cpp
+  scenario/test_input_scenarios.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::inprocess nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE
