@@ -280,8 +280,7 @@ class Attach(SdkCase):
     PORT = 24677
 
     def secret(self):
-        with open(self.s.path("secret"), "w") as f:
-            f.write(os.urandom(32).hex() + "\n")
+        write_secret(self.s.path("secret"), os.urandom(32).hex() + "\n")
         return self.s.path("secret")
 
     def test_an_unsigned_request_with_the_robots_nonce_sent_first_does_not_turn_it_away(self):

@@ -69,7 +69,7 @@ TEST(ProgramTop, ABenchmarkGivenAMissingWorldNamesItAndExitsWithAStatusNotASigna
         std::ofstream(s.log(), std::ios::trunc).close();
         EXPECT_EQ(exit_status(s, {kBin + "/" + program, "--world", missing}), troupe::kExitFailure) << program << "\n"
                                                                                                      << s.log_text();
-        EXPECT_NE(s.log_text().find(program + ": " + missing), std::string::npos) << s.log_text();
+        EXPECT_NE(s.log_text().find(program + ": the world file '" + missing + "'"), std::string::npos) << s.log_text();
     }
 }
 #endif
