@@ -18,6 +18,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 using namespace troupe::run;
@@ -313,9 +314,19 @@ TEST(Summary, ReadsATrialFolderAndCountsOutOfOrderDeposits) {
 
 // Found by the fuzzers (tests/fuzz/corpus/fuzz_experiment_file/world-is-a-directory): a world
 // path naming a folder threw from the file reader instead of an error naming it.
-TEST(ExperimentFile, AWorldThatIsAFolderIsAnError) {
-    EXPECT_NE(error_of("name: x\nworlds: [.]\nalgorithms: [timer]\n").find("no such world file"), std::string::npos)
+// A FIFO named as a world or parameter file is named as such, not as missing.
+TEST(ExperimentFile, AWorldThatIsAFolderOrAFifoIsAnErrorNamingIt) {
+    EXPECT_NE(error_of("name: x\nworlds: [.]\nalgorithms: [timer]\n").find("is not a regular file"), std::string::npos)
         << error_of("name: x\nworlds: [.]\nalgorithms: [timer]\n");
+    const std::string fifo = (fs::temp_directory_path() / ("troupe-fifo-" + std::to_string(::getpid()))).string();
+    fs::remove(fifo);
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string world = "name: x\nworlds: [" + fifo + "]\nalgorithms: [timer]\n";
+    EXPECT_NE(error_of(world).find("the world file " + fifo + " is not a regular file"), std::string::npos) << error_of(world);
+    const std::string params = "name: x\nworlds: [" + std::string(TROUPE_SOURCE_DIR) + "/worlds/env1.yaml]\n"
+                               "algorithms: [timer]\nparams: [" + fifo + "]\n";
+    EXPECT_NE(error_of(params).find("the parameter file " + fifo + " is not a regular file"), std::string::npos) << error_of(params);
+    fs::remove(fifo);
 }
 
 // Found by fuzz_experiment_file: a world path longer than the system allows made

@@ -258,13 +258,17 @@ static ExperimentDef read_experiment(const std::string& yaml_text, const std::st
     if (!is_plain_name(e.name)) r.fail(root["name"], "name", "may hold only letters, digits, '_' and '-'");
     check_name_length(r, root["name"], "name", e.name);
     auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).lexically_normal().string(); };
-    // Without throwing: a path the system refuses (too long, say) is as missing as an absent file.
-    auto is_file = [](const std::string& p) {
+    // Why path cannot be read as a file of this kind ("" when it can). Without throwing: a path the
+    // system refuses (too long, say) is as missing as an absent file; a FIFO or a device is named so.
+    auto file_error = [](const std::string& kind, const std::string& path) -> std::string {
         std::error_code ec;
-        return fs::is_regular_file(p, ec) && !ec;
+        const fs::file_status st = fs::status(path, ec);
+        if (ec || !fs::exists(st)) return "no such " + kind + ": " + path;
+        if (!fs::is_regular_file(st)) return "the " + kind + " " + path + " is not a regular file";
+        return "";
     };
     for (const std::string& w : string_list(r, root, "worlds", true)) {
-        if (!is_file(resolve(w))) r.fail(root["worlds"], "worlds", "no such world file: " + resolve(w));
+        if (const std::string why = file_error("world file", resolve(w)); !why.empty()) r.fail(root["worlds"], "worlds", why);
         e.worlds.push_back(resolve(w));
     }
     e.algorithms = string_list(r, root, "algorithms", true);
@@ -274,7 +278,7 @@ static ExperimentDef read_experiment(const std::string& yaml_text, const std::st
                    "unknown algorithm '" + e.algorithms[i] + "' (expected " + algorithm_list() + ")");
     for (const std::string& p : string_list(r, root, "params", false)) {
         if (p == "default") { e.params.push_back(""); continue; }
-        if (!is_file(resolve(p))) r.fail(root["params"], "params", "no such parameter file: " + resolve(p));
+        if (const std::string why = file_error("parameter file", resolve(p)); !why.empty()) r.fail(root["params"], "params", why);
         e.params.push_back(resolve(p));
     }
     if (e.params.empty()) e.params.push_back("");
