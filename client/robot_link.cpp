@@ -17,6 +17,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int kReplyQueue = 4096;
 constexpr int kRequestEveryMs = 250;  // an attach request again, until answered
+constexpr int kMacRefusalsFor = 4;    // request periods of MAC refusals before a signing robot takes them for its own
 
 }  // namespace
 
@@ -60,9 +61,14 @@ void RobotLink::send_request() {
 
 void RobotLink::tick() {
     const auto now = Clock::now();
-    // A request period before the attach timeout, so that a caller timing the attach itself hears why.
+    // Given up on MAC refusals a request period before the attach timeout, so that a caller timing the
+    // attach itself hears why,
     const auto refused_for_long = std::chrono::milliseconds(std::max(0, opt_.attach_timeout_ms - kRequestEveryMs));
-    if (state_ == LinkState::Attaching && !mac_refusal_.empty() && now - attach_started_ > refused_for_long) {
+    // and long enough after the first such refusal that several of this robot's own requests were refused
+    // too (a robot started long before its server must not take one forged request's refusal for its own).
+    const auto refused_since = std::chrono::milliseconds(kMacRefusalsFor * kRequestEveryMs);
+    if (state_ == LinkState::Attaching && !mac_refusal_.empty() && now - attach_started_ > refused_for_long &&
+        now - first_mac_refusal_ > refused_since) {
         // Nothing but refusals of the MAC for so long: not someone else's unsigned request, but this robot's own.
         state_ = LinkState::Refused;
         error_ = "every attach request was refused for its MAC (" + mac_refusal_ + "); is --secret-file the trial's secret?";
@@ -86,6 +92,7 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     if (!reply.accepted && reply.trial_id == 0 && !opt_.secret.empty()) {
         // A refusal naming no trial answers a request whose MAC did not verify. This link signs its
         // requests, so it may answer another process's unsigned one with this nonce: keep asking.
+        if (mac_refusal_.empty()) first_mac_refusal_ = Clock::now();
         mac_refusal_ = reply.reason;
         return;
     }

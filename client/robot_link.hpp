@@ -102,7 +102,7 @@ private:
     std::int64_t first_step_ = 0;      // the reply's step: the first DATA of the attachment
     std::int64_t answered_step_ = -1;  // step of the last command sent
     bool fresh_ = false;
-    std::chrono::steady_clock::time_point last_heard_{}, last_request_{}, attach_started_{};
+    std::chrono::steady_clock::time_point last_heard_{}, last_request_{}, attach_started_{}, first_mac_refusal_{};
     std::string cmd_channel_;
     troupe_lcm::robot_cmd_t cmd_{};
 };

@@ -488,7 +488,10 @@ TEST(ProtocolScenario, WithASecretARecordedAttachRequestOfAGoneRobotIsRefusedFor
 // An unsigned attach request carrying a signed robot's nonce (heard on the wire), sent before the
 // robot's own, is refused for its MAC, and the refusal names no trial: the robot, which signs its
 // requests, does not take it for its own, attaches, and the trial completes (it once exited 2).
-TEST(ProtocolScenario, WithASecretAnUnsignedRequestWithARobotsNonceSentFirstDoesNotTurnTheRobotAway) {
+// The robot (started with extra, then given ahead_ms alone) asks before the server is up; an
+// attacker who heard its nonce sends unsigned requests with it, before and as the server starts.
+static void expect_a_forged_unsigned_request_does_not_turn_the_robot_away(const std::vector<std::string>& extra,
+                                                                          std::chrono::milliseconds ahead) {
     Scene s;
     const std::string world = s.write_world("w.yaml",
         "name: protocol\ntime_limit_s: 20\narena: {width_m: 6, height_m: 6}\n"
@@ -498,11 +501,13 @@ TEST(ProtocolScenario, WithASecretAnUnsignedRequestWithARobotsNonceSentFirstDoes
     troupe::TrialSecret::write_fresh(s.path("secret"));
     AttachRecorder recorder(s.url());
     // The robot first: it asks while no server is there yet, and the attacker hears its nonce.
-    Process robot({kBin + "/troupe-robot", "--robot", "robot1", "--algorithm", "standard", "--lcm-url", s.url(),
-                   "--secret-file", s.path("secret")},
-                  s.log());
+    std::vector<std::string> argv{kBin + "/troupe-robot", "--robot", "robot1", "--algorithm", "standard", "--lcm-url", s.url(),
+                                  "--secret-file", s.path("secret")};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    Process robot(argv, s.log());
     for (int k = 0; k < 200 && recorder.nonces() == 0; ++k) std::this_thread::sleep_for(20ms);
     ASSERT_EQ(recorder.nonces(), 1u) << s.log_text();
+    std::this_thread::sleep_for(ahead);
     troupe_lcm::attach_request_t forged{};
     forged.robot = "robot1";
     forged.client_nonce = recorder.requests.front().first;
@@ -530,4 +535,14 @@ TEST(ProtocolScenario, WithASecretAnUnsignedRequestWithARobotsNonceSentFirstDoes
         if (!reply.accepted) {
             EXPECT_EQ(reply.trial_id, 0) << "a refusal of a request's MAC names no trial";
         }
+}
+
+TEST(ProtocolScenario, WithASecretAnUnsignedRequestWithARobotsNonceSentFirstDoesNotTurnTheRobotAway) {
+    expect_a_forged_unsigned_request_does_not_turn_the_robot_away({}, 0ms);
+}
+
+// A robot that waits for its server (--wait) longer than its attach timeout: the first refusal it
+// hears, the forged request's, came long after it began to ask, and must not count as its own.
+TEST(ProtocolScenario, WithASecretARobotWaitingLongForItsServerIsNotTurnedAwayByAForgedRequestsRefusal) {
+    expect_a_forged_unsigned_request_does_not_turn_the_robot_away({"--wait", "--attach-timeout-ms", "400"}, 900ms);
 }
