@@ -24,10 +24,12 @@ HttpRequest get(std::string path, std::string host, std::string query = "", std:
 }  // namespace
 
 TEST(ViewerGuard, ThePageIsServedToEachNameOfTheViewerAndToNoOther) {
-    for (const char* host : {"127.0.0.1:8080", "localhost:8080", "LOCALHOST:8080", "[::1]:8080"})
+    // A loopback name with any port: a port forwarded to the viewer's (ssh -L 9000:127.0.0.1:8080) is named by its own.
+    for (const char* host : {"127.0.0.1:8080", "localhost:8080", "LOCALHOST:8080", "[::1]:8080", "localhost:9000", "127.0.0.1"})
         EXPECT_EQ(check_request(get("/", host), kLocal).status, 200) << host;
     // DNS rebinding: a name of the attacker's that resolves to 127.0.0.1.
-    for (const char* host : {"evil.example.com:8080", "127.0.0.1:8081", "127.0.0.1", "", "127.0.0.1:8080.evil.example.com"})
+    for (const char* host : {"evil.example.com:8080", "evil.example.com:9000", "127.0.0.1:80a", "127.0.0.1:", "",
+                             "127.0.0.1:8080.evil.example.com"})
         EXPECT_EQ(check_request(get("/frame.json", host), kLocal).status, 421) << host;
     HttpRequest none{"GET", "/", "", {}};
     EXPECT_EQ(check_request(none, kLocal).status, 400);
@@ -64,7 +66,14 @@ TEST(ViewerGuard, AWebSocketFromAnotherOriginIsRefusedAndOnlyTheTokenGivesContro
     const auto own = ws("token=" + kLocal.token, "http://127.0.0.1:8080");
     EXPECT_EQ(own.status, 200);
     EXPECT_TRUE(own.may_control);
-    EXPECT_TRUE(ws("a=1&token=" + kLocal.token, "http://localhost:8080").may_control);
+    EXPECT_FALSE(ws("a=1&token=" + kLocal.token, "http://localhost:8080").may_control) << "an origin other than the Host reached";
+    const auto by = [](std::string host, std::string origin) {
+        return check_request(get("/ws", host, "a=1&token=" + kLocal.token, std::move(origin)), kLocal);
+    };
+    EXPECT_TRUE(by("localhost:8080", "http://localhost:8080").may_control);
+    // Through a forwarded port the page's origin is the forwarded one, as is Host.
+    EXPECT_TRUE(by("localhost:9000", "http://localhost:9000").may_control);
+    EXPECT_EQ(by("localhost:9000", "http://localhost:8080").status, 403);
     // Without the token (or with a wrong one, or one a byte short) a page only watches.
     for (const std::string& q : {std::string(""), std::string("token="), "token=" + kLocal.token.substr(1),
                                 "token=" + kLocal.token + "0", std::string("token=0123456789abcdef0123456789abcdee")}) {

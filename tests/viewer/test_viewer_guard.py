@@ -31,6 +31,7 @@ import websockets  # noqa: E402
 from test_viewer import BIN, ENV1, Scratch, ViewerTest, http_json  # noqa: E402
 
 MAX_PAGES = 16             # tools/viewer/web_server.hpp kMaxPages
+MAX_CONTROL_PAGES = 4      # tools/viewer/web_server.hpp kMaxControlPages
 REQUEST_TIMEOUT_S = 3.0    # kRequestTimeoutMs
 MAX_MESSAGE_BYTES = 4096   # tools/viewer/page_messages.hpp kMaxPageMessageBytes
 SECRET = "troupe-viewer-guard-secret-0123456789"
@@ -175,36 +176,42 @@ class Limits(GuardTest):
     def test_pages_past_the_limit_are_refused_and_the_page_is_still_served(self):
         self.s.trial(pace=10)
         page = self.s.viewer(8832, "--lcm-url", self.s.url)
+        watch_url = ws_url(page).split("?")[0]  # a watcher: no token
 
-        async def hold_pages():
-            held = [await websockets.connect(ws_url(page), open_timeout=5, max_queue=None) for _ in range(MAX_PAGES)]
+        async def hold(url, n):
+            held = [await websockets.connect(url, open_timeout=5, max_queue=None) for _ in range(n)]
             try:
-                await websockets.connect(ws_url(page), open_timeout=5)
+                await websockets.connect(url, open_timeout=5)
                 refused = None
             except websockets.exceptions.InvalidStatusCode as e:
                 refused = e.status_code
             return held, refused
         loop = asyncio.new_event_loop()
-        held, refused = loop.run_until_complete(hold_pages())
+        watchers, refused = loop.run_until_complete(hold(watch_url, MAX_PAGES))
+        controllers = []
         try:
-            self.assertEqual(refused, 503, "one page past the limit")
+            self.assertEqual(refused, 503, "one watching page past the limit")
             start = time.time()
             with urllib.request.urlopen("http://127.0.0.1:8832/", timeout=5) as r:
                 self.assertEqual(r.status, 200)
             self.assertEqual(self.stats(8832)["pages"], MAX_PAGES)
             self.assertLess(time.time() - start, 2.0, "GET / and GET /stats.json served at once")
+            # Watchers (who need no token) holding every place of theirs do not lock out the page with the token.
+            controllers, refused = loop.run_until_complete(hold(ws_url(page), MAX_CONTROL_PAGES))
+            self.assertEqual(refused, 503, "one page with the token past its own limit")
+            self.assertEqual(self.stats(8832)["pages"], MAX_PAGES + MAX_CONTROL_PAGES)
             # A browser's page past the limit says why.
             self.browser = cdp.Browser(page, debug_port=9332)
             text = self.browser.wait_for("document.getElementById('link').textContent.includes('at most') &&"
                                          " document.getElementById('link').textContent")
-            self.assertIn(f"at most {MAX_PAGES} pages", text)
+            self.assertIn(f"at most {MAX_CONTROL_PAGES} pages", text)
             # One closed: the page gets in on its next try.
-            loop.run_until_complete(held.pop().close())
+            loop.run_until_complete(controllers.pop().close())
             self.browser.wait_for("document.getElementById('link').textContent === 'connected' && troupe.frame && troupe.frame.step > 0",
                                   timeout_s=10)
-            self.assertGreaterEqual(self.stats(8832)["refused_pages"], 2)
+            self.assertGreaterEqual(self.stats(8832)["refused_pages"], 3)
         finally:
-            for ws in held:
+            for ws in watchers + controllers:
                 loop.run_until_complete(ws.close())
             loop.close()
 

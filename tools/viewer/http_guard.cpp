@@ -42,19 +42,21 @@ bool is_bracketed_ipv6(std::string_view s) {
 bool binds_every_interface(const std::string& bind) { return bind == "0.0.0.0" || bind == "::" || bind == "[::]"; }
 
 // host is a Host header's value (or an origin's host part), lower case: "127.0.0.1:8080".
+// A loopback name goes with any port: a port forwarded to the viewer (ssh -L 9000:127.0.0.1:8080)
+// is named by its own number, and rebinding needs a foreign name; control still needs the token.
 bool names_the_viewer(const std::string& host, const GuardConfig& config) {
-    const std::string port = std::to_string(config.port);
-    std::string name = host;
-    // The port: required, except that a browser leaves out :80.
+    std::string name = host, port;
     const std::size_t colon = host.rfind(':');
     const std::size_t bracket = host.rfind(']');
-    if (colon != std::string::npos && (bracket == std::string::npos || colon > bracket)) {
-        if (host.substr(colon + 1) != port) return false;
+    const bool has_port = colon != std::string::npos && (bracket == std::string::npos || colon > bracket);
+    if (has_port) {
+        port = host.substr(colon + 1);
         name = host.substr(0, colon);
-    } else if (config.port != 80) {
-        return false;
+        if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos) return false;
     }
     if (name == "localhost" || name == "127.0.0.1" || name == "[::1]") return true;
+    // Any other name: the viewer's own port, which a browser leaves out only when it is 80.
+    if (has_port ? port != std::to_string(config.port) : config.port != 80) return false;
     const std::string bind = lower(config.bind);
     if (binds_every_interface(bind)) return is_ipv4(name) || is_bracketed_ipv6(name);  // an address, never a name
     if (bind.find(':') != std::string::npos && bind.front() != '[') return name == "[" + bind + "]";
@@ -127,10 +129,10 @@ GuardVerdict check_request(const HttpRequest& request, const GuardConfig& config
                            (upgrade != nullptr && lower(*upgrade).find("websocket") != std::string::npos);
     if (!websocket) return {};
     if (const std::string* origin = find_header(request, "origin")) {
-        // A browser always sends its page's origin with a WebSocket; a page of another site is refused.
-        const std::string o = lower(*origin);
-        const std::string scheme = "http://";
-        if (o.compare(0, scheme.size(), scheme) != 0 || !names_the_viewer(o.substr(scheme.size()), config))
+        // A browser always sends its page's origin with a WebSocket: it must be the page the viewer
+        // served, the very host and port the browser reached it by (Host), so a page of another site,
+        // or of another port of this machine, is refused.
+        if (lower(*origin) != "http://" + host)
             return refuse(403, "a page of another origin ('" + *origin + "') may not open the viewer's WebSocket");
     }
     const std::string token = query_value(request.query, "token");

@@ -83,7 +83,7 @@ WebServer::WebServer(WebOptions options, Scene& scene, std::mutex& scene_mutex, 
     const std::string ports = opt_.bind + ":" + std::to_string(opt_.port);
     // A page holds a civetweb thread while it is open: the spare ones serve plain HTTP past kMaxPages
     // pages; a request whose headers are not in after kRequestTimeoutMs frees its thread.
-    const std::string threads = std::to_string(kMaxPages + kSpareWebThreads), timeout = std::to_string(kRequestTimeoutMs);
+    const std::string threads = std::to_string(kMaxPages + kMaxControlPages + kSpareWebThreads), timeout = std::to_string(kRequestTimeoutMs);
     const char* config[] = {"document_root", opt_.document_root.c_str(), "listening_ports", ports.c_str(),
                             "num_threads", threads.c_str(), "request_timeout_ms", timeout.c_str(),
                             "enable_directory_listing", "no", nullptr};
@@ -118,19 +118,30 @@ int WebServer::on_begin_request(mg_connection* conn) {
     const char* path = mg_get_request_info(conn)->local_uri;
     if (path != nullptr && std::string(path) == "/ws") {
         std::lock_guard<std::mutex> lock(pages_mutex_);
-        if (static_cast<int>(pages_.size() + opening_.size()) >= kMaxPages) {
+        if (!page_place_left(v.may_control)) {
             ++refused_pages_;
-            send_refusal(conn, 503, "at most " + std::to_string(kMaxPages) + " pages are served at once; close one");
+            send_refusal(conn, 503, "at most " + std::to_string(v.may_control ? kMaxControlPages : kMaxPages) +
+                                        (v.may_control ? " pages with the token" : " pages without the token") +
+                                        " are served at once; close one");
             return 503;
         }
     }
     return 0;  // civetweb serves it
 }
 
+bool WebServer::page_place_left(bool may_control) const {
+    // Pages that hold the token have places of their own, so that watchers (who need no token, and
+    // may hold a place by not reading) can never lock out the person who started the viewer.
+    int open = 0;
+    for (const auto& [conn, page] : pages_) open += page.may_control == may_control ? 1 : 0;
+    for (const auto& [conn, control] : opening_) open += control == may_control ? 1 : 0;
+    return open < (may_control ? kMaxControlPages : kMaxPages);
+}
+
 int WebServer::on_connect(const mg_connection* conn) {
     const GuardVerdict v = verdict(conn);  // passed in on_begin_request; here for may_control
     std::lock_guard<std::mutex> lock(pages_mutex_);
-    if (v.status != 200 || static_cast<int>(pages_.size() + opening_.size()) >= kMaxPages) {
+    if (v.status != 200 || !page_place_left(v.may_control)) {
         ++refused_pages_;
         return 1;  // a race with another page for the last place
     }
@@ -161,8 +172,15 @@ nlohmann::json WebServer::stats_json() const {
         std::lock_guard<std::mutex> lock(scene_mutex_);
         ignored = scene_.ignored_robot_messages();
     }
+    int control_pages = 0;
+    {
+        std::lock_guard<std::mutex> lock(pages_mutex_);
+        for (const auto& [conn, page] : pages_) control_pages += page.may_control ? 1 : 0;
+    }
     return {{"pages", pages()},
+            {"control_pages", control_pages},
             {"max_pages", kMaxPages},
+            {"max_control_pages", kMaxControlPages},
             {"refused_requests", refused_requests_.load()},
             {"refused_pages", refused_pages_.load()},
             {"bad_messages", bad_messages_.load()},

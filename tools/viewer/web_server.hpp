@@ -42,7 +42,8 @@ public:
 };
 
 // The bounds of the web side (docs/VIEWER.md quotes them).
-inline constexpr int kMaxPages = 16;            // open WebSockets; one more is refused with 503
+inline constexpr int kMaxPages = 16;            // open WebSockets without the token; one more is refused with 503
+inline constexpr int kMaxControlPages = 4;      // open WebSockets with the token, counted apart: watchers cannot take their places
 inline constexpr int kSpareWebThreads = 48;     // civetweb threads beyond the pages', for plain HTTP (a page holds one)
 inline constexpr int kRequestTimeoutMs = 3000;  // a request's headers must arrive within this
 
@@ -95,6 +96,8 @@ private:
     // Sends a close frame with status and reason.
     void close_page(mg_connection* conn, int status, const std::string& reason);
     GuardVerdict verdict(const mg_connection* conn) const;
+    // Whether a page of this kind (with the token or not) has a place left; under pages_mutex_.
+    bool page_place_left(bool may_control) const;
 
     WebOptions opt_;
     GuardConfig guard_;

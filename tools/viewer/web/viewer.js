@@ -58,8 +58,12 @@ function connect() {
     } else {
       // Refused before it opened: say why when the viewer is there to ask.
       fetch("/stats.json").then((r) => r.json()).then((s) => {
-        $("link").textContent = s.pages >= s.max_pages
-          ? `refused: troupe-view serves at most ${s.max_pages} pages at once (retrying)` : "disconnected (retrying)";
+        // Pages with the token have places of their own.
+        const open = token ? s.control_pages : s.pages - s.control_pages;
+        const limit = token ? s.max_control_pages : s.max_pages;
+        $("link").textContent = open >= limit
+          ? `refused: troupe-view serves at most ${limit} pages ${token ? "with the token" : "without the token"} at once (retrying)`
+          : "disconnected (retrying)";
       }).catch(() => { $("link").textContent = "disconnected (retrying)"; });
     }
     setTimeout(connect, 1000);
