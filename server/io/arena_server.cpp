@@ -523,7 +523,8 @@ struct ArenaServer::Impl {
     }
 
     void wait_for_robots(const std::atomic<bool>& stop) {
-        if (!wait_until(stop, [&] { return attached_count() >= sim.robot_count(); }))
+        // With none attached the trial does not start (keep_team ends it and says so).
+        if (!wait_until(stop, [&] { return attached_count() >= sim.robot_count(); }) && attached_count() > 0)
             log("starting with " + std::to_string(attached_count()) + " of " + std::to_string(sim.robot_count()) +
                 " robots attached; the rest may attach late");
     }
