@@ -1,13 +1,30 @@
 // libFuzzer: troupe-view's check of an HTTP request (Host, Origin, the run's
 // token; tools/viewer/http_guard.hpp). Input: lines; the first is the
 // method, the second the path, the third the query, then "name: value"
-// headers. A request that names no viewer must never be let in, and none
-// without the token may control.
+// headers. A request that names no viewer must never be let in (another port
+// only with a loopback name), and none without the token may control.
 #include "http_guard.hpp"
 
+#include <cctype>
 #include <cstddef>
 #include <cstdint>
 #include <string>
+
+namespace {
+
+std::string lower(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+// "localhost", "127.0.0.1" or "[::1]", alone or with a ":port".
+bool loopback_name(const std::string& host) {
+    for (const std::string name : {"localhost", "127.0.0.1", "[::1]"})
+        if (host.compare(0, name.size(), name) == 0 && (host.size() == name.size() || host[name.size()] == ':')) return true;
+    return false;
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string input(reinterpret_cast<const char*>(data), size);
@@ -32,7 +49,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (v.status == 200) {
             const std::string* host = troupe::view::find_header(request, "host");
             if (host == nullptr) __builtin_trap();  // let in without a Host
-            if (host->find("8080") == std::string::npos && config.port != 80) __builtin_trap();  // another port
+            // Another port only with a loopback name (a forwarded port).
+            if (host->find("8080") == std::string::npos && !loopback_name(lower(*host))) __builtin_trap();
+            // A WebSocket's Origin, where a browser sent one, is the very Host.
+            const std::string* origin = troupe::view::find_header(request, "origin");
+            if (v.may_control && origin != nullptr && lower(*origin) != "http://" + lower(*host)) __builtin_trap();
         } else if (v.may_control || v.reason.empty()) {
             __builtin_trap();
         }
