@@ -172,12 +172,13 @@ nlohmann::json WebServer::stats_json() const {
         std::lock_guard<std::mutex> lock(scene_mutex_);
         ignored = scene_.ignored_robot_messages();
     }
-    int control_pages = 0;
+    int pages = 0, control_pages = 0;  // counted together, under one hold of the pages' lock
     {
         std::lock_guard<std::mutex> lock(pages_mutex_);
+        pages = static_cast<int>(pages_.size());
         for (const auto& [conn, page] : pages_) control_pages += page.may_control ? 1 : 0;
     }
-    return {{"pages", pages()},
+    return {{"pages", pages},
             {"control_pages", control_pages},
             {"max_pages", kMaxPages},
             {"max_control_pages", kMaxControlPages},
