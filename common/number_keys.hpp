@@ -1,10 +1,10 @@
-// One table per kind of file for its numeric keys: name, unit, range,
-// default and meaning of each, with how to read and set it. The strict
+// Reading a table of numeric keys (number_key.hpp) from YAML: the strict
 // loaders read through it (an out-of-range value is an error naming file,
 // line, key and range), the docs' tables are printed from it (and a test
 // keeps them equal), and the tuner finds a tunable by its name in it.
 #pragma once
 
+#include "number_key.hpp"
 #include "strict_yaml.hpp"
 
 #include <cmath>
@@ -17,82 +17,15 @@
 
 namespace troupe {
 
-template <class Def>
-struct NumberKey {
-    std::string_view path;     // dotted, as in the file: "laser.max_range_m"
-    std::string_view unit;     // "m", "s", "deg", "1/s", ... ("" for a count or a ratio)
-    double min, max;           // the accepted range, inclusive
-    bool integer;
-    double (*get)(const Def&);
-    void (*set)(Def&, double);
-    std::string_view meaning;
-
-    std::string_view section() const {
-        const auto dot = path.rfind('.');
-        return dot == std::string_view::npos ? std::string_view() : path.substr(0, dot);
-    }
-    std::string_view key() const {
-        const auto dot = path.rfind('.');
-        return dot == std::string_view::npos ? path : path.substr(dot + 1);
-    }
-};
-
-inline std::string number_text(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
-}
-
-// The shortest text that reads back as the same double (for files, command lines and keys).
-inline std::string number_text_exact(double v) {
-    char buf[40];
-    if (v == std::floor(v) && std::abs(v) < 1e15) {  // a whole number as one (2000, not 2e+03)
-        std::snprintf(buf, sizeof buf, "%.0f", v);
-        return buf;
-    }
-    for (int digits = 1; digits <= 17; ++digits) {
-        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-        if (std::strtod(buf, nullptr) == v) break;
-    }
-    return buf;
-}
-
-template <class Def>
-std::string range_text(const NumberKey<Def>& k) {
-    return number_text(k.min) + " to " + number_text(k.max) + (k.unit.empty() ? "" : " " + std::string(k.unit));
-}
-
-// "" when x may be k's value, else why not: out of its range, or a fraction for a whole-number key.
-template <class Def>
-std::string value_error(const NumberKey<Def>& k, double x) {
-    if (!(x >= k.min && x <= k.max)) return "must be from " + range_text(k) + " (got " + number_text(x) + ")";
-    if (k.integer && x != std::floor(x)) return "must be a whole number (got " + number_text(x) + ")";
-    return "";
-}
-
-// The key of that dotted name ("laser.max_range_m") in a table, or nullptr.
-template <class Def>
-const NumberKey<Def>* find_key(std::span<const NumberKey<Def>> keys, std::string_view path) {
-    for (const auto& k : keys)
-        if (k.path == path) return &k;
-    return nullptr;
-}
-
-// The names of a section's keys in the table (for only_keys), after extra ones.
-template <class Def>
-std::vector<std::string> keys_of(std::span<const NumberKey<Def>> keys, std::string_view section, std::vector<std::string> extra = {}) {
-    for (const auto& k : keys)
-        if (k.section() == section) extra.emplace_back(k.key());
-    return extra;
-}
-
 // Reads every key of the table that belongs to section, from the mapping n.
+// Errors name a key by its path in the table, or under where when given
+// ("robot_models[0].devices[1]": a section read at another place of the file).
 template <class Error, class Def>
 void read_number_keys(const StrictYamlReader<Error>& r, const YAML::Node& n, std::string_view section,
-                      std::span<const NumberKey<Def>> keys, Def& def) {
+                      std::span<const NumberKey<Def>> keys, Def& def, const std::string& where = "") {
     for (const auto& k : keys) {
         if (k.section() != section) continue;
-        const std::string key(k.key()), path(k.path);
+        const std::string key(k.key()), path = where.empty() ? std::string(k.path) : where + "." + key;
         const YAML::Node v = n[key];
         if (!v.IsDefined()) continue;  // null is not the default: as() refuses it
         double x = 0;
@@ -101,18 +34,6 @@ void read_number_keys(const StrictYamlReader<Error>& r, const YAML::Node& n, std
         if (const std::string why = value_error(k, x); !why.empty()) r.fail(v, path, why);
         k.set(def, x);
     }
-}
-
-// The table as Markdown rows: | `key` | unit | default | range | meaning |
-// (a default that is NaN is shown as "–": the key is required).
-template <class Def>
-std::string markdown_rows(std::span<const NumberKey<Def>> keys, const Def& defaults) {
-    std::string out;
-    for (const auto& k : keys)
-        out += "| `" + std::string(k.path) + "` | " + std::string(k.unit) + " | " +
-               (std::isnan(k.get(defaults)) ? std::string("–") : number_text(k.get(defaults))) + " | " +
-               number_text(k.min) + " to " + number_text(k.max) + " | " + std::string(k.meaning) + " |\n";
-    return out;
 }
 
 }  // namespace troupe

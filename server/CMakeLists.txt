@@ -3,9 +3,10 @@ add_library(troupe_core STATIC
   core/world_def.cpp
   core/world_event.cpp
   core/metric.cpp
-  core/gripper_model.cpp
-  core/laser_model.cpp
-  core/blobfinder_model.cpp
+  core/devices/gripper.cpp
+  core/devices/laser.cpp
+  core/devices/blobfinder.cpp
+  core/devices/sense_devices.cpp
   core/simulation.cpp)
 add_library(troupe::core ALIAS troupe_core)
 target_include_directories(troupe_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
@@ -24,6 +25,7 @@ target_link_libraries(troupe_trial PUBLIC troupe::core)
 add_library(troupe_server_io STATIC
   io/world_loader.cpp
   io/world_keys.cpp
+  io/device_sections.cpp
   io/results_writer.cpp
   io/lcm_codec.cpp
   io/event_log.cpp

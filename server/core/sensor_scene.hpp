@@ -17,12 +17,14 @@ struct SensorScene {
     double arena_height_m = 0.0;
     std::vector<Segment> interior_walls;  // the arena's own four walls are handled analytically
 
-    double robot_radius_m = 0.0;
+    std::vector<double> robot_radii_m;  // each robot's disc (its model's body)
+    double max_robot_radius_m = 0.0;    // the largest of them: grid queries reach this far beyond a point
     std::vector<Vec2> robot_positions;
     std::vector<std::uint8_t> robot_present;  // every robot is present; kept for the grid
     SpatialGrid robot_grid;
 
     double puck_radius_m = 0.0;
+    double puck_height_m = 0.0;
     std::vector<Vec2> puck_positions;
     std::vector<Colour> puck_colours;
     std::vector<std::uint8_t> puck_visible;   // in the arena and not held by a gripper

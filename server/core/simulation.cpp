@@ -1,9 +1,7 @@
 #include "simulation.hpp"
 
-#include "blobfinder_model.hpp"
+#include "devices/sense_devices.hpp"
 #include "hash.hpp"
-#include "gripper_model.hpp"
-#include "laser_model.hpp"
 #include "rng.hpp"
 #include "sensor_scene.hpp"
 
@@ -47,12 +45,12 @@ double clamp_abs(double v, double limit, bool& changed) {
 struct Simulation::Impl {
     struct Robot {
         b2Body* body = nullptr;
+        const RobotModel* model = nullptr;  // into Impl::models
         Pose2 start;
         RobotCommand command;
-        GripperModel gripper;
+        std::optional<GripperModel> gripper;  // none: the model has no gripper
         int held_puck = -1;
-        std::optional<Stream> laser_noise;
-        std::optional<Stream> camera_noise;
+        DeviceStreams noise;
         RobotReadings readings;
         bool enabled = true;  // false: failed, motors off, commands ignored
     };
@@ -63,6 +61,7 @@ struct Simulation::Impl {
     };
 
     WorldDef world;
+    std::vector<RobotModel> models;  // world.models(), fixed for the trial
     b2World physics{b2Vec2(0.0f, 0.0f)};
     std::vector<Robot> robots;
     std::vector<Puck> pucks;
@@ -78,12 +77,12 @@ struct Simulation::Impl {
     EndReason end = EndReason::Running;
 
     Impl(const WorldDef& w, std::uint64_t trial_seed)
-        : world(w),
-          scene(w.arena.width_m, w.arena.height_m, std::max(1.0, w.laser.max_range_m / 4), std::max(0.5, w.camera.max_range_m)),
+        : world(w), models(w.models()),
+          scene(w.arena.width_m, w.arena.height_m, std::max(1.0, robot_reach_m(models) / 4), std::max(0.5, puck_reach_m(models))),
           metric(w.puck_totals()), seed(trial_seed) {
         build_walls();
-        scene.robot_radius_m = w.robot_model.radius_m;
         scene.puck_radius_m = w.puck_model.radius_m;
+        scene.puck_height_m = w.puck_model.height_m;
         for (const WallDef& wall : w.walls) scene.interior_walls.push_back({wall.from, wall.to});
         world.robots.clear();
         world.pucks.clear();
@@ -96,16 +95,20 @@ struct Simulation::Impl {
 
     // A robot (at start, or joining during the trial): its body, gripper and noise streams.
     void add_robot_body(const RobotDef& def) {
-        const int paddle_steps = steps_for(world.gripper.paddle_time_s, world.time_step_s);
-        const int lift_steps = steps_for(world.gripper.lift_time_s, world.time_step_s);
-        Robot r{nullptr, def.start, {}, GripperModel(paddle_steps, lift_steps), -1, {}, {}, {}};
-        r.body = make_disc(def.start, world.robot_model.radius_m, world.robot_model.mass_kg, 0.0f, 0.3f);
-        if (world.laser.noise_sd_m > 0.0) r.laser_noise.emplace(seed, "laser/" + def.name);
-        if (world.camera.range_noise_sd_m > 0.0) r.camera_noise.emplace(seed, "camera/" + def.name);
+        Robot r;
+        r.model = &models[static_cast<std::size_t>(def.model)];
+        r.start = def.start;
+        if (const auto& g = r.model->devices.gripper)
+            r.gripper.emplace(steps_for(g->paddle_time_s, world.time_step_s), steps_for(g->lift_time_s, world.time_step_s));
+        r.body = make_disc(def.start, r.model->body.radius_m, r.model->body.mass_kg, 0.0f, 0.3f);
+        r.noise = make_device_streams(r.model->devices, seed, def.name);
+        if (!r.gripper) r.readings.gripper = {PaddleState::None, LiftState::None, false, 0};
         robots.push_back(std::move(r));
         world.robots.push_back(def);
         scene.robot_present.push_back(1);
         scene.robot_positions.push_back(def.start.position());
+        scene.robot_radii_m.push_back(robots.back().model->body.radius_m);
+        scene.max_robot_radius_m = std::max(scene.max_robot_radius_m, robots.back().model->body.radius_m);
     }
 
     void add_puck_body(const PuckDef& def) {
@@ -165,25 +168,22 @@ struct Simulation::Impl {
     }
 
     Vec2 gripper_point(const Robot& r) const {
-        return pose_of(r.body).to_world({world.robot_model.radius_m + world.puck_model.radius_m + 0.005, 0.0});
+        return carry_point(r.model->body.radius_m, world.puck_model.radius_m, pose_of(r.body));
     }
 
-    bool in_beam_zone(const Pose2& pose, const Vec2& p) const {
-        const Vec2 local = pose.to_local(p);
-        const double body = world.robot_model.radius_m;
-        return local.x() >= body && local.x() <= body + world.gripper.reach_m &&
-               std::abs(local.y()) <= world.gripper.width_m / 2;
-    }
-
+    // The puck on the floor in the robot's break-beam zone nearest the zone's centre; -1 when none.
     int puck_in_beam(const Robot& r) const {
+        if (!r.model->devices.gripper) return -1;
+        const GripperDef& g = *r.model->devices.gripper;
+        const double body_radius = r.model->body.radius_m;
         const Pose2 pose = pose_of(r.body);
-        const Vec2 centre = pose.to_world({world.robot_model.radius_m + world.gripper.reach_m / 2, 0.0});
+        const Vec2 centre = beam_zone_centre(g, body_radius, pose);
         int best = -1;
         double best_d2 = kNoHit;
-        scene.puck_grid.for_each_near(centre, world.gripper.reach_m + world.gripper.width_m, [&](int p) {
+        scene.puck_grid.for_each_near(centre, beam_zone_query_m(g), [&](int p) {
             if (pucks[static_cast<std::size_t>(p)].status != PuckStatus::InArena) return;
             const Vec2 pos = position_of(p);
-            if (!in_beam_zone(pose, pos)) return;
+            if (!in_beam_zone(g, body_radius, pose, pos)) return;
             const double d2 = (pos - centre).squaredNorm();
             if (d2 < best_d2) { best_d2 = d2; best = p; }
         });
@@ -253,7 +253,11 @@ struct Simulation::Impl {
             r.body->SetLinearVelocity(b2Vec2(static_cast<float>(r.command.forward_mps * std::cos(yaw)),
                                              static_cast<float>(r.command.forward_mps * std::sin(yaw))));
             r.body->SetAngularVelocity(static_cast<float>(r.command.turn_radps));
-            const GripperEvents events = r.gripper.step(r.command.gripper);
+            if (!r.gripper) {
+                r.command.gripper = GripperAction::None;
+                continue;
+            }
+            const GripperEvents events = r.gripper->step(r.command.gripper);
             r.command.gripper = GripperAction::None;
             if (events.closed_now && r.held_puck < 0) {
                 const int p = puck_in_beam(r);
@@ -299,11 +303,10 @@ struct Simulation::Impl {
             RobotReadings& out = r.readings;
             out.gps = pose;
             sense_position2d(r, pose, out.position2d);
-            scan_laser(world.laser, scene, static_cast<int>(i), pose, r.laser_noise ? &*r.laser_noise : nullptr, out.laser);
-            see_blobs(world.camera, world.puck_model, scene, static_cast<int>(i), pose,
-                      r.camera_noise ? &*r.camera_noise : nullptr, out.blobfinder);
-            out.gripper.paddles = r.gripper.paddles();
-            out.gripper.lift = r.gripper.lift();
+            sense_devices(r.model->devices, {scene, static_cast<int>(i), pose, r.model->body.radius_m, nullptr}, r.noise, out);
+            if (!r.gripper) continue;
+            out.gripper.paddles = r.gripper->paddles();
+            out.gripper.lift = r.gripper->lift();
             out.gripper.stored = r.held_puck >= 0 ? 1 : 0;
             out.gripper.break_beam = r.held_puck >= 0 || puck_in_beam(r) >= 0;
         }
@@ -318,7 +321,7 @@ struct Simulation::Impl {
         out.vy_mps = -s * v.x + c * v.y;
         out.va_radps = r.body->GetAngularVelocity();
         const double commanded = std::abs(r.command.forward_mps);
-        out.stall = commanded > 0.02 && std::abs(out.vx_mps) < world.robot_model.stall_ratio * commanded;
+        out.stall = commanded > 0.02 && std::abs(out.vx_mps) < r.model->body.stall_ratio * commanded;
     }
 
     bool inside_arena(const Pose2& pose, double margin) const {
@@ -342,7 +345,7 @@ int Simulation::robot_index(std::string_view name) const {
 }
 
 bool Simulation::set_command(int robot, const RobotCommand& command) {
-    const RobotModelDef& m = impl_->world.robot_model;
+    const RobotBodyDef& m = impl_->robots[static_cast<std::size_t>(robot)].model->body;
     bool changed = false;
     RobotCommand c = command;
     c.forward_mps = clamp_abs(finite_or_zero(c.forward_mps, changed), m.max_speed_mps, changed);
@@ -380,6 +383,7 @@ int Simulation::puck_holder(int puck) const {
     return -1;
 }
 const RobotReadings& Simulation::readings(int robot) const { return impl_->robots[static_cast<std::size_t>(robot)].readings; }
+const RobotModel& Simulation::robot_model(int robot) const { return *impl_->robots[static_cast<std::size_t>(robot)].model; }
 Pose2 Simulation::robot_pose(int robot) const { return Impl::pose_of(impl_->robots[static_cast<std::size_t>(robot)].body); }
 Pose2 Simulation::puck_pose(int puck) const { return Impl::pose_of(impl_->pucks[static_cast<std::size_t>(puck)].body); }
 PuckStatus Simulation::puck_status(int puck) const { return impl_->pucks[static_cast<std::size_t>(puck)].status; }
@@ -387,7 +391,7 @@ Colour Simulation::puck_colour(int puck) const { return impl_->pucks[static_cast
 
 bool Simulation::set_robot_pose(int robot, const Pose2& pose) {
     Impl& s = *impl_;
-    if (robot < 0 || robot >= robot_count() || !s.inside_arena(pose, s.world.robot_model.radius_m)) return false;
+    if (robot < 0 || robot >= robot_count() || !s.inside_arena(pose, s.robots[static_cast<std::size_t>(robot)].model->body.radius_m)) return false;
     Impl::Robot& r = s.robots[static_cast<std::size_t>(robot)];
     // Any finite heading, wrapped: a huge one would reach Box2D as an infinite float.
     r.body->SetTransform(b2Vec2(static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)),
@@ -417,7 +421,8 @@ bool Simulation::set_puck_pose(int puck, const Pose2& pose) {
 
 int Simulation::add_robot(const RobotDef& robot) {
     Impl& s = *impl_;
-    if (!s.inside_arena(robot.start, s.world.robot_model.radius_m)) return -1;
+    if (robot.model < 0 || robot.model >= static_cast<int>(s.models.size())) return -1;
+    if (!s.inside_arena(robot.start, s.models[static_cast<std::size_t>(robot.model)].body.radius_m)) return -1;
     RobotDef def = robot;
     def.start.yaw_rad = wrap_angle(def.start.yaw_rad);
     s.add_robot_body(def);
@@ -473,7 +478,7 @@ bool Simulation::is_free(const Vec2& p, double radius) const {
         if ((wall.from + t * d - p).norm() < radius) return false;
     }
     for (int i = 0; i < robot_count(); ++i)
-        if ((robot_pose(i).position() - p).norm() < radius + s.world.robot_model.radius_m) return false;
+        if ((robot_pose(i).position() - p).norm() < radius + s.robots[static_cast<std::size_t>(i)].model->body.radius_m) return false;
     for (int i = 0; i < puck_count(); ++i)
         if (s.pucks[static_cast<std::size_t>(i)].status == PuckStatus::InArena &&
             (s.position_of(i) - p).norm() < radius + s.world.puck_model.radius_m)

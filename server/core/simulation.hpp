@@ -84,6 +84,8 @@ public:
     const SimStepEvents& last_step_events() const;
 
     const RobotReadings& readings(int robot) const;
+    // The robot's model (its body and devices), one of world().models().
+    const RobotModel& robot_model(int robot) const;
     Pose2 robot_pose(int robot) const;
     Pose2 puck_pose(int puck) const;
     PuckStatus puck_status(int puck) const;

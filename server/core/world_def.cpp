@@ -6,6 +6,25 @@
 
 namespace troupe {
 
+std::vector<RobotModel> WorldDef::models() const {
+    std::vector<RobotModel> all;
+    all.reserve(robot_models.size() + 1);
+    RobotModel study{kDefaultModelName, robot_model, {}};
+    study.devices.laser = laser;
+    study.devices.blobfinder = camera;
+    study.devices.gripper = gripper;
+    all.push_back(std::move(study));
+    all.insert(all.end(), robot_models.begin(), robot_models.end());
+    return all;
+}
+
+int WorldDef::model_index(const std::string& model_name) const {
+    if (model_name == kDefaultModelName) return 0;
+    for (std::size_t i = 0; i < robot_models.size(); ++i)
+        if (robot_models[i].name == model_name) return static_cast<int>(i) + 1;
+    return -1;
+}
+
 std::vector<PuckDef> lay_out_puck_grid(const RectDef& region, int columns, int rows,
                                        const std::array<int, kColourCount>& counts,
                                        std::uint64_t shuffle_seed) {

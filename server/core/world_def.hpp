@@ -4,6 +4,7 @@
 #pragma once
 
 #include "colour.hpp"
+#include "devices/device_set.hpp"
 #include "geometry.hpp"
 #include "world_event.hpp"
 
@@ -45,10 +46,12 @@ struct PuckModelDef {
 
 struct RobotDef {
     std::string name;
-    Pose2 start;  // world frame
+    Pose2 start;    // world frame
+    int model = 0;  // index into WorldDef::models(): 0 is the default model
 };
 
-struct RobotModelDef {
+// A robot's body: a disc driven like a differential-drive base.
+struct RobotBodyDef {
     double radius_m = 0.15;             // body disc radius (Pioneer 2DX about 0.30 m across), metres
     double mass_kg = 9.0;               // body mass, kilograms
     double max_speed_mps = 0.5;         // forward speed limit (both directions), metres per second
@@ -56,30 +59,14 @@ struct RobotModelDef {
     double stall_ratio = 0.25;          // stall when measured speed < ratio * commanded speed
 };
 
-struct LaserDef {
-    int samples = 181;            // beams across the field of view
-    double fov_deg = 180.0;       // field of view, centred on the robot's heading, degrees
-    double max_range_m = 8.0;     // maximum range, metres
-    double noise_sd_m = 0.0;      // Gaussian range noise, standard deviation, metres (0 = exact)
-    double offset_m = 0.0;        // laser origin ahead of the robot's centre, metres
+// A kind of robot: its body and the devices it carries (devices/device_set.hpp).
+struct RobotModel {
+    std::string name;
+    RobotBodyDef body;
+    DeviceDefs devices;
 };
 
-struct CameraDef {
-    double fov_deg = 45.0;         // horizontal field of view, degrees
-    double max_range_m = 1.2;      // pucks farther than this are not reported, metres
-    int image_width_px = 320;      // image width, pixels
-    int image_height_px = 240;     // image height, pixels
-    double height_m = 0.25;        // camera height above the floor, metres
-    bool occlusion = true;         // walls, robots and nearer pucks hide pucks behind them
-    double range_noise_sd_m = 0.0; // Gaussian noise on reported range, metres
-};
-
-struct GripperDef {
-    double paddle_time_s = 0.3;   // time to open or to close the paddles, seconds
-    double lift_time_s = 0.3;     // time to raise or to lower the lift, seconds
-    double reach_m = 0.12;        // break-beam zone depth ahead of the body, metres
-    double width_m = 0.14;        // gap between open paddles (break-beam zone width), metres
-};
+inline constexpr const char* kDefaultModelName = "default";
 
 // One extra wall inside the arena, as a line segment.
 struct WallDef {
@@ -97,16 +84,24 @@ struct WorldDef {
     RectDef home;                    // the home region
     PuckModelDef puck_model;
     std::vector<PuckDef> pucks;      // in index order; a grid is expanded by the loader
-    RobotModelDef robot_model;
     std::vector<RobotDef> robots;
+    // The default model: the robot of the study, from the robot, laser, camera
+    // and gripper sections. A world without robot_models has only this one.
+    RobotBodyDef robot_model;
     LaserDef laser;
     CameraDef camera;
     GripperDef gripper;
+    std::vector<RobotModel> robot_models;  // the robot_models section, after the default one
     std::vector<WorldEvent> events;  // changes during the trial, in the file's order (applied by step, then that order)
 
     std::int64_t time_limit_steps() const {
         return static_cast<std::int64_t>(time_limit_s / time_step_s + 0.5);
     }
+    // Every model a robot may name: the default model first, then robot_models.
+    std::vector<RobotModel> models() const;
+    // The index into models() of the model of that name, or -1.
+    int model_index(const std::string& name) const;
+
     std::array<int, kColourCount> puck_totals() const {
         std::array<int, kColourCount> totals{};
         for (const auto& p : pucks) ++totals[index_of(p.colour)];

@@ -51,6 +51,7 @@ struct WorldEvent {
     std::int64_t step = 0;            // applied at the start of this step, before its readings
     EventKind kind = EventKind::RobotFail;
     std::string robot;                // robot_fail, robot_recover, robot_join: its name
+    std::string model = "default";    // robot_join: the joining robot's model (WorldDef::models())
     FailMode mode = FailMode::Stop;   // robot_fail
     PuckSet pucks = PuckSet::One;     // puck_move, puck_remove
     int puck = -1;                    // PuckSet::One: the puck's index

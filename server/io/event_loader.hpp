@@ -53,7 +53,7 @@ std::vector<WorldEvent> read_events(const StrictYamlReader<Error>& r, const YAML
     for (std::size_t i = 0; i < list.size(); ++i) {
         const YAML::Node n = list[i];
         const std::string path = "events[" + std::to_string(i) + "]";
-        r.only_keys(n, path, {"at_s", "at_step", "event", "robot", "mode", "pucks", "colour", "to", "source"});
+        r.only_keys(n, path, {"at_s", "at_step", "event", "robot", "mode", "pucks", "colour", "to", "source", "model"});
         WorldEvent e;
         e.source = r.template get<std::string>(n, path, "source", default_source);
         if (e.source.size() > kMaxEventSourceBytes)
@@ -110,7 +110,8 @@ std::vector<WorldEvent> read_events(const StrictYamlReader<Error>& r, const YAML
             e.pose.x_m = r.template get<double>(to, path + ".to", "x_m", 0.0);
             e.pose.y_m = r.template get<double>(to, path + ".to", "y_m", 0.0);
             e.pose.yaw_rad = wrap_angle(deg_to_rad(r.template get<double>(to, path + ".to", "heading_deg", 0.0)));
-            const double radius = robot ? w.robot_model.radius_m : w.puck_model.radius_m;
+            const double radius = robot ? w.models()[static_cast<std::size_t>(std::max(0, w.model_index(e.model)))].body.radius_m
+                                        : w.puck_model.radius_m;
             if (e.pose.x_m < radius || e.pose.x_m > w.arena.width_m - radius || e.pose.y_m < radius ||
                 e.pose.y_m > w.arena.height_m - radius)
                 r.fail(to, path + ".to", "(" + Reader::num(e.pose.x_m) + ", " + Reader::num(e.pose.y_m) + ") lies outside the " +
@@ -149,9 +150,12 @@ std::vector<WorldEvent> read_events(const StrictYamlReader<Error>& r, const YAML
                 if (!robots.count(e.robot)) r.fail(n["robot"], path + ".robot", "no robot named '" + e.robot + "' in the world by then");
                 break;
             case EventKind::RobotJoin:
-                allow({"robot", "to"});
+                allow({"robot", "to", "model"});
                 robot_name();
                 check_robot_name(r, n["robot"], path + ".robot", e.robot);
+                e.model = r.template get<std::string>(n, path, "model", kDefaultModelName);
+                if (w.model_index(e.model) < 0)
+                    r.fail(n["model"], path + ".model", "no robot model named '" + e.model + "' in the world");
                 if (robots.count(e.robot)) r.fail(n["robot"], path + ".robot", "'" + e.robot + "' is in the world already");
                 robots.insert(e.robot);
                 placement(true, true);

@@ -1,5 +1,7 @@
 #include "lcm_codec.hpp"
 
+#include "devices/sense_devices.hpp"
+
 #include <cmath>
 #include <iterator>
 
@@ -139,6 +141,36 @@ void encode_geometry(const WorldDef& w, troupe_lcm::world_geometry_t& out) {
     out.pucks_count = static_cast<std::int32_t>(w.pucks.size());
     out.puck_colors.clear();
     for (const PuckDef& p : w.pucks) out.puck_colors.push_back(rgb_of(p.colour));
+
+    const std::vector<RobotModel> models = w.models();
+    out.models_count = static_cast<std::int32_t>(models.size());
+    out.models.clear();
+    for (const RobotModel& m : models) {
+        troupe_lcm::robot_model_geometry_t g;
+        g.name = m.name;
+        g.radius_m = m.body.radius_m;
+        g.max_speed_mps = m.body.max_speed_mps;
+        g.max_turn_rate_dps = m.body.max_turn_rate_dps;
+        for (const DeviceGeometry& d : device_geometry(m)) {
+            troupe_lcm::device_geometry_t e;
+            e.type = d.type;
+            e.index = d.index;
+            e.cones_count = static_cast<std::int32_t>(d.cones.size());
+            for (const DeviceCone& c : d.cones) {
+                e.cone_x_m.push_back(static_cast<float>(c.x_m));
+                e.cone_y_m.push_back(static_cast<float>(c.y_m));
+                e.cone_yaw_rad.push_back(static_cast<float>(c.yaw_rad));
+                e.cone_fov_rad.push_back(static_cast<float>(c.fov_rad));
+                e.cone_min_range_m.push_back(static_cast<float>(c.min_range_m));
+                e.cone_max_range_m.push_back(static_cast<float>(c.max_range_m));
+            }
+            g.devices.push_back(std::move(e));
+        }
+        g.devices_count = static_cast<std::int32_t>(g.devices.size());
+        out.models.push_back(std::move(g));
+    }
+    out.robot_models.clear();
+    for (const RobotDef& r : w.robots) out.robot_models.push_back(r.model);
 }
 
 void encode_event(const AppliedEvent& a, std::int64_t trial_id, troupe_lcm::world_event_t& out) {

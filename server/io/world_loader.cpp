@@ -1,6 +1,7 @@
 #include "world_loader.hpp"
 
 #include "channel_prefix.hpp"
+#include "device_sections.hpp"
 #include "event_loader.hpp"
 #include "plain_name.hpp"
 #include "world_keys.hpp"
@@ -8,6 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -94,18 +96,44 @@ void read_pucks(const Reader& r, const YAML::Node& n, WorldDef& w, std::vector<Y
     }
 }
 
+// robot_models: [{name, <the robot section's keys>, devices: [...]}], each a kind of robot a robot may name.
+void read_robot_models(const Reader& r, const YAML::Node& list, WorldDef& w) {
+    if (!list.IsDefined()) return;
+    if (!list.IsSequence()) r.fail(list, "robot_models", "must be a list of {name, radius_m, ..., devices: [...]}");
+    if (list.size() > 1024) r.fail(list, "robot_models", "a world has at most 1024 robot models");
+    std::unordered_set<std::string> names{kDefaultModelName};
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string p = "robot_models[" + std::to_string(i) + "]";
+        const YAML::Node n = list[i];
+        r.only_keys(n, p, keys_of(world_number_keys(), "robot", {"name", "devices"}));
+        RobotModel m;
+        m.name = r.get<std::string>(n, p, "name", "");
+        if (m.name.empty()) r.fail(n, p + ".name", "missing");
+        if (!is_plain_name(m.name) || m.name.size() > 64)
+            r.fail(n["name"], p + ".name", "'" + m.name + "' must be 1 to 64 letters, digits, '_' or '-'");
+        if (!names.insert(m.name).second)
+            r.fail(n["name"], p + ".name", "'" + m.name + "' is used twice" + (m.name == kDefaultModelName ? " (it is the model of the robot section)" : ""));
+        WorldDef body;  // the body's keys are the robot section's, with its defaults
+        read_number_keys(r, n, "robot", world_number_keys(), body, p);
+        m.body = body.robot_model;
+        m.devices = read_devices(r, n["devices"], p + ".devices");
+        w.robot_models.push_back(std::move(m));
+    }
+}
+
 void read_robots(const Reader& r, const YAML::Node& root, WorldDef& w, std::vector<YAML::Node>& marks) {
     if (const YAML::Node m = root["robot"]; m.IsDefined()) {
         r.only_keys(m, "robot", keys_of(world_number_keys(), "robot"));
         read_number_keys(r, m, "robot", world_number_keys(), w);
     }
+    read_robot_models(r, root["robot_models"], w);
     const YAML::Node list = root["robots"];
     if (!list.IsDefined()) return;
     if (!list.IsSequence()) r.fail(list, "robots", "must be a list of {name, x_m, y_m, heading_deg}");
     std::unordered_set<std::string> names;  // a hash set: a world of a million robots loads in linear time
     for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string p = "robots[" + std::to_string(i) + "]";
-        r.only_keys(list[i], p, {"name", "x_m", "y_m", "heading_deg"});
+        r.only_keys(list[i], p, {"name", "x_m", "y_m", "heading_deg", "model"});
         RobotDef robot;
         robot.name = r.get<std::string>(list[i], p, "name", "");
         if (robot.name.empty()) r.fail(list[i], p + ".name", "missing");
@@ -115,6 +143,11 @@ void read_robots(const Reader& r, const YAML::Node& root, WorldDef& w, std::vect
         robot.start.x_m = r.get<double>(list[i], p, "x_m", 0.0);
         robot.start.y_m = r.get<double>(list[i], p, "y_m", 0.0);
         robot.start.yaw_rad = wrap_angle(deg_to_rad(r.get<double>(list[i], p, "heading_deg", 0.0)));
+        if (const YAML::Node model = list[i]["model"]; model.IsDefined()) {
+            const std::string name = r.as<std::string>(model, p + ".model");
+            robot.model = w.model_index(name);
+            if (robot.model < 0) r.fail(model, p + ".model", "no robot model named '" + name + "' (robot_models names them; 'default' is the robot section's)");
+        }
         w.robots.push_back(robot);
         marks.push_back(list[i]);
     }
@@ -124,14 +157,18 @@ void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML:
                      const std::vector<YAML::Node>& robot_marks) {
     struct Body { Vec2 at; double radius; std::string what; YAML::Node mark; };
     std::vector<Body> bodies;
+    std::vector<double> model_radius;
+    for (const RobotModel& m : w.models()) model_radius.push_back(m.body.radius_m);
+    const double widest_robot = *std::max_element(model_radius.begin(), model_radius.end());
     for (std::size_t i = 0; i < w.robots.size(); ++i)
-        bodies.push_back({w.robots[i].start.position(), w.robot_model.radius_m, "robots[" + std::to_string(i) + "] (" + w.robots[i].name + ")", robot_marks[i]});
+        bodies.push_back({w.robots[i].start.position(), model_radius[static_cast<std::size_t>(w.robots[i].model)],
+                          "robots[" + std::to_string(i) + "] (" + w.robots[i].name + ")", robot_marks[i]});
     for (std::size_t i = 0; i < w.pucks.size(); ++i)
         bodies.push_back({{w.pucks[i].x_m, w.pucks[i].y_m}, w.puck_model.radius_m, "pucks[" + std::to_string(i) + "]", puck_marks[i]});
     for (const Body& b : bodies) require_inside(r, b.mark, b.what, w.arena, b.at.x(), b.at.y(), b.radius);
     // A hash grid of cells as wide as the widest body: two bodies that overlap lie in the same or
     // neighbouring cells, so the check is linear however the bodies lie (a long start line at one x too).
-    const double cell_m = std::max(w.robot_model.radius_m, w.puck_model.radius_m) * 2;
+    const double cell_m = std::max(widest_robot, w.puck_model.radius_m) * 2;
     auto cell_key = [](std::int64_t cx, std::int64_t cy) { return static_cast<std::uint64_t>(cx) << 32 | static_cast<std::uint32_t>(cy); };
     std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -153,7 +190,7 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
     WorldDef w;
     if (!root.IsMap()) r.fail(root, "(top level)", "a world file is a mapping of keys (see docs/WORLDS.md)");
     r.only_keys(root, "", {"name", "time_step_s", "time_limit_s", "physics_substeps", "arena", "walls", "home", "pucks",
-                           "robot", "robots", "laser", "camera", "gripper", "events"});
+                           "robot", "robot_models", "robots", "laser", "camera", "gripper", "events"});
     w.name = r.get<std::string>(root, "", "name", w.name);
     if (w.name.size() > kMaxWorldNameBytes)
         r.fail(root["name"], "name", "is " + std::to_string(w.name.size()) + " bytes; a world's name has at most " +

@@ -142,9 +142,12 @@ AppliedEvent WorldEvents::apply(Trial& trial, const WorldEvent& e) {
             if (sim.robot_index(e.robot) >= 0) return no(e.robot + " is in the world already");
             Pose2 pose = e.pose;
             if (e.placement == Placement::StartLine && !start_line_pose(trial, pose)) return no("no free place on the start line");
-            if (e.placement == Placement::Random && !random_free_pose(trial, trial.world().robot_model.radius_m, 0.0, pose))
+            const int model = trial.world().model_index(e.model);
+            if (model < 0) return no("no robot model named " + e.model + " in the world");
+            const double radius = trial.world().models()[static_cast<std::size_t>(model)].body.radius_m;
+            if (e.placement == Placement::Random && !random_free_pose(trial, radius, 0.0, pose))
                 return no("no free place in the arena");
-            a.robot = sim.add_robot({e.robot, pose});
+            a.robot = sim.add_robot({e.robot, pose, model});
             if (a.robot < 0) return no("the pose lies outside the arena");
             char where[96];
             std::snprintf(where, sizeof where, " joined at (%.2f, %.2f)", pose.x_m, pose.y_m);

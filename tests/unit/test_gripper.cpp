@@ -1,6 +1,6 @@
 // The gripper: timings, break-beam, grasp, carry, release outside home,
 // deposit inside home, and a carried puck taken away.
-#include "gripper_model.hpp"
+#include "devices/gripper.hpp"
 #include "simulation.hpp"
 #include "test_worlds.hpp"
 

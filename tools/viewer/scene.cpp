@@ -186,6 +186,34 @@ std::int64_t Scene::step() const {
     return snapshot_ ? snapshot_->header.step : status_ ? status_->header.step : 0;
 }
 
+namespace {
+// The robot models and what each device covers: the page draws them by type (viewer.js, DEVICE_STYLES).
+json models_json(const troupe_lcm::world_geometry_t& g) {
+    json models = json::array();
+    for (const auto& m : g.models) {
+        json devices = json::array();
+        for (const auto& d : m.devices) {
+            json cones = json::array();
+            for (int c = 0; c < d.cones_count; ++c)
+                cones.push_back({d.cone_x_m[c], d.cone_y_m[c], d.cone_yaw_rad[c], d.cone_fov_rad[c], d.cone_min_range_m[c], d.cone_max_range_m[c]});
+            devices.push_back({{"type", d.type}, {"index", d.index}, {"cones", cones}});
+        }
+        models.push_back({{"name", m.name}, {"radius_m", m.radius_m}, {"devices", devices}});
+    }
+    return models;
+}
+// Each robot's index into models; a geometry without models (an older log) has every robot of model 0.
+json robot_models_json(const troupe_lcm::world_geometry_t& g) {
+    if (g.models_count == 0) return json::array();
+    json out = json::array();
+    for (int i = 0; i < g.robots_count; ++i) {
+        const int m = g.robot_models[static_cast<std::size_t>(i)];
+        out.push_back(m >= 0 && m < g.models_count ? m : 0);
+    }
+    return out;
+}
+}  // namespace
+
 json Scene::geometry_json() const {
     if (!geometry_) return {{"type", "geometry"}, {"known", false}};
     const auto& g = *geometry_;
@@ -200,7 +228,8 @@ json Scene::geometry_json() const {
                        {"offset_m", g.laser_offset_m}}},
             {"camera", {{"fov_rad", g.camera_fov_rad}, {"max_range_m", g.camera_max_range_m}}},
             {"gripper", {{"reach_m", g.gripper_reach_m}, {"width_m", g.gripper_width_m}}},
-            {"robots", g.robot_names}, {"puck_colors", g.puck_colors}, {"palette", palette_json()}};
+            {"robots", g.robot_names}, {"puck_colors", g.puck_colors}, {"palette", palette_json()},
+            {"models", models_json(g)}, {"robot_models", robot_models_json(g)}};
 }
 
 json Scene::util_json() const {

@@ -24,13 +24,15 @@ class GripperAction(IntEnum):
 
 
 class PaddleState(IntEnum):
-    """Player's gripper states (PLAYER_GRIPPER_STATE_OPEN, _CLOSED, _MOVING)."""
+    """Player's gripper states (PLAYER_GRIPPER_STATE_OPEN, _CLOSED, _MOVING); NONE: the robot's model has no gripper."""
+    NONE = 0
     OPEN = 1
     CLOSED = 2
     MOVING = 3
 
 
 class LiftState(IntEnum):
+    NONE = 0
     DOWN = 1
     UP = 2
     MOVING = 3

@@ -186,6 +186,39 @@ function resize() {
 
 function circle(ctx, x, y, r) { ctx.beginPath(); ctx.arc(x, y, r, 0, 2 * Math.PI); }
 
+// How each device type is drawn: its cones (world_geometry_t.models[].devices[]) filled and outlined.
+// A device type without a row is drawn in the last row's grey.
+const DEVICE_STYLES = {
+  laser: { fill: "rgba(214, 39, 40, 0.04)", line: "rgba(214, 39, 40, 0.25)" },
+  blobfinder: { fill: "rgba(148, 103, 189, 0.10)", line: "rgba(148, 103, 189, 0.35)" },
+  gripper: { fill: "rgba(44, 160, 44, 0.20)", line: "rgba(44, 160, 44, 0.6)" },
+  other: { fill: "rgba(127, 127, 127, 0.10)", line: "rgba(127, 127, 127, 0.5)" },
+};
+
+// A robot's model (radius and devices); the default model's fields for a geometry without models.
+function modelOf(g, i) {
+  if (g.models && g.models.length) return g.models[(g.robot_models && g.robot_models[i]) || 0];
+  return { name: "default", radius_m: g.robot_radius_m, devices: [] };
+}
+
+// Every cone of every device of robot i, at its pose (types in skip are left out).
+function drawDevices(ctx, g, P, s, x, y, yaw, i, skip) {
+  for (const d of modelOf(g, i).devices) {
+    if (skip && skip.includes(d.type)) continue;
+    const st = DEVICE_STYLES[d.type] || DEVICE_STYLES.other;
+    ctx.fillStyle = st.fill; ctx.strokeStyle = st.line; ctx.lineWidth = 0.8;
+    for (const [cx, cy, cyaw, fov, rmin, rmax] of d.cones) {
+      const ax = x + cx * Math.cos(yaw) - cy * Math.sin(yaw), ay = y + cx * Math.sin(yaw) + cy * Math.cos(yaw);
+      const [px, py] = P(ax, ay), a = yaw + cyaw;
+      ctx.beginPath();
+      ctx.arc(px, py, s * rmax, -a - fov / 2, -a + fov / 2);
+      if (rmin > 0) ctx.arc(px, py, s * rmin, -a + fov / 2, -a - fov / 2, true);
+      else ctx.lineTo(px, py);
+      ctx.closePath(); ctx.fill(); ctx.stroke();
+    }
+  }
+}
+
 function drawArena() {
   const g = troupe.geometry, f = troupe.frame;
   const ctx = arena.getContext("2d");
@@ -213,6 +246,10 @@ function drawArena() {
   if ($("show-cameras").checked) {
     ctx.fillStyle = "rgba(148, 103, 189, 0.10)";
     for (let i = 0; i < n; i++) {
+      if (g.models && g.models.length) {  // every device but the laser's wide fan, whose rays show it
+        drawDevices(ctx, g, P, s, R.x[i], R.y[i], R.yaw[i], i, ["laser"]);
+        continue;
+      }
       const [x, y] = P(R.x[i], R.y[i]);
       ctx.beginPath(); ctx.moveTo(x, y);
       ctx.arc(x, y, s * g.camera.max_range_m, -R.yaw[i] - g.camera.fov_rad / 2, -R.yaw[i] + g.camera.fov_rad / 2);
@@ -220,12 +257,16 @@ function drawArena() {
     }
   }
   const rays = (i, ranges, every) => {
-    const fov = g.laser.fov_rad, step = fov / Math.max(1, g.laser.samples - 1);
-    const ox = R.x[i] + g.laser.offset_m * Math.cos(R.yaw[i]), oy = R.y[i] + g.laser.offset_m * Math.sin(R.yaw[i]);
+    // The robot's own laser (its model's mount), or the default model's for a geometry without models.
+    const dev = modelOf(g, i).devices.find((d) => d.type === "laser");
+    const [cx, cy, cyaw, fov] = dev ? dev.cones[0] : [g.laser.offset_m, 0, 0, g.laser.fov_rad];
+    const samples = !dev || (g.robot_models || [])[i] === 0 ? g.laser.samples : (ranges.length - 1) * every + 1;
+    const step = fov / Math.max(1, samples - 1), yaw = R.yaw[i] + cyaw;
+    const ox = R.x[i] + cx * Math.cos(R.yaw[i]) - cy * Math.sin(R.yaw[i]), oy = R.y[i] + cx * Math.sin(R.yaw[i]) + cy * Math.cos(R.yaw[i]);
     const [x0, y0] = P(ox, oy);
     ctx.beginPath();
     ranges.forEach((r, k) => {
-      const a = R.yaw[i] - fov / 2 + k * every * step;
+      const a = yaw - fov / 2 + k * every * step;
       ctx.moveTo(x0, y0); ctx.lineTo(...P(ox + r * Math.cos(a), oy + r * Math.sin(a)));
     });
     ctx.stroke();
@@ -235,6 +276,8 @@ function drawArena() {
     ctx.lineWidth = 0.6;
     f.lasers.forEach((ranges, i) => { if (ranges) rays(i, ranges, f.laser_every); });
   }
+  if (troupe.selected >= 0 && troupe.selected < n)  // the selected robot's devices, whatever its model
+    drawDevices(ctx, g, P, s, R.x[troupe.selected], R.y[troupe.selected], R.yaw[troupe.selected], troupe.selected, []);
   if (f.selected && f.selected.readings) {
     ctx.strokeStyle = "rgba(214, 39, 40, 0.35)";
     ctx.lineWidth = 0.6;
@@ -259,10 +302,10 @@ function drawArena() {
     circle(ctx, ...P(f.pucks.x[p], f.pucks.y[p]), pr); ctx.fill();
   }
   // Robots.
-  const rr = Math.max(3, s * g.robot_radius_m);
   const names = $("show-names").checked && (n <= 64 || s > 40);
-  ctx.font = `${Math.max(9, Math.min(12, rr))}px "DejaVu Sans", sans-serif`;
+  ctx.font = `${Math.max(9, Math.min(12, s * g.robot_radius_m))}px "DejaVu Sans", sans-serif`;
   for (let i = 0; i < n; i++) {
+    const rr = Math.max(3, s * modelOf(g, i).radius_m);
     const [x, y] = P(R.x[i], R.y[i]);
     const b = R.behaviour[i], name = b >= 0 ? f.behaviours[b] : "";
     ctx.fillStyle = R.status[i] === 1 ? pal.robot : pal.detached;

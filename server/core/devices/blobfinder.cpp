@@ -1,4 +1,4 @@
-#include "blobfinder_model.hpp"
+#include "devices/blobfinder.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,22 +23,22 @@ bool occluded(const SensorScene& scene, int self, const Vec2& eye, const Candida
         if (segment_touches_disc(eye, target.position, other.position, scene.puck_radius_m)) return true;
     }
     bool hidden = false;
-    scene.robot_grid.for_each_near(eye, target.range_m + scene.robot_radius_m, [&](int robot) {
+    scene.robot_grid.for_each_near(eye, target.range_m + scene.max_robot_radius_m, [&](int robot) {
         if (hidden || robot == self) return;
         hidden = segment_touches_disc(eye, target.position, scene.robot_positions[static_cast<std::size_t>(robot)],
-                                      scene.robot_radius_m);
+                                      scene.robot_radii_m[static_cast<std::size_t>(robot)]);
     });
     return hidden;
 }
 
-Blob make_blob(const CameraDef& camera, const PuckModelDef& puck, const Candidate& c, Colour colour) {
+Blob make_blob(const CameraDef& camera, const SensorScene& scene, const Candidate& c, Colour colour) {
     const double w = camera.image_width_px, h = camera.image_height_px;
     const double focal_px = (w / 2) / std::tan(deg_to_rad(camera.fov_deg) / 2);
     const double forward_m = std::max(c.range_m * std::cos(c.bearing_rad), 1e-3);
     const double cx = w / 2 - focal_px * std::tan(c.bearing_rad);
-    const double ratio = std::min(puck.radius_m / std::max(c.range_m, 1e-6), 0.999);
+    const double ratio = std::min(scene.puck_radius_m / std::max(c.range_m, 1e-6), 0.999);
     const double half_w = focal_px * ratio / std::sqrt(1.0 - ratio * ratio);
-    const double top = h / 2 + focal_px * (camera.height_m - puck.height_m) / forward_m;
+    const double top = h / 2 + focal_px * (camera.height_m - scene.puck_height_m) / forward_m;
     const double bottom = h / 2 + focal_px * camera.height_m / forward_m;
 
     auto clamp_px = [](double v, double hi) { return static_cast<int>(std::clamp(std::floor(v), 0.0, hi - 1)); };
@@ -58,8 +58,16 @@ Blob make_blob(const CameraDef& camera, const PuckModelDef& puck, const Candidat
 
 }  // namespace
 
-void see_blobs(const CameraDef& camera, const PuckModelDef& puck, const SensorScene& scene, int self,
-               const Pose2& pose, Stream* noise, BlobfinderData& out) {
+std::vector<DeviceCone> cones_of(const CameraDef& camera) {
+    return {{camera.mount.x_m, camera.mount.y_m, deg_to_rad(camera.mount.yaw_deg), deg_to_rad(camera.fov_deg), 0.0,
+             camera.max_range_m}};
+}
+
+void sense(const CameraDef& camera, const SenseContext& ctx, BlobfinderData& out) {
+    const SensorScene& scene = ctx.scene;
+    const int self = ctx.self;
+    const Pose2 pose = device_pose(ctx.body_pose, camera.mount);
+    Stream* const noise = ctx.noise;
     out.width_px = camera.image_width_px;
     out.height_px = camera.image_height_px;
     out.blobs.clear();
@@ -83,7 +91,7 @@ void see_blobs(const CameraDef& camera, const PuckModelDef& puck, const SensorSc
     for (const Candidate& c : near) {
         if (std::abs(c.bearing_rad) > half_fov) continue;
         if (camera.occlusion && occluded(scene, self, eye, c, near)) continue;
-        Blob b = make_blob(camera, puck, c, scene.puck_colours[static_cast<std::size_t>(c.puck)]);
+        Blob b = make_blob(camera, scene, c, scene.puck_colours[static_cast<std::size_t>(c.puck)]);
         if (noise != nullptr && camera.range_noise_sd_m > 0.0)
             b.range_m = std::max(0.0, b.range_m + noise->normal(camera.range_noise_sd_m));
         out.blobs.push_back(b);

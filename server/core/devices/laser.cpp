@@ -1,4 +1,4 @@
-#include "laser_model.hpp"
+#include "devices/laser.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,8 +19,17 @@ double ray_box_inside(const Vec2& o, const Vec2& dir, double w, double h) {
 
 }  // namespace
 
-void scan_laser(const LaserDef& laser, const SensorScene& scene, int self, const Pose2& pose,
-                Stream* noise, LaserScan& out) {
+std::vector<DeviceCone> cones_of(const LaserDef& laser) {
+    const double yaw = deg_to_rad(laser.mount.yaw_deg);
+    const Vec2 apex = Vec2{laser.mount.x_m, laser.mount.y_m} + laser.offset_m * Vec2{std::cos(yaw), std::sin(yaw)};
+    return {{apex.x(), apex.y(), yaw, deg_to_rad(laser.fov_deg), 0.0, laser.max_range_m}};
+}
+
+void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
+    const SensorScene& scene = ctx.scene;
+    const int self = ctx.self;
+    const Pose2 pose = device_pose(ctx.body_pose, laser.mount);
+    Stream* const noise = ctx.noise;
     const int n = std::max(1, laser.samples);
     const double fov = deg_to_rad(laser.fov_deg);
     out.min_angle_rad = n > 1 ? -fov / 2 : 0.0;
@@ -50,10 +59,11 @@ void scan_laser(const LaserDef& laser, const SensorScene& scene, int self, const
         ranges[k] = r;
     }
 
-    const double radius = scene.robot_radius_m;
-    const double reach = laser.max_range_m + radius;
-    scene.robot_grid.for_each_near(origin, reach, [&](int other) {
+    const double reach_any = laser.max_range_m + scene.max_robot_radius_m;
+    scene.robot_grid.for_each_near(origin, reach_any, [&](int other) {
         if (other == self) return;
+        const double radius = scene.robot_radii_m[static_cast<std::size_t>(other)];
+        const double reach = laser.max_range_m + radius;
         const Vec2 centre = scene.robot_positions[static_cast<std::size_t>(other)];
         const Vec2 rel = centre - origin;
         const double dist = rel.norm();

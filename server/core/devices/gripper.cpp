@@ -1,8 +1,15 @@
-#include "gripper_model.hpp"
+#include "devices/gripper.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace troupe {
+
+std::vector<DeviceCone> cones_of(const GripperDef& g, double body_radius_m) {
+    // The zone as a thin sector from the body's edge: near enough to a rectangle to draw.
+    const double half = std::atan2(g.width_m / 2, body_radius_m + g.reach_m);
+    return {{0.0, 0.0, 0.0, 2 * half, body_radius_m, body_radius_m + g.reach_m}};
+}
 
 GripperModel::GripperModel(int paddle_steps, int lift_steps)
     : paddle_steps_(std::max(1, paddle_steps)), lift_steps_(std::max(1, lift_steps)) {}

@@ -1,0 +1,48 @@
+#include "devices/sense_devices.hpp"
+
+#include <algorithm>
+
+namespace troupe {
+
+namespace {
+Stream* stream_or_null(std::optional<Stream>& s) { return s ? &*s : nullptr; }
+SenseContext with_noise(const SenseContext& ctx, Stream* noise) { return {ctx.scene, ctx.self, ctx.body_pose, ctx.body_radius_m, noise}; }
+}  // namespace
+
+DeviceStreams make_device_streams(const DeviceDefs& d, std::uint64_t seed, const std::string& robot_name) {
+    DeviceStreams s;
+    if (d.laser && d.laser->noise_sd_m > 0.0) s.laser.emplace(seed, "laser/" + robot_name);
+    if (d.blobfinder && d.blobfinder->range_noise_sd_m > 0.0) s.blobfinder.emplace(seed, "camera/" + robot_name);
+    return s;
+}
+
+void sense_devices(const DeviceDefs& d, const SenseContext& ctx, DeviceStreams& streams, RobotReadings& out) {
+    if (d.laser) sense(*d.laser, with_noise(ctx, stream_or_null(streams.laser)), out.laser);
+    if (d.blobfinder) sense(*d.blobfinder, with_noise(ctx, stream_or_null(streams.blobfinder)), out.blobfinder);
+}
+
+double robot_reach_m(const std::vector<RobotModel>& models) {
+    double reach = 0.0;
+    for (const RobotModel& m : models) {
+        if (m.devices.laser) reach = std::max(reach, reach_m(*m.devices.laser));
+    }
+    return reach;
+}
+
+double puck_reach_m(const std::vector<RobotModel>& models) {
+    double reach = 0.0;
+    for (const RobotModel& m : models) {
+        if (m.devices.blobfinder) reach = std::max(reach, reach_m(*m.devices.blobfinder));
+    }
+    return reach;
+}
+
+std::vector<DeviceGeometry> device_geometry(const RobotModel& m) {
+    std::vector<DeviceGeometry> out;
+    if (m.devices.laser) out.push_back({"laser", 0, cones_of(*m.devices.laser)});
+    if (m.devices.blobfinder) out.push_back({"blobfinder", 0, cones_of(*m.devices.blobfinder)});
+    if (m.devices.gripper) out.push_back({"gripper", 0, cones_of(*m.devices.gripper, m.body.radius_m)});
+    return out;
+}
+
+}  // namespace troupe
