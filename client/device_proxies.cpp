@@ -45,6 +45,16 @@ Readings readings_from(const troupe_lcm::robot_data_t& msg) {
     r.gripper.stored = msg.gripper.stored;
     r.odometry_speed_mps = msg.position2d.vx_mps;
     r.stall = msg.position2d.stall;
+    for (const auto& m : msg.rangers) {
+        RangerProxy g{m.fov_rad, m.min_range_m, m.max_range_m, {}, m.ranges_m};
+        for (std::size_t b = 0; b < m.ranges_m.size(); ++b) g.beams.push_back({m.beam_x_m[b], m.beam_y_m[b], m.beam_yaw_rad[b]});
+        r.rangers.push_back(std::move(g));
+    }
+    for (const auto& m : msg.bumpers) {
+        BumperProxy g;
+        for (std::size_t i = 0; i < m.pressed.size(); ++i) g.segments.push_back({m.start_rad[i], m.end_rad[i], m.pressed[i] != 0});
+        r.bumpers.push_back(std::move(g));
+    }
     return r;
 }
 

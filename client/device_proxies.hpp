@@ -41,6 +41,27 @@ struct GripperProxy {
     int stored = 0;
 };
 
+// One ranger (Player's ranger: a sonar or IR ring, or a fan): a range per beam,
+// each from its beam's origin on the body along its centre line.
+struct RangerBeam {
+    double x_m = 0, y_m = 0, yaw_rad = 0;  // the beam's origin on the body (x ahead, y left) and its heading, CCW positive
+};
+struct RangerProxy {
+    double fov_rad = 0, min_range_m = 0, max_range_m = 0;
+    std::vector<RangerBeam> beams;
+    std::vector<float> ranges_m;  // one per beam; max_range_m: nothing seen
+};
+
+// One bumper (Player's bumper): contact switches on arcs of the body's edge.
+struct BumperSegment {
+    double start_rad = 0, end_rad = 0;  // the arc, CCW from the heading, start_rad < end_rad
+    bool pressed = false;
+    double bearing_rad() const { return (start_rad + end_rad) / 2; }
+};
+struct BumperProxy {
+    std::vector<BumperSegment> segments;
+};
+
 struct Readings {
     std::int64_t step = 0;
     LaserProxy laser;
@@ -49,6 +70,8 @@ struct Readings {
     GripperProxy gripper;
     double odometry_speed_mps = 0;
     bool stall = false;
+    std::vector<RangerProxy> rangers;  // the model's rangers, in its order (none: a study robot)
+    std::vector<BumperProxy> bumpers;  // the model's bumpers, in its order
 };
 
 Readings readings_from(const troupe_lcm::robot_data_t& msg);

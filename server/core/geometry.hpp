@@ -73,6 +73,17 @@ inline double ray_disc(const Vec2& origin, const Vec2& dir, const Vec2& centre, 
     return -b - std::sqrt(disc);
 }
 
+// Distance from origin (inside the box [0,w]x[0,h]) along the unit direction
+// dir to the box's boundary: the arena's own four walls, two divisions a ray.
+inline double ray_box_inside(const Vec2& o, const Vec2& dir, double w, double h) {
+    double t = kNoHit;
+    if (dir.x() > 1e-12) t = std::min(t, (w - o.x()) / dir.x());
+    else if (dir.x() < -1e-12) t = std::min(t, -o.x() / dir.x());
+    if (dir.y() > 1e-12) t = std::min(t, (h - o.y()) / dir.y());
+    else if (dir.y() < -1e-12) t = std::min(t, -o.y() / dir.y());
+    return std::max(0.0, t);
+}
+
 // True when the segment from p to q passes within radius of centre.
 inline bool segment_touches_disc(const Vec2& p, const Vec2& q, const Vec2& centre, double radius) {
     const Vec2 d = q - p;

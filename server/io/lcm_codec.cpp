@@ -92,6 +92,43 @@ void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out) {
     out.gripper.lift = static_cast<std::int8_t>(in.gripper.lift);
     out.gripper.beams = in.gripper.break_beam ? 1 : 0;
     out.gripper.stored = in.gripper.stored;
+
+    const auto& rangers = in.devices.rangers;
+    out.rangers_count = static_cast<std::int32_t>(rangers.size());
+    out.rangers.resize(rangers.size());
+    for (std::size_t k = 0; k < rangers.size(); ++k) {
+        const RangerData& s = rangers[k];
+        troupe_lcm::ranger_data_t& d = out.rangers[k];
+        d.fov_rad = static_cast<float>(s.fov_rad);
+        d.min_range_m = static_cast<float>(s.min_range_m);
+        d.max_range_m = static_cast<float>(s.max_range_m);
+        d.count = static_cast<std::int32_t>(s.ranges_m.size());
+        d.ranges_m.assign(s.ranges_m.begin(), s.ranges_m.end());
+        d.beam_x_m.resize(s.beams.size());
+        d.beam_y_m.resize(s.beams.size());
+        d.beam_yaw_rad.resize(s.beams.size());
+        for (std::size_t i = 0; i < s.beams.size(); ++i) {
+            d.beam_x_m[i] = static_cast<float>(s.beams[i].x_m);
+            d.beam_y_m[i] = static_cast<float>(s.beams[i].y_m);
+            d.beam_yaw_rad[i] = static_cast<float>(deg_to_rad(s.beams[i].yaw_deg));
+        }
+    }
+
+    const auto& bumpers = in.devices.bumpers;
+    out.bumpers_count = static_cast<std::int32_t>(bumpers.size());
+    out.bumpers.resize(bumpers.size());
+    for (std::size_t k = 0; k < bumpers.size(); ++k) {
+        const BumperData& s = bumpers[k];
+        troupe_lcm::bumper_data_t& d = out.bumpers[k];
+        d.count = static_cast<std::int32_t>(s.segments.size());
+        d.pressed.assign(s.pressed.begin(), s.pressed.end());
+        d.start_rad.resize(s.segments.size());
+        d.end_rad.resize(s.segments.size());
+        for (std::size_t i = 0; i < s.segments.size(); ++i) {
+            d.start_rad[i] = static_cast<float>(deg_to_rad(s.segments[i].start_deg));
+            d.end_rad[i] = static_cast<float>(deg_to_rad(s.segments[i].end_deg));
+        }
+    }
 }
 
 RobotCommand decode_command(const troupe_lcm::robot_cmd_t& in) {

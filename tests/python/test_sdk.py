@@ -352,6 +352,29 @@ class Api(unittest.TestCase):
         self.assertEqual(r.gripper.state, troupe.PaddleState.MOVING)
         self.assertEqual(r.gripper.lift, troupe.LiftState.MOVING)
 
+    def test_ranger_and_bumper_readings_decode_with_each_beams_pose_and_each_arc(self):
+        from troupe_lcm import bumper_data_t, ranger_data_t, robot_data_t
+        d = robot_data_t()
+        g = ranger_data_t()
+        g.fov_rad, g.min_range_m, g.max_range_m, g.count = 0.25, 0.02, 5.0, 2
+        g.ranges_m, g.beam_x_m, g.beam_y_m, g.beam_yaw_rad = [1.5, 5.0], [0.1, -0.1], [0.0, 0.05], [0.0, 3.0]
+        b = bumper_data_t()
+        b.count, b.pressed, b.start_rad, b.end_rad = 2, [0, 1], [-0.5, 1.0], [0.5, 2.0]
+        d.rangers_count, d.rangers, d.bumpers_count, d.bumpers = 1, [g], 1, [b]
+        r = troupe.Readings.from_wire(robot_data_t.decode(d.encode()))  # through the wire's bytes
+        self.assertEqual(len(r.rangers), 1)
+        self.assertEqual(r.rangers[0].ranges_count, 2)
+        self.assertAlmostEqual(r.rangers[0].ranges[0], 1.5, places=6)
+        self.assertAlmostEqual(r.rangers[0].max_range, 5.0, places=6)
+        self.assertAlmostEqual(r.rangers[0].fov, 0.25, places=6)
+        self.assertAlmostEqual(r.rangers[0].beams[1].x, -0.1, places=6)
+        self.assertAlmostEqual(r.rangers[0].beams[1].yaw, 3.0, places=6)
+        self.assertEqual([s.pressed for s in r.bumpers[0].segments], [False, True])
+        self.assertTrue(r.bumpers[0].pressed)
+        self.assertAlmostEqual(r.bumpers[0].segments[1].bearing, 1.5, places=6)
+        plain = troupe.Readings.from_wire(robot_data_t())  # a study robot's DATA: no ranger, no bumper
+        self.assertEqual((plain.rangers, plain.bumpers), ([], []))
+
     def test_a_short_secret_is_a_clear_error(self):
         d = tempfile.mkdtemp()
         write_secret(os.path.join(d, "s"), "short\n")

@@ -110,6 +110,48 @@ class Gripper:
         return bool(self.beams & 1)
 
 
+@dataclass
+class RangerBeam:
+    x: float    # the beam's origin on the body, metres: x ahead of the centre
+    y: float    # y to the left
+    yaw: float  # its centre line, radians from the heading, CCW positive
+
+
+@dataclass
+class Ranger:
+    """Player's ranger: a sonar or IR ring, or a fan; one range per beam (docs/DEVICES.md, "ranger")."""
+    ranges: List[float]      # metres from each beam's origin; max_range: nothing seen
+    beams: List[RangerBeam]  # each beam's pose on the body
+    fov: float               # each beam's cone, radians
+    min_range: float         # metres
+    max_range: float
+
+    @property
+    def ranges_count(self) -> int:
+        return len(self.ranges)
+
+
+@dataclass
+class BumperSegment:
+    start: float   # the arc on the body's edge, radians CCW from the heading, from start ...
+    end: float     # ... to end (> start)
+    pressed: bool
+
+    @property
+    def bearing(self) -> float:
+        return (self.start + self.end) / 2
+
+
+@dataclass
+class Bumper:
+    """Player's bumper: contact switches on arcs of the body's edge (docs/DEVICES.md, "bumper")."""
+    segments: List[BumperSegment]
+
+    @property
+    def pressed(self) -> bool:
+        return any(s.pressed for s in self.segments)
+
+
 def _state(kind, value):
     """A wire state as its enum; a value the server never sends (a forged or garbled DATA) reads as MOVING."""
     try:
@@ -127,6 +169,8 @@ class Readings:
     blobfinder: Blobfinder
     gps: Gps
     gripper: Gripper
+    rangers: List[Ranger] = field(default_factory=list)  # the model's rangers, in its order (none: a study robot)
+    bumpers: List[Bumper] = field(default_factory=list)  # the model's bumpers, in its order
 
     @staticmethod
     def from_wire(m: robot_data_t) -> "Readings":
@@ -141,6 +185,9 @@ class Readings:
                 for x in b.blobs]),
             gps=Gps(g.x_m, g.y_m, g.heading_rad),
             gripper=Gripper(_state(PaddleState, gr.paddles), _state(LiftState, gr.lift), gr.beams, gr.stored),
+            rangers=[Ranger(list(x.ranges_m), [RangerBeam(bx, by, byaw) for bx, by, byaw in zip(x.beam_x_m, x.beam_y_m, x.beam_yaw_rad)],
+                            x.fov_rad, x.min_range_m, x.max_range_m) for x in m.rangers],
+            bumpers=[Bumper([BumperSegment(a, e, bool(p)) for a, e, p in zip(x.start_rad, x.end_rad, x.pressed)]) for x in m.bumpers],
         )
 
 

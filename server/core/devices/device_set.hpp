@@ -9,8 +9,10 @@
 #pragma once
 
 #include "devices/blobfinder.hpp"
+#include "devices/bumper.hpp"
 #include "devices/gripper.hpp"
 #include "devices/laser.hpp"
+#include "devices/ranger.hpp"
 
 #include <optional>
 #include <string_view>
@@ -23,13 +25,17 @@ struct DeviceDefs {
     std::optional<LaserDef> laser;
     std::optional<CameraDef> blobfinder;
     std::optional<GripperDef> gripper;
+    std::vector<RangerDef> rangers;
+    std::vector<BumperDef> bumpers;
 };
 
 // What a robot's listed devices measured (one entry per device of the model, in its order).
 struct DeviceReadings {
+    std::vector<RangerData> rangers;
+    std::vector<BumperData> bumpers;
 };
 
 // The world file's `type:` of each kind, in the table's order.
-inline constexpr std::string_view kDeviceTypes[] = {"laser", "blobfinder", "gripper"};
+inline constexpr std::string_view kDeviceTypes[] = {"laser", "blobfinder", "gripper", "ranger", "bumper"};
 
 }  // namespace troupe

@@ -5,20 +5,6 @@
 
 namespace troupe {
 
-namespace {
-
-// Distance from origin (inside the box [0,w]x[0,h]) along dir to the box's boundary.
-double ray_box_inside(const Vec2& o, const Vec2& dir, double w, double h) {
-    double t = kNoHit;
-    if (dir.x() > 1e-12) t = std::min(t, (w - o.x()) / dir.x());
-    else if (dir.x() < -1e-12) t = std::min(t, -o.x() / dir.x());
-    if (dir.y() > 1e-12) t = std::min(t, (h - o.y()) / dir.y());
-    else if (dir.y() < -1e-12) t = std::min(t, -o.y() / dir.y());
-    return std::max(0.0, t);
-}
-
-}  // namespace
-
 std::vector<DeviceCone> cones_of(const LaserDef& laser) {
     const double yaw = deg_to_rad(laser.mount.yaw_deg);
     const Vec2 apex = Vec2{laser.mount.x_m, laser.mount.y_m} + laser.offset_m * Vec2{std::cos(yaw), std::sin(yaw)};

@@ -1,6 +1,7 @@
 #include "devices/sense_devices.hpp"
 
 #include <algorithm>
+#include <string>
 
 namespace troupe {
 
@@ -13,18 +14,28 @@ DeviceStreams make_device_streams(const DeviceDefs& d, std::uint64_t seed, const
     DeviceStreams s;
     if (d.laser && d.laser->noise_sd_m > 0.0) s.laser.emplace(seed, "laser/" + robot_name);
     if (d.blobfinder && d.blobfinder->range_noise_sd_m > 0.0) s.blobfinder.emplace(seed, "camera/" + robot_name);
+    s.rangers.resize(d.rangers.size());
+    for (std::size_t k = 0; k < d.rangers.size(); ++k)
+        if (d.rangers[k].noise_sd_m > 0.0) s.rangers[k].emplace(seed, "ranger" + std::to_string(k) + "/" + robot_name);
     return s;
 }
 
 void sense_devices(const DeviceDefs& d, const SenseContext& ctx, DeviceStreams& streams, RobotReadings& out) {
     if (d.laser) sense(*d.laser, with_noise(ctx, stream_or_null(streams.laser)), out.laser);
     if (d.blobfinder) sense(*d.blobfinder, with_noise(ctx, stream_or_null(streams.blobfinder)), out.blobfinder);
+    out.devices.rangers.resize(d.rangers.size());
+    for (std::size_t k = 0; k < d.rangers.size(); ++k)
+        sense(d.rangers[k], with_noise(ctx, stream_or_null(streams.rangers[k])), out.devices.rangers[k]);
+    out.devices.bumpers.resize(d.bumpers.size());
+    for (std::size_t k = 0; k < d.bumpers.size(); ++k) sense(d.bumpers[k], with_noise(ctx, nullptr), out.devices.bumpers[k]);
 }
 
 double robot_reach_m(const std::vector<RobotModel>& models) {
     double reach = 0.0;
     for (const RobotModel& m : models) {
         if (m.devices.laser) reach = std::max(reach, reach_m(*m.devices.laser));
+        for (const RangerDef& r : m.devices.rangers) reach = std::max(reach, reach_m(r));
+        for (const BumperDef& b : m.devices.bumpers) reach = std::max(reach, reach_m(b, m.body.radius_m));
     }
     return reach;
 }
@@ -33,6 +44,9 @@ double puck_reach_m(const std::vector<RobotModel>& models) {
     double reach = 0.0;
     for (const RobotModel& m : models) {
         if (m.devices.blobfinder) reach = std::max(reach, reach_m(*m.devices.blobfinder));
+        for (const RangerDef& r : m.devices.rangers)
+            if (r.sees_pucks) reach = std::max(reach, reach_m(r));
+        for (const BumperDef& b : m.devices.bumpers) reach = std::max(reach, reach_m(b, m.body.radius_m));
     }
     return reach;
 }
@@ -42,6 +56,10 @@ std::vector<DeviceGeometry> device_geometry(const RobotModel& m) {
     if (m.devices.laser) out.push_back({"laser", 0, cones_of(*m.devices.laser)});
     if (m.devices.blobfinder) out.push_back({"blobfinder", 0, cones_of(*m.devices.blobfinder)});
     if (m.devices.gripper) out.push_back({"gripper", 0, cones_of(*m.devices.gripper, m.body.radius_m)});
+    for (std::size_t k = 0; k < m.devices.rangers.size(); ++k)
+        out.push_back({"ranger", static_cast<int>(k), cones_of(m.devices.rangers[k])});
+    for (std::size_t k = 0; k < m.devices.bumpers.size(); ++k)
+        out.push_back({"bumper", static_cast<int>(k), cones_of(m.devices.bumpers[k], m.body.radius_m)});
     return out;
 }
 

@@ -192,6 +192,8 @@ const DEVICE_STYLES = {
   laser: { fill: "rgba(214, 39, 40, 0.04)", line: "rgba(214, 39, 40, 0.25)" },
   blobfinder: { fill: "rgba(148, 103, 189, 0.10)", line: "rgba(148, 103, 189, 0.35)" },
   gripper: { fill: "rgba(44, 160, 44, 0.20)", line: "rgba(44, 160, 44, 0.6)" },
+  ranger: { fill: "rgba(255, 127, 14, 0.06)", line: "rgba(255, 127, 14, 0.35)" },
+  bumper: { fill: "rgba(23, 190, 207, 0.45)", line: "rgba(23, 190, 207, 0.9)" },
   other: { fill: "rgba(127, 127, 127, 0.10)", line: "rgba(127, 127, 127, 0.5)" },
 };
 
