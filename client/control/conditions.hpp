@@ -10,7 +10,7 @@
 namespace troupe::client {
 
 struct Conditions {
-    bool obstacle = false;           // Obstacle Detected: a laser return under obstacle_range_m, in the robot's path (Reading)
+    bool obstacle = false;           // Obstacle Detected: a laser or ranger return under obstacle_range_m, in the robot's path (Reading), or a bumper pressed ahead
     int obstacle_side = 0;           // side of the nearest such return: +1 left, -1 right (0: none)
     bool puck = false;               // Puck Detected: a puck blob within detect_range_m
     std::optional<PuckColour> det;   // Det: colour of the nearest such puck
