@@ -347,10 +347,18 @@ class Api(unittest.TestCase):
     def test_readings_with_a_gripper_state_no_server_sends_do_not_raise(self):
         from troupe_lcm import robot_data_t
         d = robot_data_t()
-        d.gripper.paddles, d.gripper.lift = 0, 77  # what a forged DATA might carry
+        d.gripper.paddles, d.gripper.lift = 9, 77  # what a forged DATA might carry
         r = troupe.Readings.from_wire(d)
         self.assertEqual(r.gripper.state, troupe.PaddleState.MOVING)
         self.assertEqual(r.gripper.lift, troupe.LiftState.MOVING)
+
+    def test_a_robot_whose_model_has_no_gripper_reads_none(self):
+        from troupe_lcm import robot_data_t
+        d = robot_data_t()
+        d.gripper.paddles, d.gripper.lift = 0, 0
+        r = troupe.Readings.from_wire(d)
+        self.assertEqual(r.gripper.state, troupe.PaddleState.NONE)
+        self.assertEqual(r.gripper.lift, troupe.LiftState.NONE)
 
     def test_a_short_secret_is_a_clear_error(self):
         d = tempfile.mkdtemp()

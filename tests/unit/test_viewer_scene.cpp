@@ -48,6 +48,7 @@ TEST(ViewerScene, RobotsOutsideTheTrialAreIgnoredAndCounted) {
     g.header.trial_id = 7;
     g.robots_count = 2;
     g.robot_names = {"r5", "alpha"};
+    g.robot_models = {0, 0};  // every array a count sizes must be filled before encoding
     std::vector<std::uint8_t> geometry(static_cast<std::size_t>(g.getEncodedSize()));
     g.encode(geometry.data(), 0, static_cast<int>(geometry.size()));
     ASSERT_TRUE(scene.take("TROUPE/GEOMETRY", geometry.data(), geometry.size(), 0.0));

@@ -82,8 +82,10 @@ void draw(cairo_t* cr, const Scene& scene, const Transform& t, int width, int he
     cairo_set_font_size(cr, std::clamp(std::max(3.0, t.scale * g.robot_radius_m) * 0.9, 7.0, 12.0));
     for (int i = 0; i < s.robots_count; ++i) {
         // Each robot's own model's disc (the default model's for a geometry that names none).
-        const int model = i < g.robots_count && g.models_count > 0 ? g.robot_models[static_cast<std::size_t>(i)] : 0;
-        const double radius_m = model > 0 && model < g.models_count ? g.models[static_cast<std::size_t>(model)].radius_m : g.robot_radius_m;
+        const auto k = static_cast<std::size_t>(i);
+        const int model = k < g.robot_models.size() ? g.robot_models[k] : 0;
+        const double radius_m = model > 0 && static_cast<std::size_t>(model) < g.models.size()
+                                    ? g.models[static_cast<std::size_t>(model)].radius_m : g.robot_radius_m;
         const double robot_px = std::max(3.0, t.scale * radius_m);
         const double x = t.px(s.robot_x_m[i]), y = t.py(s.robot_y_m[i]), yaw = s.robot_yaw_rad[i];
         const bool attached = s.robot_status[i] == troupe_lcm::world_snapshot_t::ROBOT_ATTACHED;

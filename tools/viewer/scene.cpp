@@ -207,7 +207,7 @@ json robot_models_json(const troupe_lcm::world_geometry_t& g) {
     if (g.models_count == 0) return json::array();
     json out = json::array();
     for (int i = 0; i < g.robots_count; ++i) {
-        const int m = g.robot_models[static_cast<std::size_t>(i)];
+        const int m = static_cast<std::size_t>(i) < g.robot_models.size() ? g.robot_models[static_cast<std::size_t>(i)] : 0;
         out.push_back(m >= 0 && m < g.models_count ? m : 0);
     }
     return out;
