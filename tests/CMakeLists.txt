@@ -16,6 +16,7 @@ add_executable(troupe_unit_tests
   unit/test_blobfinder.cpp
   unit/test_gripper.cpp
   unit/test_world_loader.cpp
+  unit/test_robot_models.cpp
   unit/test_determinism.cpp
   unit/test_lcm_codec.cpp
   unit/test_networks.cpp
