@@ -190,6 +190,7 @@ void encode_event(const AppliedEvent& a, std::int64_t trial_id, troupe_lcm::worl
     out.outcome = a.outcome;
     out.pucks_count = static_cast<std::int32_t>(a.pucks.size());
     out.puck_indices.assign(a.pucks.begin(), a.pucks.end());
+    out.model = e.kind == EventKind::RobotJoin ? e.model : "";
 }
 
 bool decode_event(const troupe_lcm::world_event_t& in, WorldEvent& out, std::string& why) {
@@ -207,6 +208,7 @@ bool decode_event(const troupe_lcm::world_event_t& in, WorldEvent& out, std::str
     if (needs_colour && !colour) return why = "a colour that is not red, green or blue", false;
     if (colour) e.colour = *colour;
     e.pose = {in.x_m, in.y_m, in.yaw_rad};
+    e.model = in.model.empty() ? kDefaultModelName : in.model;
     if (!std::isfinite(e.pose.x_m) || !std::isfinite(e.pose.y_m) || !std::isfinite(e.pose.yaw_rad)) return why = "a pose that is not finite", false;
     const bool about_a_robot = e.kind == EventKind::RobotFail || e.kind == EventKind::RobotRecover || e.kind == EventKind::RobotJoin;
     if (about_a_robot && e.robot.empty()) return why = "no robot named in header.robot", false;
