@@ -2,6 +2,7 @@
 // with its pose on the body) and each robot names one. The loader refuses a
 // bad model naming the key; the simulation gives each robot its own body,
 // limits and devices; a world without models is the study's robot.
+#include "device_sections.hpp"
 #include "devices/sense_devices.hpp"
 #include "lcm_codec.hpp"
 #include "simulation.hpp"
@@ -11,6 +12,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 using namespace troupe;
@@ -167,4 +170,33 @@ TEST(RobotModels, AJoiningRobotMayNameItsModel) {
                                    "events:\n  - {at_step: 2, event: robot_join, robot: b, model: big, to: random}\n"))
                   .find("no robot model named 'big'"),
               std::string::npos);
+}
+
+namespace {
+std::string source_text(const std::string& relative) {
+    std::ifstream in(std::string(TROUPE_SOURCE_DIR) + "/" + relative);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+}  // namespace
+
+// The device table has a row in every layer: the core's kinds, the world file's
+// sections, the viewer's drawing styles and the docs. A kind added to one and not
+// to another fails here, naming it.
+TEST(DeviceTable, EveryLayerHasARowForEveryType) {
+    const std::string viewer = source_text("tools/viewer/web/viewer.js");
+    const std::string styles = viewer.substr(viewer.find("const DEVICE_STYLES"), 2000);
+    const std::string docs = source_text("docs/DEVICES.md");
+    for (const std::string_view type : kDeviceTypes) {
+        const std::string t(type);
+        EXPECT_NE(find_device_section(type), nullptr) << t << ": no row in server/io/device_sections.cpp";
+        EXPECT_NE(styles.find("  " + t + ": {"), std::string::npos) << t << ": no row in viewer.js DEVICE_STYLES";
+        EXPECT_NE(docs.find("`" + t + "`"), std::string::npos) << t << ": not in docs/DEVICES.md";
+    }
+    for (const DeviceSection& s : device_sections()) {
+        bool known = false;
+        for (const std::string_view type : kDeviceTypes) known = known || type == s.type;
+        EXPECT_TRUE(known) << s.type << ": a world-file row without a kind in devices/device_set.hpp";
+    }
 }
