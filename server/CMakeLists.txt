@@ -7,7 +7,8 @@ add_library(troupe_core STATIC
   core/devices/laser.cpp
   core/devices/blobfinder.cpp
   core/devices/sense_devices.cpp
-  core/simulation.cpp)
+  core/simulation.cpp
+  core/simulation_changes.cpp)
 add_library(troupe::core ALIAS troupe_core)
 target_include_directories(troupe_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(troupe_core PUBLIC Eigen3::Eigen troupe::common PRIVATE box2d::box2d)
