@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 using namespace troupe;
@@ -190,4 +192,12 @@ TEST(BumperWire, PressedFlagsAndArcsReachTheClientsProxy) {
     EXPECT_TRUE(r.bumpers[0].segments[1].pressed);
     EXPECT_NEAR(r.bumpers[0].segments[0].start_rad, -kPi / 4, 1e-6);
     EXPECT_NEAR(r.bumpers[0].segments[1].bearing_rad(), kPi, 1e-6);
+}
+
+TEST(BumperDocs, TheKeysTableOfDevicesMdIsTheKeyRows) {
+    std::ifstream in(std::string(TROUPE_SOURCE_DIR) + "/docs/DEVICES.md");
+    std::stringstream docs;
+    docs << in.rdbuf();
+    const std::string rows = markdown_rows(bumper_keys(), BumperDef{});
+    EXPECT_NE(docs.str().find(rows), std::string::npos) << "docs/DEVICES.md should hold, as printed from the table:\n" << rows;
 }

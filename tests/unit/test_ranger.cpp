@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 using namespace troupe;
@@ -293,4 +295,12 @@ TEST(RangerWire, ReadingsReachTheClientsProxyWithEachBeamsPose) {
     encode_readings(RobotReadings{}, plain);
     EXPECT_EQ(plain.rangers_count, 0);
     EXPECT_TRUE(client::readings_from(plain).rangers.empty());
+}
+
+TEST(RangerDocs, TheKeysTableOfDevicesMdIsTheKeyRows) {
+    std::ifstream in(std::string(TROUPE_SOURCE_DIR) + "/docs/DEVICES.md");
+    std::stringstream docs;
+    docs << in.rdbuf();
+    const std::string rows = markdown_rows(ranger_keys(), RangerDef{});
+    EXPECT_NE(docs.str().find(rows), std::string::npos) << "docs/DEVICES.md should hold, as printed from the table:\n" << rows;
 }
