@@ -46,7 +46,7 @@ void publish_state(Robot& r, const troupe_lcm::robot_data_t& data) {
 
 // main's body; main below runs it inside run_main (common/main_guard.hpp).
 static int program_main(int argc, char** argv) {
-    CLI::App app{"troupe-robot: behaviour-based foraging controllers (Standard, Timer-based, Probabilistic).\n"
+    CLI::App app{"troupe-robot: behaviour-based foraging controllers (troupe-robot --algorithms lists them).\n"
                  "Each robot attaches to a troupe-server, reads its own devices every step and answers with a command."};
     std::string robot, robots_csv, algorithm, params_path, url, prefix = "TROUPE";
     std::uint64_t seed = 1;
@@ -55,7 +55,7 @@ static int program_main(int argc, char** argv) {
     auto* one = app.add_option("--robot", robot, "Robot name (from the world file)");
     auto* many = app.add_option("--robots", robots_csv, "Several robots in this process, comma-separated (independent state and streams)");
     one->excludes(many);
-    app.add_option("--algorithm", algorithm, "standard | timer | probabilistic (required)")
+    app.add_option("--algorithm", algorithm, algorithm_names_text() + " (required)")
         ->check(CLI::IsMember(algorithm_names()));
     app.add_option("--params", params_path, "Controller parameter file (YAML, docs/CONTROLLERS.md); defaults otherwise")
         ->check(CLI::ExistingFile);
@@ -79,12 +79,18 @@ static int program_main(int argc, char** argv) {
                    "Sign attach requests, commands and detaches with this trial secret (docs/PROTOCOL.md, \"Authentication\")");
     bool print_keys = false;
     app.add_flag("--param-keys", print_keys, "Print the table of the parameter file's numeric keys (docs/CONTROLLERS.md) and exit");
+    bool print_algorithms = false;
+    app.add_flag("--algorithms", print_algorithms, "List the algorithms with their keys (defaults, ranges) and reported values, and exit");
     bool print_params = false;
     app.add_flag("--print-params", print_params, "Print every numeric parameter as read (--params over the defaults) and exit");
     TROUPE_CLI_PARSE(app, argc, argv)
     if (const std::string why = troupe::channel_prefix_error(prefix); !why.empty()) {
         std::fprintf(stderr, "troupe-robot: --channel-prefix: %s\n", why.c_str());
         return troupe::kExitUsage;
+    }
+    if (print_algorithms) {
+        std::fputs(algorithms_text().c_str(), stdout);
+        return troupe::kExitOk;
     }
     if (print_keys) {
         std::fputs(param_keys_markdown().c_str(), stdout);

@@ -20,6 +20,7 @@ add_executable(troupe_unit_tests
   unit/test_lcm_codec.cpp
   unit/test_networks.cpp
   unit/test_controller.cpp
+  unit/test_algorithms.cpp
   unit/test_params.cpp
   unit/test_runner.cpp
   unit/test_trial.cpp

@@ -1,16 +1,17 @@
 #!/usr/bin/python3
 """How the study's comparisons move with the readings (docs/READINGS.md).
 
-    tools/readings_report.py RESULTS_DIR [--out DIR]
+    tools/readings_report.py RESULTS_DIR [--out DIR] [--bin BUILD/bin]
 
 RESULTS_DIR is a finished run of tools/experiments/readings.yaml (or any
-experiment with readings and layouts). Per world and reading: each
-algorithm's mean Util_Final (the mean of its layouts' means) with a 95 %
+experiment with readings and layouts). The algorithms are those of the
+results, named and ordered as `troupe-run keys` lists them. Per world and
+reading: each algorithm's mean Util_Final (the mean of its layouts' means) with a 95 %
 interval, its rank, and the three pairwise differences with 95 % intervals,
 all from a cluster bootstrap: layouts drawn with replacement, each with all
 its trials (so the interval holds both how trials vary and how layouts do,
 each counted once); the two algorithms of a difference share the drawn
-layouts. A difference
+layouts. Every later algorithm is compared with every earlier one. A difference
 "keeps its sign" under a reading when its interval lies on the same side of
 0 as under the default reading. Writes DIR/readings_tables.md and
 DIR/figures/readings_signs.png.
@@ -24,10 +25,25 @@ from collections import defaultdict
 
 import numpy as np
 
-ALGORITHMS = ("standard", "timer", "probabilistic")
-PAIRS = (("timer", "standard"), ("probabilistic", "standard"), ("probabilistic", "timer"))
-SHORT = {"standard": "S", "timer": "T", "probabilistic": "P"}
+import troupe_keys
+
 RESAMPLES = 4000
+# The algorithms of the results, in the table's order, their pairs (later − earlier),
+# their short labels and column heads: set by use() from troupe-run keys.
+ALGORITHMS, PAIRS, SHORT, TITLE = (), (), {}, {}
+
+
+def use(keys, present):
+    """Takes the algorithms of the results (present), in the order of troupe-run keys."""
+    global ALGORITHMS, PAIRS, SHORT, TITLE
+    unknown = sorted(set(present) - set(keys.names))
+    if unknown:
+        sys.exit(f"readings_report: the results name algorithms troupe-run keys does not know: {', '.join(unknown)} "
+                 f"(it knows {', '.join(keys.names)})")
+    ALGORITHMS = tuple(a for a in keys.names if a in present)
+    PAIRS = tuple((ALGORITHMS[j], ALGORITHMS[i]) for i in range(len(ALGORITHMS)) for j in range(i + 1, len(ALGORITHMS)))
+    SHORT = {a: keys.short(a) for a in ALGORITHMS}
+    TITLE = {a: keys.title(a) for a in ALGORITHMS}
 
 
 def load(path):
@@ -115,8 +131,9 @@ def tables(worlds, readings, res, cells, failed):
     lines = []
     for w in worlds:
         lines += [f"### {w}", "",
-                  "| reading | Standard | Timer-based | Probabilistic | ranking | T − S | P − S | P − T |",
-                  "|---|---|---|---|---|---|---|---|"]
+                  "| reading | " + " | ".join(TITLE[a] for a in ALGORITHMS) + " | ranking | " +
+                  " | ".join(f"{SHORT[a]} − {SHORT[b]}" for a, b in PAIRS) + " |",
+                  "|---|" + "---|" * (len(ALGORITHMS) + 1 + len(PAIRS))]
         for r in readings:
             e = res.get((w, r))
             if not e:
@@ -176,15 +193,23 @@ def main(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("results", help="the experiment's results folder (with trials.csv)")
     p.add_argument("--out", default=None, help="where readings_tables.md and figures/ go (default: the results folder)")
+    p.add_argument("--bin", default=None, help="where troupe-run is, for the algorithms' names (default: build/bin)")
     a = p.parse_args(argv)
     out = a.out or a.results
     path = os.path.join(a.results, "trials.csv")
     if not os.path.exists(path):
         sys.exit(f"readings_report: no {path} (run the experiment first)")
+    try:
+        keys = troupe_keys.load(a.bin)
+    except troupe_keys.KeysError as e:
+        sys.exit(f"readings_report: {e}")
     cells, failed = load(path)
+    use(keys, {alg for _, _, alg in cells})
+    if len(ALGORITHMS) < 2:
+        sys.exit(f"readings_report: {path} holds {len(ALGORITHMS)} algorithm(s); the report compares two or more")
     worlds, readings, res = analyse(cells)
     if not res:
-        sys.exit("readings_report: no world with all three algorithms under a reading")
+        sys.exit(f"readings_report: no world with all of its algorithms ({', '.join(ALGORITHMS)}) under a reading")
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
     with open(os.path.join(out, "readings_tables.md"), "w") as f:
         f.write("\n".join(tables(worlds, readings, res, cells, failed)))

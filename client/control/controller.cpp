@@ -11,7 +11,7 @@ const Decision& Controller::step(const Readings& readings) {
     Decision d;
     d.conditions = sense_conditions(readings, params_, home_);
     const Conditions& c = d.conditions;
-    algorithm_->begin_step(random_);
+    algorithm_->begin_step(random_, c);
 
     // Which puck is held is not sensed (the carried puck is not in view): the
     // controller remembers the colour it saw when the grasp began.
@@ -32,7 +32,7 @@ const Decision& Controller::step(const Readings& readings) {
     started_ = true;
     d.command = behaviours_.run(d.behaviour, readings, c);
     d.carried = carried_;
-    algorithm_->end_step();
+    algorithm_->end_step(carried_);
     last_ = d;
     return last_;
 }

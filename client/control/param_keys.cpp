@@ -1,5 +1,10 @@
 #include "param_keys.hpp"
 
+#include "algorithms.hpp"
+
+#include <iterator>
+#include <vector>
+
 #include <type_traits>
 
 namespace troupe::client {
@@ -39,25 +44,26 @@ const ParamKey kKeys[] = {
     TROUPE_PARAM("drop_puck.back_off_mps", "m/s", 0.0, 2.0, false, drop_puck.back_off_mps, "...at this speed..."),
     TROUPE_PARAM("drop_puck.turn_away_steps", "steps", 0, 1000, true, drop_puck.turn_away_steps, "...then turn on the spot this many steps..."),
     TROUPE_PARAM("drop_puck.turn_away_dps", "deg/s", 0.0, 3600.0, false, drop_puck.turn_away_dps, "...at this rate"),
-    TROUPE_PARAM("timer.alarm_steps.red", "steps", 0, 1e7, true, timer.alarm_steps[0], "Alarm(red) (SPEC: 0)"),
-    TROUPE_PARAM("timer.alarm_steps.green", "steps", 0, 1e7, true, timer.alarm_steps[1], "Alarm(green) (SPEC: 750)"),
-    TROUPE_PARAM("timer.alarm_steps.blue", "steps", 0, 1e7, true, timer.alarm_steps[2], "Alarm(blue) (SPEC: 1500)"),
-    TROUPE_PARAM("probabilistic.p_ignore.red", "", 0.0, 1.0, false, probabilistic.p_ignore[0], "PIgnore(red) (SPEC: 0)"),
-    TROUPE_PARAM("probabilistic.p_ignore.green", "", 0.0, 1.0, false, probabilistic.p_ignore[1], "PIgnore(green) (SPEC: 0.065)"),
-    TROUPE_PARAM("probabilistic.p_ignore.blue", "", 0.0, 1.0, false, probabilistic.p_ignore[2], "PIgnore(blue) (SPEC: 0.12)"),
-    TROUPE_PARAM("probabilistic.p_drop.red", "", 0.0, 1.0, false, probabilistic.p_drop[0], "PDrop(red) (SPEC: 0)"),
-    TROUPE_PARAM("probabilistic.p_drop.green", "", 0.0, 1.0, false, probabilistic.p_drop[1], "PDrop(green) (SPEC: 0.065)"),
-    TROUPE_PARAM("probabilistic.p_drop.blue", "", 0.0, 1.0, false, probabilistic.p_drop[2], "PDrop(blue) (SPEC: 0.12)"),
 };
 
 #undef TROUPE_PARAM
 
 }  // namespace
 
-std::span<const ParamKey> param_keys() { return kKeys; }
+std::span<const ParamKey> param_keys() {
+    // The behaviours' keys, then each algorithm's, in the table's order.
+    static const std::vector<ParamKey> all = [] {
+        std::vector<ParamKey> v(std::begin(kKeys), std::end(kKeys));
+        for (const AlgorithmDef* a : algorithm_table()) v.insert(v.end(), a->keys.begin(), a->keys.end());
+        return v;
+    }();
+    return all;
+}
 
-const ParamKey* find_param_key(std::string_view path) { return find_key<ControllerParams>(kKeys, path); }
+std::span<const ParamKey> behaviour_param_keys() { return kKeys; }
 
-std::string param_keys_markdown() { return markdown_rows<ControllerParams>(kKeys, ControllerParams{}); }
+const ParamKey* find_param_key(std::string_view path) { return find_key<ControllerParams>(param_keys(), path); }
+
+std::string param_keys_markdown() { return markdown_rows<ControllerParams>(param_keys(), ControllerParams{}); }
 
 }  // namespace troupe::client

@@ -1,9 +1,11 @@
 #include "params.hpp"
 
+#include "algorithms.hpp"
 #include "param_keys.hpp"
 
 #include "strict_yaml.hpp"
 
+#include <algorithm>
 
 namespace troupe::client {
 
@@ -11,11 +13,33 @@ namespace {
 
 using Reader = StrictYamlReader<ParamsFileError>;
 
+// Reads the mapping n of section (a dotted path) and every deeper section of keys below it.
+void read_section(const Reader& r, const YAML::Node& n, const std::string& section, std::span<const ParamKey> keys,
+                  ControllerParams& p) {
+    std::vector<std::string> deeper;  // the next part of the paths of keys below section, in table order
+    for (const ParamKey& k : keys) {
+        const std::string_view ks = k.section();
+        if (ks.size() <= section.size() || ks.substr(0, section.size()) != section || ks[section.size()] != '.') continue;
+        const std::string_view rest = ks.substr(section.size() + 1);
+        const std::string next(rest.substr(0, rest.find('.')));
+        if (std::find(deeper.begin(), deeper.end(), next) == deeper.end()) deeper.push_back(next);
+    }
+    std::vector<std::string> allowed = deeper;
+    for (const std::string& k : keys_of(keys, section)) allowed.push_back(k);
+    r.only_keys(n, section, allowed);
+    read_number_keys(r, n, section, keys, p);
+    for (const std::string& d : deeper)
+        if (n[d].IsDefined()) read_section(r, n[d], section + "." + d, keys, p);
+}
+
 ControllerParams read(const YAML::Node& root, const Reader& r) {
     ControllerParams p;
     if (root.IsNull()) return p;  // an empty file: all defaults
-    r.only_keys(root, "", {"random_walk", "collision_avoidance", "visual_servo", "homing", "drop_puck", "timer",
-                           "probabilistic", "home"});
+    std::vector<std::string> sections = {"random_walk", "collision_avoidance", "visual_servo", "homing", "drop_puck"};
+    for (const AlgorithmDef* a : algorithm_table())
+        if (!a->keys.empty()) sections.emplace_back(a->name);
+    sections.emplace_back("home");
+    r.only_keys(root, "", sections);
     // The numeric keys, section by section, through the one table (param_keys.cpp).
     const auto keys = param_keys();
     for (const char* section : {"random_walk", "collision_avoidance", "visual_servo", "homing", "drop_puck"}) {
@@ -25,17 +49,10 @@ ControllerParams read(const YAML::Node& root, const Reader& r) {
         r.only_keys(n, section, keys_of(keys, section, avoidance ? std::vector<std::string>{"obstacle_in"} : std::vector<std::string>{}));
         read_number_keys(r, n, section, keys, p);
     }
-    for (const auto& [outer, inner] : {std::pair{"timer", std::vector<std::string>{"alarm_steps"}},
-                                       std::pair{"probabilistic", std::vector<std::string>{"p_ignore", "p_drop"}}}) {
-        const YAML::Node n = root[outer];
-        if (!n.IsDefined()) continue;
-        r.only_keys(n, outer, inner);
-        for (const std::string& key : inner) {
-            const std::string section = std::string(outer) + "." + key;
-            if (!n[key].IsDefined()) continue;
-            r.only_keys(n[key], section, keys_of(keys, section));
-            read_number_keys(r, n[key], section, keys, p);
-        }
+    // Each algorithm's keys, under its name, as deep as its keys go (timer.alarm_steps.red).
+    for (const AlgorithmDef* a : algorithm_table()) {
+        const std::string name(a->name);
+        if (!a->keys.empty() && root[name].IsDefined()) read_section(r, root[name], name, a->keys, p);
     }
     if (const YAML::Node n = root["collision_avoidance"]; n.IsDefined()) {
         const std::string path = "collision_avoidance";

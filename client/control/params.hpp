@@ -1,12 +1,16 @@
-// Every tunable of the behaviours and algorithms, with the study's values or
-// the documented Readings as defaults (docs/CONTROLLERS.md). Loaded from a
+// Every tunable of the behaviours, with the study's values or the documented
+// Readings as defaults, and the values of the algorithms' own keys
+// (docs/CONTROLLERS.md). Loaded from a
 // YAML parameter file; a missing key keeps its default, an unknown one is an error.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace troupe::client {
 
@@ -57,13 +61,19 @@ struct DropPuckParams {
     double turn_away_dps = 90.0;     // ...at this rate (about 108 degrees in all)
 };
 
-struct TimerParams {
-    std::array<long, 3> alarm_steps{0, 750, 1500};  // Alarm(red), Alarm(green), Alarm(blue)
-};
+// The values of the algorithms' own keys ("timer.alarm_steps.green"), set by
+// a parameter file; a key not set reads as its default, which lives with the
+// algorithm's key (algorithms/<name>.cpp), not here.
+class AlgorithmSettings {
+public:
+    double get(std::string_view path, double default_value) const {
+        const auto it = values_.find(path);
+        return it == values_.end() ? default_value : it->second;
+    }
+    void set(std::string_view path, double value) { values_.insert_or_assign(std::string(path), value); }
 
-struct ProbabilisticParams {
-    std::array<double, 3> p_ignore{0.0, 0.065, 0.12};  // PIgnore(red, green, blue)
-    std::array<double, 3> p_drop{0.0, 0.065, 0.12};    // PDrop(red, green, blue)
+private:
+    std::map<std::string, double, std::less<>> values_;
 };
 
 struct ControllerParams {
@@ -72,8 +82,7 @@ struct ControllerParams {
     VisualServoParams visual_servo;
     HomingParams homing;
     DropPuckParams drop_puck;
-    TimerParams timer;
-    ProbabilisticParams probabilistic;
+    AlgorithmSettings algorithm;     // the algorithms' own keys (their tables: algorithms/*.cpp)
     bool home_override = false;  // true when the file gives a home region (else the server's)
     HomeRegion home;
 };

@@ -20,9 +20,11 @@ void encode_state(const Controller& controller, const troupe_lcm::header_t& head
     out.break_beam = d.conditions.break_beam;
     out.inside_home = d.conditions.inside_home;
     out.carried_color = rgb_or_zero(d.carried);
-    out.timer = a.timer();
-    out.ignore_draw = a.ignore_draw();
-    out.drop_draw = a.drop_draw();
+    const auto& names = a.definition().values;
+    out.values_count = static_cast<std::int32_t>(names.size());
+    out.value_names.assign(names.begin(), names.end());
+    out.values.assign(names.size(), 0.0);
+    a.report(out.values);
 }
 
 }  // namespace troupe::client

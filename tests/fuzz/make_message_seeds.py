@@ -75,7 +75,7 @@ def main():
     write("fuzz_server_messages", "supervisor_set_pose", 3, s)
     st = robot_state_t()
     st.header, st.algorithm, st.behaviour, st.network_row = header(), "timer", "homing", 4
-    st.timer, st.ignore_draw, st.drop_draw = 800, -1.0, -1.0
+    st.values_count, st.value_names, st.values = 1, ["timer_steps"], [800.0]
     write("fuzz_server_messages", "robot_state", 4, st)
 
     rep = attach_reply_t()

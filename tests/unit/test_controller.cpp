@@ -1,6 +1,7 @@
 // The controller's behaviours and algorithm state, step by step, from
 // hand-made readings: timer rule, draws, random walk, avoidance, servo, homing.
 #include "controller.hpp"
+#include "param_keys.hpp"
 
 #include <gtest/gtest.h>
 
@@ -31,6 +32,23 @@ Readings with_puck(PuckColour c, double range_m = 0.8, double bearing_rad = 0.0)
     return r;
 }
 
+// The algorithm's reported value of that name (robot_state_t's named values).
+double value(const Controller& c, std::string_view name) {
+    const auto& names = c.algorithm().definition().values;
+    std::vector<double> v(names.size());
+    c.algorithm().report(v);
+    for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i] == name) return v[i];
+    ADD_FAILURE() << c.algorithm().name() << " reports no " << name;
+    return std::nan("");
+}
+
+void set(ControllerParams& p, const char* key, double v) {
+    const ParamKey* k = find_param_key(key);
+    ASSERT_NE(k, nullptr) << key;
+    k->set(p, v);
+}
+
 std::unique_ptr<Controller> make(const std::string& algorithm, ControllerParams p = {}, std::uint64_t seed = 1) {
     return std::make_unique<Controller>("robot0", make_algorithm(algorithm, p), p, kHome, seed);
 }
@@ -44,13 +62,13 @@ TEST(TimerBased, TheStudysExampleTimer800WithAlarms0_750_1500) {
         SCOPED_TRACE(name_of(colour));
         auto c = make("timer");
         for (int k = 0; k < 800; ++k) c->step(open_field());  // Timer reaches 800
-        ASSERT_EQ(c->algorithm().timer(), 800);
+        ASSERT_EQ(value(*c, "timer_steps"), 800);
         const Decision& d = c->step(with_puck(colour));
         EXPECT_EQ(d.behaviour == B::VisualServo, expect_servo);
         if (!expect_servo) {
             EXPECT_EQ(d.behaviour, B::RandomWalk);
         }
-        EXPECT_EQ(c->algorithm().timer(), timer_after + 1);  // +1 for this step
+        EXPECT_EQ(value(*c, "timer_steps"), static_cast<double>(timer_after + 1));  // +1 for this step
     }
 }
 
@@ -64,7 +82,8 @@ TEST(TimerBased, GreaterOrEqualPursuesLessIgnores) {
 
 TEST(TimerBased, AlarmsComeFromTheParameters) {
     ControllerParams p;
-    p.timer.alarm_steps = {0, 5, 10};
+    set(p, "timer.alarm_steps.green", 5);
+    set(p, "timer.alarm_steps.blue", 10);
     auto c = make("timer", p);
     for (int k = 0; k < 5; ++k) c->step(open_field());
     EXPECT_EQ(c->step(with_puck(PuckColour::Green)).behaviour, B::VisualServo);
@@ -72,7 +91,6 @@ TEST(TimerBased, AlarmsComeFromTheParameters) {
 
 TEST(Probabilistic, IgnoreFrequencyMatchesPIgnore) {
     ControllerParams p;
-    p.probabilistic.p_ignore = {0.0, 0.065, 0.12};
     for (const auto& [colour, prob] : {std::pair{PuckColour::Red, 0.0}, std::pair{PuckColour::Green, 0.065},
                                        std::pair{PuckColour::Blue, 0.12}}) {
         SCOPED_TRACE(name_of(colour));
@@ -87,7 +105,7 @@ TEST(Probabilistic, IgnoreFrequencyMatchesPIgnore) {
 
 TEST(Probabilistic, DropFrequencyMatchesPDropAndAZeroNeverDrops) {
     ControllerParams p;
-    p.probabilistic.p_drop = {0.0, 0.3, 0.12};
+    set(p, "probabilistic.p_drop.green", 0.3);
     for (const auto& [colour, prob] : {std::pair{PuckColour::Red, 0.0}, std::pair{PuckColour::Green, 0.3}}) {
         SCOPED_TRACE(name_of(colour));
         auto c = make("probabilistic", p, 5);
@@ -122,10 +140,10 @@ TEST(Probabilistic, DrawsAreFreshEveryStepAndSeeded) {
     for (int k = 0; k < 100; ++k) {
         a->step(open_field());
         b->step(open_field());
-        EXPECT_EQ(a->algorithm().ignore_draw(), b->algorithm().ignore_draw());
-        EXPECT_GT(a->algorithm().ignore_draw(), 0.0);
-        EXPECT_LE(a->algorithm().ignore_draw(), 1.0);
-        seen.insert(a->algorithm().ignore_draw());
+        EXPECT_EQ(value(*a, "ignore_draw"), value(*b, "ignore_draw"));
+        EXPECT_GT(value(*a, "ignore_draw"), 0.0);
+        EXPECT_LE(value(*a, "ignore_draw"), 1.0);
+        seen.insert(value(*a, "ignore_draw"));
     }
     EXPECT_EQ(seen.size(), 100u);
 }

@@ -39,7 +39,15 @@ void for_every_input(const BehaviourNetwork& n, F&& f) {
     }
 }
 
-const BehaviourNetwork* all_networks[] = {&standard_network(), &timer_network(), &probabilistic_network()};
+const BehaviourNetwork& network_of(const char* algorithm) { return find_algorithm(algorithm)->network(); }
+
+// Every algorithm's network, from the table.
+std::vector<const BehaviourNetwork*> networks() {
+    std::vector<const BehaviourNetwork*> out;
+    for (const AlgorithmDef* a : algorithm_table()) out.push_back(&a->network());
+    return out;
+}
+const std::vector<const BehaviourNetwork*> all_networks = networks();
 
 }  // namespace
 
@@ -76,7 +84,7 @@ TEST(Networks, EveryRowIsReachable) {
 
 // Table 2 (Standard), row by row; the gripper is open and lowered unless said otherwise.
 TEST(StandardNetwork, Rows) {
-    const auto& n = standard_network();
+    const auto& n = network_of("standard");
     EXPECT_EQ(chosen(n, values(n, {{"puck", true}, {"gripper_idle", true}})), B::VisualServo);
     EXPECT_EQ(chosen(n, values(n, {{"beam", true}, {"gripper_idle", true}})), B::GraspPuck);
     EXPECT_EQ(chosen(n, values(n, {{"beam", true}, {"puck", true}})), B::GraspPuck);
@@ -89,7 +97,7 @@ TEST(StandardNetwork, Rows) {
 }
 
 TEST(StandardNetwork, UncoveredCombinations) {
-    const auto& n = standard_network();
+    const auto& n = network_of("standard");
     // Paddles closed and raised with nothing between them: the puck was taken; open again.
     EXPECT_EQ(chosen(n, values(n, {{"grasping", true}})), B::DropPuck);
     EXPECT_EQ(chosen(n, values(n, {{"grasping", true}, {"puck", true}, {"home", true}})), B::DropPuck);
@@ -101,7 +109,7 @@ TEST(StandardNetwork, UncoveredCombinations) {
 }
 
 TEST(TimerNetwork, Rows) {
-    const auto& n = timer_network();
+    const auto& n = network_of("timer");
     EXPECT_EQ(chosen(n, values(n, {{"puck", true}, {"gripper_idle", true}, {"timer_ready", true}})), B::VisualServo);
     EXPECT_EQ(chosen(n, values(n, {{"puck", true}, {"gripper_idle", true}, {"timer_ready", false}})), B::RandomWalk);
     EXPECT_EQ(chosen(n, values(n, {{"beam", true}, {"gripper_idle", true}})), B::GraspPuck);
@@ -113,12 +121,12 @@ TEST(TimerNetwork, Rows) {
 }
 
 TEST(TimerNetwork, AnIgnoredPuckBetweenThePaddlesIsTurnedAwayFromNotGrasped) {
-    const auto& n = timer_network();
+    const auto& n = network_of("timer");
     EXPECT_EQ(chosen(n, values(n, {{"puck", true}, {"beam", true}, {"gripper_idle", true}})), B::CollisionAvoidance);
 }
 
 TEST(ProbabilisticNetwork, Rows) {
-    const auto& n = probabilistic_network();
+    const auto& n = network_of("probabilistic");
     EXPECT_EQ(chosen(n, values(n, {{"puck", true}, {"gripper_idle", true}, {"ignore", false}})), B::VisualServo);
     EXPECT_EQ(chosen(n, values(n, {{"puck", true}, {"gripper_idle", true}, {"ignore", true}})), B::RandomWalk);
     EXPECT_EQ(chosen(n, values(n, {{"beam", true}, {"gripper_idle", true}, {"ignore", true}})), B::GraspPuck);

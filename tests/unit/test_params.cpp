@@ -11,6 +11,8 @@
 using namespace troupe::client;
 
 namespace {
+double param(const ControllerParams& p, const char* key) { return find_param_key(key)->get(p); }
+
 std::string error_of(const std::string& text) {
     try {
         load_params_text(text, "p.yaml");
@@ -23,9 +25,12 @@ std::string error_of(const std::string& text) {
 
 TEST(ControllerParams, DefaultsAreTheStudysValues) {
     const ControllerParams p = load_params_text("", "p.yaml");
-    EXPECT_EQ(p.timer.alarm_steps, (std::array<long, 3>{0, 750, 1500}));
-    EXPECT_EQ(p.probabilistic.p_ignore, (std::array<double, 3>{0.0, 0.065, 0.12}));
-    EXPECT_EQ(p.probabilistic.p_drop, (std::array<double, 3>{0.0, 0.065, 0.12}));
+    for (const auto& [key, value] : {std::pair{"timer.alarm_steps.red", 0.0}, std::pair{"timer.alarm_steps.green", 750.0},
+                                     std::pair{"timer.alarm_steps.blue", 1500.0}, std::pair{"probabilistic.p_ignore.red", 0.0},
+                                     std::pair{"probabilistic.p_ignore.green", 0.065}, std::pair{"probabilistic.p_ignore.blue", 0.12},
+                                     std::pair{"probabilistic.p_drop.red", 0.0}, std::pair{"probabilistic.p_drop.green", 0.065},
+                                     std::pair{"probabilistic.p_drop.blue", 0.12}})
+        EXPECT_EQ(param(p, key), value) << key;
     EXPECT_DOUBLE_EQ(p.random_walk.turn_rate_max_dps, 20.0);
     EXPECT_EQ(p.random_walk.redraw_steps, 20);
     EXPECT_DOUBLE_EQ(p.collision_avoidance.obstacle_range_m, 0.6);
@@ -37,9 +42,9 @@ TEST(ControllerParams, DefaultsAreTheStudysValues) {
 
 TEST(ControllerParams, FileOverridesSomeKeys) {
     const ControllerParams p = load_params_text("timer: {alarm_steps: {green: 500}}\nprobabilistic: {p_drop: {blue: 0.5}}\n", "p.yaml");
-    EXPECT_EQ(p.timer.alarm_steps[1], 500);
-    EXPECT_EQ(p.timer.alarm_steps[2], 1500);
-    EXPECT_DOUBLE_EQ(p.probabilistic.p_drop[2], 0.5);
+    EXPECT_EQ(param(p, "timer.alarm_steps.green"), 500);
+    EXPECT_EQ(param(p, "timer.alarm_steps.blue"), 1500);
+    EXPECT_DOUBLE_EQ(param(p, "probabilistic.p_drop.blue"), 0.5);
 }
 
 TEST(ControllerParams, Errors) {
@@ -74,7 +79,7 @@ TEST(ParamKeys, TheDocsListEveryTunableAsTheTableHasIt) {
     ASSERT_NE(find_param_key("probabilistic.p_drop.blue"), nullptr);
     ControllerParams p;
     find_param_key("probabilistic.p_drop.blue")->set(p, 0.3);
-    EXPECT_DOUBLE_EQ(p.probabilistic.p_drop[2], 0.3);
+    EXPECT_DOUBLE_EQ(param(p, "probabilistic.p_drop.blue"), 0.3);
     EXPECT_EQ(find_param_key("no.such.key"), nullptr);
 }
 

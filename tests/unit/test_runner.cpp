@@ -212,7 +212,7 @@ TEST(TrialFiles, AReadingAndALayoutAreWrittenIntoTheTrialsOwnWorldAndParameterFi
     EXPECT_TRUE(differs);
     const troupe::client::ControllerParams p = troupe::client::load_params_file(prepare_params(spec, dir.string()));
     EXPECT_DOUBLE_EQ(p.random_walk.forward_mps, 0.2);
-    EXPECT_EQ(p.timer.alarm_steps[2], 2000);
+    EXPECT_EQ(troupe::client::find_param_key("timer.alarm_steps.blue")->get(p), 2000);
     TrialSpec plain;
     plain.world = spec.world;
     EXPECT_EQ(prepare_world(plain, dir.string(), names), plain.world);  // nothing set: the world's own file
@@ -411,7 +411,7 @@ TEST(ScoreWorker, ATrialScoredInProcessIsTheTrialTheRunnerRuns) {
 }
 
 TEST(ScoreWorker, TheKeyTablesListEveryWorldAndParameterKey) {
-    const nlohmann::json keys = key_tables();
+    const nlohmann::json keys = key_tables()["keys"];
     int world = 0, params = 0;
     for (const auto& k : keys) (k["kind"] == "world" ? world : params) += 1;
     EXPECT_EQ(world, static_cast<int>(troupe::world_number_keys().size()));

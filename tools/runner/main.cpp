@@ -380,7 +380,7 @@ static int program_main(int argc, char** argv) {
     app.add_subcommand("score", "Answer trial requests, one JSON object per line on stdin, with their scores on stdout, "
                                 "in process (a tuner's worker; docs/TUNING.md)");
 
-    app.add_subcommand("keys", "Print every world and controller parameter key with its range and default, as JSON");
+    app.add_subcommand("keys", "Print every world and controller parameter key with its range and default, and the algorithms with their keys, as JSON");
 
     auto* merge = app.add_subcommand("merge", "Combine result folders (e.g. shards) into one summary");
     std::vector<std::string> dirs;

@@ -3,6 +3,7 @@
 #include "experiment.hpp"
 #include "inprocess_trial.hpp"
 #include "number_keys.hpp"
+#include "algorithms.hpp"
 #include "param_keys.hpp"
 #include "params.hpp"
 #include "results_writer.hpp"
@@ -109,17 +110,28 @@ json score_trial(const json& request) {
 }
 
 json key_tables() {
-    json out = json::array();
-    auto add = [&](const auto& k, const char* kind, double value) {
-        out.push_back({{"key", std::string(k.path)}, {"kind", kind}, {"unit", std::string(k.unit)}, {"min", k.min}, {"max", k.max},
-                       {"integer", k.integer}, {"default", std::isnan(value) ? json(nullptr) : json(value)},
-                       {"meaning", std::string(k.meaning)}});
+    json keys = json::array();
+    auto add = [&](const auto& k, const char* kind, double value, const json& algorithm) {
+        keys.push_back({{"key", std::string(k.path)}, {"kind", kind}, {"unit", std::string(k.unit)}, {"min", k.min}, {"max", k.max},
+                        {"integer", k.integer}, {"default", std::isnan(value) ? json(nullptr) : json(value)},
+                        {"meaning", std::string(k.meaning)}, {"algorithm", algorithm}});
     };
     const WorldDef world_defaults;
-    for (const WorldKey& k : world_number_keys()) add(k, "world", k.get(world_defaults));
+    for (const WorldKey& k : world_number_keys()) add(k, "world", k.get(world_defaults), nullptr);
     const client::ControllerParams param_defaults;
-    for (const client::ParamKey& k : client::param_keys()) add(k, "params", k.get(param_defaults));
-    return out;
+    for (const client::ParamKey& k : client::behaviour_param_keys()) add(k, "params", k.get(param_defaults), nullptr);
+    json algorithms = json::array();
+    for (const client::AlgorithmDef* a : client::algorithm_table()) {
+        json names = json::array(), values = json::array();
+        for (const client::ParamKey& k : a->keys) {
+            add(k, "params", k.get(param_defaults), std::string(a->name));
+            names.push_back(std::string(k.path));
+        }
+        for (std::string_view v : a->values) values.push_back(std::string(v));
+        algorithms.push_back({{"name", std::string(a->name)}, {"title", std::string(a->title)}, {"summary", std::string(a->summary)},
+                              {"keys", names}, {"values", values}});
+    }
+    return {{"keys", keys}, {"algorithms", algorithms}};
 }
 
 int serve_scores(std::istream& in, std::ostream& out) {

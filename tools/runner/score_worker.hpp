@@ -18,9 +18,12 @@ nlohmann::json score_trial(const nlohmann::json& request);
 // {"id": ..., "error": "..."} and the worker goes on. Returns the number of errors.
 int serve_scores(std::istream& in, std::ostream& out);
 
-// Every numeric world key and controller parameter key with its kind ("world"
-// or "params"), unit, range, whether it is a whole number, its default and
-// meaning, as JSON (troupe-run keys): what a tuner may set, read from the tables.
+// As JSON (troupe-run keys), read from the tables: "keys", every numeric world
+// key and controller parameter key with its kind ("world" or "params"), unit,
+// range, whether it is a whole number, its default, meaning and the algorithm
+// it belongs to (null: the world's or every algorithm's), what a tuner may set;
+// and "algorithms", the table of algorithms in its order, each with its name,
+// title, summary, keys and the names of the values it reports.
 nlohmann::json key_tables();
 
 }  // namespace troupe::run

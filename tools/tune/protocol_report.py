@@ -1,9 +1,13 @@
 #!/usr/bin/python3
 """The tables of docs/TUNING.md from a finished tools/tune/protocol.sh run.
 
-    tools/tune/protocol_report.py results/tuning > tables.md
+    tools/tune/protocol_report.py results/tuning [--bin BUILD/bin] > tables.md
+
+The algorithms are those of `troupe-run keys` that have keys of their own to
+tune, in its order, as far as the run holds them.
 """
 
+import argparse
 import csv
 import json
 import os
@@ -13,9 +17,13 @@ import numpy as np
 
 import bootstrap
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import troupe_keys  # noqa: E402
+
 SCOPES = (("env1-final", "env1, Util_Final"), ("env1-3600", "env1, Util @ 3600 s"), ("all-3600", "env1–4 at once, @ 3600 s"),
           ("env2-3600", "env2 alone, @ 3600 s"), ("env3-3600", "env3 alone, @ 3600 s"), ("env4-3600", "env4 alone, @ 3600 s"))
-ALGORITHMS = ("timer", "probabilistic")
+ALGORITHMS = ()  # set by main() from troupe-run keys: the algorithms with keys of their own
+KEYS = None
 
 
 def load(root):
@@ -39,10 +47,10 @@ def parameters(tunes):
         if not scopes:
             continue
         first = tunes[(scopes[0][0], a)]
-        lines += ["| " + ("Alarm" if a == "timer" else "key") + " | the study's | " + " | ".join(l for _, l in scopes) + " |",
+        lines += ["| key | the study's | " + " | ".join(l for _, l in scopes) + " |",
                   "|---|---|" + "---|" * len(scopes)]
         for key in first["study"]:
-            integer = a == "timer"
+            integer = KEYS.keys[key]["integer"] if key in KEYS.keys else False
             short = key.split(".", 1)[1]
             cells = []
             for s, _ in scopes:
@@ -86,6 +94,7 @@ def paper(root):
             params.append(r["params"])
     names = {"default": "the study's"}
     names.update({f"{s}.yaml": label for s, label in SCOPES})
+    algorithms = [a for a in ALGORITHMS if any(r["algorithm"] == a for r in rows)]
     out = []
     for column, title in (("util_final", "Util_Final (mean ± sd, five trials, each run until every puck is home)"),
                           ("util_3600s", "Util at 3600 s (mean)")):
@@ -93,7 +102,7 @@ def paper(root):
                 "|---|---|" + "---|" * len(params)]
         cells = {(r["world"], r["algorithm"], r["params"]): r for r in rows}
         for w in sorted({r["world"] for r in rows}):
-            for a in ALGORITHMS:
+            for a in algorithms:
                 line = []
                 for p in params:
                     r = cells.get((w, a, p))
@@ -110,18 +119,29 @@ def paper(root):
               "|---|---|" + "---|" * len(params)]
     cells = {(r["world"], r["algorithm"], r["params"]): r for r in rows}
     for w in sorted({r["world"] for r in rows}):
-        for a in ALGORITHMS:
+        for a in algorithms:
             finish.append(f"| {w} | {a} | " + " | ".join(
                 (f"{float(cells[(w, a, p)]['finish_s_mean']):.0f}" if cells.get((w, a, p)) and cells[(w, a, p)]["finish_s_mean"] else "–")
                 for p in params) + " |")
     return out + finish + [""]
 
 
-def main(root):
+def main(argv):
+    global ALGORITHMS, KEYS
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("root", nargs="?", default="results/tuning", help="the protocol's results folder")
+    p.add_argument("--bin", default=None, help="where troupe-run is, for the algorithms and their keys (default: build/bin)")
+    a = p.parse_args(argv)
+    try:
+        KEYS = troupe_keys.load(a.bin)
+    except troupe_keys.KeysError as e:
+        sys.exit(f"protocol_report: {e}")
+    ALGORITHMS = tuple(name for name in KEYS.names if KEYS.keys_of(name))
+    root = a.root
     tunes = load(root)
     print("\n".join(["### The tuned parameters", "", *parameters(tunes), "### The searches", "", *searches(tunes),
                      "### The paper's experiment with each tuned parameter file", "", *paper(root)]))
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "results/tuning")
+    main(sys.argv[1:])

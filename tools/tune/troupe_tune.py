@@ -24,7 +24,6 @@ import json
 import math
 import os
 import pickle
-import subprocess
 import sys
 import time
 
@@ -34,14 +33,18 @@ import numpy as np
 from score_pool import ScorePool, WorkerError
 import tune_report
 
-# What each algorithm tunes when --tune names nothing, and the range searched:
-# the three alarms, up to 6,000 steps (10 simulated minutes, about what a
-# Standard team needs to bring all 24 pucks of env1 home); PIgnore and PDrop
-# per colour up to 0.5 (past that a robot hardly ever grasps, or keeps, a puck
-# of that colour, and the trial cannot end).
-DEFAULT_SPACES = {
-    "timer": {f"timer.alarm_steps.{c}": (0, 6000) for c in ("red", "green", "blue")},
-    "probabilistic": {f"probabilistic.{p}.{c}": (0.0, 0.5) for p in ("p_ignore", "p_drop") for c in ("red", "green", "blue")},
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import troupe_keys  # noqa: E402
+
+# When --tune names nothing, an algorithm tunes its own keys (troupe-run keys
+# lists them), each over the range here, or over its whole accepted range when
+# this names none: the three alarms up to 6,000 steps (10 simulated minutes,
+# about what a Standard team needs to bring all 24 pucks of env1 home); PIgnore
+# and PDrop per colour up to 0.5 (past that a robot hardly ever grasps, or
+# keeps, a puck of that colour, and the trial cannot end).
+SEARCH_RANGES = {
+    **{f"timer.alarm_steps.{c}": (0, 6000) for c in ("red", "green", "blue")},
+    **{f"probabilistic.{p}.{c}": (0.0, 0.5) for p in ("p_ignore", "p_drop") for c in ("red", "green", "blue")},
 }
 
 
@@ -65,7 +68,7 @@ def parse_args(argv):
     root = os.path.dirname(os.path.dirname(here))
     p = argparse.ArgumentParser(prog="troupe-tune", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--algorithm", required=True, help="standard, timer or probabilistic")
+    p.add_argument("--algorithm", required=True, help="an algorithm of the controllers (troupe-run keys lists them)")
     p.add_argument("--world", action="append", help="a world file (repeatable; default worlds/env1.yaml)")
     p.add_argument("--tune", action="append", default=[], metavar="KEY[=LO:HI]",
                    help="a world or parameter key to tune, with its range (default: the algorithm's own, see docs/TUNING.md)")
@@ -117,14 +120,17 @@ def _number(text):
         return None
 
 
-def search_space(args, table):
-    """{key: (low, high, integer, study's value)} from --tune, or the algorithm's default space
-    (table: troupe-run keys by key)."""
+def search_space(args, keys):
+    """{key: (low, high, integer, study's value)} from --tune, or the algorithm's own keys
+    (keys: what troupe-run keys says)."""
+    table = keys.keys
     wanted = {}
     if not args.tune:
-        if args.algorithm not in DEFAULT_SPACES:
-            fail(f"{args.algorithm} has no parameters of its own to tune; name some with --tune KEY[=LO:HI]")
-        wanted = dict(DEFAULT_SPACES[args.algorithm])
+        own = keys.keys_of(args.algorithm)
+        if not own:
+            fail(f"{args.algorithm} has no parameters of its own to tune (troupe-run keys lists none); "
+                 "name some with --tune KEY[=LO:HI]")
+        wanted = {k["key"]: SEARCH_RANGES.get(k["key"], (k["min"], k["max"])) for k in own}
     for item in args.tune:
         key, _, bounds = item.partition("=")
         if key not in table:
@@ -307,9 +313,14 @@ def read_log(path):
 
 def main(argv):
     args = parse_args(argv)
-    keys = json.loads(subprocess.run([args.troupe_run, "keys"], check=True, capture_output=True, text=True).stdout)
-    table = {k["key"]: k for k in keys}
-    space = search_space(args, table)
+    try:
+        keys = troupe_keys.load(args.bin)
+    except troupe_keys.KeysError as e:
+        fail(str(e))
+    if args.algorithm not in keys.names:
+        fail(f"--algorithm {args.algorithm}: no such algorithm (troupe-run keys lists {', '.join(keys.names)})")
+    table = keys.keys
+    space = search_space(args, keys)
     held = held_settings(args, table)
     config = {"algorithm": args.algorithm, "worlds": args.world, "space": {k: list(v) for k, v in space.items()},
               "set": held, "seeds": args.seeds, "objective": args.objective, "statistic": args.statistic,

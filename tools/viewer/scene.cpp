@@ -265,13 +265,17 @@ json Scene::selected_json(int robot) const {
     json out = {{"index", robot}, {"name", name}};
     if (const auto it = states_.find(name); it != states_.end()) {
         troupe_lcm::robot_state_t st{};
-        if (decode_message(it->second.data(), it->second.size(), st))
+        if (decode_message(it->second.data(), it->second.size(), st)) {
+            // The algorithm's named values in its own order, as [name, value] pairs: the page shows each by name.
+            json values = json::array();
+            for (std::size_t i = 0; i < st.value_names.size() && i < st.values.size(); ++i)
+                values.push_back({st.value_names[i], st.values[i]});
             out["state"] = {{"step", st.header.step}, {"algorithm", st.algorithm}, {"behaviour", st.behaviour},
                             {"network_row", st.network_row},
                             {"conditions", {{"obstacle", st.obstacle}, {"puck", st.puck}, {"grasping", st.grasping},
                                             {"break_beam", st.break_beam}, {"inside_home", st.inside_home}}},
-                            {"puck_color", st.puck_color}, {"carried_color", st.carried_color}, {"timer", st.timer},
-                            {"ignore_draw", st.ignore_draw}, {"drop_draw", st.drop_draw}};
+                            {"puck_color", st.puck_color}, {"carried_color", st.carried_color}, {"values", values}};
+        }
     }
     if (const auto it = data_.find(name); it != data_.end()) {
         troupe_lcm::robot_data_t d{};

@@ -139,6 +139,8 @@ function showText(f) {
   showSelected(f.selected);
 }
 
+function escapeHtml(t) { return String(t).replace(/[&<>"']/g, (ch) => `&#${ch.charCodeAt(0)};`); }
+
 function yesNo(v) { return v ? '<span class="on">yes</span>' : '<span class="off">no</span>'; }
 
 function showSelected(s) {
@@ -152,8 +154,9 @@ function showSelected(s) {
     for (const [k, v] of Object.entries(st.conditions)) rows.push([k.replace(/_/g, " "), yesNo(v)]);
     rows.push(["puck seen", st.puck_color ? RGB(st.puck_color) : "none"]);
     rows.push(["carrying", st.carried_color ? RGB(st.carried_color) : "nothing known"]);
-    if (st.timer >= 0) rows.push(["timer", st.timer]);
-    if (st.ignore_draw >= 0) rows.push(["draws", `ignore ${st.ignore_draw.toFixed(3)}, drop ${st.drop_draw.toFixed(3)}`]);
+    // The algorithm's own values, by name: whole numbers as they are, others to three places.
+    for (const [name, v] of st.values || [])
+      rows.push([escapeHtml(name.replace(/_/g, " ")), typeof v !== "number" ? "–" : Number.isInteger(v) ? v : v.toFixed(3)]);
   } else {
     rows.push(["state", "not published (troupe-robot --no-state)"]);
   }
