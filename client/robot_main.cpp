@@ -56,7 +56,12 @@ static int program_main(int argc, char** argv) {
     auto* many = app.add_option("--robots", robots_csv, "Several robots in this process, comma-separated (independent state and streams)");
     one->excludes(many);
     app.add_option("--algorithm", algorithm, algorithm_names_text() + " (required)")
-        ->check(CLI::IsMember(algorithm_names()));
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                return troupe::client::find_algorithm(v) ? std::string()
+                                                         : "unknown algorithm '" + v + "' (expected " + troupe::client::algorithm_names_text() + ")";
+            },
+            "ALGORITHM"));
     app.add_option("--params", params_path, "Controller parameter file (YAML, docs/CONTROLLERS.md); defaults otherwise")
         ->check(CLI::ExistingFile);
     app.add_option("--seed", seed, "Trial seed; each robot's stream derives from it and the robot's name")->capture_default_str();

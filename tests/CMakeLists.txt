@@ -144,3 +144,16 @@ foreach(case
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tune.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(Tune.${case} PROPERTIES TIMEOUT 300 LABELS "scenario;tune")
 endforeach()
+
+# The Python tools (readings_report, the tuner, protocol_report) take the algorithms and
+# their keys from troupe-run keys, on tiny cases.
+foreach(case
+    test_troupe_run_keys_lists_the_algorithms_with_their_keys
+    test_readings_report_takes_the_names_and_titles_from_keys
+    test_readings_report_refuses_an_algorithm_keys_does_not_know
+    test_the_tuner_takes_the_algorithm_and_its_keys_from_keys)
+  add_test(NAME ToolsKeys.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tools_keys.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ToolsKeys.${case})
+  set_tests_properties(ToolsKeys.${case} PROPERTIES TIMEOUT 300 LABELS "tools")
+endforeach()

@@ -93,3 +93,22 @@ TEST(ProgramTop, TheServerOutOfMemoryWhileLoadingAWorldSaysSoAndExitsOne) {
     EXPECT_NE(s.log_text().find("troupe-server: out of memory"), std::string::npos) << s.log_text();
 }
 #endif
+
+// The algorithms' table as a user reads it: every algorithm with its keys and
+// their defaults, and exit 0; an unknown name is refused naming the ones there are.
+TEST(ProgramTop, TroupeRobotAlgorithmsListsTheFourWithTheirKeys) {
+    Scene s;
+    ASSERT_EQ(exit_status(s, {kBin + "/troupe-robot", "--algorithms"}), troupe::kExitOk) << s.log_text();
+    const std::string out = s.log_text();
+    for (const char* line : {"standard (Standard): ", "  keys: none", "timer (Timer-based): ", "  timer.alarm_steps.red = 0  ",
+                             "  timer.alarm_steps.green = 750  ", "  timer.alarm_steps.blue = 1500  ", "probabilistic (Probabilistic): ",
+                             "  probabilistic.p_ignore.green = 0.065  ", "  probabilistic.p_drop.blue = 0.12  ",
+                             "  reports: ignore_draw, drop_draw", "response_threshold (Response-threshold): ",
+                             "  response_threshold.threshold.green = 750  ", "  response_threshold.steepness = 2  ",
+                             "  response_threshold.stimulus_rate_per_step = 1  ", "  response_threshold.work_relief_per_step = 3  ",
+                             "  response_threshold.threshold_spread = 0.2  ", "  reports: stimulus.red, stimulus.green"})
+        EXPECT_NE(out.find(line), std::string::npos) << "no '" << line << "' in\n" << out;
+    Scene bad;
+    EXPECT_EQ(exit_status(bad, {kBin + "/troupe-robot", "--robot", "r", "--algorithm", "greedy"}), troupe::kExitUsage);
+    EXPECT_NE(bad.log_text().find("standard, timer, probabilistic or response_threshold"), std::string::npos) << bad.log_text();
+}

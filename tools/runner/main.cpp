@@ -326,7 +326,12 @@ static int program_main(int argc, char** argv) {
     double timeout_s = 900;
     trial->add_option("world", spec.world, "World file")->required()->check(CLI::ExistingFile);
     trial->add_option("--algorithm", spec.algorithm, "One of the controllers' algorithms")->required()
-        ->check(CLI::IsMember(troupe::client::algorithm_names()));
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                return troupe::client::find_algorithm(v) ? std::string()
+                                                         : "unknown algorithm '" + v + "' (expected " + troupe::client::algorithm_names_text() + ")";
+            },
+            "ALGORITHM"));
     trial->add_option("--engine", engine, "lcm: server and robot processes over LCM; inprocess: the same trial in this process")
         ->capture_default_str()->check(engines);
     trial->add_option("--seed", spec.seed, "Trial seed")->required();

@@ -108,7 +108,8 @@ public:
           steepness_(kKeys[3].get(p)),
           rate_(kKeys[4].get(p)),
           relief_(kKeys[5].get(p)),
-          spread_(kKeys[6].get(p)) {}
+          spread_(kKeys[6].get(p)),
+          threshold_{mean_threshold_[0], mean_threshold_[1], mean_threshold_[2]} {}
 
     void begin_step(Stream& random, const Conditions& c) override {
         if (!drawn_thresholds_) {
@@ -154,7 +155,7 @@ private:
     double mean_threshold_[3];
     double steepness_, rate_, relief_, spread_;
     bool drawn_thresholds_ = false;
-    double threshold_[3] = {0, 0, 0};
+    double threshold_[3];  // this robot's own: the keys' until its first step draws them
     double stimulus_[3] = {0, 0, 0};
     std::optional<PuckColour> decided_;  // the colour of the puck in view this robot has decided on
     bool take_ = false;
