@@ -80,7 +80,7 @@ std::span<const AlgorithmDef* const> algorithm_table();
 // The algorithm of that name, or nullptr.
 const AlgorithmDef* find_algorithm(std::string_view name);
 std::vector<std::string> algorithm_names();
-// "standard, timer, probabilistic or response_threshold"
+// The names as one phrase, "a, b or c" (for messages).
 std::string algorithm_names_text();
 // Throws std::invalid_argument naming the algorithms when name is none of them.
 std::unique_ptr<Algorithm> make_algorithm(const std::string& name, const ControllerParams& params);

@@ -171,8 +171,12 @@ TEST(ResponseThreshold, AnEncountersProbabilityIsTheModelsTOfTheStimulus) {
         EXPECT_NEAR(value(*c, "p_take"), steps == 0 ? 0.0 : model_t(steps, 750), 1e-12);
         const bool take = value(*c, "take_draw") <= value(*c, "p_take");
         EXPECT_EQ(c->last().behaviour, take ? B::VisualServo : B::RandomWalk);
-        if (steps == 0) EXPECT_EQ(c->last().behaviour, B::RandomWalk) << "no stimulus, no response";
-        if (steps == 750) EXPECT_DOUBLE_EQ(value(*c, "p_take"), 0.5) << "T = 1/2 at s = θ";
+        if (steps == 0) {
+            EXPECT_EQ(c->last().behaviour, B::RandomWalk) << "no stimulus, no response";
+        }
+        if (steps == 750) {
+            EXPECT_DOUBLE_EQ(value(*c, "p_take"), 0.5) << "T = 1/2 at s = θ";
+        }
     }
     // θ(red) = 0: red is always taken, from the first step.
     auto c = make("response_threshold", p, 4);
@@ -214,7 +218,9 @@ TEST(ResponseThreshold, OneDrawPerEncounterNotPerStep) {
         EXPECT_EQ(value(*c, "take_draw"), draw) << "the same encounter";
         EXPECT_EQ(value(*c, "p_take"), p_take);
     }
-    if (first == B::RandomWalk) EXPECT_NE(c->last().behaviour, B::VisualServo) << "a declined puck stays declined";
+    if (first == B::RandomWalk) {
+        EXPECT_NE(c->last().behaviour, B::VisualServo) << "a declined puck stays declined";
+    }
     c->step(open_field());  // out of sight: the next sighting is a new encounter
     c->step(with_puck(PuckColour::Blue));
     EXPECT_NE(value(*c, "take_draw"), draw);
