@@ -20,7 +20,7 @@ add_library(troupe::trial ALIAS troupe_trial)
 target_include_directories(troupe_trial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/trial)
 target_link_libraries(troupe_trial PUBLIC troupe::core)
 
-# The server's I/O around the core: world files, results files, the LCM adapter and loop.
+# The server's I/O around the core: world files, results files, the LCM adapter, the observers' feed, and the server's rooms.
 add_library(troupe_server_io STATIC
   io/world_loader.cpp
   io/world_keys.cpp
@@ -28,6 +28,14 @@ add_library(troupe_server_io STATIC
   io/lcm_codec.cpp
   io/event_log.cpp
   io/robot_links.cpp
+  io/trial_feed.cpp
+  io/server_transport.cpp
+  io/robot_admission.cpp
+  io/supervisor_service.cpp
+  io/team_waits.cpp
+  io/event_actions.cpp
+  io/step_loop.cpp
+  io/clock_policies.cpp
   io/arena_server.cpp)
 add_library(troupe::server_io ALIAS troupe_server_io)
 target_include_directories(troupe_server_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)

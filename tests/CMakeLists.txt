@@ -23,6 +23,7 @@ add_executable(troupe_unit_tests
   unit/test_params.cpp
   unit/test_runner.cpp
   unit/test_trial.cpp
+  unit/test_trial_feed.cpp
   unit/test_obstacle.cpp
   unit/test_world_events.cpp
   unit/test_lanes.cpp

@@ -43,7 +43,7 @@ void InProcessTrial::act_on_events() {
 
 void InProcessTrial::record(TrialRecorder& recorder) {
     recorder_ = &recorder;
-    trial_.add_hook(recorder);
+    recorder.watch(trial_);
 }
 
 void InProcessTrial::step(const DecisionObserver& observe) {

@@ -1,15 +1,16 @@
 // A recording of an in-process trial: an LCM event log (lcm-logger's format)
-// with the channels, messages and order of a trial recorded over LCM
-// (GEOMETRY at the start and every 1000 steps; WORLD every step; STATUS every
-// 50 steps and at the end; each robot's DATA, CMD and STATE every step),
-// stamped with simulated time, so that troupe-view --replay, troupe-view
-// render and lcm-logplayer (at simulated pace) take it as they take the other.
+// with the channels, messages and order of a trial recorded over LCM, stamped
+// with simulated time, so that troupe-view --replay, troupe-view render and
+// lcm-logplayer (at simulated pace) take it as they take the other.
+// GEOMETRY, STATUS and WORLD come from the server's own feed (server/io/trial_feed.hpp)
+// on the schedule given, the one troupe-run gives troupe-server; each robot's
+// DATA, CMD and STATE of every step from robot_step().
 #pragma once
 
 #include "controller.hpp"
 #include "event_log.hpp"
-#include "lcm_codec.hpp"
 #include "trial.hpp"
+#include "trial_feed.hpp"
 
 #include <troupe_lcm/robot_cmd_t.hpp>
 #include <troupe_lcm/robot_data_t.hpp>
@@ -19,32 +20,39 @@
 
 namespace troupe {
 
-class TrialRecorder final : public TrialHook {
+class TrialRecorder final : public TrialFeed::Outlet {
 public:
     // Throws std::runtime_error when path cannot be written.
-    TrialRecorder(const std::string& path, std::string channel_prefix, std::int64_t trial_id);
+    TrialRecorder(const std::string& path, std::string channel_prefix, std::int64_t trial_id, FeedSchedule schedule);
 
-    void pre_step(Trial& trial) override;
-    void finished(Trial& trial) override;
+    // Records trial from its start on: its feed is added as a hook (before the first step; InProcessTrial::record does).
+    void watch(Trial& trial);
     // One robot's step: the readings it got, the command it sent, why.
     void robot_step(const Trial& trial, int robot, const troupe_lcm::robot_data_t& data, const troupe_lcm::robot_cmd_t& cmd,
                     const client::Controller& controller);
 
-    std::int64_t trial_id() const { return trial_id_; }
+    std::int64_t trial_id() const { return feed_.trial_id(); }
+
+    // TrialFeed::Outlet: into the log, at the trial's simulated time.
+    void publish(const std::string& c, const troupe_lcm::world_geometry_t& m) override { write(c, m); }
+    void publish(const std::string& c, const troupe_lcm::trial_status_t& m) override { write(c, m); }
+    void publish(const std::string& c, const troupe_lcm::world_snapshot_t& m) override { write(c, m); }
+    bool records() const override { return true; }
+    void record(const std::string& c, const troupe_lcm::world_snapshot_t& m) override { write(c, m); }
+    // No robot of a trial in one process is ever detached, none of its messages refused.
+    TrialFeed::DriverFacts facts() const override;
+    void mark_attached(std::vector<std::uint8_t>& attached) const override { attached.assign(attached.size(), 1); }
 
 private:
     template <class Msg>
-    void write(const std::string& channel, const Msg& msg, double sim_time_s) {
-        log_.write(channel, msg, static_cast<std::int64_t>(sim_time_s * 1e6 + 0.5));
+    void write(const std::string& channel, const Msg& msg) {
+        log_.write(channel, msg, static_cast<std::int64_t>(trial_->sim().sim_time_s() * 1e6 + 0.5));
     }
-    void write_world(const Trial& trial);
 
     EventLogWriter log_;
     std::string prefix_;
-    std::int64_t trial_id_;
-    SnapshotEncoder snapshots_;
-    std::vector<std::uint8_t> attached_;
-    std::int64_t last_world_step_ = -1;
+    TrialFeed feed_;
+    const Trial* trial_ = nullptr;  // the trial being recorded (watch())
 };
 
 }  // namespace troupe

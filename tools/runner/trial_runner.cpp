@@ -40,6 +40,11 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// What a trial of the runner shows its observers, on either engine: troupe-server is told it
+// on its command line, an in-process recording's feed takes it itself (server/io/trial_feed.hpp).
+// STATUS every 50 steps; no WORLD on the network (a recording has one of every step).
+constexpr FeedSchedule kObserverFeed{50, 0, 0.0};
+
 // Sets a dotted key ("robot.max_speed_mps") in a YAML mapping, written as the shortest exact text.
 void set_dotted(YAML::Node root, const std::string& key, double value) {
     YAML::Node n = root;
@@ -346,8 +351,8 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
     }
     const std::string log_file = (fs::path(dir) / kTrialLogFile).string();
     std::vector<std::string> server_args{opt.bin_dir + "/troupe-server", world, "--seed", std::to_string(spec.seed),
-                                         "--results", results, "--lcm-url", opt.lcm_url, "--quiet", "--status-every", "50",
-                                         "--snapshot-every", "0", "--secret-file", secret.path()};
+                                         "--results", results, "--lcm-url", opt.lcm_url, "--quiet", "--status-every", std::to_string(kObserverFeed.status_every),
+                                         "--snapshot-every", std::to_string(kObserverFeed.snapshot_every), "--secret-file", secret.path()};
     // Recording: the server writes what it sends and receives, so no datagram is missing from the log.
     if (opt.record) server_args.insert(server_args.end(), {"--record", log_file});
     Process server(server_args, log, secret.inherit());
@@ -386,7 +391,7 @@ EngineResult run_in_process(const TrialSpec& spec, const std::string& world_path
         std::unique_ptr<TrialRecorder> recorder;
         if (opt.record) {
             const auto id = static_cast<std::int64_t>(fnv1a64("trial-id/" + std::to_string(spec.seed)) >> 1) | 1;
-            recorder = std::make_unique<TrialRecorder>((fs::path(dir) / kTrialLogFile).string(), "TROUPE", id);
+            recorder = std::make_unique<TrialRecorder>((fs::path(dir) / kTrialLogFile).string(), "TROUPE", id, kObserverFeed);
             trial.record(*recorder);
         }
         const auto started = std::chrono::steady_clock::now();

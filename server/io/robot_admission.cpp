@@ -1,0 +1,173 @@
+#include "robot_admission.hpp"
+
+#include "lcm_codec.hpp"
+#include "plain_name.hpp"
+
+#include <troupe_lcm/attach_reply_t.hpp>
+#include <troupe_lcm/attach_request_t.hpp>
+#include <troupe_lcm/detach_t.hpp>
+#include <troupe_lcm/robot_cmd_t.hpp>
+
+#include <string_view>
+
+namespace troupe {
+
+namespace {
+// A behaviour name as the record keeps it: a robot may send anything, but the
+// record holds short plain names (at most 32 of letters, digits, '_', '-').
+std::string_view behaviour_name(const std::string& name) {
+    return name.size() <= 32 && is_plain_name(name) ? std::string_view(name) : "(unnamed)";
+}
+}  // namespace
+
+void RobotAdmission::on_attach(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+    net_.record_received(rbuf, chan);
+    troupe_lcm::attach_request_t req{};
+    if (!decode_message(rbuf, req)) { ++s_.counters.garbled; return; }
+    const Simulation& sim = s_.sim;
+    troupe_lcm::attach_reply_t reply{};
+    const bool authentic = s_.opt.secret.verify(req);
+    reply.robot = req.robot;
+    reply.client_nonce = req.client_nonce;
+    reply.trial_id = s_.trial_id;
+    reply.step = sim.step_index();
+    reply.mode = s_.opt.mode == ClockMode::LockStep ? troupe_lcm::attach_reply_t::MODE_LOCKSTEP
+                                                    : troupe_lcm::attach_reply_t::MODE_REALTIME;
+    reply.time_step_s = sim.world().time_step_s;
+    reply.state_wanted = true;
+    reply.home_x_min_m = sim.world().home.x_min_m;
+    reply.home_x_max_m = sim.world().home.x_max_m;
+    reply.home_y_min_m = sim.world().home.y_min_m;
+    reply.home_y_max_m = sim.world().home.y_max_m;
+    RobotLinks& links = s_.links;
+    const int i = links.index_of(req.robot);
+    if (!authentic) {
+        ++s_.counters.bad_mac;
+        reply.accepted = false;
+        // Naming no trial: a robot that signs its requests then knows the refusal is not for
+        // its own (anyone may send an unsigned request with a nonce heard on the wire).
+        reply.trial_id = 0;
+        reply.reason = "the attach request has no valid MAC: this trial takes robots with its secret only (--secret-file)";
+    } else if (i < 0) {
+        ++s_.counters.unknown_robot;
+        reply.accepted = false;
+        reply.reason = "no robot named '" + req.robot + "' in world " + sim.world().name;
+    } else if (s_.trial.finished()) {
+        reply.accepted = false;
+        reply.reason = "the trial is over";
+    } else if (!s_.opt.secret.empty() && links.has_ended(i, req.client_nonce)) {
+        // A signed request of an attachment that has ended, sent again: one attachment per nonce,
+        // so a recorded request neither takes the robot back nor revives a robot whose process is gone.
+        ++s_.counters.replayed;
+        reply.accepted = false;
+        reply.reason = "this nonce's attachment has ended (detached, or replaced by a newer one): each attachment takes a fresh nonce";
+    } else {
+        const bool was_attached = links[i].attached;
+        const int lane = net_.open_data_lane(req.data_url, s_.counters);
+        // A robot attaching mid-step owes nothing for this step; it
+        // takes part from the next published step on.
+        if (links.attach(i, req.client_nonce, lane, ServerState::Clock::now())) {
+            ++s_.counters.attaches;
+            s_.log("robot " + req.robot + (was_attached ? " re-attached" : " attached") + " at step " +
+                   std::to_string(sim.step_index()) + (lane >= 0 ? " on data lane " + std::to_string(lane) : ""));
+            // The step of the first DATA this attachment gets; none of an earlier step follows.
+            // A repeat of the request (its reply lost) is answered with the same step.
+            links[i].first_step = sim.step_index() + (s_.round_open && links[i].answered ? 1 : 0);
+        }
+        if (lane >= 0) {
+            reply.data_url = req.data_url;
+            reply.command_url = net_.command_url();
+            reply.state_url = net_.state_url();
+            reply.state_wanted = net_.state_lane() != nullptr;
+        }
+        reply.accepted = true;
+        reply.step = links[i].first_step;
+    }
+    net_.publish(s_.channel("ATTACH_REPLY"), reply);
+}
+
+void RobotAdmission::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+    net_.record_received(rbuf, chan);
+    RobotLinks& links = s_.links;
+    ServerCounters& counters = s_.counters;
+    // The channel names the robot; what is refused on it is noted there, so that a robot
+    // detached at its deadline is told why its commands did not count.
+    const int i = links.index_of_command_channel(chan);
+    troupe_lcm::robot_cmd_t cmd{};
+    if (!decode_message(rbuf, cmd)) {
+        ++counters.garbled;
+        links.refuse(i, "it did not decode as robot_cmd_t");
+        return;
+    }
+    if (!s_.opt.secret.verify(cmd)) {
+        ++counters.bad_mac;
+        links.refuse(i, "its MAC did not verify with the trial's secret");
+        return;
+    }
+    if (cmd.header.trial_id != s_.trial_id) {
+        ++counters.foreign_trial;
+        links.refuse(i, "it named trial " + std::to_string(cmd.header.trial_id) + ", not " + std::to_string(s_.trial_id));
+        return;
+    }
+    net_.mirror_received(rbuf, chan);
+    if (i < 0) { ++counters.unknown_robot; return; }
+    if (cmd.header.robot != s_.robot_name(i)) {
+        ++counters.unknown_robot;
+        links.refuse(i, "its header named robot '" + cmd.header.robot + "'");
+        return;
+    }
+    const RobotLinks::Link& link = links[i];
+    if (!link.attached) { ++counters.not_attached; return; }
+    const std::int64_t step = s_.sim.step_index();
+    if (s_.opt.mode == ClockMode::RealTime && !s_.opt.secret.empty() &&
+        (cmd.header.step <= link.answered_step || cmd.header.step < link.first_step)) {
+        // In real time any step goes, but with a secret not one already taken or from before the attachment: a replay.
+        ++counters.replayed;
+        return;
+    }
+    if (s_.opt.mode == ClockMode::LockStep) {
+        // A repeat of an answer already taken (its DATA was sent again and crossed the answer): no error.
+        if (cmd.header.step == link.answered_step) { ++counters.repeated; return; }
+        if (cmd.header.step != step || link.answered) {
+            ++counters.stale_step;
+            links.refuse(i, "it was for step " + std::to_string(cmd.header.step) + " while the server was at step " +
+                                std::to_string(step));
+            return;
+        }
+    }
+    if (s_.trial.set_command(i, decode_command(cmd), behaviour_name(cmd.behaviour))) ++counters.clamped;
+    links.answer(i, cmd.header.step, ServerState::Clock::now());
+}
+
+void RobotAdmission::on_detach(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+    net_.record_received(rbuf, chan);
+    ServerCounters& counters = s_.counters;
+    troupe_lcm::detach_t msg{};
+    if (!decode_message(rbuf, msg)) { ++counters.garbled; return; }
+    if (msg.from_server) return;  // our own
+    if (!s_.opt.secret.verify(msg)) { ++counters.bad_mac; return; }
+    if (msg.header.trial_id != s_.trial_id) { ++counters.foreign_trial; return; }
+    const int i = s_.links.index_of(msg.header.robot);
+    if (i < 0) { ++counters.unknown_robot; return; }
+    if (!s_.links[i].attached) return;
+    // A robot's detach of another (earlier) attachment, sent again, must not end this one.
+    if (!s_.opt.secret.empty() && msg.client_nonce != s_.links[i].client_nonce) { ++counters.replayed; return; }
+    ++counters.detaches_requested;
+    detach(i, "robot asked: " + msg.reason, false);
+}
+
+void RobotAdmission::detach(int i, const std::string& reason, bool tell_robot) {
+    s_.links.detach(i);
+    s_.trial.note_detach(i, reason);
+    const std::string& name = s_.robot_name(i);
+    s_.log("robot " + name + " detached at step " + std::to_string(s_.sim.step_index()) + ": " + reason);
+    if (!tell_robot) return;
+    troupe_lcm::detach_t msg{};
+    msg.header = {s_.trial_id, s_.sim.step_index(), name};
+    msg.from_server = true;
+    msg.reason = reason;
+    msg.client_nonce = s_.links[i].client_nonce;
+    net_.publish(s_.channel("DETACH"), msg);
+}
+
+}  // namespace troupe

@@ -1,0 +1,40 @@
+// How a troupe-server trial is served: the URLs, the clock (lock-step or real
+// time) and its timings, what goes to observers and how often, the secret.
+// Plain data, filled in by server/main.cpp's command line (or a test).
+#pragma once
+
+#include "message_auth.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace troupe {
+
+enum class ClockMode { LockStep, RealTime };
+
+struct ServerOptions {
+    std::string lcm_url;             // "" = LCM's default
+    std::string monitor_url;         // "" = none; else GEOMETRY, WORLD and STATUS go there too, and SUPERVISOR is heard there:
+                                     // a viewer on it watches without joining (and slowing) the trial's traffic
+    bool monitor_lanes = false;      // also copy the robots' DATA, CMD and STATE to the monitor: the whole trial on one URL
+    std::string channel_prefix = "TROUPE";
+    bool lanes = true;               // hear CMD on the command lane and serve data lanes (lcm_lanes.hpp) when robots ask
+    ClockMode mode = ClockMode::LockStep;
+    double speedup = 1.0;            // real-time mode: simulated seconds per wall second
+    double pace = 0.0;               // lock-step: at most this many simulated seconds per wall second (0: as fast as the robots answer)
+    std::uint64_t seed = 1;
+    std::string results_path;        // "" = no results file
+    std::string record_path;         // "" = no recording; else every message sent and received, as an LCM event log
+    std::string world_file;          // for the results file
+    int deadline_ms = 1000;          // lock-step: time a robot has to answer one step
+    int resend_ms = 100;             // lock-step: re-publish a step's readings to a robot that has not answered
+    int start_wait_ms = 10000;       // lock-step: how long to wait for every robot before starting anyway
+    int watchdog_ms = 500;           // real-time: a command older than this stops the robot
+    int status_every = 10;           // publish STATUS every N steps
+    int snapshot_every = 10;         // publish WORLD every N steps (0 = never)
+    double snapshot_hz = 0.0;        // also publish WORLD at most this often per wall second, whatever the pace (0 = off): for watching
+    TrialSecret secret;              // empty: no MACs asked for; else what robots and supervisors send must carry one
+    bool quiet = false;
+};
+
+}  // namespace troupe

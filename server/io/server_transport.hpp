@@ -1,0 +1,111 @@
+// The server's sockets and its recording: the trial's LCM, the command and
+// state lanes it hears (lcm_lanes.hpp), the data lanes it publishes each robot
+// process's DATA on, the monitor URL for observers, and the event log that
+// takes every message sent and received. Everything the server sends goes out
+// through publish(); what arrives is handled by handle(). It vets nothing:
+// that is robot_admission's and supervisor_service's.
+#pragma once
+
+#include "event_log.hpp"
+#include "lane_receiver.hpp"
+#include "server_counters.hpp"
+#include "server_options.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace troupe {
+
+class ServerTransport {
+public:
+    // Throws std::runtime_error when the monitor, a lane or the recording cannot be opened.
+    explicit ServerTransport(const ServerOptions& opt);
+
+    bool good() { return lcm_.good(); }
+    lcm::LCM& base() { return lcm_; }
+    lcm::LCM* monitor() { return monitor_.get(); }
+    LaneReceiver* command_lane() { return command_lane_.get(); }
+    LaneReceiver* state_lane() { return state_lane_.get(); }
+    const std::string& command_url() const { return command_url_; }
+    const std::string& state_url() const { return state_url_; }
+    bool recording() const { return recording_ != nullptr; }
+
+    // Every message the server sends goes out here (on the trial's URL, or via a lane), and into the recording when there is one.
+    template <class Msg>
+    void publish(const std::string& chan, const Msg& msg, lcm::LCM* via = nullptr) {
+        (via ? *via : lcm_).publish(chan, &msg);
+        if (recording_) recording_->write(chan, msg, EventLogWriter::now_us());
+    }
+    // What observers need (geometry, snapshots, status, events) goes to the monitor too.
+    template <class Msg>
+    void publish_for_observers(const std::string& chan, const Msg& msg) {
+        publish(chan, msg);
+        if (monitor_) monitor_->publish(chan, &msg);
+    }
+    template <class Msg>
+    void record_only(const std::string& chan, const Msg& msg) {
+        if (recording_) recording_->write(chan, msg, EventLogWriter::now_us());
+    }
+    void record_received(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+        if (recording_) recording_->write_raw(chan, rbuf->data, rbuf->data_size, rbuf->recv_utime);
+    }
+    // --monitor-lanes: the robots' own traffic (DATA, CMD, STATE) is copied to the monitor, so that
+    // lcm-spy or lcm-logger there sees the whole trial, whatever lane each part travelled on.
+    bool mirror() const { return monitor_ && monitor_lanes_; }
+    void mirror_received(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+        if (mirror()) monitor_->publish(chan, rbuf->data, rbuf->data_size);
+    }
+    template <class Msg>
+    void mirror_sent(const std::string& chan, const Msg& msg) {
+        if (mirror()) monitor_->publish(chan, &msg);
+    }
+    // A robot's STATE: only for watching.
+    void on_state(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+        record_received(rbuf, chan);
+        mirror_received(rbuf, chan);
+    }
+
+    // The data lane a robot asked for, opened on first use; -1 (the base URL) when the
+    // server has no lanes or the URL is not one of this trial's data lanes (counted refused).
+    int open_data_lane(const std::string& url, ServerCounters& counters);
+    // The LCM that carries DATA on lane (-1: the base URL).
+    lcm::LCM& data_lcm(int lane) { return lane < 0 ? lcm_ : *data_lanes_[static_cast<std::size_t>(lane)]; }
+
+    // LCM queues at most 30 messages per subscription before it drops; a round's commands (and an
+    // attach burst) come all at once, so their queues hold a team's worth (team_size robots).
+    void deepen(lcm::Subscription* s, std::size_t team_size);
+    void team_grew(std::size_t team_size);
+
+    // Waits up to timeout_ms for traffic on the trial's LCM, its lanes and the monitor's (those
+    // there are) and handles what came; returns how many messages were handled.
+    int handle(int timeout_ms);
+    // What is waiting now, for a bounded time: under a flood something is always waiting, and a
+    // drain to the end would keep the server from its robots for as long as the flood lasts.
+    void drain();
+
+    // The counters as reported: datagrams on the lanes that are not whole LCM messages count as
+    // garbled (LCM drops them unseen on the base URL), and the kernel's drops on the command lane.
+    ServerCounters reported(const ServerCounters& counters) const;
+    std::int64_t command_lane_drops() const { return command_lane_ ? command_lane_->counters().dropped : 0; }
+
+private:
+    const std::string lcm_url_;
+    const bool monitor_lanes_;
+    lcm::LCM lcm_;
+    std::unique_ptr<EventLogWriter> recording_;
+    std::unique_ptr<lcm::LCM> monitor_;  // --monitor-url: observers' own LCM, out of the trial's traffic
+    // Lanes: robots' CMD comes in on the command lane, their STATE on the state lane (heard
+    // only when recorded or mirrored), each read in the server's own thread (lane_receiver.hpp).
+    std::string command_url_;  // "" = no lanes (the base URL is not udpm, or --no-lanes)
+    std::string state_url_;
+    std::unique_ptr<LaneReceiver> command_lane_;
+    std::unique_ptr<LaneReceiver> state_lane_;
+    std::vector<std::unique_ptr<lcm::LCM>> data_lanes_;  // publish-only, opened when a robot first asks
+    std::vector<lcm::Subscription*> team_queues_;
+};
+
+}  // namespace troupe

@@ -1,0 +1,43 @@
+#include "step_loop.hpp"
+
+#include "lcm_codec.hpp"
+
+namespace troupe {
+
+void StepLoop::publish_data(int i) {
+    const Simulation& sim = s_.sim;
+    data_msg_.header.trial_id = s_.trial_id;
+    data_msg_.header.step = sim.step_index();
+    data_msg_.header.robot = s_.robot_name(i);
+    data_msg_.sim_time_s = sim.sim_time_s();
+    encode_readings(sim.readings(i), data_msg_);
+    const std::string& chan = s_.links[i].data_channel;
+    net_.publish(chan, data_msg_, &net_.data_lcm(s_.links[i].lane));
+    net_.mirror_sent(chan, data_msg_);
+}
+
+void StepLoop::run(ClockPolicy& clock, const std::atomic<bool>& stop) {
+    // The trial starts when every robot is there (or the start wait is over).
+    waits_.wait_for_robots(stop);
+    clock.before_start();
+    s_.trial.start();
+    events_.act(stop);
+    s_.stepping_started = ServerState::Clock::now();
+    clock.stepping_begins();
+    if (!waits_.keep_team(stop, false)) return;
+    while (!stop && !s_.trial.finished()) {
+        if (!waits_.wait_while_paused(stop)) break;
+        if (!clock.prepare_round(stop)) break;
+        for (int i = 0; i < static_cast<int>(s_.links.size()); ++i)
+            if (s_.links[i].attached) publish_data(i);
+        s_.round_open = true;
+        if (!clock.await_round(stop)) break;  // END_TRIAL ends the round too
+        s_.trial.step();
+        s_.round_open = false;
+        if (s_.step_budget > 0) --s_.step_budget;
+        events_.act(stop);
+        clock.after_step(stop);
+    }
+}
+
+}  // namespace troupe
