@@ -3,6 +3,8 @@
 #include "scenario.hpp"
 
 #include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+#include <troupe_lcm/world_snapshot_t.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -253,6 +255,32 @@ TEST(RunnerScenario, WorldEventsGiveTheSameTrialOverLcmAndInProcess) {
     for (const auto& e : m["exits"]["robots"]) killed += e["killed_by_event"].get<bool>();
     EXPECT_EQ(killed, 1) << "troupe-run killed robot1's process";
     EXPECT_EQ(m["exits"]["robots"].size(), 6u) << "4 robots, robot4 joining, robot1 restarted";
+}
+
+TEST(RunnerScenario, TheRecordedSnapshotOfTheStepARobotJoinsShowsItDetachedUntilItsProcessAttaches) {
+    // The joined robot has no process yet at the step it enters (troupe-run starts one when it hears
+    // the event): the WORLD of that step says so, as every later one does until it attaches.
+    Scene s;
+    std::ofstream(s.path("events.yaml")) << "events:\n  - {at_s: 3, event: robot_join, robot: robot4, to: start_line}\n";
+    Process p({kBin + "/troupe-run", "trial", std::string(TROUPE_SOURCE_DIR) + "/worlds/env1.yaml", "--engine", "lcm",
+               "--algorithm", "timer", "--seed", "5", "--time-limit-s", "6", "--events", s.path("events.yaml"), "--record",
+               "--out", s.path("lcm"), "--lcm-url", s.url()},
+              s.log());
+    ASSERT_EQ(p.wait_for(120s), 0) << s.log_text();
+    lcm::LogFile log(s.path("lcm/trial.lcmlog"), "r");
+    ASSERT_TRUE(log.good());
+    std::map<std::int64_t, std::vector<std::int8_t>> status_at;  // step -> robot_status of its WORLD
+    while (const lcm::LogEvent* e = log.readNextEvent()) {
+        if (e->channel != "TROUPE/WORLD") continue;
+        troupe_lcm::world_snapshot_t w;
+        ASSERT_GE(w.decode(e->data, 0, e->datalen), 0);
+        status_at[w.header.step] = w.robot_status;
+    }
+    ASSERT_EQ(status_at.count(30), 1u);
+    ASSERT_EQ(status_at[30].size(), 5u) << "robot4 is in the world from step 30";
+    EXPECT_EQ(status_at[30][4], troupe_lcm::world_snapshot_t::ROBOT_DETACHED);
+    EXPECT_EQ(status_at.rbegin()->second[4], troupe_lcm::world_snapshot_t::ROBOT_ATTACHED) << "its process attached later";
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(status_at[30][static_cast<std::size_t>(i)], troupe_lcm::world_snapshot_t::ROBOT_ATTACHED);
 }
 
 TEST(RunnerScenario, AReadingAndALayoutChangeTheTrialAlikeOverLcmAndInProcess) {
