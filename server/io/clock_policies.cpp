@@ -1,3 +1,5 @@
+// The two clocks of clock_policies.hpp; neither takes a step itself (the
+// StepLoop does), each only says when and deals with the robots that are late.
 #include "clock_policies.hpp"
 
 #include <algorithm>

@@ -1,3 +1,5 @@
+// One pass over the events applied at the current step, in the order the
+// trial applied them (the order troupe-run hears them in).
 #include "event_actions.hpp"
 
 #include "lcm_codec.hpp"

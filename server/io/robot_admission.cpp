@@ -1,3 +1,5 @@
+// The vetting order of robot_admission.hpp, check by check; every refusal is
+// counted once, under the first check it fails.
 #include "robot_admission.hpp"
 
 #include "lcm_codec.hpp"

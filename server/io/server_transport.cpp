@@ -1,3 +1,5 @@
+// Opens the trial's sockets and recording once, at construction, so that a bad
+// URL or an unwritable recording is an error before any robot is served.
 #include "server_transport.hpp"
 
 #include "lcm_lanes.hpp"

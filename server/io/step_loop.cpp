@@ -1,3 +1,5 @@
+// The one loop of both clocks: what differs between lock-step and real time
+// is in clock_policies, what is the same (start, readings out, step, events) here.
 #include "step_loop.hpp"
 
 #include "lcm_codec.hpp"

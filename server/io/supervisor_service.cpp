@@ -1,3 +1,5 @@
+// Supervisor commands as robot_admission vets robot messages: decode, MAC,
+// trial, replay number, then the action; a refused one changes nothing.
 #include "supervisor_service.hpp"
 
 #include "lcm_codec.hpp"

@@ -1,3 +1,5 @@
+// The waits of team_waits.hpp; each gives up after --start-wait-ms and says
+// why in the log, never silently.
 #include "team_waits.hpp"
 
 #include <string>

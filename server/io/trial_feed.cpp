@@ -1,3 +1,5 @@
+// The observers' schedule of trial_feed.hpp: one decision per step, made once
+// (schedule_step_), so that a hook called again for a step sends nothing twice.
 #include "trial_feed.hpp"
 
 namespace troupe {
