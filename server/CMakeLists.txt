@@ -6,6 +6,7 @@ add_library(troupe_core STATIC
   core/devices/gripper.cpp
   core/devices/laser.cpp
   core/devices/blobfinder.cpp
+  core/devices/fiducial.cpp
   core/devices/sense_devices.cpp
   core/simulation.cpp)
 add_library(troupe::core ALIAS troupe_core)

@@ -3,6 +3,7 @@
 // The Simulation fills it after physics; the models never touch Box2D.
 #pragma once
 
+#include "beacon.hpp"
 #include "colour.hpp"
 #include "geometry.hpp"
 #include "spatial_grid.hpp"
@@ -20,6 +21,8 @@ struct SensorScene {
     std::vector<double> robot_radii_m;  // each robot's disc (its model's body)
     double max_robot_radius_m = 0.0;    // the largest of them: grid queries reach this far beyond a point
     std::vector<Vec2> robot_positions;
+    std::vector<double> robot_yaws_rad;       // each robot's heading (world frame)
+    std::vector<int> robot_fiducial_ids;      // what a fiducial finder reads for each robot
     std::vector<std::uint8_t> robot_present;  // every robot is present; kept for the grid
     SpatialGrid robot_grid;
 
@@ -29,6 +32,8 @@ struct SensorScene {
     std::vector<Colour> puck_colours;
     std::vector<std::uint8_t> puck_visible;   // in the arena and not held by a gripper
     SpatialGrid puck_grid;
+
+    std::vector<BeaconDef> beacons;  // markers without a body, fixed for the trial (beacon.hpp)
 
     SensorScene(double width_m, double height_m, double robot_cell_m, double puck_cell_m)
         : arena_width_m(width_m), arena_height_m(height_m),

@@ -84,6 +84,7 @@ struct Simulation::Impl {
         scene.puck_radius_m = w.puck_model.radius_m;
         scene.puck_height_m = w.puck_model.height_m;
         for (const WallDef& wall : w.walls) scene.interior_walls.push_back({wall.from, wall.to});
+        scene.beacons = w.beacons;
         world.robots.clear();
         world.pucks.clear();
         robots.reserve(w.robots.size());
@@ -107,6 +108,8 @@ struct Simulation::Impl {
         world.robots.push_back(def);
         scene.robot_present.push_back(1);
         scene.robot_positions.push_back(def.start.position());
+        scene.robot_yaws_rad.push_back(def.start.yaw_rad);
+        scene.robot_fiducial_ids.push_back(fiducial_id_of(def, static_cast<int>(robots.size()) - 1));
         scene.robot_radii_m.push_back(robots.back().model->body.radius_m);
         scene.max_robot_radius_m = std::max(scene.max_robot_radius_m, robots.back().model->body.radius_m);
     }
@@ -289,7 +292,11 @@ struct Simulation::Impl {
     }
 
     void sense() {
-        for (std::size_t i = 0; i < robots.size(); ++i) scene.robot_positions[i] = pose_of(robots[i].body).position();
+        for (std::size_t i = 0; i < robots.size(); ++i) {
+            const Pose2 pose = pose_of(robots[i].body);
+            scene.robot_positions[i] = pose.position();
+            scene.robot_yaws_rad[i] = pose.yaw_rad;
+        }
         for (std::size_t p = 0; p < pucks.size(); ++p) {
             scene.puck_visible[p] = pucks[p].status == PuckStatus::InArena ? 1 : 0;
             scene.puck_positions[p] = position_of(static_cast<int>(p));

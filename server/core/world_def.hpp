@@ -3,6 +3,7 @@
 // its default is the study's value or a documented Reading (docs/WORLDS.md).
 #pragma once
 
+#include "beacon.hpp"
 #include "colour.hpp"
 #include "devices/device_set.hpp"
 #include "geometry.hpp"
@@ -48,7 +49,11 @@ struct RobotDef {
     std::string name;
     Pose2 start;    // world frame
     int model = 0;  // index into WorldDef::models(): 0 is the default model
+    int fiducial_id = 0;  // what fiducial finders read for it; 0: its index + 1 (fiducial_id_of)
 };
+
+// The id a fiducial finder reads for the robot of that index.
+inline int fiducial_id_of(const RobotDef& robot, int index) { return robot.fiducial_id > 0 ? robot.fiducial_id : index + 1; }
 
 // A robot's body: a disc driven like a differential-drive base.
 struct RobotBodyDef {
@@ -85,6 +90,7 @@ struct WorldDef {
     PuckModelDef puck_model;
     std::vector<PuckDef> pucks;      // in index order; a grid is expanded by the loader
     std::vector<RobotDef> robots;
+    std::vector<BeaconDef> beacons;  // markers without a body, for fiducial finders (beacon.hpp)
     // The default model: the robot of the study, from the robot, laser, camera
     // and gripper sections. A world without robot_models has only this one.
     RobotBodyDef robot_model;

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "devices/blobfinder.hpp"
+#include "devices/fiducial.hpp"
 #include "devices/gripper.hpp"
 #include "devices/laser.hpp"
 
@@ -23,13 +24,16 @@ struct DeviceDefs {
     std::optional<LaserDef> laser;
     std::optional<CameraDef> blobfinder;
     std::optional<GripperDef> gripper;
+    std::vector<FiducialDef> fiducials;
 };
 
 // What a robot's listed devices measured (one entry per device of the model, in its order).
 struct DeviceReadings {
+    std::vector<FiducialData> fiducials;
 };
 
 // The world file's `type:` of each kind, in the table's order.
-inline constexpr std::string_view kDeviceTypes[] = {"laser", "blobfinder", "gripper"};
+inline constexpr std::string_view kDeviceTypes[] = {"laser", "blobfinder", "gripper",
+                                                   "fiducial"};
 
 }  // namespace troupe

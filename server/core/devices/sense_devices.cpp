@@ -13,18 +13,25 @@ DeviceStreams make_device_streams(const DeviceDefs& d, std::uint64_t seed, const
     DeviceStreams s;
     if (d.laser && d.laser->noise_sd_m > 0.0) s.laser.emplace(seed, "laser/" + robot_name);
     if (d.blobfinder && d.blobfinder->range_noise_sd_m > 0.0) s.blobfinder.emplace(seed, "camera/" + robot_name);
+    s.fiducials.resize(d.fiducials.size());
+    for (std::size_t k = 0; k < d.fiducials.size(); ++k)
+        if (d.fiducials[k].noisy()) s.fiducials[k].emplace(seed, "fiducial" + std::to_string(k) + "/" + robot_name);
     return s;
 }
 
 void sense_devices(const DeviceDefs& d, const SenseContext& ctx, DeviceStreams& streams, RobotReadings& out) {
     if (d.laser) sense(*d.laser, with_noise(ctx, stream_or_null(streams.laser)), out.laser);
     if (d.blobfinder) sense(*d.blobfinder, with_noise(ctx, stream_or_null(streams.blobfinder)), out.blobfinder);
+    out.devices.fiducials.resize(d.fiducials.size());
+    for (std::size_t k = 0; k < d.fiducials.size(); ++k)
+        sense(d.fiducials[k], with_noise(ctx, stream_or_null(streams.fiducials[k])), out.devices.fiducials[k]);
 }
 
 double robot_reach_m(const std::vector<RobotModel>& models) {
     double reach = 0.0;
     for (const RobotModel& m : models) {
         if (m.devices.laser) reach = std::max(reach, reach_m(*m.devices.laser));
+        for (const FiducialDef& f : m.devices.fiducials) reach = std::max(reach, reach_m(f));
     }
     return reach;
 }
@@ -42,6 +49,8 @@ std::vector<DeviceGeometry> device_geometry(const RobotModel& m) {
     if (m.devices.laser) out.push_back({"laser", 0, cones_of(*m.devices.laser)});
     if (m.devices.blobfinder) out.push_back({"blobfinder", 0, cones_of(*m.devices.blobfinder)});
     if (m.devices.gripper) out.push_back({"gripper", 0, cones_of(*m.devices.gripper, m.body.radius_m)});
+    for (std::size_t k = 0; k < m.devices.fiducials.size(); ++k)
+        out.push_back({"fiducial", static_cast<int>(k), cones_of(m.devices.fiducials[k])});
     return out;
 }
 

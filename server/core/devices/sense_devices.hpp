@@ -18,6 +18,7 @@ namespace troupe {
 struct DeviceStreams {
     std::optional<Stream> laser;
     std::optional<Stream> blobfinder;
+    std::vector<std::optional<Stream>> fiducials;
 };
 
 DeviceStreams make_device_streams(const DeviceDefs& devices, std::uint64_t seed, const std::string& robot_name);
