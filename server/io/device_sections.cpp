@@ -56,6 +56,18 @@ void read_gripper(const Reader& r, const YAML::Node& n, const std::string& path,
     out.gripper = w.gripper;
 }
 
+// A fiducial finder: its own key rows (devices/fiducial.cpp); a model may carry several.
+void read_fiducial(const Reader& r, const YAML::Node& n, const std::string& path, DeviceDefs& out) {
+    FiducialDef f;
+    read_number_keys(r, n, "", fiducial_keys(), f, path);
+    f.occlusion = r.get<bool>(n, path, "occlusion", f.occlusion);
+    if (!(f.min_range_m < f.max_range_m))
+        r.fail(n["min_range_m"].IsDefined() ? n["min_range_m"] : n, path + ".min_range_m",
+               "must be less than max_range_m (" + Reader::num(f.min_range_m) + " >= " + Reader::num(f.max_range_m) + ")");
+    f.mount = read_mount(r, n, path);
+    out.fiducials.push_back(f);
+}
+
 const DeviceSection kSections[] = {
     {"laser", "a planar laser scanner (robot_data_t.laser); the keys of the world's laser section", read_laser,
      [] { return world_section_keys("laser"); }},
@@ -63,6 +75,8 @@ const DeviceSection kSections[] = {
      read_blobfinder, [] { auto k = world_section_keys("camera"); k.emplace_back("occlusion"); return k; }},
     {"gripper", "a two-degree-of-freedom gripper at the front (robot_data_t.gripper); the keys of the gripper section",
      read_gripper, [] { return world_section_keys("gripper"); }},
+    {"fiducial", "a fiducial finder reporting beacons and robots by id (robot_data_t.fiducials)", read_fiducial,
+     [] { return keys_of(fiducial_keys(), "", {"occlusion"}); }},
 };
 
 }  // namespace

@@ -23,6 +23,9 @@ namespace {
 
 using Reader = StrictYamlReader<WorldFileError>;
 
+constexpr long long kMaxFiducialId = 2147483647;  // an int32_t on the wire
+constexpr std::size_t kMaxBeacons = 4096;           // each is 12 bytes of every GEOMETRY message
+
 
 RectDef read_rect(const Reader& r, const YAML::Node& n, const std::string& path) {
     r.only_keys(n, path, {"x_min_m", "x_max_m", "y_min_m", "y_max_m", "columns", "rows"});
@@ -45,6 +48,15 @@ void require_inside(const Reader& r, const YAML::Node& n, const std::string& pat
     if (x - margin < 0.0 || x + margin > arena.width_m || y - margin < 0.0 || y + margin > arena.height_m)
         r.fail(n, path, "(" + Reader::num(x) + ", " + Reader::num(y) + ") with radius " + Reader::num(margin) +
                             " m lies outside the " + Reader::num(arena.width_m) + " x " + Reader::num(arena.height_m) + " m arena");
+}
+
+// A beacon's id or a robot's fiducial_id: a whole number from 1 (0 when absent: the robot's default).
+int read_fiducial_id(const Reader& r, const YAML::Node& v, const std::string& path) {
+    if (!v.IsDefined()) return 0;
+    const auto id = r.as<long long>(v, path);
+    if (id < 1 || id > kMaxFiducialId)
+        r.fail(v, path, "must be a whole number from 1 to " + std::to_string(kMaxFiducialId) + " (got " + std::to_string(id) + ")");
+    return static_cast<int>(id);
 }
 
 void read_pucks(const Reader& r, const YAML::Node& n, WorldDef& w, std::vector<YAML::Node>& marks) {
@@ -133,7 +145,7 @@ void read_robots(const Reader& r, const YAML::Node& root, WorldDef& w, std::vect
     std::unordered_set<std::string> names;  // a hash set: a world of a million robots loads in linear time
     for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string p = "robots[" + std::to_string(i) + "]";
-        r.only_keys(list[i], p, {"name", "x_m", "y_m", "heading_deg", "model"});
+        r.only_keys(list[i], p, {"name", "x_m", "y_m", "heading_deg", "model", "fiducial_id"});
         RobotDef robot;
         robot.name = r.get<std::string>(list[i], p, "name", "");
         if (robot.name.empty()) r.fail(list[i], p + ".name", "missing");
@@ -148,8 +160,46 @@ void read_robots(const Reader& r, const YAML::Node& root, WorldDef& w, std::vect
             robot.model = w.model_index(name);
             if (robot.model < 0) r.fail(model, p + ".model", "no robot model named '" + name + "' (robot_models names them; 'default' is the robot section's)");
         }
+        robot.fiducial_id = read_fiducial_id(r, list[i]["fiducial_id"], p + ".fiducial_id");
         w.robots.push_back(robot);
         marks.push_back(list[i]);
+    }
+}
+
+// Two robots of the file that a fiducial finder would read as the same id (explicit or index + 1).
+void check_robot_fiducial_ids(const Reader& r, const WorldDef& w, const std::vector<YAML::Node>& marks) {
+    std::unordered_map<int, std::size_t> first;
+    for (std::size_t i = 0; i < w.robots.size(); ++i) {
+        const int id = fiducial_id_of(w.robots[i], static_cast<int>(i));
+        const auto [at, fresh] = first.emplace(id, i);
+        if (fresh) continue;
+        const YAML::Node mark = marks[i]["fiducial_id"].IsDefined() ? marks[i]["fiducial_id"] : marks[i];
+        r.fail(mark, "robots[" + std::to_string(i) + "].fiducial_id",
+               std::to_string(id) + " is also robots[" + std::to_string(at->second) + "]'s (" + w.robots[at->second].name +
+                   "); without fiducial_id a robot's is its index + 1");
+    }
+}
+
+// beacons: [{id, x_m, y_m}]: markers without a body that fiducial finders see (core/beacon.hpp).
+void read_beacons(const Reader& r, const YAML::Node& list, WorldDef& w) {
+    if (!list.IsDefined()) return;
+    if (!list.IsSequence()) r.fail(list, "beacons", "must be a list of {id, x_m, y_m}");
+    if (list.size() > kMaxBeacons) r.fail(list, "beacons", "a world has at most " + std::to_string(kMaxBeacons) + " beacons");
+    std::unordered_map<int, std::size_t> first;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string p = "beacons[" + std::to_string(i) + "]";
+        const YAML::Node n = list[i];
+        r.only_keys(n, p, {"id", "x_m", "y_m"});
+        if (!n["id"].IsDefined()) r.fail(n, p + ".id", "missing (a whole number from 1)");
+        if (!n["x_m"].IsDefined() || !n["y_m"].IsDefined()) r.fail(n, p, "needs x_m and y_m");
+        BeaconDef b;
+        b.id = read_fiducial_id(r, n["id"], p + ".id");
+        b.x_m = r.get<double>(n, p, "x_m", 0.0);
+        b.y_m = r.get<double>(n, p, "y_m", 0.0);
+        require_inside(r, n, p, w.arena, b.x_m, b.y_m, 0.0);
+        if (const auto [at, fresh] = first.emplace(b.id, i); !fresh)
+            r.fail(n["id"], p + ".id", std::to_string(b.id) + " is used twice (beacons[" + std::to_string(at->second) + "] has it)");
+        w.beacons.push_back(b);
     }
 }
 
@@ -190,7 +240,7 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
     WorldDef w;
     if (!root.IsMap()) r.fail(root, "(top level)", "a world file is a mapping of keys (see docs/WORLDS.md)");
     r.only_keys(root, "", {"name", "time_step_s", "time_limit_s", "physics_substeps", "arena", "walls", "home", "pucks",
-                           "robot", "robot_models", "robots", "laser", "camera", "gripper", "events"});
+                           "robot", "robot_models", "robots", "laser", "camera", "gripper", "events", "beacons"});
     w.name = r.get<std::string>(root, "", "name", w.name);
     if (w.name.size() > kMaxWorldNameBytes)
         r.fail(root["name"], "name", "is " + std::to_string(w.name.size()) + " bytes; a world's name has at most " +
@@ -228,6 +278,8 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
     std::vector<YAML::Node> puck_marks, robot_marks;
     if (const YAML::Node pucks = root["pucks"]; pucks.IsDefined()) read_pucks(r, pucks, w, puck_marks);
     read_robots(r, root, w, robot_marks);
+    check_robot_fiducial_ids(r, w, robot_marks);
+    read_beacons(r, root["beacons"], w);
 
     if (const YAML::Node n = root["laser"]; n.IsDefined()) {
         r.only_keys(n, "laser", keys_of(world_number_keys(), "laser"));
