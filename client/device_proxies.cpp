@@ -1,5 +1,6 @@
 #include "device_proxies.hpp"
 
+#include <troupe_lcm/fiducial_item_t.hpp>
 #include <troupe_lcm/gripper_data_t.hpp>
 
 #include <algorithm>
@@ -45,6 +46,12 @@ Readings readings_from(const troupe_lcm::robot_data_t& msg) {
     r.gripper.stored = msg.gripper.stored;
     r.odometry_speed_mps = msg.position2d.vx_mps;
     r.stall = msg.position2d.stall;
+    for (const auto& f : msg.fiducials) {
+        FiducialProxy p{f.min_range_m, f.max_range_m, f.fov_rad, {}};
+        for (const auto& it : f.items)
+            p.items.push_back({it.id, it.kind == troupe_lcm::fiducial_item_t::KIND_ROBOT, it.range_m, it.bearing_rad, it.orientation_rad});
+        r.fiducials.push_back(std::move(p));
+    }
     return r;
 }
 

@@ -1,6 +1,7 @@
 // One step's readings as a robot's controller sees them: the client-side
 // device proxies (laser, blobfinder, GPS, gripper, position2d), decoded from
 // the wire. Nothing here is ground truth beyond what those devices report.
+// A model's listed devices (fiducial finders, ...) come as lists, in its order.
 #pragma once
 
 #include <troupe_lcm/robot_data_t.hpp>
@@ -41,6 +42,19 @@ struct GripperProxy {
     int stored = 0;
 };
 
+// One target of a fiducial finder (Player's fiducial item), in the finder's frame.
+struct FiducialItemProxy {
+    int id = 0;                    // a beacon's id, or a robot's fiducial_id
+    bool robot = false;            // false: a beacon
+    double range_m = 0, bearing_rad = 0;  // bearing: CCW (left) positive
+    double orientation_rad = 0;    // a robot's heading relative to the finder's; 0 for a beacon
+};
+
+struct FiducialProxy {
+    double min_range_m = 0, max_range_m = 0, fov_rad = 0;
+    std::vector<FiducialItemProxy> items;  // nearest first
+};
+
 struct Readings {
     std::int64_t step = 0;
     LaserProxy laser;
@@ -49,6 +63,7 @@ struct Readings {
     GripperProxy gripper;
     double odometry_speed_mps = 0;
     bool stall = false;
+    std::vector<FiducialProxy> fiducials;  // the model's fiducial finders, in its order
 };
 
 Readings readings_from(const troupe_lcm::robot_data_t& msg);

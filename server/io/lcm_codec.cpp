@@ -6,6 +6,7 @@
 #include <iterator>
 
 #include <troupe_lcm/gripper_cmd_t.hpp>
+#include <troupe_lcm/fiducial_item_t.hpp>
 #include <troupe_lcm/gripper_data_t.hpp>
 
 namespace troupe {
@@ -14,6 +15,8 @@ namespace troupe {
 namespace {
 using GC = troupe_lcm::gripper_cmd_t;
 using GD = troupe_lcm::gripper_data_t;
+using FI = troupe_lcm::fiducial_item_t;
+static_assert(static_cast<int>(FiducialKind::Beacon) == FI::KIND_BEACON && static_cast<int>(FiducialKind::Robot) == FI::KIND_ROBOT);
 static_assert(static_cast<int>(GripperAction::None) == GC::NONE && static_cast<int>(GripperAction::Open) == GC::OPEN &&
               static_cast<int>(GripperAction::Close) == GC::CLOSE && static_cast<int>(GripperAction::Lift) == GC::LIFT &&
               static_cast<int>(GripperAction::Lower) == GC::LOWER && static_cast<int>(GripperAction::Stop) == GC::STOP);
@@ -92,6 +95,21 @@ void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out) {
     out.gripper.lift = static_cast<std::int8_t>(in.gripper.lift);
     out.gripper.beams = in.gripper.break_beam ? 1 : 0;
     out.gripper.stored = in.gripper.stored;
+
+    out.fiducials_count = static_cast<std::int32_t>(in.devices.fiducials.size());
+    out.fiducials.resize(in.devices.fiducials.size());
+    for (std::size_t k = 0; k < in.devices.fiducials.size(); ++k) {
+        const FiducialData& s = in.devices.fiducials[k];
+        troupe_lcm::fiducial_data_t& d = out.fiducials[k];
+        d.min_range_m = static_cast<float>(s.min_range_m);
+        d.max_range_m = static_cast<float>(s.max_range_m);
+        d.fov_rad = static_cast<float>(s.fov_rad);
+        d.items_count = static_cast<std::int32_t>(s.items.size());
+        d.items.resize(s.items.size());
+        for (std::size_t i = 0; i < s.items.size(); ++i)
+            d.items[i] = {s.items[i].id, static_cast<std::int8_t>(s.items[i].kind), static_cast<float>(s.items[i].range_m),
+                          static_cast<float>(s.items[i].bearing_rad), static_cast<float>(s.items[i].orientation_rad)};
+    }
 }
 
 RobotCommand decode_command(const troupe_lcm::robot_cmd_t& in) {
@@ -171,6 +189,16 @@ void encode_geometry(const WorldDef& w, troupe_lcm::world_geometry_t& out) {
     }
     out.robot_models.clear();
     for (const RobotDef& r : w.robots) out.robot_models.push_back(r.model);
+
+    out.beacons_count = static_cast<std::int32_t>(w.beacons.size());
+    out.beacon_ids.clear();
+    out.beacon_x_m.clear();
+    out.beacon_y_m.clear();
+    for (const BeaconDef& b : w.beacons) {
+        out.beacon_ids.push_back(b.id);
+        out.beacon_x_m.push_back(static_cast<float>(b.x_m));
+        out.beacon_y_m.push_back(static_cast<float>(b.y_m));
+    }
 }
 
 void encode_event(const AppliedEvent& a, std::int64_t trial_id, troupe_lcm::world_event_t& out) {

@@ -5,12 +5,15 @@ field names (px_m, ranges_m, ...); these views give the names Player's client
 libraries use (position2d.px, laser.ranges, blobfinder.blobs, ...), in SI units:
 metres, radians, seconds. GPS has no Player counterpart here: it is the robot's
 global pose in the world frame (x, y, heading).
+
+A model's listed devices (fiducial finders, ...) come as lists in its order,
+with the field names and units of the C++ proxies (client/device_proxies.hpp).
 """
 from dataclasses import dataclass, field
 from enum import IntEnum
 from typing import List
 
-from troupe_lcm import robot_data_t
+from troupe_lcm import fiducial_item_t, robot_data_t
 
 
 class GripperAction(IntEnum):
@@ -110,6 +113,31 @@ class Gripper:
         return bool(self.beams & 1)
 
 
+@dataclass
+class FiducialItem:
+    """One target of a fiducial finder (Player's fiducial item), in the finder's frame; the C++ FiducialItemProxy."""
+    id: int                 # a beacon's id, or a robot's fiducial_id
+    robot: bool             # False: a beacon
+    range_m: float          # metres to the target's centre
+    bearing_rad: float      # radians, CCW (left) positive
+    orientation_rad: float  # a robot's heading relative to the finder's, radians; 0 for a beacon
+
+
+@dataclass
+class Fiducial:
+    """A fiducial finder's reading (the C++ FiducialProxy)."""
+    min_range_m: float
+    max_range_m: float
+    fov_rad: float
+    items: List[FiducialItem]  # nearest first
+
+
+def _fiducial(f) -> Fiducial:
+    return Fiducial(f.min_range_m, f.max_range_m, f.fov_rad, [
+        FiducialItem(x.id, x.kind == fiducial_item_t.KIND_ROBOT, x.range_m, x.bearing_rad, x.orientation_rad)
+        for x in f.items])
+
+
 def _state(kind, value):
     """A wire state as its enum; a value the server never sends (a forged or garbled DATA) reads as MOVING."""
     try:
@@ -127,6 +155,7 @@ class Readings:
     blobfinder: Blobfinder
     gps: Gps
     gripper: Gripper
+    fiducials: List[Fiducial] = field(default_factory=list)  # the model's fiducial finders, in its order
 
     @staticmethod
     def from_wire(m: robot_data_t) -> "Readings":
@@ -141,6 +170,7 @@ class Readings:
                 for x in b.blobs]),
             gps=Gps(g.x_m, g.y_m, g.heading_rad),
             gripper=Gripper(_state(PaddleState, gr.paddles), _state(LiftState, gr.lift), gr.beams, gr.stored),
+            fiducials=[_fiducial(f) for f in m.fiducials],
         )
 
 
