@@ -13,6 +13,7 @@ inline constexpr std::int32_t kWallRgb = 0x202020;
 inline constexpr std::int32_t kTrailRgb = 0xB0B0B0;
 inline constexpr std::int32_t kRobotRgb = 0xD8D8D8;
 inline constexpr std::int32_t kDetachedRobotRgb = 0xFFFFFF;
+inline constexpr std::int32_t kBeaconRgb = 0x1F77B4;  // beacons: small labelled diamonds
 
 // The study's six behaviours; any other name is drawn in kOtherBehaviourRgb.
 inline constexpr std::pair<std::string_view, std::int32_t> kBehaviourRgb[] = {

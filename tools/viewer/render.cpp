@@ -56,6 +56,23 @@ void draw(cairo_t* cr, const Scene& scene, const Transform& t, int width, int he
         cairo_line_to(cr, t.px(g.wall_x1_m[i]), t.py(g.wall_y1_m[i]));
         cairo_stroke(cr);
     }
+    // Beacons: a small diamond each, with its id.
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, 9.0);
+    for (int i = 0; i < g.beacons_count; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        const double x = t.px(g.beacon_x_m[k]), y = t.py(g.beacon_y_m[k]), r = 4.0;
+        set_rgb(cr, kBeaconRgb);
+        cairo_new_path(cr);
+        cairo_move_to(cr, x, y - r);
+        cairo_line_to(cr, x + r, y);
+        cairo_line_to(cr, x, y + r);
+        cairo_line_to(cr, x - r, y);
+        cairo_close_path(cr);
+        cairo_fill(cr);
+        cairo_move_to(cr, x + r + 1, y - r);
+        cairo_show_text(cr, std::to_string(g.beacon_ids[k]).c_str());
+    }
     // Trails.
     trails.resize(static_cast<std::size_t>(s.robots_count));
     cairo_set_line_width(cr, 1.0);

@@ -46,7 +46,8 @@ json palette_json() {
     json behaviours = json::object();
     for (const auto& [name, rgb] : kBehaviourRgb) behaviours[std::string(name)] = css(rgb);
     return {{"home", css(kHomeRgb)}, {"wall", css(kWallRgb)}, {"trail", css(kTrailRgb)}, {"robot", css(kRobotRgb)},
-            {"detached", css(kDetachedRobotRgb)}, {"behaviours", behaviours}, {"other", css(kOtherBehaviourRgb)}};
+            {"detached", css(kDetachedRobotRgb)}, {"behaviours", behaviours}, {"other", css(kOtherBehaviourRgb)},
+            {"beacon", css(kBeaconRgb)}};
 }
 
 const char* paddles_name(std::int8_t p) { return p == 1 ? "open" : p == 2 ? "closed" : "moving"; }
@@ -202,6 +203,14 @@ json models_json(const troupe_lcm::world_geometry_t& g) {
     }
     return models;
 }
+// The beacons as [id, x_m, y_m] (a geometry of a world without beacons has none).
+json beacons_json(const troupe_lcm::world_geometry_t& g) {
+    json out = json::array();
+    for (int i = 0; i < g.beacons_count; ++i)
+        out.push_back({g.beacon_ids[static_cast<std::size_t>(i)], g.beacon_x_m[static_cast<std::size_t>(i)],
+                       g.beacon_y_m[static_cast<std::size_t>(i)]});
+    return out;
+}
 // Each robot's index into models; a geometry without models (an older log) has every robot of model 0.
 json robot_models_json(const troupe_lcm::world_geometry_t& g) {
     if (g.models_count == 0) return json::array();
@@ -229,7 +238,8 @@ json Scene::geometry_json() const {
             {"camera", {{"fov_rad", g.camera_fov_rad}, {"max_range_m", g.camera_max_range_m}}},
             {"gripper", {{"reach_m", g.gripper_reach_m}, {"width_m", g.gripper_width_m}}},
             {"robots", g.robot_names}, {"puck_colors", g.puck_colors}, {"palette", palette_json()},
-            {"models", models_json(g)}, {"robot_models", robot_models_json(g)}};
+            {"models", models_json(g)}, {"robot_models", robot_models_json(g)},
+            {"beacons", beacons_json(g)}};
 }
 
 json Scene::util_json() const {
@@ -312,6 +322,14 @@ json Scene::selected_json(int robot) const {
             json blobs = json::array();
             for (const auto& b : d.blobfinder.blobs)
                 blobs.push_back({{"color", b.color}, {"range_m", mm(b.range_m)}, {"bearing_rad", mm(b.bearing_rad)}, {"area", b.area}});
+            json fiducials = json::array();  // per finder, its items
+            for (const auto& f : d.fiducials) {
+                json items = json::array();
+                for (const auto& it : f.items)
+                    items.push_back({{"id", it.id}, {"robot", it.kind == troupe_lcm::fiducial_item_t::KIND_ROBOT},
+                                     {"range_m", mm(it.range_m)}, {"bearing_rad", mm(it.bearing_rad)}});
+                fiducials.push_back(items);
+            }
             out["readings"] = {
                 {"step", d.header.step},
                 {"gps", {mm(d.gps.x_m), mm(d.gps.y_m), mm(d.gps.heading_rad)}},
@@ -322,6 +340,7 @@ json Scene::selected_json(int robot) const {
                 {"laser", rounded(d.laser.ranges_m)}, {"laser_min_angle_rad", d.laser.min_angle_rad},
                 {"laser_resolution_rad", d.laser.resolution_rad},
                 {"blobs", blobs},
+                {"fiducials", fiducials},
                 {"gripper", {{"paddles", paddles_name(d.gripper.paddles)}, {"lift", lift_name(d.gripper.lift)},
                              {"break_beam", (d.gripper.beams & 1) != 0}, {"stored", d.gripper.stored}}}};
         }

@@ -163,6 +163,9 @@ function showSelected(s) {
     rows.push(["speed", `${r.speed_mps.toFixed(2)} m/s, ${(r.turn_radps * 180 / Math.PI).toFixed(0)}°/s${r.stall ? ", stalled" : ""}`]);
     rows.push(["laser", `nearest ${r.laser_nearest_m.toFixed(2)} m` + (r.laser_nearest_bearing_rad === null ? "" : ` at ${(r.laser_nearest_bearing_rad * 180 / Math.PI).toFixed(0)}°`)]);
     rows.push(["blobs", r.blobs.length ? r.blobs.map((b) => `${RGB(b.color)} ${b.range_m.toFixed(2)} m ${(b.bearing_rad * 180 / Math.PI).toFixed(0)}°`).join("<br>") : "none"]);
+    (r.fiducials || []).forEach((items, k) => rows.push([`fiducial ${k}`, items.length
+      ? items.map((it) => `${it.robot ? "robot" : "beacon"} ${it.id} ${it.range_m.toFixed(2)} m ${(it.bearing_rad * 180 / Math.PI).toFixed(0)}°`).join("<br>")
+      : "none"]));
     rows.push(["gripper", `paddles ${r.gripper.paddles}, lift ${r.gripper.lift}, beam ${r.gripper.break_beam ? "on" : "off"}, stored ${r.gripper.stored}`]);
   }
   $("selected").innerHTML = "<table>" + rows.map(([k, v]) => `<tr><td>${k}</td><td>${v}</td></tr>`).join("") + "</table>";
@@ -192,6 +195,7 @@ const DEVICE_STYLES = {
   laser: { fill: "rgba(214, 39, 40, 0.04)", line: "rgba(214, 39, 40, 0.25)" },
   blobfinder: { fill: "rgba(148, 103, 189, 0.10)", line: "rgba(148, 103, 189, 0.35)" },
   gripper: { fill: "rgba(44, 160, 44, 0.20)", line: "rgba(44, 160, 44, 0.6)" },
+  fiducial: { fill: "rgba(31, 119, 180, 0.06)", line: "rgba(31, 119, 180, 0.45)" },
   other: { fill: "rgba(127, 127, 127, 0.10)", line: "rgba(127, 127, 127, 0.5)" },
 };
 
@@ -219,6 +223,19 @@ function drawDevices(ctx, g, P, s, x, y, yaw, i, skip) {
   }
 }
 
+// Beacons (world_geometry_t.beacon_*): markers without a body, a small diamond each with its id.
+function drawBeacons(ctx, g, P) {
+  if (!g.beacons || !g.beacons.length) return;
+  ctx.fillStyle = g.palette.beacon || "#1f77b4";
+  ctx.font = '10px "DejaVu Sans", sans-serif';
+  for (const [id, bx, by] of g.beacons) {
+    const [x, y] = P(bx, by), r = 4;
+    ctx.beginPath(); ctx.moveTo(x, y - r); ctx.lineTo(x + r, y); ctx.lineTo(x, y + r); ctx.lineTo(x - r, y); ctx.closePath();
+    ctx.fill();
+    ctx.fillText(String(id), x + r + 1, y - r);
+  }
+}
+
 function drawArena() {
   const g = troupe.geometry, f = troupe.frame;
   const ctx = arena.getContext("2d");
@@ -240,6 +257,7 @@ function drawArena() {
   for (const [x0, y0, x1, y1] of g.walls) {
     ctx.beginPath(); ctx.moveTo(...P(x0, y0)); ctx.lineTo(...P(x1, y1)); ctx.stroke();
   }
+  drawBeacons(ctx, g, P);
   if (!f || !f.robots) return;
   const R = f.robots, n = R.x.length;
   // Camera cones and laser rays under the bodies.
