@@ -14,6 +14,8 @@ add_executable(troupe_unit_tests
   unit/test_metric.cpp
   unit/test_laser.cpp
   unit/test_blobfinder.cpp
+  unit/test_fiducial.cpp
+  unit/test_fiducial_io.cpp
   unit/test_gripper.cpp
   unit/test_world_loader.cpp
   unit/test_determinism.cpp
@@ -50,7 +52,8 @@ add_executable(troupe_scenario_tests
   scenario/test_protocol_scenarios.cpp
   scenario/test_program_tops.cpp
   scenario/test_flood_scenarios.cpp
-  scenario/test_input_scenarios.cpp)
+  scenario/test_input_scenarios.cpp
+  scenario/test_fiducial_scenarios.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::inprocess nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE

@@ -352,6 +352,24 @@ class Api(unittest.TestCase):
         self.assertEqual(r.gripper.state, troupe.PaddleState.MOVING)
         self.assertEqual(r.gripper.lift, troupe.LiftState.MOVING)
 
+    def test_fiducial_readings_decode_with_the_cpp_proxies_names_and_units(self):
+        from troupe_lcm import fiducial_data_t, fiducial_item_t, robot_data_t
+        d = robot_data_t()
+        self.assertEqual(troupe.Readings.from_wire(d).fiducials, [])  # a model without a finder
+        f = fiducial_data_t()
+        f.min_range_m, f.max_range_m, f.fov_rad = 0.5, 4.0, 3.0
+        beacon, robot = fiducial_item_t(), fiducial_item_t()
+        beacon.id, beacon.kind, beacon.range_m, beacon.bearing_rad = 7, fiducial_item_t.KIND_BEACON, 1.5, -0.25
+        robot.id, robot.kind, robot.range_m, robot.bearing_rad, robot.orientation_rad = 40, fiducial_item_t.KIND_ROBOT, 2.0, 0.5, 1.0
+        f.items, f.items_count = [beacon, robot], 2
+        d.fiducials, d.fiducials_count = [f], 1
+        back = robot_data_t.decode(d.encode())  # through the wire bytes
+        r = troupe.Readings.from_wire(back)
+        self.assertEqual(len(r.fiducials), 1)
+        self.assertEqual((r.fiducials[0].min_range_m, r.fiducials[0].max_range_m, r.fiducials[0].fov_rad), (0.5, 4.0, 3.0))
+        self.assertEqual(r.fiducials[0].items, [troupe.FiducialItem(7, False, 1.5, -0.25, 0.0),
+                                                troupe.FiducialItem(40, True, 2.0, 0.5, 1.0)])
+
     def test_a_short_secret_is_a_clear_error(self):
         d = tempfile.mkdtemp()
         write_secret(os.path.join(d, "s"), "short\n")

@@ -1,6 +1,7 @@
 // What troupe-view's Scene makes of snapshots off the wire (tools/viewer/scene.hpp).
 #include "scene.hpp"
 
+#include <troupe_lcm/robot_data_t.hpp>
 #include <troupe_lcm/world_snapshot_t.hpp>
 
 #include <gtest/gtest.h>
@@ -56,4 +57,46 @@ TEST(ViewerScene, RobotsOutsideTheTrialAreIgnoredAndCounted) {
     EXPECT_FALSE(scene.take("TROUPE/r20001/DATA", bytes.data(), bytes.size(), 0.0));
     EXPECT_EQ(scene.robots_kept(), 2u);
     EXPECT_EQ(scene.ignored_robot_messages(), 20001u - troupe::view::kMaxRobotsBeforeGeometry);
+}
+
+// Beacons reach the page with the geometry, and the selected robot's fiducial readings with its frame.
+TEST(ViewerScene, BeaconsAndTheSelectedRobotsFiducialReadingsReachThePage) {
+    troupe::view::Scene scene("TROUPE");
+    troupe_lcm::world_geometry_t g{};
+    g.header.trial_id = 7;
+    g.robots_count = 1;
+    g.robot_names = {"a"};
+    g.robot_models = {0};
+    g.beacons_count = 2;
+    g.beacon_ids = {7, 12};
+    g.beacon_x_m = {1.5f, 2.0f};
+    g.beacon_y_m = {0.5f, 3.0f};
+    std::vector<std::uint8_t> geometry(static_cast<std::size_t>(g.getEncodedSize()));
+    g.encode(geometry.data(), 0, static_cast<int>(geometry.size()));
+    ASSERT_TRUE(scene.take("TROUPE/GEOMETRY", geometry.data(), geometry.size(), 0.0));
+    const nlohmann::json beacons = scene.geometry_json()["beacons"];
+    ASSERT_EQ(beacons.size(), 2u);
+    EXPECT_EQ(beacons[1][0], 12);
+    EXPECT_DOUBLE_EQ(beacons[1][2].get<double>(), 3.0);
+
+    troupe_lcm::robot_data_t d{};
+    d.header = {7, 4, "a"};
+    troupe_lcm::fiducial_data_t f{};
+    f.items_count = 1;
+    f.items.push_back({12, troupe_lcm::fiducial_item_t::KIND_BEACON, 2.5f, 0.5f, 0.0f});
+    d.fiducials_count = 1;
+    d.fiducials = {f};
+    std::vector<std::uint8_t> data(static_cast<std::size_t>(d.getEncodedSize()));
+    d.encode(data.data(), 0, static_cast<int>(data.size()));
+    ASSERT_TRUE(scene.take("TROUPE/a/DATA", data.data(), data.size(), 0.0));
+    const auto s = snapshot(4);
+    ASSERT_TRUE(scene.take("TROUPE/WORLD", s.data(), s.size(), 0.0));
+    troupe::view::FrameOptions options;
+    options.selected = 0;
+    const nlohmann::json items = scene.frame_json(options, false)["selected"]["readings"]["fiducials"];
+    ASSERT_EQ(items.size(), 1u);
+    ASSERT_EQ(items[0].size(), 1u);
+    EXPECT_EQ(items[0][0]["id"], 12);
+    EXPECT_EQ(items[0][0]["robot"], false);
+    EXPECT_DOUBLE_EQ(items[0][0]["range_m"].get<double>(), 2.5);
 }
