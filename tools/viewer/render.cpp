@@ -5,6 +5,7 @@
 
 #include <cairo.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -59,8 +60,8 @@ void draw(cairo_t* cr, const Scene& scene, const Transform& t, int width, int he
     // Beacons: a small diamond each, with its id.
     cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr, 9.0);
-    for (int i = 0; i < g.beacons_count; ++i) {
-        const auto k = static_cast<std::size_t>(i);
+    const std::size_t beacons = std::min({g.beacon_ids.size(), g.beacon_x_m.size(), g.beacon_y_m.size()});
+    for (std::size_t k = 0; k < beacons; ++k) {
         const double x = t.px(g.beacon_x_m[k]), y = t.py(g.beacon_y_m[k]), r = 4.0;
         set_rgb(cr, kBeaconRgb);
         cairo_new_path(cr);

@@ -6,6 +6,7 @@
 #include <troupe_lcm/robot_data_t.hpp>
 #include <troupe_lcm/robot_state_t.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -206,9 +207,8 @@ json models_json(const troupe_lcm::world_geometry_t& g) {
 // The beacons as [id, x_m, y_m] (a geometry of a world without beacons has none).
 json beacons_json(const troupe_lcm::world_geometry_t& g) {
     json out = json::array();
-    for (int i = 0; i < g.beacons_count; ++i)
-        out.push_back({g.beacon_ids[static_cast<std::size_t>(i)], g.beacon_x_m[static_cast<std::size_t>(i)],
-                       g.beacon_y_m[static_cast<std::size_t>(i)]});
+    const std::size_t n = std::min({g.beacon_ids.size(), g.beacon_x_m.size(), g.beacon_y_m.size()});
+    for (std::size_t i = 0; i < n; ++i) out.push_back({g.beacon_ids[i], g.beacon_x_m[i], g.beacon_y_m[i]});
     return out;
 }
 // Each robot's index into models; a geometry without models (an older log) has every robot of model 0.
