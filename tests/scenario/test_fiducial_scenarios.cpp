@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 
 using troupe::test::Process;
@@ -144,6 +145,6 @@ TEST(FiducialScenario, FindersReportBeaconsAndRobotsByIdAsTheirPosesGiveOverLcmA
     Process render({kBin + "/troupe-view", "render", s.path("lcm/trial.lcmlog"), "--out", s.path("still.png"), "--from", "5"},
                    s.log());
     ASSERT_EQ(render.wait_for(60s), 0) << s.log_text();
-    EXPECT_GT(fs::file_size(s.path("still.png")), 1000u);
+    EXPECT_GT(std::filesystem::file_size(s.path("still.png")), 1000u);
 #endif
 }

@@ -325,9 +325,9 @@ json Scene::selected_json(int robot) const {
             json fiducials = json::array();  // per finder, its items
             for (const auto& f : d.fiducials) {
                 json items = json::array();
-                for (const auto& it : f.items)
-                    items.push_back({{"id", it.id}, {"robot", it.kind == troupe_lcm::fiducial_item_t::KIND_ROBOT},
-                                     {"range_m", mm(it.range_m)}, {"bearing_rad", mm(it.bearing_rad)}});
+                for (const auto& item : f.items)
+                    items.push_back({{"id", item.id}, {"robot", item.kind == troupe_lcm::fiducial_item_t::KIND_ROBOT},
+                                     {"range_m", mm(item.range_m)}, {"bearing_rad", mm(item.bearing_rad)}});
                 fiducials.push_back(items);
             }
             out["readings"] = {
