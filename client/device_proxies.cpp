@@ -1,5 +1,6 @@
 #include "device_proxies.hpp"
 
+#include <troupe_lcm/fiducial_item_t.hpp>
 #include <troupe_lcm/gripper_data_t.hpp>
 
 #include <algorithm>
@@ -54,6 +55,12 @@ Readings readings_from(const troupe_lcm::robot_data_t& msg) {
         BumperProxy g;
         for (std::size_t i = 0; i < m.pressed.size(); ++i) g.segments.push_back({m.start_rad[i], m.end_rad[i], m.pressed[i] != 0});
         r.bumpers.push_back(std::move(g));
+    }
+    for (const auto& f : msg.fiducials) {
+        FiducialProxy p{f.min_range_m, f.max_range_m, f.fov_rad, {}};
+        for (const auto& it : f.items)
+            p.items.push_back({it.id, it.kind == troupe_lcm::fiducial_item_t::KIND_ROBOT, it.range_m, it.bearing_rad, it.orientation_rad});
+        r.fiducials.push_back(std::move(p));
     }
     return r;
 }

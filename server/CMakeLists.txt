@@ -8,6 +8,7 @@ add_library(troupe_core STATIC
   core/devices/blobfinder.cpp
   core/devices/ranger.cpp
   core/devices/bumper.cpp
+  core/devices/fiducial.cpp
   core/devices/sense_devices.cpp
   core/simulation.cpp
   core/simulation_changes.cpp)

@@ -10,6 +10,7 @@
 
 #include "devices/blobfinder.hpp"
 #include "devices/bumper.hpp"
+#include "devices/fiducial.hpp"
 #include "devices/gripper.hpp"
 #include "devices/laser.hpp"
 #include "devices/ranger.hpp"
@@ -27,15 +28,17 @@ struct DeviceDefs {
     std::optional<GripperDef> gripper;
     std::vector<RangerDef> rangers;
     std::vector<BumperDef> bumpers;
+    std::vector<FiducialDef> fiducials;
 };
 
 // What a robot's listed devices measured (one entry per device of the model, in its order).
 struct DeviceReadings {
     std::vector<RangerData> rangers;
     std::vector<BumperData> bumpers;
+    std::vector<FiducialData> fiducials;
 };
 
 // The world file's `type:` of each kind, in the table's order.
-inline constexpr std::string_view kDeviceTypes[] = {"laser", "blobfinder", "gripper", "ranger", "bumper"};
+inline constexpr std::string_view kDeviceTypes[] = {"laser", "blobfinder", "gripper", "ranger", "bumper", "fiducial"};
 
 }  // namespace troupe

@@ -17,6 +17,9 @@ DeviceStreams make_device_streams(const DeviceDefs& d, std::uint64_t seed, const
     s.rangers.resize(d.rangers.size());
     for (std::size_t k = 0; k < d.rangers.size(); ++k)
         if (d.rangers[k].noise_sd_m > 0.0) s.rangers[k].emplace(seed, "ranger" + std::to_string(k) + "/" + robot_name);
+    s.fiducials.resize(d.fiducials.size());
+    for (std::size_t k = 0; k < d.fiducials.size(); ++k)
+        if (d.fiducials[k].noisy()) s.fiducials[k].emplace(seed, "fiducial" + std::to_string(k) + "/" + robot_name);
     return s;
 }
 
@@ -28,6 +31,9 @@ void sense_devices(const DeviceDefs& d, const SenseContext& ctx, DeviceStreams& 
         sense(d.rangers[k], with_noise(ctx, stream_or_null(streams.rangers[k])), out.devices.rangers[k]);
     out.devices.bumpers.resize(d.bumpers.size());
     for (std::size_t k = 0; k < d.bumpers.size(); ++k) sense(d.bumpers[k], with_noise(ctx, nullptr), out.devices.bumpers[k]);
+    out.devices.fiducials.resize(d.fiducials.size());
+    for (std::size_t k = 0; k < d.fiducials.size(); ++k)
+        sense(d.fiducials[k], with_noise(ctx, stream_or_null(streams.fiducials[k])), out.devices.fiducials[k]);
 }
 
 double robot_reach_m(const std::vector<RobotModel>& models) {
@@ -36,6 +42,7 @@ double robot_reach_m(const std::vector<RobotModel>& models) {
         if (m.devices.laser) reach = std::max(reach, reach_m(*m.devices.laser));
         for (const RangerDef& r : m.devices.rangers) reach = std::max(reach, reach_m(r));
         for (const BumperDef& b : m.devices.bumpers) reach = std::max(reach, reach_m(b, m.body.radius_m));
+        for (const FiducialDef& f : m.devices.fiducials) reach = std::max(reach, reach_m(f));
     }
     return reach;
 }
@@ -60,6 +67,8 @@ std::vector<DeviceGeometry> device_geometry(const RobotModel& m) {
         out.push_back({"ranger", static_cast<int>(k), cones_of(m.devices.rangers[k])});
     for (std::size_t k = 0; k < m.devices.bumpers.size(); ++k)
         out.push_back({"bumper", static_cast<int>(k), cones_of(m.devices.bumpers[k], m.body.radius_m)});
+    for (std::size_t k = 0; k < m.devices.fiducials.size(); ++k)
+        out.push_back({"fiducial", static_cast<int>(k), cones_of(m.devices.fiducials[k])});
     return out;
 }
 
