@@ -134,6 +134,7 @@ foreach(case
     Supervise.test_a_supervisor_with_the_secret_pauses_steps_and_ends_the_trial_and_one_without_is_ignored
     Attach.test_an_unsigned_request_with_the_robots_nonce_sent_first_does_not_turn_it_away
     Attach.test_a_robot_detached_at_its_deadline_attaches_again_with_a_fresh_nonce
+    MixedTeam.test_a_python_controller_drives_a_small_robot_of_the_mixed_team_by_its_infrared_ring_and_bumper
     Api)
   add_test(NAME PythonSdk.${case}
            COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh ${TROUPE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sdk.py

@@ -6,6 +6,7 @@ network namespace of its own under ctest (tools/in_netns.sh).
     test_sdk.py BUILD_DIR SOURCE_DIR [unittest names...]
 """
 import json
+import math
 import os
 import shutil
 import signal
@@ -203,6 +204,54 @@ class Leave(SdkCase):
         self.assertEqual(r["counters"]["detaches_requested"], 1)
         self.assertEqual(r["counters"]["refused_lanes"], 0, "data lane 0 of the trial's URL")
         self.assertEqual(robot_of(r, "robot0")["steps_reported"], 49, "the 50th step was left unanswered: it detached")
+
+
+class MixedTeam(SdkCase):
+    PORT = 24577
+
+    def test_a_python_controller_drives_a_small_robot_of_the_mixed_team_by_its_infrared_ring_and_bumper(self):
+        """worlds/mixed_team.yaml with small0 driven from Python: it has no laser, and wanders by its IR ring and bumper."""
+        s = self.s
+        with open(os.path.join(SOURCE, "worlds", "mixed_team.yaml")) as f:
+            text = f.read().replace("time_limit_s: 43200", "time_limit_s: 60")
+        world = s.world(text)
+        server = s.server(world)
+        others = [s.troupe_robot(name) for name in ("pioneer0", "pioneer1", "small1")]
+        robot = troupe.Robot("small0", lcm_url=s.url)
+        seen = {"steps": 0, "near": 0, "pressed": 0, "beams": set(), "segments": set(), "laser": set()}
+        start = []
+
+        def step(r):
+            seen["steps"] += 1
+            ring, bumper = r.rangers[0], r.bumpers[0]
+            seen["beams"].add(ring.ranges_count)
+            seen["segments"].add(len(bumper.segments))
+            seen["laser"].add(r.laser.scan_count)
+            if not start:
+                start.append((r.gps.x, r.gps.y))
+            ahead = [x for x, b in zip(ring.ranges, ring.beams) if abs(b.yaw) < math.pi / 2 and x < ring.max_range]
+            if ahead:
+                seen["near"] += 1
+            if bumper.pressed:
+                seen["pressed"] += 1
+            if ahead or bumper.pressed:
+                return troupe.Command(vx=0.0, va=1.5, behaviour="collision_avoidance")
+            return troupe.Command(vx=0.2, behaviour="random_walk")
+
+        self.assertEqual(robot.run(step), troupe.EXIT_OK, robot.error)
+        self.assertEqual(server.wait(timeout=120), 0, s.log_text()[-3000:])
+        for p in others:
+            self.assertEqual(p.wait(timeout=10), 0)
+        r = s.results()
+        self.assertEqual(r["status"], "truncated", "a minute is too short for 24 pucks")
+        me = robot_of(r, "small0")
+        self.assertEqual(me["steps_reported"], r["steps"], "the Python robot answered every step")
+        self.assertEqual(seen["beams"], {8}, "its IR ring: 8 beams every step")
+        self.assertEqual(seen["segments"], {4}, "its bumper: 4 arcs")
+        self.assertEqual(seen["laser"], {0}, "its model has no laser")
+        self.assertGreater(seen["near"], 0, "in a minute of wandering the ring saw something ahead")
+        self.assertGreater(me["behaviours"]["random_walk"]["steps"], me["behaviours"]["collision_avoidance"]["steps"])
+        self.assertGreater(me["behaviours"]["collision_avoidance"]["episodes"], 0)
 
 
 class Supervise(SdkCase):

@@ -34,3 +34,28 @@ TEST(RangerBumperScenario, SmallRobotsWithoutALaserForageOverLcmAsInProcess) {
         EXPECT_GT(r["behaviours"]["collision_avoidance"]["episodes"].get<int>(), 0) << r["name"] << " avoided nothing";
     }
 }
+
+// The shipped mixed team (worlds/mixed_team.yaml): two Pioneers with laser and
+// sonar ring, two small robots with an infrared ring and a bumper, one team.
+// Over LCM (a troupe-robot process each) it is the same trial as in process,
+// to the final state hash, and every robot of both kinds brings pucks home.
+TEST(MixedTeamScenario, TheShippedMixedTeamIsTheSameTrialOverLcmAndInProcess) {
+    Scene s;
+    json results[2];
+    const char* engines[] = {"lcm", "inprocess"};
+    for (int k = 0; k < 2; ++k) {
+        Process p({kBin + "/troupe-run", "trial", std::string(TROUPE_SOURCE_DIR) + "/worlds/mixed_team.yaml",
+                   "--engine", engines[k], "--algorithm", "timer", "--seed", "1",
+                   "--out", s.path(engines[k]), "--lcm-url", s.url()},
+                  s.log());
+        ASSERT_EQ(p.wait_for(110s), 0) << s.log_text();
+        std::ifstream in(s.path(std::string(engines[k]) + "/results.json"));
+        results[k] = json::parse(in);
+    }
+    EXPECT_EQ(results[0]["state_hash"], results[1]["state_hash"]);
+    EXPECT_EQ(results[0]["steps"], results[1]["steps"]);
+    EXPECT_EQ(results[0]["deposits"], results[1]["deposits"]);
+    EXPECT_EQ(results[0]["end_reason"], "all_pucks_home");
+    ASSERT_EQ(results[0]["robots"].size(), 4u);
+    for (const auto& r : results[0]["robots"]) EXPECT_GT(r["deposits"].get<int>(), 0) << r["name"];
+}
