@@ -269,8 +269,8 @@ function drawArena() {
   if ($("show-cameras").checked) {
     ctx.fillStyle = "rgba(148, 103, 189, 0.10)";
     for (let i = 0; i < n; i++) {
-      if (g.models && g.models.length) {  // every device but the laser's wide fan, whose rays show it
-        drawDevices(ctx, g, P, s, R.x[i], R.y[i], R.yaw[i], i, ["laser"]);
+      if (g.models && g.models.length) {  // cameras, grippers and bumpers; the selected robot shows all its devices
+        drawDevices(ctx, g, P, s, R.x[i], R.y[i], R.yaw[i], i, ["laser", "ranger", "fiducial"]);
         continue;
       }
       const [x, y] = P(R.x[i], R.y[i]);
