@@ -3,10 +3,15 @@ add_library(troupe_core STATIC
   core/world_def.cpp
   core/world_event.cpp
   core/metric.cpp
-  core/gripper_model.cpp
-  core/laser_model.cpp
-  core/blobfinder_model.cpp
-  core/simulation.cpp)
+  core/devices/gripper.cpp
+  core/devices/laser.cpp
+  core/devices/blobfinder.cpp
+  core/devices/ranger.cpp
+  core/devices/bumper.cpp
+  core/devices/fiducial.cpp
+  core/devices/sense_devices.cpp
+  core/simulation.cpp
+  core/simulation_changes.cpp)
 add_library(troupe::core ALIAS troupe_core)
 target_include_directories(troupe_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(troupe_core PUBLIC Eigen3::Eigen troupe::common PRIVATE box2d::box2d)
@@ -20,14 +25,23 @@ add_library(troupe::trial ALIAS troupe_trial)
 target_include_directories(troupe_trial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/trial)
 target_link_libraries(troupe_trial PUBLIC troupe::core)
 
-# The server's I/O around the core: world files, results files, the LCM adapter and loop.
+# The server's I/O around the core: world files, results files, the LCM adapter, the observers' feed, and the server's rooms.
 add_library(troupe_server_io STATIC
   io/world_loader.cpp
   io/world_keys.cpp
+  io/device_sections.cpp
   io/results_writer.cpp
   io/lcm_codec.cpp
   io/event_log.cpp
   io/robot_links.cpp
+  io/trial_feed.cpp
+  io/server_transport.cpp
+  io/robot_admission.cpp
+  io/supervisor_service.cpp
+  io/team_waits.cpp
+  io/event_actions.cpp
+  io/step_loop.cpp
+  io/clock_policies.cpp
   io/arena_server.cpp)
 add_library(troupe::server_io ALIAS troupe_server_io)
 target_include_directories(troupe_server_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)

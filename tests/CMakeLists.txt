@@ -14,15 +14,23 @@ add_executable(troupe_unit_tests
   unit/test_metric.cpp
   unit/test_laser.cpp
   unit/test_blobfinder.cpp
+  unit/test_ranger.cpp
+  unit/test_bumper.cpp
+  unit/test_obstacle_rangers.cpp
+  unit/test_fiducial.cpp
+  unit/test_fiducial_io.cpp
   unit/test_gripper.cpp
   unit/test_world_loader.cpp
+  unit/test_robot_models.cpp
   unit/test_determinism.cpp
   unit/test_lcm_codec.cpp
   unit/test_networks.cpp
   unit/test_controller.cpp
+  unit/test_algorithms.cpp
   unit/test_params.cpp
   unit/test_runner.cpp
   unit/test_trial.cpp
+  unit/test_trial_feed.cpp
   unit/test_obstacle.cpp
   unit/test_world_events.cpp
   unit/test_lanes.cpp
@@ -50,7 +58,9 @@ add_executable(troupe_scenario_tests
   scenario/test_protocol_scenarios.cpp
   scenario/test_program_tops.cpp
   scenario/test_flood_scenarios.cpp
-  scenario/test_input_scenarios.cpp)
+  scenario/test_input_scenarios.cpp
+  scenario/test_ranger_bumper_scenarios.cpp
+  scenario/test_fiducial_scenarios.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::inprocess nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE
@@ -124,6 +134,7 @@ foreach(case
     Supervise.test_a_supervisor_with_the_secret_pauses_steps_and_ends_the_trial_and_one_without_is_ignored
     Attach.test_an_unsigned_request_with_the_robots_nonce_sent_first_does_not_turn_it_away
     Attach.test_a_robot_detached_at_its_deadline_attaches_again_with_a_fresh_nonce
+    MixedTeam.test_a_python_controller_drives_a_small_robot_of_the_mixed_team_by_its_infrared_ring_and_bumper
     Api)
   add_test(NAME PythonSdk.${case}
            COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh ${TROUPE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sdk.py
@@ -142,4 +153,17 @@ foreach(case
   add_test(NAME Tune.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tune.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(Tune.${case} PROPERTIES TIMEOUT 300 LABELS "scenario;tune")
+endforeach()
+
+# The Python tools (readings_report, the tuner, protocol_report) take the algorithms and
+# their keys from troupe-run keys, on tiny cases.
+foreach(case
+    test_troupe_run_keys_lists_the_algorithms_with_their_keys
+    test_readings_report_takes_the_names_and_titles_from_keys
+    test_readings_report_refuses_an_algorithm_keys_does_not_know
+    test_the_tuner_takes_the_algorithm_and_its_keys_from_keys)
+  add_test(NAME ToolsKeys.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tools_keys.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ToolsKeys.${case})
+  set_tests_properties(ToolsKeys.${case} PROPERTIES TIMEOUT 300 LABELS "tools")
 endforeach()

@@ -1,18 +1,9 @@
-#include "simulation.hpp"
+#include "simulation_impl.hpp"
 
-#include "blobfinder_model.hpp"
 #include "hash.hpp"
-#include "gripper_model.hpp"
-#include "laser_model.hpp"
-#include "rng.hpp"
-#include "sensor_scene.hpp"
-
-#include <box2d/box2d.h>
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
-#include <string>
 
 namespace troupe {
 
@@ -28,8 +19,6 @@ std::string_view name_of(PuckStatus status) {
 
 namespace {
 
-int steps_for(double seconds, double step_s) { return std::max(1, static_cast<int>(std::lround(seconds / step_s))); }
-
 double finite_or_zero(double v, bool& changed) {
     if (std::isfinite(v)) return v;
     changed = true;
@@ -43,290 +32,6 @@ double clamp_abs(double v, double limit, bool& changed) {
 }
 
 }  // namespace
-
-struct Simulation::Impl {
-    struct Robot {
-        b2Body* body = nullptr;
-        Pose2 start;
-        RobotCommand command;
-        GripperModel gripper;
-        int held_puck = -1;
-        std::optional<Stream> laser_noise;
-        std::optional<Stream> camera_noise;
-        RobotReadings readings;
-        bool enabled = true;  // false: failed, motors off, commands ignored
-    };
-    struct Puck {
-        b2Body* body = nullptr;
-        Colour colour;
-        PuckStatus status = PuckStatus::InArena;
-    };
-
-    WorldDef world;
-    b2World physics{b2Vec2(0.0f, 0.0f)};
-    std::vector<Robot> robots;
-    std::vector<Puck> pucks;
-    SensorScene scene;
-    SequentialUtility metric;
-    std::vector<Deposit> deposits;
-    std::vector<Colour> step_deposit_colours;
-    SimStepEvents step_events;     // of the step being taken, or of the last one
-    SimStepEvents pending_events;  // made between steps (world events): they belong to the next one
-    bool stepping = false;
-    std::uint64_t seed;
-    std::int64_t step = 0;
-    EndReason end = EndReason::Running;
-
-    Impl(const WorldDef& w, std::uint64_t trial_seed)
-        : world(w),
-          scene(w.arena.width_m, w.arena.height_m, std::max(1.0, w.laser.max_range_m / 4), std::max(0.5, w.camera.max_range_m)),
-          metric(w.puck_totals()), seed(trial_seed) {
-        build_walls();
-        scene.robot_radius_m = w.robot_model.radius_m;
-        scene.puck_radius_m = w.puck_model.radius_m;
-        for (const WallDef& wall : w.walls) scene.interior_walls.push_back({wall.from, wall.to});
-        world.robots.clear();
-        world.pucks.clear();
-        robots.reserve(w.robots.size());
-        for (const RobotDef& def : w.robots) add_robot_body(def);
-        pucks.reserve(w.pucks.size());
-        for (const PuckDef& def : w.pucks) add_puck_body(def);
-        sense();
-    }
-
-    // A robot (at start, or joining during the trial): its body, gripper and noise streams.
-    void add_robot_body(const RobotDef& def) {
-        const int paddle_steps = steps_for(world.gripper.paddle_time_s, world.time_step_s);
-        const int lift_steps = steps_for(world.gripper.lift_time_s, world.time_step_s);
-        Robot r{nullptr, def.start, {}, GripperModel(paddle_steps, lift_steps), -1, {}, {}, {}};
-        r.body = make_disc(def.start, world.robot_model.radius_m, world.robot_model.mass_kg, 0.0f, 0.3f);
-        if (world.laser.noise_sd_m > 0.0) r.laser_noise.emplace(seed, "laser/" + def.name);
-        if (world.camera.range_noise_sd_m > 0.0) r.camera_noise.emplace(seed, "camera/" + def.name);
-        robots.push_back(std::move(r));
-        world.robots.push_back(def);
-        scene.robot_present.push_back(1);
-        scene.robot_positions.push_back(def.start.position());
-    }
-
-    void add_puck_body(const PuckDef& def) {
-        Puck p;
-        p.colour = def.colour;
-        p.body = make_disc({def.x_m, def.y_m, 0.0}, world.puck_model.radius_m, world.puck_model.mass_kg,
-                           static_cast<float>(world.puck_model.floor_damping_per_s), 0.1f);
-        pucks.push_back(p);
-        world.pucks.push_back(def);
-        scene.puck_positions.push_back({def.x_m, def.y_m});
-        scene.puck_visible.push_back(1);
-        scene.puck_colours.push_back(def.colour);
-    }
-
-    void build_walls() {
-        b2BodyDef def;
-        b2Body* ground = physics.CreateBody(&def);
-        const float w = static_cast<float>(world.arena.width_m), h = static_cast<float>(world.arena.height_m);
-        auto edge = [&](b2Vec2 a, b2Vec2 b) {
-            b2EdgeShape shape;
-            shape.SetTwoSided(a, b);
-            b2FixtureDef fd;
-            fd.shape = &shape;
-            fd.friction = 0.3f;
-            ground->CreateFixture(&fd);
-        };
-        edge({0, 0}, {w, 0});
-        edge({w, 0}, {w, h});
-        edge({w, h}, {0, h});
-        edge({0, h}, {0, 0});
-        for (const WallDef& wall : world.walls)
-            edge({static_cast<float>(wall.from.x()), static_cast<float>(wall.from.y())},
-                 {static_cast<float>(wall.to.x()), static_cast<float>(wall.to.y())});
-    }
-
-    b2Body* make_disc(const Pose2& pose, double radius, double mass, float damping, float friction) {
-        b2BodyDef def;
-        def.type = b2_dynamicBody;
-        def.position.Set(static_cast<float>(pose.x_m), static_cast<float>(pose.y_m));
-        def.angle = static_cast<float>(pose.yaw_rad);
-        def.linearDamping = damping;
-        def.angularDamping = damping;
-        b2Body* body = physics.CreateBody(&def);
-        b2CircleShape shape;
-        shape.m_radius = static_cast<float>(radius);
-        b2FixtureDef fd;
-        fd.shape = &shape;
-        fd.density = static_cast<float>(mass / (kPi * radius * radius));
-        fd.friction = friction;
-        body->CreateFixture(&fd);
-        return body;
-    }
-
-    static Pose2 pose_of(const b2Body* body) {
-        const b2Vec2 p = body->GetPosition();
-        return {p.x, p.y, wrap_angle(body->GetAngle())};
-    }
-
-    Vec2 gripper_point(const Robot& r) const {
-        return pose_of(r.body).to_world({world.robot_model.radius_m + world.puck_model.radius_m + 0.005, 0.0});
-    }
-
-    bool in_beam_zone(const Pose2& pose, const Vec2& p) const {
-        const Vec2 local = pose.to_local(p);
-        const double body = world.robot_model.radius_m;
-        return local.x() >= body && local.x() <= body + world.gripper.reach_m &&
-               std::abs(local.y()) <= world.gripper.width_m / 2;
-    }
-
-    int puck_in_beam(const Robot& r) const {
-        const Pose2 pose = pose_of(r.body);
-        const Vec2 centre = pose.to_world({world.robot_model.radius_m + world.gripper.reach_m / 2, 0.0});
-        int best = -1;
-        double best_d2 = kNoHit;
-        scene.puck_grid.for_each_near(centre, world.gripper.reach_m + world.gripper.width_m, [&](int p) {
-            if (pucks[static_cast<std::size_t>(p)].status != PuckStatus::InArena) return;
-            const Vec2 pos = position_of(p);
-            if (!in_beam_zone(pose, pos)) return;
-            const double d2 = (pos - centre).squaredNorm();
-            if (d2 < best_d2) { best_d2 = d2; best = p; }
-        });
-        return best;
-    }
-
-    Vec2 position_of(int puck) const {
-        const b2Vec2 p = pucks[static_cast<std::size_t>(puck)].body->GetPosition();
-        return {p.x, p.y};
-    }
-
-    Vec2 clamp_inside(const Vec2& p, double margin) const {
-        return {std::clamp(p.x(), margin, world.arena.width_m - margin),
-                std::clamp(p.y(), margin, world.arena.height_m - margin)};
-    }
-
-    void grip(int robot, int puck) {
-        Robot& r = robots[static_cast<std::size_t>(robot)];
-        Puck& p = pucks[static_cast<std::size_t>(puck)];
-        r.held_puck = puck;
-        events_now().grasps.push_back({robot, puck});
-        p.status = PuckStatus::Carried;
-        p.body->SetEnabled(false);
-        place_carried(r);
-    }
-
-    void release(int robot) {
-        Robot& r = robots[static_cast<std::size_t>(robot)];
-        const int puck = r.held_puck;
-        r.held_puck = -1;
-        Puck& p = pucks[static_cast<std::size_t>(puck)];
-        const Vec2 at = clamp_inside(gripper_point(r), world.puck_model.radius_m);
-        p.body->SetTransform(b2Vec2(static_cast<float>(at.x()), static_cast<float>(at.y())), 0.0f);
-        p.body->SetLinearVelocity(b2Vec2(0, 0));
-        p.body->SetAngularVelocity(0);
-        const bool home = world.home.contains(at.x(), at.y());
-        events_now().releases.push_back({robot, puck, home});
-        if (home) {
-            p.status = PuckStatus::Home;  // removed from the arena, counted
-            deposits.push_back({step, p.colour, robot, puck, 0.0});
-            step_deposit_colours.push_back(p.colour);
-        } else {
-            p.status = PuckStatus::InArena;
-            p.body->SetEnabled(true);
-        }
-    }
-
-    void place_carried(Robot& r) {
-        if (r.held_puck < 0) return;
-        const Vec2 at = gripper_point(r);
-        pucks[static_cast<std::size_t>(r.held_puck)].body->SetTransform(
-            b2Vec2(static_cast<float>(at.x()), static_cast<float>(at.y())), 0.0f);
-    }
-
-    SimStepEvents& events_now() { return stepping ? step_events : pending_events; }
-
-    void actuate() {
-        for (std::size_t i = 0; i < robots.size(); ++i) {
-            Robot& r = robots[i];
-            if (!r.enabled) {  // failed: motors off, gripper still
-                r.body->SetLinearVelocity(b2Vec2(0, 0));
-                r.body->SetAngularVelocity(0);
-                r.command.gripper = GripperAction::None;
-                continue;
-            }
-            const double yaw = r.body->GetAngle();
-            r.body->SetLinearVelocity(b2Vec2(static_cast<float>(r.command.forward_mps * std::cos(yaw)),
-                                             static_cast<float>(r.command.forward_mps * std::sin(yaw))));
-            r.body->SetAngularVelocity(static_cast<float>(r.command.turn_radps));
-            const GripperEvents events = r.gripper.step(r.command.gripper);
-            r.command.gripper = GripperAction::None;
-            if (events.closed_now && r.held_puck < 0) {
-                const int p = puck_in_beam(r);
-                if (p >= 0) grip(static_cast<int>(i), p);
-            }
-            if (events.opening_now && r.held_puck >= 0) release(static_cast<int>(i));
-        }
-    }
-
-    void advance_physics() {
-        const int substeps = std::max(1, world.physics_substeps);
-        const float dt = static_cast<float>(world.time_step_s / substeps);
-        for (int s = 0; s < substeps; ++s) physics.Step(dt, 8, 3);
-        for (Robot& r : robots) place_carried(r);
-    }
-
-    void update_metric_and_clock() {
-        if (!step_deposit_colours.empty()) {
-            std::vector<double> gains(step_deposit_colours.size());
-            metric.record_step(step_deposit_colours, gains);
-            const std::size_t first = deposits.size() - step_deposit_colours.size();
-            for (std::size_t k = 0; k < gains.size(); ++k) deposits[first + k].util_gain = gains[k];
-            step_deposit_colours.clear();
-        }
-        ++step;
-        // A world without pucks has nothing to finish: it runs to its time limit.
-        if (!pucks.empty() && metric.all_home()) end = EndReason::AllPucksHome;
-        else if (step >= world.time_limit_steps()) end = EndReason::TimeLimit;
-    }
-
-    void sense() {
-        for (std::size_t i = 0; i < robots.size(); ++i) scene.robot_positions[i] = pose_of(robots[i].body).position();
-        for (std::size_t p = 0; p < pucks.size(); ++p) {
-            scene.puck_visible[p] = pucks[p].status == PuckStatus::InArena ? 1 : 0;
-            scene.puck_positions[p] = position_of(static_cast<int>(p));
-        }
-        scene.robot_grid.rebuild(scene.robot_positions, scene.robot_present);
-        scene.puck_grid.rebuild(scene.puck_positions, scene.puck_visible);
-
-        for (std::size_t i = 0; i < robots.size(); ++i) {
-            Robot& r = robots[i];
-            const Pose2 pose = pose_of(r.body);
-            RobotReadings& out = r.readings;
-            out.gps = pose;
-            sense_position2d(r, pose, out.position2d);
-            scan_laser(world.laser, scene, static_cast<int>(i), pose, r.laser_noise ? &*r.laser_noise : nullptr, out.laser);
-            see_blobs(world.camera, world.puck_model, scene, static_cast<int>(i), pose,
-                      r.camera_noise ? &*r.camera_noise : nullptr, out.blobfinder);
-            out.gripper.paddles = r.gripper.paddles();
-            out.gripper.lift = r.gripper.lift();
-            out.gripper.stored = r.held_puck >= 0 ? 1 : 0;
-            out.gripper.break_beam = r.held_puck >= 0 || puck_in_beam(r) >= 0;
-        }
-    }
-
-    void sense_position2d(const Robot& r, const Pose2& pose, Position2dData& out) const {
-        const Vec2 local = r.start.to_local(pose.position());
-        out.odometry = {local.x(), local.y(), wrap_angle(pose.yaw_rad - r.start.yaw_rad)};
-        const b2Vec2 v = r.body->GetLinearVelocity();
-        const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
-        out.vx_mps = c * v.x + s * v.y;
-        out.vy_mps = -s * v.x + c * v.y;
-        out.va_radps = r.body->GetAngularVelocity();
-        const double commanded = std::abs(r.command.forward_mps);
-        out.stall = commanded > 0.02 && std::abs(out.vx_mps) < world.robot_model.stall_ratio * commanded;
-    }
-
-    bool inside_arena(const Pose2& pose, double margin) const {
-        return std::isfinite(pose.x_m) && std::isfinite(pose.y_m) && std::isfinite(pose.yaw_rad) &&
-               pose.x_m >= margin && pose.x_m <= world.arena.width_m - margin && pose.y_m >= margin &&
-               pose.y_m <= world.arena.height_m - margin;
-    }
-};
 
 Simulation::Simulation(const WorldDef& world, std::uint64_t seed) : impl_(std::make_unique<Impl>(world, seed)) {}
 Simulation::~Simulation() = default;
@@ -342,7 +47,7 @@ int Simulation::robot_index(std::string_view name) const {
 }
 
 bool Simulation::set_command(int robot, const RobotCommand& command) {
-    const RobotModelDef& m = impl_->world.robot_model;
+    const RobotBodyDef& m = impl_->robots[static_cast<std::size_t>(robot)].model->body;
     bool changed = false;
     RobotCommand c = command;
     c.forward_mps = clamp_abs(finite_or_zero(c.forward_mps, changed), m.max_speed_mps, changed);
@@ -380,106 +85,11 @@ int Simulation::puck_holder(int puck) const {
     return -1;
 }
 const RobotReadings& Simulation::readings(int robot) const { return impl_->robots[static_cast<std::size_t>(robot)].readings; }
+const RobotModel& Simulation::robot_model(int robot) const { return *impl_->robots[static_cast<std::size_t>(robot)].model; }
 Pose2 Simulation::robot_pose(int robot) const { return Impl::pose_of(impl_->robots[static_cast<std::size_t>(robot)].body); }
 Pose2 Simulation::puck_pose(int puck) const { return Impl::pose_of(impl_->pucks[static_cast<std::size_t>(puck)].body); }
 PuckStatus Simulation::puck_status(int puck) const { return impl_->pucks[static_cast<std::size_t>(puck)].status; }
 Colour Simulation::puck_colour(int puck) const { return impl_->pucks[static_cast<std::size_t>(puck)].colour; }
-
-bool Simulation::set_robot_pose(int robot, const Pose2& pose) {
-    Impl& s = *impl_;
-    if (robot < 0 || robot >= robot_count() || !s.inside_arena(pose, s.world.robot_model.radius_m)) return false;
-    Impl::Robot& r = s.robots[static_cast<std::size_t>(robot)];
-    // Any finite heading, wrapped: a huge one would reach Box2D as an infinite float.
-    r.body->SetTransform(b2Vec2(static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)),
-                         static_cast<float>(wrap_angle(pose.yaw_rad)));
-    r.body->SetAwake(true);
-    s.place_carried(r);
-    s.sense();
-    return true;
-}
-
-bool Simulation::set_puck_pose(int puck, const Pose2& pose) {
-    Impl& s = *impl_;
-    if (puck < 0 || puck >= puck_count() || !s.inside_arena(pose, s.world.puck_model.radius_m)) return false;
-    Impl::Puck& p = s.pucks[static_cast<std::size_t>(puck)];
-    if (p.status == PuckStatus::Home || p.status == PuckStatus::Removed) return false;
-    if (p.status == PuckStatus::Carried)
-        for (Impl::Robot& r : s.robots)
-            if (r.held_puck == puck) r.held_puck = -1;  // taken out of the gripper: it stays closed and empty
-    p.status = PuckStatus::InArena;
-    p.body->SetEnabled(true);
-    p.body->SetTransform(b2Vec2(static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)), 0.0f);
-    p.body->SetLinearVelocity(b2Vec2(0, 0));
-    p.body->SetAwake(true);
-    s.sense();
-    return true;
-}
-
-int Simulation::add_robot(const RobotDef& robot) {
-    Impl& s = *impl_;
-    if (!s.inside_arena(robot.start, s.world.robot_model.radius_m)) return -1;
-    RobotDef def = robot;
-    def.start.yaw_rad = wrap_angle(def.start.yaw_rad);
-    s.add_robot_body(def);
-    s.sense();
-    return robot_count() - 1;
-}
-
-int Simulation::add_puck(const PuckDef& puck) {
-    Impl& s = *impl_;
-    if (!s.inside_arena({puck.x_m, puck.y_m, 0.0}, s.world.puck_model.radius_m)) return -1;
-    s.add_puck_body(puck);
-    s.metric.add_to_total(puck.colour);
-    s.sense();
-    return puck_count() - 1;
-}
-
-bool Simulation::remove_puck(int puck) {
-    Impl& s = *impl_;
-    if (puck < 0 || puck >= puck_count()) return false;
-    Impl::Puck& p = s.pucks[static_cast<std::size_t>(puck)];
-    if (p.status == PuckStatus::Home || p.status == PuckStatus::Removed) return false;
-    for (Impl::Robot& r : s.robots)
-        if (r.held_puck == puck) r.held_puck = -1;  // taken out of the gripper: it stays closed and empty
-    p.status = PuckStatus::Removed;
-    p.body->SetEnabled(false);
-    s.metric.remove_from_total(p.colour);
-    s.sense();
-    return true;
-}
-
-void Simulation::set_robot_enabled(int robot, bool enabled) {
-    Impl::Robot& r = impl_->robots[static_cast<std::size_t>(robot)];
-    r.enabled = enabled;
-    if (!enabled) r.command = RobotCommand{};
-}
-
-bool Simulation::robot_enabled(int robot) const { return impl_->robots[static_cast<std::size_t>(robot)].enabled; }
-
-bool Simulation::drop_held_puck(int robot) {
-    Impl& s = *impl_;
-    if (s.robots[static_cast<std::size_t>(robot)].held_puck < 0) return false;
-    s.release(robot);
-    s.sense();
-    return true;
-}
-
-bool Simulation::is_free(const Vec2& p, double radius) const {
-    const Impl& s = *impl_;
-    if (!s.inside_arena({p.x(), p.y(), 0.0}, radius)) return false;
-    for (const WallDef& wall : s.world.walls) {
-        const Vec2 d = wall.to - wall.from;
-        const double t = std::clamp((p - wall.from).dot(d) / d.squaredNorm(), 0.0, 1.0);
-        if ((wall.from + t * d - p).norm() < radius) return false;
-    }
-    for (int i = 0; i < robot_count(); ++i)
-        if ((robot_pose(i).position() - p).norm() < radius + s.world.robot_model.radius_m) return false;
-    for (int i = 0; i < puck_count(); ++i)
-        if (s.pucks[static_cast<std::size_t>(i)].status == PuckStatus::InArena &&
-            (s.position_of(i) - p).norm() < radius + s.world.puck_model.radius_m)
-            return false;
-    return true;
-}
 
 std::uint64_t Simulation::state_hash() const {
     std::uint64_t h = kFnvOffsetBasis;

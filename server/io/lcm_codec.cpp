@@ -1,9 +1,12 @@
 #include "lcm_codec.hpp"
 
+#include "devices/sense_devices.hpp"
+
 #include <cmath>
 #include <iterator>
 
 #include <troupe_lcm/gripper_cmd_t.hpp>
+#include <troupe_lcm/fiducial_item_t.hpp>
 #include <troupe_lcm/gripper_data_t.hpp>
 
 namespace troupe {
@@ -12,6 +15,8 @@ namespace troupe {
 namespace {
 using GC = troupe_lcm::gripper_cmd_t;
 using GD = troupe_lcm::gripper_data_t;
+using FI = troupe_lcm::fiducial_item_t;
+static_assert(static_cast<int>(FiducialKind::Beacon) == FI::KIND_BEACON && static_cast<int>(FiducialKind::Robot) == FI::KIND_ROBOT);
 static_assert(static_cast<int>(GripperAction::None) == GC::NONE && static_cast<int>(GripperAction::Open) == GC::OPEN &&
               static_cast<int>(GripperAction::Close) == GC::CLOSE && static_cast<int>(GripperAction::Lift) == GC::LIFT &&
               static_cast<int>(GripperAction::Lower) == GC::LOWER && static_cast<int>(GripperAction::Stop) == GC::STOP);
@@ -90,6 +95,58 @@ void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out) {
     out.gripper.lift = static_cast<std::int8_t>(in.gripper.lift);
     out.gripper.beams = in.gripper.break_beam ? 1 : 0;
     out.gripper.stored = in.gripper.stored;
+
+    const auto& rangers = in.devices.rangers;
+    out.rangers_count = static_cast<std::int32_t>(rangers.size());
+    out.rangers.resize(rangers.size());
+    for (std::size_t k = 0; k < rangers.size(); ++k) {
+        const RangerData& s = rangers[k];
+        troupe_lcm::ranger_data_t& d = out.rangers[k];
+        d.fov_rad = static_cast<float>(s.fov_rad);
+        d.min_range_m = static_cast<float>(s.min_range_m);
+        d.max_range_m = static_cast<float>(s.max_range_m);
+        d.count = static_cast<std::int32_t>(s.ranges_m.size());
+        d.ranges_m.assign(s.ranges_m.begin(), s.ranges_m.end());
+        d.beam_x_m.resize(s.beams.size());
+        d.beam_y_m.resize(s.beams.size());
+        d.beam_yaw_rad.resize(s.beams.size());
+        for (std::size_t i = 0; i < s.beams.size(); ++i) {
+            d.beam_x_m[i] = static_cast<float>(s.beams[i].x_m);
+            d.beam_y_m[i] = static_cast<float>(s.beams[i].y_m);
+            d.beam_yaw_rad[i] = static_cast<float>(deg_to_rad(s.beams[i].yaw_deg));
+        }
+    }
+
+    const auto& bumpers = in.devices.bumpers;
+    out.bumpers_count = static_cast<std::int32_t>(bumpers.size());
+    out.bumpers.resize(bumpers.size());
+    for (std::size_t k = 0; k < bumpers.size(); ++k) {
+        const BumperData& s = bumpers[k];
+        troupe_lcm::bumper_data_t& d = out.bumpers[k];
+        d.count = static_cast<std::int32_t>(s.segments.size());
+        d.pressed.assign(s.pressed.begin(), s.pressed.end());
+        d.start_rad.resize(s.segments.size());
+        d.end_rad.resize(s.segments.size());
+        for (std::size_t i = 0; i < s.segments.size(); ++i) {
+            d.start_rad[i] = static_cast<float>(deg_to_rad(s.segments[i].start_deg));
+            d.end_rad[i] = static_cast<float>(deg_to_rad(s.segments[i].end_deg));
+        }
+    }
+
+    out.fiducials_count = static_cast<std::int32_t>(in.devices.fiducials.size());
+    out.fiducials.resize(in.devices.fiducials.size());
+    for (std::size_t k = 0; k < in.devices.fiducials.size(); ++k) {
+        const FiducialData& s = in.devices.fiducials[k];
+        troupe_lcm::fiducial_data_t& d = out.fiducials[k];
+        d.min_range_m = static_cast<float>(s.min_range_m);
+        d.max_range_m = static_cast<float>(s.max_range_m);
+        d.fov_rad = static_cast<float>(s.fov_rad);
+        d.items_count = static_cast<std::int32_t>(s.items.size());
+        d.items.resize(s.items.size());
+        for (std::size_t i = 0; i < s.items.size(); ++i)
+            d.items[i] = {s.items[i].id, static_cast<std::int8_t>(s.items[i].kind), static_cast<float>(s.items[i].range_m),
+                          static_cast<float>(s.items[i].bearing_rad), static_cast<float>(s.items[i].orientation_rad)};
+    }
 }
 
 RobotCommand decode_command(const troupe_lcm::robot_cmd_t& in) {
@@ -139,6 +196,46 @@ void encode_geometry(const WorldDef& w, troupe_lcm::world_geometry_t& out) {
     out.pucks_count = static_cast<std::int32_t>(w.pucks.size());
     out.puck_colors.clear();
     for (const PuckDef& p : w.pucks) out.puck_colors.push_back(rgb_of(p.colour));
+
+    const std::vector<RobotModel> models = w.models();
+    out.models_count = static_cast<std::int32_t>(models.size());
+    out.models.clear();
+    for (const RobotModel& m : models) {
+        troupe_lcm::robot_model_geometry_t g;
+        g.name = m.name;
+        g.radius_m = m.body.radius_m;
+        g.max_speed_mps = m.body.max_speed_mps;
+        g.max_turn_rate_dps = m.body.max_turn_rate_dps;
+        for (const DeviceGeometry& d : device_geometry(m)) {
+            troupe_lcm::device_geometry_t e;
+            e.type = d.type;
+            e.index = d.index;
+            e.cones_count = static_cast<std::int32_t>(d.cones.size());
+            for (const DeviceCone& c : d.cones) {
+                e.cone_x_m.push_back(static_cast<float>(c.x_m));
+                e.cone_y_m.push_back(static_cast<float>(c.y_m));
+                e.cone_yaw_rad.push_back(static_cast<float>(c.yaw_rad));
+                e.cone_fov_rad.push_back(static_cast<float>(c.fov_rad));
+                e.cone_min_range_m.push_back(static_cast<float>(c.min_range_m));
+                e.cone_max_range_m.push_back(static_cast<float>(c.max_range_m));
+            }
+            g.devices.push_back(std::move(e));
+        }
+        g.devices_count = static_cast<std::int32_t>(g.devices.size());
+        out.models.push_back(std::move(g));
+    }
+    out.robot_models.clear();
+    for (const RobotDef& r : w.robots) out.robot_models.push_back(r.model);
+
+    out.beacons_count = static_cast<std::int32_t>(w.beacons.size());
+    out.beacon_ids.clear();
+    out.beacon_x_m.clear();
+    out.beacon_y_m.clear();
+    for (const BeaconDef& b : w.beacons) {
+        out.beacon_ids.push_back(b.id);
+        out.beacon_x_m.push_back(static_cast<float>(b.x_m));
+        out.beacon_y_m.push_back(static_cast<float>(b.y_m));
+    }
 }
 
 void encode_event(const AppliedEvent& a, std::int64_t trial_id, troupe_lcm::world_event_t& out) {
@@ -158,6 +255,7 @@ void encode_event(const AppliedEvent& a, std::int64_t trial_id, troupe_lcm::worl
     out.outcome = a.outcome;
     out.pucks_count = static_cast<std::int32_t>(a.pucks.size());
     out.puck_indices.assign(a.pucks.begin(), a.pucks.end());
+    out.model = e.kind == EventKind::RobotJoin ? e.model : "";
 }
 
 bool decode_event(const troupe_lcm::world_event_t& in, WorldEvent& out, std::string& why) {
@@ -175,6 +273,7 @@ bool decode_event(const troupe_lcm::world_event_t& in, WorldEvent& out, std::str
     if (needs_colour && !colour) return why = "a colour that is not red, green or blue", false;
     if (colour) e.colour = *colour;
     e.pose = {in.x_m, in.y_m, in.yaw_rad};
+    e.model = in.model.empty() ? kDefaultModelName : in.model;
     if (!std::isfinite(e.pose.x_m) || !std::isfinite(e.pose.y_m) || !std::isfinite(e.pose.yaw_rad)) return why = "a pose that is not finite", false;
     const bool about_a_robot = e.kind == EventKind::RobotFail || e.kind == EventKind::RobotRecover || e.kind == EventKind::RobotJoin;
     if (about_a_robot && e.robot.empty()) return why = "no robot named in header.robot", false;

@@ -1,6 +1,7 @@
 #include "world_loader.hpp"
 
 #include "channel_prefix.hpp"
+#include "device_sections.hpp"
 #include "event_loader.hpp"
 #include "plain_name.hpp"
 #include "world_keys.hpp"
@@ -8,6 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -20,6 +22,9 @@ namespace troupe {
 namespace {
 
 using Reader = StrictYamlReader<WorldFileError>;
+
+constexpr long long kMaxFiducialId = 2147483647;  // an int32_t on the wire
+constexpr std::size_t kMaxBeacons = 4096;           // each is 12 bytes of every GEOMETRY message
 
 
 RectDef read_rect(const Reader& r, const YAML::Node& n, const std::string& path) {
@@ -43,6 +48,15 @@ void require_inside(const Reader& r, const YAML::Node& n, const std::string& pat
     if (x - margin < 0.0 || x + margin > arena.width_m || y - margin < 0.0 || y + margin > arena.height_m)
         r.fail(n, path, "(" + Reader::num(x) + ", " + Reader::num(y) + ") with radius " + Reader::num(margin) +
                             " m lies outside the " + Reader::num(arena.width_m) + " x " + Reader::num(arena.height_m) + " m arena");
+}
+
+// A beacon's id or a robot's fiducial_id: a whole number from 1 (0 when absent: the robot's default).
+int read_fiducial_id(const Reader& r, const YAML::Node& v, const std::string& path) {
+    if (!v.IsDefined()) return 0;
+    const auto id = r.as<long long>(v, path);
+    if (id < 1 || id > kMaxFiducialId)
+        r.fail(v, path, "must be a whole number from 1 to " + std::to_string(kMaxFiducialId) + " (got " + std::to_string(id) + ")");
+    return static_cast<int>(id);
 }
 
 void read_pucks(const Reader& r, const YAML::Node& n, WorldDef& w, std::vector<YAML::Node>& marks) {
@@ -94,18 +108,44 @@ void read_pucks(const Reader& r, const YAML::Node& n, WorldDef& w, std::vector<Y
     }
 }
 
+// robot_models: [{name, <the robot section's keys>, devices: [...]}], each a kind of robot a robot may name.
+void read_robot_models(const Reader& r, const YAML::Node& list, WorldDef& w) {
+    if (!list.IsDefined()) return;
+    if (!list.IsSequence()) r.fail(list, "robot_models", "must be a list of {name, radius_m, ..., devices: [...]}");
+    if (list.size() > 1024) r.fail(list, "robot_models", "a world has at most 1024 robot models");
+    std::unordered_set<std::string> names{kDefaultModelName};
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string p = "robot_models[" + std::to_string(i) + "]";
+        const YAML::Node n = list[i];
+        r.only_keys(n, p, keys_of(world_number_keys(), "robot", {"name", "devices"}));
+        RobotModel m;
+        m.name = r.get<std::string>(n, p, "name", "");
+        if (m.name.empty()) r.fail(n, p + ".name", "missing");
+        if (!is_plain_name(m.name) || m.name.size() > 64)
+            r.fail(n["name"], p + ".name", "'" + m.name + "' must be 1 to 64 letters, digits, '_' or '-'");
+        if (!names.insert(m.name).second)
+            r.fail(n["name"], p + ".name", "'" + m.name + "' is used twice" + (m.name == kDefaultModelName ? " (it is the model of the robot section)" : ""));
+        WorldDef body;  // the body's keys are the robot section's, with its defaults
+        read_number_keys(r, n, "robot", world_number_keys(), body, p);
+        m.body = body.robot_model;
+        m.devices = read_devices(r, n["devices"], p + ".devices");
+        w.robot_models.push_back(std::move(m));
+    }
+}
+
 void read_robots(const Reader& r, const YAML::Node& root, WorldDef& w, std::vector<YAML::Node>& marks) {
     if (const YAML::Node m = root["robot"]; m.IsDefined()) {
         r.only_keys(m, "robot", keys_of(world_number_keys(), "robot"));
         read_number_keys(r, m, "robot", world_number_keys(), w);
     }
+    read_robot_models(r, root["robot_models"], w);
     const YAML::Node list = root["robots"];
     if (!list.IsDefined()) return;
     if (!list.IsSequence()) r.fail(list, "robots", "must be a list of {name, x_m, y_m, heading_deg}");
     std::unordered_set<std::string> names;  // a hash set: a world of a million robots loads in linear time
     for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string p = "robots[" + std::to_string(i) + "]";
-        r.only_keys(list[i], p, {"name", "x_m", "y_m", "heading_deg"});
+        r.only_keys(list[i], p, {"name", "x_m", "y_m", "heading_deg", "model", "fiducial_id"});
         RobotDef robot;
         robot.name = r.get<std::string>(list[i], p, "name", "");
         if (robot.name.empty()) r.fail(list[i], p + ".name", "missing");
@@ -115,8 +155,51 @@ void read_robots(const Reader& r, const YAML::Node& root, WorldDef& w, std::vect
         robot.start.x_m = r.get<double>(list[i], p, "x_m", 0.0);
         robot.start.y_m = r.get<double>(list[i], p, "y_m", 0.0);
         robot.start.yaw_rad = wrap_angle(deg_to_rad(r.get<double>(list[i], p, "heading_deg", 0.0)));
+        if (const YAML::Node model = list[i]["model"]; model.IsDefined()) {
+            const std::string name = r.as<std::string>(model, p + ".model");
+            robot.model = w.model_index(name);
+            if (robot.model < 0) r.fail(model, p + ".model", "no robot model named '" + name + "' (robot_models names them; 'default' is the robot section's)");
+        }
+        robot.fiducial_id = read_fiducial_id(r, list[i]["fiducial_id"], p + ".fiducial_id");
         w.robots.push_back(robot);
         marks.push_back(list[i]);
+    }
+}
+
+// Two robots of the file that a fiducial finder would read as the same id (explicit or index + 1).
+void check_robot_fiducial_ids(const Reader& r, const WorldDef& w, const std::vector<YAML::Node>& marks) {
+    std::unordered_map<int, std::size_t> first;
+    for (std::size_t i = 0; i < w.robots.size(); ++i) {
+        const int id = fiducial_id_of(w.robots[i], static_cast<int>(i));
+        const auto [at, fresh] = first.emplace(id, i);
+        if (fresh) continue;
+        const YAML::Node mark = marks[i]["fiducial_id"].IsDefined() ? marks[i]["fiducial_id"] : marks[i];
+        r.fail(mark, "robots[" + std::to_string(i) + "].fiducial_id",
+               std::to_string(id) + " is also robots[" + std::to_string(at->second) + "]'s (" + w.robots[at->second].name +
+                   "); without fiducial_id a robot's is its index + 1");
+    }
+}
+
+// beacons: [{id, x_m, y_m}]: markers without a body that fiducial finders see (core/beacon.hpp).
+void read_beacons(const Reader& r, const YAML::Node& list, WorldDef& w) {
+    if (!list.IsDefined()) return;
+    if (!list.IsSequence()) r.fail(list, "beacons", "must be a list of {id, x_m, y_m}");
+    if (list.size() > kMaxBeacons) r.fail(list, "beacons", "a world has at most " + std::to_string(kMaxBeacons) + " beacons");
+    std::unordered_map<int, std::size_t> first;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string p = "beacons[" + std::to_string(i) + "]";
+        const YAML::Node n = list[i];
+        r.only_keys(n, p, {"id", "x_m", "y_m"});
+        if (!n["id"].IsDefined()) r.fail(n, p + ".id", "missing (a whole number from 1)");
+        if (!n["x_m"].IsDefined() || !n["y_m"].IsDefined()) r.fail(n, p, "needs x_m and y_m");
+        BeaconDef b;
+        b.id = read_fiducial_id(r, n["id"], p + ".id");
+        b.x_m = r.get<double>(n, p, "x_m", 0.0);
+        b.y_m = r.get<double>(n, p, "y_m", 0.0);
+        require_inside(r, n, p, w.arena, b.x_m, b.y_m, 0.0);
+        if (const auto [at, fresh] = first.emplace(b.id, i); !fresh)
+            r.fail(n["id"], p + ".id", std::to_string(b.id) + " is used twice (beacons[" + std::to_string(at->second) + "] has it)");
+        w.beacons.push_back(b);
     }
 }
 
@@ -124,14 +207,18 @@ void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML:
                      const std::vector<YAML::Node>& robot_marks) {
     struct Body { Vec2 at; double radius; std::string what; YAML::Node mark; };
     std::vector<Body> bodies;
+    std::vector<double> model_radius;
+    for (const RobotModel& m : w.models()) model_radius.push_back(m.body.radius_m);
+    const double widest_robot = *std::max_element(model_radius.begin(), model_radius.end());
     for (std::size_t i = 0; i < w.robots.size(); ++i)
-        bodies.push_back({w.robots[i].start.position(), w.robot_model.radius_m, "robots[" + std::to_string(i) + "] (" + w.robots[i].name + ")", robot_marks[i]});
+        bodies.push_back({w.robots[i].start.position(), model_radius[static_cast<std::size_t>(w.robots[i].model)],
+                          "robots[" + std::to_string(i) + "] (" + w.robots[i].name + ")", robot_marks[i]});
     for (std::size_t i = 0; i < w.pucks.size(); ++i)
         bodies.push_back({{w.pucks[i].x_m, w.pucks[i].y_m}, w.puck_model.radius_m, "pucks[" + std::to_string(i) + "]", puck_marks[i]});
     for (const Body& b : bodies) require_inside(r, b.mark, b.what, w.arena, b.at.x(), b.at.y(), b.radius);
     // A hash grid of cells as wide as the widest body: two bodies that overlap lie in the same or
     // neighbouring cells, so the check is linear however the bodies lie (a long start line at one x too).
-    const double cell_m = std::max(w.robot_model.radius_m, w.puck_model.radius_m) * 2;
+    const double cell_m = std::max(widest_robot, w.puck_model.radius_m) * 2;
     auto cell_key = [](std::int64_t cx, std::int64_t cy) { return static_cast<std::uint64_t>(cx) << 32 | static_cast<std::uint32_t>(cy); };
     std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -153,7 +240,7 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
     WorldDef w;
     if (!root.IsMap()) r.fail(root, "(top level)", "a world file is a mapping of keys (see docs/WORLDS.md)");
     r.only_keys(root, "", {"name", "time_step_s", "time_limit_s", "physics_substeps", "arena", "walls", "home", "pucks",
-                           "robot", "robots", "laser", "camera", "gripper", "events"});
+                           "robot", "robot_models", "robots", "laser", "camera", "gripper", "events", "beacons"});
     w.name = r.get<std::string>(root, "", "name", w.name);
     if (w.name.size() > kMaxWorldNameBytes)
         r.fail(root["name"], "name", "is " + std::to_string(w.name.size()) + " bytes; a world's name has at most " +
@@ -191,6 +278,8 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
     std::vector<YAML::Node> puck_marks, robot_marks;
     if (const YAML::Node pucks = root["pucks"]; pucks.IsDefined()) read_pucks(r, pucks, w, puck_marks);
     read_robots(r, root, w, robot_marks);
+    check_robot_fiducial_ids(r, w, robot_marks);
+    read_beacons(r, root["beacons"], w);
 
     if (const YAML::Node n = root["laser"]; n.IsDefined()) {
         r.only_keys(n, "laser", keys_of(world_number_keys(), "laser"));

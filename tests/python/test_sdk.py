@@ -6,6 +6,7 @@ network namespace of its own under ctest (tools/in_netns.sh).
     test_sdk.py BUILD_DIR SOURCE_DIR [unittest names...]
 """
 import json
+import math
 import os
 import shutil
 import signal
@@ -205,6 +206,54 @@ class Leave(SdkCase):
         self.assertEqual(robot_of(r, "robot0")["steps_reported"], 49, "the 50th step was left unanswered: it detached")
 
 
+class MixedTeam(SdkCase):
+    PORT = 24577
+
+    def test_a_python_controller_drives_a_small_robot_of_the_mixed_team_by_its_infrared_ring_and_bumper(self):
+        """worlds/mixed_team.yaml with small0 driven from Python: it has no laser, and wanders by its IR ring and bumper."""
+        s = self.s
+        with open(os.path.join(SOURCE, "worlds", "mixed_team.yaml")) as f:
+            text = f.read().replace("time_limit_s: 43200", "time_limit_s: 60")
+        world = s.world(text)
+        server = s.server(world)
+        others = [s.troupe_robot(name) for name in ("pioneer0", "pioneer1", "small1")]
+        robot = troupe.Robot("small0", lcm_url=s.url)
+        seen = {"steps": 0, "near": 0, "pressed": 0, "beams": set(), "segments": set(), "laser": set()}
+        start = []
+
+        def step(r):
+            seen["steps"] += 1
+            ring, bumper = r.rangers[0], r.bumpers[0]
+            seen["beams"].add(ring.ranges_count)
+            seen["segments"].add(len(bumper.segments))
+            seen["laser"].add(r.laser.scan_count)
+            if not start:
+                start.append((r.gps.x, r.gps.y))
+            ahead = [x for x, b in zip(ring.ranges, ring.beams) if abs(b.yaw) < math.pi / 2 and x < ring.max_range]
+            if ahead:
+                seen["near"] += 1
+            if bumper.pressed:
+                seen["pressed"] += 1
+            if ahead or bumper.pressed:
+                return troupe.Command(vx=0.0, va=1.5, behaviour="collision_avoidance")
+            return troupe.Command(vx=0.2, behaviour="random_walk")
+
+        self.assertEqual(robot.run(step), troupe.EXIT_OK, robot.error)
+        self.assertEqual(server.wait(timeout=120), 0, s.log_text()[-3000:])
+        for p in others:
+            self.assertEqual(p.wait(timeout=10), 0)
+        r = s.results()
+        self.assertEqual(r["status"], "truncated", "a minute is too short for 24 pucks")
+        me = robot_of(r, "small0")
+        self.assertEqual(me["steps_reported"], r["steps"], "the Python robot answered every step")
+        self.assertEqual(seen["beams"], {8}, "its IR ring: 8 beams every step")
+        self.assertEqual(seen["segments"], {4}, "its bumper: 4 arcs")
+        self.assertEqual(seen["laser"], {0}, "its model has no laser")
+        self.assertGreater(seen["near"], 0, "in a minute of wandering the ring saw something ahead")
+        self.assertGreater(me["behaviours"]["random_walk"]["steps"], me["behaviours"]["collision_avoidance"]["steps"])
+        self.assertGreater(me["behaviours"]["collision_avoidance"]["episodes"], 0)
+
+
 class Supervise(SdkCase):
     PORT = 24361
 
@@ -347,10 +396,59 @@ class Api(unittest.TestCase):
     def test_readings_with_a_gripper_state_no_server_sends_do_not_raise(self):
         from troupe_lcm import robot_data_t
         d = robot_data_t()
-        d.gripper.paddles, d.gripper.lift = 0, 77  # what a forged DATA might carry
+        d.gripper.paddles, d.gripper.lift = 9, 77  # what a forged DATA might carry
         r = troupe.Readings.from_wire(d)
         self.assertEqual(r.gripper.state, troupe.PaddleState.MOVING)
         self.assertEqual(r.gripper.lift, troupe.LiftState.MOVING)
+
+    def test_ranger_and_bumper_readings_decode_with_each_beams_pose_and_each_arc(self):
+        from troupe_lcm import bumper_data_t, ranger_data_t, robot_data_t
+        d = robot_data_t()
+        g = ranger_data_t()
+        g.fov_rad, g.min_range_m, g.max_range_m, g.count = 0.25, 0.02, 5.0, 2
+        g.ranges_m, g.beam_x_m, g.beam_y_m, g.beam_yaw_rad = [1.5, 5.0], [0.1, -0.1], [0.0, 0.05], [0.0, 3.0]
+        b = bumper_data_t()
+        b.count, b.pressed, b.start_rad, b.end_rad = 2, [0, 1], [-0.5, 1.0], [0.5, 2.0]
+        d.rangers_count, d.rangers, d.bumpers_count, d.bumpers = 1, [g], 1, [b]
+        r = troupe.Readings.from_wire(robot_data_t.decode(d.encode()))  # through the wire's bytes
+        self.assertEqual(len(r.rangers), 1)
+        self.assertEqual(r.rangers[0].ranges_count, 2)
+        self.assertAlmostEqual(r.rangers[0].ranges[0], 1.5, places=6)
+        self.assertAlmostEqual(r.rangers[0].max_range, 5.0, places=6)
+        self.assertAlmostEqual(r.rangers[0].fov, 0.25, places=6)
+        self.assertAlmostEqual(r.rangers[0].beams[1].x, -0.1, places=6)
+        self.assertAlmostEqual(r.rangers[0].beams[1].yaw, 3.0, places=6)
+        self.assertEqual([s.pressed for s in r.bumpers[0].segments], [False, True])
+        self.assertTrue(r.bumpers[0].pressed)
+        self.assertAlmostEqual(r.bumpers[0].segments[1].bearing, 1.5, places=6)
+        plain = troupe.Readings.from_wire(robot_data_t())  # a study robot's DATA: no ranger, no bumper
+        self.assertEqual((plain.rangers, plain.bumpers), ([], []))
+
+    def test_a_robot_whose_model_has_no_gripper_reads_none(self):
+        from troupe_lcm import robot_data_t
+        d = robot_data_t()
+        d.gripper.paddles, d.gripper.lift = 0, 0
+        r = troupe.Readings.from_wire(d)
+        self.assertEqual(r.gripper.state, troupe.PaddleState.NONE)
+        self.assertEqual(r.gripper.lift, troupe.LiftState.NONE)
+
+    def test_fiducial_readings_decode_with_the_cpp_proxies_names_and_units(self):
+        from troupe_lcm import fiducial_data_t, fiducial_item_t, robot_data_t
+        d = robot_data_t()
+        self.assertEqual(troupe.Readings.from_wire(d).fiducials, [])  # a model without a finder
+        f = fiducial_data_t()
+        f.min_range_m, f.max_range_m, f.fov_rad = 0.5, 4.0, 3.0
+        beacon, robot = fiducial_item_t(), fiducial_item_t()
+        beacon.id, beacon.kind, beacon.range_m, beacon.bearing_rad = 7, fiducial_item_t.KIND_BEACON, 1.5, -0.25
+        robot.id, robot.kind, robot.range_m, robot.bearing_rad, robot.orientation_rad = 40, fiducial_item_t.KIND_ROBOT, 2.0, 0.5, 1.0
+        f.items, f.items_count = [beacon, robot], 2
+        d.fiducials, d.fiducials_count = [f], 1
+        back = robot_data_t.decode(d.encode())  # through the wire bytes
+        r = troupe.Readings.from_wire(back)
+        self.assertEqual(len(r.fiducials), 1)
+        self.assertEqual((r.fiducials[0].min_range, r.fiducials[0].max_range, r.fiducials[0].fov), (0.5, 4.0, 3.0))
+        self.assertEqual(r.fiducials[0].items, [troupe.FiducialItem(7, False, 1.5, -0.25, 0.0),
+                                                troupe.FiducialItem(40, True, 2.0, 0.5, 1.0)])
 
     def test_a_short_secret_is_a_clear_error(self):
         d = tempfile.mkdtemp()

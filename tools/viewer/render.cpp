@@ -5,6 +5,7 @@
 
 #include <cairo.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -56,6 +57,23 @@ void draw(cairo_t* cr, const Scene& scene, const Transform& t, int width, int he
         cairo_line_to(cr, t.px(g.wall_x1_m[i]), t.py(g.wall_y1_m[i]));
         cairo_stroke(cr);
     }
+    // Beacons: a small diamond each, with its id.
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, 9.0);
+    const std::size_t beacons = std::min({g.beacon_ids.size(), g.beacon_x_m.size(), g.beacon_y_m.size()});
+    for (std::size_t k = 0; k < beacons; ++k) {
+        const double x = t.px(g.beacon_x_m[k]), y = t.py(g.beacon_y_m[k]), r = 4.0;
+        set_rgb(cr, kBeaconRgb);
+        cairo_new_path(cr);
+        cairo_move_to(cr, x, y - r);
+        cairo_line_to(cr, x + r, y);
+        cairo_line_to(cr, x, y + r);
+        cairo_line_to(cr, x - r, y);
+        cairo_close_path(cr);
+        cairo_fill(cr);
+        cairo_move_to(cr, x + r + 1, y - r);
+        cairo_show_text(cr, std::to_string(g.beacon_ids[k]).c_str());
+    }
     // Trails.
     trails.resize(static_cast<std::size_t>(s.robots_count));
     cairo_set_line_width(cr, 1.0);
@@ -78,10 +96,15 @@ void draw(cairo_t* cr, const Scene& scene, const Transform& t, int width, int he
         cairo_fill(cr);
     }
     // Robots: body, heading, behaviour ring, name.
-    const double robot_px = std::max(3.0, t.scale * g.robot_radius_m);
     cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, std::clamp(robot_px * 0.9, 7.0, 12.0));
+    cairo_set_font_size(cr, std::clamp(std::max(3.0, t.scale * g.robot_radius_m) * 0.9, 7.0, 12.0));
     for (int i = 0; i < s.robots_count; ++i) {
+        // Each robot's own model's disc (the default model's for a geometry that names none).
+        const auto k = static_cast<std::size_t>(i);
+        const int model = k < g.robot_models.size() ? g.robot_models[k] : 0;
+        const double radius_m = model > 0 && static_cast<std::size_t>(model) < g.models.size()
+                                    ? g.models[static_cast<std::size_t>(model)].radius_m : g.robot_radius_m;
+        const double robot_px = std::max(3.0, t.scale * radius_m);
         const double x = t.px(s.robot_x_m[i]), y = t.py(s.robot_y_m[i]), yaw = s.robot_yaw_rad[i];
         const bool attached = s.robot_status[i] == troupe_lcm::world_snapshot_t::ROBOT_ATTACHED;
         const int b = s.robot_behaviour[i];

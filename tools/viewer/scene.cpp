@@ -6,6 +6,7 @@
 #include <troupe_lcm/robot_data_t.hpp>
 #include <troupe_lcm/robot_state_t.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -46,7 +47,8 @@ json palette_json() {
     json behaviours = json::object();
     for (const auto& [name, rgb] : kBehaviourRgb) behaviours[std::string(name)] = css(rgb);
     return {{"home", css(kHomeRgb)}, {"wall", css(kWallRgb)}, {"trail", css(kTrailRgb)}, {"robot", css(kRobotRgb)},
-            {"detached", css(kDetachedRobotRgb)}, {"behaviours", behaviours}, {"other", css(kOtherBehaviourRgb)}};
+            {"detached", css(kDetachedRobotRgb)}, {"behaviours", behaviours}, {"other", css(kOtherBehaviourRgb)},
+            {"beacon", css(kBeaconRgb)}};
 }
 
 const char* paddles_name(std::int8_t p) { return p == 1 ? "open" : p == 2 ? "closed" : "moving"; }
@@ -186,6 +188,41 @@ std::int64_t Scene::step() const {
     return snapshot_ ? snapshot_->header.step : status_ ? status_->header.step : 0;
 }
 
+namespace {
+// The robot models and what each device covers: the page draws them by type (viewer.js, DEVICE_STYLES).
+json models_json(const troupe_lcm::world_geometry_t& g) {
+    json models = json::array();
+    for (const auto& m : g.models) {
+        json devices = json::array();
+        for (const auto& d : m.devices) {
+            json cones = json::array();
+            for (int c = 0; c < d.cones_count; ++c)
+                cones.push_back({d.cone_x_m[c], d.cone_y_m[c], d.cone_yaw_rad[c], d.cone_fov_rad[c], d.cone_min_range_m[c], d.cone_max_range_m[c]});
+            devices.push_back({{"type", d.type}, {"index", d.index}, {"cones", cones}});
+        }
+        models.push_back({{"name", m.name}, {"radius_m", m.radius_m}, {"devices", devices}});
+    }
+    return models;
+}
+// The beacons as [id, x_m, y_m] (a geometry of a world without beacons has none).
+json beacons_json(const troupe_lcm::world_geometry_t& g) {
+    json out = json::array();
+    const std::size_t n = std::min({g.beacon_ids.size(), g.beacon_x_m.size(), g.beacon_y_m.size()});
+    for (std::size_t i = 0; i < n; ++i) out.push_back({g.beacon_ids[i], g.beacon_x_m[i], g.beacon_y_m[i]});
+    return out;
+}
+// Each robot's index into models; a geometry without models (an older log) has every robot of model 0.
+json robot_models_json(const troupe_lcm::world_geometry_t& g) {
+    if (g.models_count == 0) return json::array();
+    json out = json::array();
+    for (int i = 0; i < g.robots_count; ++i) {
+        const int m = static_cast<std::size_t>(i) < g.robot_models.size() ? g.robot_models[static_cast<std::size_t>(i)] : 0;
+        out.push_back(m >= 0 && m < g.models_count ? m : 0);
+    }
+    return out;
+}
+}  // namespace
+
 json Scene::geometry_json() const {
     if (!geometry_) return {{"type", "geometry"}, {"known", false}};
     const auto& g = *geometry_;
@@ -200,7 +237,9 @@ json Scene::geometry_json() const {
                        {"offset_m", g.laser_offset_m}}},
             {"camera", {{"fov_rad", g.camera_fov_rad}, {"max_range_m", g.camera_max_range_m}}},
             {"gripper", {{"reach_m", g.gripper_reach_m}, {"width_m", g.gripper_width_m}}},
-            {"robots", g.robot_names}, {"puck_colors", g.puck_colors}, {"palette", palette_json()}};
+            {"robots", g.robot_names}, {"puck_colors", g.puck_colors}, {"palette", palette_json()},
+            {"models", models_json(g)}, {"robot_models", robot_models_json(g)},
+            {"beacons", beacons_json(g)}};
 }
 
 json Scene::util_json() const {
@@ -265,13 +304,17 @@ json Scene::selected_json(int robot) const {
     json out = {{"index", robot}, {"name", name}};
     if (const auto it = states_.find(name); it != states_.end()) {
         troupe_lcm::robot_state_t st{};
-        if (decode_message(it->second.data(), it->second.size(), st))
+        if (decode_message(it->second.data(), it->second.size(), st)) {
+            // The algorithm's named values in its own order, as [name, value] pairs: the page shows each by name.
+            json values = json::array();
+            for (std::size_t i = 0; i < st.value_names.size() && i < st.values.size(); ++i)
+                values.push_back({st.value_names[i], st.values[i]});
             out["state"] = {{"step", st.header.step}, {"algorithm", st.algorithm}, {"behaviour", st.behaviour},
                             {"network_row", st.network_row},
                             {"conditions", {{"obstacle", st.obstacle}, {"puck", st.puck}, {"grasping", st.grasping},
                                             {"break_beam", st.break_beam}, {"inside_home", st.inside_home}}},
-                            {"puck_color", st.puck_color}, {"carried_color", st.carried_color}, {"timer", st.timer},
-                            {"ignore_draw", st.ignore_draw}, {"drop_draw", st.drop_draw}};
+                            {"puck_color", st.puck_color}, {"carried_color", st.carried_color}, {"values", values}};
+        }
     }
     if (const auto it = data_.find(name); it != data_.end()) {
         troupe_lcm::robot_data_t d{};
@@ -283,6 +326,14 @@ json Scene::selected_json(int robot) const {
             json blobs = json::array();
             for (const auto& b : d.blobfinder.blobs)
                 blobs.push_back({{"color", b.color}, {"range_m", mm(b.range_m)}, {"bearing_rad", mm(b.bearing_rad)}, {"area", b.area}});
+            json fiducials = json::array();  // per finder, its items
+            for (const auto& f : d.fiducials) {
+                json items = json::array();
+                for (const auto& item : f.items)
+                    items.push_back({{"id", item.id}, {"robot", item.kind == troupe_lcm::fiducial_item_t::KIND_ROBOT},
+                                     {"range_m", mm(item.range_m)}, {"bearing_rad", mm(item.bearing_rad)}});
+                fiducials.push_back(items);
+            }
             out["readings"] = {
                 {"step", d.header.step},
                 {"gps", {mm(d.gps.x_m), mm(d.gps.y_m), mm(d.gps.heading_rad)}},
@@ -293,6 +344,7 @@ json Scene::selected_json(int robot) const {
                 {"laser", rounded(d.laser.ranges_m)}, {"laser_min_angle_rad", d.laser.min_angle_rad},
                 {"laser_resolution_rad", d.laser.resolution_rad},
                 {"blobs", blobs},
+                {"fiducials", fiducials},
                 {"gripper", {{"paddles", paddles_name(d.gripper.paddles)}, {"lift", lift_name(d.gripper.lift)},
                              {"break_beam", (d.gripper.beams & 1) != 0}, {"stored", d.gripper.stored}}}};
         }

@@ -5,12 +5,15 @@ field names (px_m, ranges_m, ...); these views give the names Player's client
 libraries use (position2d.px, laser.ranges, blobfinder.blobs, ...), in SI units:
 metres, radians, seconds. GPS has no Player counterpart here: it is the robot's
 global pose in the world frame (x, y, heading).
+
+A model's listed devices (fiducial finders, ...) come as lists in its order,
+with the field names and units of the C++ proxies (client/device_proxies.hpp).
 """
 from dataclasses import dataclass, field
 from enum import IntEnum
 from typing import List
 
-from troupe_lcm import robot_data_t
+from troupe_lcm import fiducial_item_t, robot_data_t
 
 
 class GripperAction(IntEnum):
@@ -24,13 +27,15 @@ class GripperAction(IntEnum):
 
 
 class PaddleState(IntEnum):
-    """Player's gripper states (PLAYER_GRIPPER_STATE_OPEN, _CLOSED, _MOVING)."""
+    """Player's gripper states (PLAYER_GRIPPER_STATE_OPEN, _CLOSED, _MOVING); NONE: the robot's model has no gripper."""
+    NONE = 0
     OPEN = 1
     CLOSED = 2
     MOVING = 3
 
 
 class LiftState(IntEnum):
+    NONE = 0
     DOWN = 1
     UP = 2
     MOVING = 3
@@ -108,6 +113,73 @@ class Gripper:
         return bool(self.beams & 1)
 
 
+@dataclass
+class RangerBeam:
+    x: float    # the beam's origin on the body, metres: x ahead of the centre
+    y: float    # y to the left
+    yaw: float  # its centre line, radians from the heading, CCW positive
+
+
+@dataclass
+class Ranger:
+    """Player's ranger: a sonar or IR ring, or a fan; one range per beam (docs/DEVICES.md, "ranger")."""
+    ranges: List[float]      # metres from each beam's origin; max_range: nothing seen
+    beams: List[RangerBeam]  # each beam's pose on the body
+    fov: float               # each beam's cone, radians
+    min_range: float         # metres
+    max_range: float
+
+    @property
+    def ranges_count(self) -> int:
+        return len(self.ranges)
+
+
+@dataclass
+class BumperSegment:
+    start: float   # the arc on the body's edge, radians CCW from the heading, from start ...
+    end: float     # ... to end (> start)
+    pressed: bool
+
+    @property
+    def bearing(self) -> float:
+        return (self.start + self.end) / 2
+
+
+@dataclass
+class Bumper:
+    """Player's bumper: contact switches on arcs of the body's edge (docs/DEVICES.md, "bumper")."""
+    segments: List[BumperSegment]
+
+    @property
+    def pressed(self) -> bool:
+        return any(s.pressed for s in self.segments)
+
+
+@dataclass
+class FiducialItem:
+    """One target of a fiducial finder (Player's fiducial item), in the finder's frame; the C++ FiducialItemProxy."""
+    id: int               # a beacon's id, or a robot's fiducial_id
+    robot: bool           # False: a beacon
+    range: float          # metres to the target's centre
+    bearing: float        # radians, CCW (left) positive
+    orientation: float    # a robot's heading relative to the finder's, radians; 0 for a beacon
+
+
+@dataclass
+class Fiducial:
+    """A fiducial finder's reading (the C++ FiducialProxy; names without units, as Laser's and Ranger's)."""
+    min_range: float      # metres
+    max_range: float
+    fov: float            # radians
+    items: List[FiducialItem]  # nearest first
+
+
+def _fiducial(f) -> Fiducial:
+    return Fiducial(f.min_range_m, f.max_range_m, f.fov_rad, [
+        FiducialItem(x.id, x.kind == fiducial_item_t.KIND_ROBOT, x.range_m, x.bearing_rad, x.orientation_rad)
+        for x in f.items])
+
+
 def _state(kind, value):
     """A wire state as its enum; a value the server never sends (a forged or garbled DATA) reads as MOVING."""
     try:
@@ -125,6 +197,9 @@ class Readings:
     blobfinder: Blobfinder
     gps: Gps
     gripper: Gripper
+    rangers: List[Ranger] = field(default_factory=list)  # the model's rangers, in its order (none: a study robot)
+    bumpers: List[Bumper] = field(default_factory=list)  # the model's bumpers, in its order
+    fiducials: List[Fiducial] = field(default_factory=list)  # the model's fiducial finders, in its order
 
     @staticmethod
     def from_wire(m: robot_data_t) -> "Readings":
@@ -139,6 +214,10 @@ class Readings:
                 for x in b.blobs]),
             gps=Gps(g.x_m, g.y_m, g.heading_rad),
             gripper=Gripper(_state(PaddleState, gr.paddles), _state(LiftState, gr.lift), gr.beams, gr.stored),
+            rangers=[Ranger(list(x.ranges_m), [RangerBeam(bx, by, byaw) for bx, by, byaw in zip(x.beam_x_m, x.beam_y_m, x.beam_yaw_rad)],
+                            x.fov_rad, x.min_range_m, x.max_range_m) for x in m.rangers],
+            bumpers=[Bumper([BumperSegment(a, e, bool(p)) for a, e, p in zip(x.start_rad, x.end_rad, x.pressed)]) for x in m.bumpers],
+            fiducials=[_fiducial(f) for f in m.fiducials],
         )
 
 
