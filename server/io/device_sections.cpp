@@ -180,6 +180,13 @@ const DeviceSection* find_device_section(std::string_view type) {
     return nullptr;
 }
 
+std::size_t cone_count(const DeviceDefs& d) {
+    std::size_t n = (d.laser ? 1 : 0) + (d.blobfinder ? 1 : 0) + (d.gripper ? 1 : 0) + d.fiducials.size();
+    for (const RangerDef& x : d.rangers) n += x.beams.size();
+    for (const BumperDef& x : d.bumpers) n += x.segments.size();
+    return n;
+}
+
 DeviceDefs read_devices(const Reader& r, const YAML::Node& list, const std::string& path) {
     DeviceDefs out;
     if (!list.IsDefined()) return out;
@@ -201,6 +208,9 @@ DeviceDefs read_devices(const Reader& r, const YAML::Node& list, const std::stri
         allowed.emplace_back("pose");
         r.only_keys(n, p, allowed);
         s->read(r, n, p, out);
+        if (cone_count(out) > kMaxConesPerModel)
+            r.fail(n, p, "a model's devices may have at most " + std::to_string(kMaxConesPerModel) +
+                             " beams, segments and devices together (" + std::to_string(cone_count(out)) + " by here)");
     }
     return out;
 }

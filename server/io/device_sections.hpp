@@ -29,6 +29,14 @@ struct DeviceSection {
 std::span<const DeviceSection> device_sections();
 const DeviceSection* find_device_section(std::string_view type);
 
+// Bounds on what a world's models may carry, so that a short file (YAML aliases
+// repeat a list for free) cannot ask for gigabytes of beams or a GEOMETRY message
+// past LCM's reach: the cones a model's devices draw (a ranger's beams, a
+// bumper's segments, one for any other device), per model and over all models.
+inline constexpr std::size_t kMaxConesPerModel = 4096;
+inline constexpr std::size_t kMaxConesPerWorld = 16384;
+std::size_t cone_count(const DeviceDefs& devices);
+
 // A robot_models entry's `devices:` list.
 DeviceDefs read_devices(const StrictYamlReader<WorldFileError>& r, const YAML::Node& list, const std::string& path);
 

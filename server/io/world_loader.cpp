@@ -114,6 +114,7 @@ void read_robot_models(const Reader& r, const YAML::Node& list, WorldDef& w) {
     if (!list.IsSequence()) r.fail(list, "robot_models", "must be a list of {name, radius_m, ..., devices: [...]}");
     if (list.size() > 1024) r.fail(list, "robot_models", "a world has at most 1024 robot models");
     std::unordered_set<std::string> names{kDefaultModelName};
+    std::size_t cones = 0;
     for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string p = "robot_models[" + std::to_string(i) + "]";
         const YAML::Node n = list[i];
@@ -129,6 +130,10 @@ void read_robot_models(const Reader& r, const YAML::Node& list, WorldDef& w) {
         read_number_keys(r, n, "robot", world_number_keys(), body, p);
         m.body = body.robot_model;
         m.devices = read_devices(r, n["devices"], p + ".devices");
+        cones += cone_count(m.devices);
+        if (cones > kMaxConesPerWorld)
+            r.fail(n, p, "a world's robot models may have at most " + std::to_string(kMaxConesPerWorld) +
+                             " beams, segments and devices together (" + std::to_string(cones) + " by here)");
         w.robot_models.push_back(std::move(m));
     }
 }

@@ -20,7 +20,11 @@ constexpr double kStartLineSpacing_m = 0.45;
 // first: the puck would stay out for good (3 of 5 env1 trials, every puck
 // left out lying within 0.16 m of a wall, when pucks went anywhere free).
 double graspable_margin(const Trial& trial) {
-    return 2 * trial.world().robot_model.radius_m + trial.world().gripper.reach_m;
+    // For the widest of the models that have a gripper (the study's robot alone: its own).
+    double margin = 0.0;
+    for (const RobotModel& m : trial.world().models())
+        if (m.devices.gripper) margin = std::max(margin, 2 * m.body.radius_m + m.devices.gripper->reach_m);
+    return margin > 0.0 ? margin : 2 * trial.world().robot_model.radius_m + trial.world().gripper.reach_m;
 }
 
 std::vector<int> select_pucks(const Simulation& sim, const WorldEvent& e) {
@@ -85,7 +89,7 @@ bool WorldEvents::random_free_pose(const Trial& trial, double radius_m, double w
     return false;
 }
 
-bool WorldEvents::start_line_pose(const Trial& trial, Pose2& out) {
+bool WorldEvents::start_line_pose(const Trial& trial, double radius_m, Pose2& out) {
     const WorldDef& w = trial.world();
     if (w.robots.empty()) return false;
     // The line the world's first robot starts on: its x and heading, the middle of the robots' starts in y.
@@ -93,7 +97,7 @@ bool WorldEvents::start_line_pose(const Trial& trial, Pose2& out) {
     double lo = first.y_m, hi = first.y_m;
     for (const RobotDef& r : w.robots)
         if (r.start.x_m == first.x_m) lo = std::min(lo, r.start.y_m), hi = std::max(hi, r.start.y_m);
-    const double mid = (lo + hi) / 2, r = w.robot_model.radius_m;
+    const double mid = (lo + hi) / 2, r = radius_m;
     for (int k = 0; k < 2 * static_cast<int>(w.arena.height_m / kStartLineSpacing_m) + 2; ++k) {
         const double y = mid + kStartLineSpacing_m * ((k + 1) / 2) * (k % 2 ? 1.0 : -1.0);
         if (y < r || y > w.arena.height_m - r) continue;
@@ -141,10 +145,10 @@ AppliedEvent WorldEvents::apply(Trial& trial, const WorldEvent& e) {
         case EventKind::RobotJoin: {
             if (sim.robot_index(e.robot) >= 0) return no(e.robot + " is in the world already");
             Pose2 pose = e.pose;
-            if (e.placement == Placement::StartLine && !start_line_pose(trial, pose)) return no("no free place on the start line");
             const int model = trial.world().model_index(e.model);
             if (model < 0) return no("no robot model named " + e.model + " in the world");
             const double radius = trial.world().models()[static_cast<std::size_t>(model)].body.radius_m;
+            if (e.placement == Placement::StartLine && !start_line_pose(trial, radius, pose)) return no("no free place on the start line");
             if (e.placement == Placement::Random && !random_free_pose(trial, radius, 0.0, pose))
                 return no("no free place in the arena");
             a.robot = sim.add_robot({e.robot, pose, model});

@@ -46,7 +46,7 @@ private:
     AppliedEvent apply(Trial& trial, const WorldEvent& e);
     // A uniformly random pose outside home, clear of every body, at least wall_margin_m from the arena's walls.
     bool random_free_pose(const Trial& trial, double radius_m, double wall_margin_m, Pose2& out);
-    bool start_line_pose(const Trial& trial, Pose2& out);
+    bool start_line_pose(const Trial& trial, double radius_m, Pose2& out);  // for a body of that radius
 
     std::vector<WorldEvent> pending_;  // sorted by step; events of one step in the order given
     std::vector<AppliedEvent> applied_;

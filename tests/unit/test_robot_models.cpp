@@ -151,6 +151,8 @@ TEST(RobotModels, BadModelsAreRefusedNamingTheKey) {
         {with_models("  - {name: 'a b'}\n"), "robot_models[0].name", "letters, digits"},
         {with_models("  - {name: k}\n", "robots: [{name: a, model: q, x_m: 3, y_m: 3}]\n"), "robots[0].model", "no robot model named 'q'"},
         {with_models("  - {name: k, radius_m: 2}\n", "robots: [{name: a, model: k, x_m: 1, y_m: 3}]\n"), "robots[0]", "outside"},
+        {with_models("  - {name: k, devices: [{type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: bumper, count: 8}]}\n"), "robot_models[0].devices[4]", "at most 4096 beams, segments and devices"},
+        {with_models("  - {name: m0, devices: [{type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1000}}]}\n  - {name: m1, devices: [{type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1000}}]}\n  - {name: m2, devices: [{type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1000}}]}\n  - {name: m3, devices: [{type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1000}}]}\n  - {name: m4, devices: [{type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1024}}, {type: ranger, ring: {count: 1000}}]}\n"), "robot_models[4]", "at most 16384 beams, segments and devices"},
     };
     for (const Case& c : cases) {
         const std::string msg = error_of(c.text);

@@ -55,8 +55,10 @@ std::uint64_t hash_file(const std::string& path) {
 WorldDef world_as_run(const std::string& path, int robots, double time_limit_s) {
     WorldDef w = load_world_file(path);
     if (robots > 0) {
+        const std::vector<RobotDef> old = w.robots;
         w.robots.clear();
-        for (int i = 0; i < robots; ++i) w.robots.push_back({"robot" + std::to_string(i), {}});
+        for (int i = 0; i < robots; ++i)  // robot i of the model of the world's robot i mod N, as the runner lays them out
+            w.robots.push_back({"robot" + std::to_string(i), {}, old.empty() ? 0 : old[static_cast<std::size_t>(i) % old.size()].model});
     }
     if (time_limit_s > 0) w.time_limit_s = time_limit_s;
     return w;

@@ -117,7 +117,13 @@ std::string world_as_run(const TrialSpec& spec, std::vector<std::string>& robot_
                 y_hi = std::max(y_hi, r["y_m"].as<double>());
             }
         }
-        const double spacing = 0.45, margin = 0.4;
+        // Room for the widest robot model: 0.45 m apart for the study's 0.15 m bodies.
+        double widest_m = world["robot"] && world["robot"]["radius_m"] ? world["robot"]["radius_m"].as<double>() : 0.15;
+        if (const YAML::Node models = world["robot_models"]; models.IsSequence())
+            for (const auto& m : models)
+                if (m["radius_m"]) widest_m = std::max(widest_m, m["radius_m"].as<double>());
+        const double spacing = std::max(0.45, 2 * widest_m + 0.15), margin = std::max(0.4, widest_m + 0.25);
+        const double column_step = std::max(0.5, 2 * widest_m + 0.2);
         const int per_column = std::max(1, static_cast<int>((height - 2 * margin) / spacing) + 1);
         YAML::Node robots(YAML::NodeType::Sequence);
         for (int i = 0; i < spec.robots; ++i) {
@@ -127,9 +133,12 @@ std::string world_as_run(const TrialSpec& spec, std::vector<std::string>& robot_
             const double mid = std::clamp((y_lo + y_hi) / 2, margin + span / 2, height - margin - span / 2);
             YAML::Node r;
             r["name"] = "robot" + std::to_string(i);
-            r["x_m"] = x0 + (heading > 90 && heading < 270 ? -1 : 1) * 0.5 * column;
+            r["x_m"] = x0 + (heading > 90 && heading < 270 ? -1 : 1) * column_step * column;
             r["y_m"] = in_column == 1 ? mid : mid - span / 2 + span * row / (in_column - 1);
             r["heading_deg"] = heading;
+            // A team of mixed models keeps its mix: robot i is of the model of the world's robot i mod N.
+            if (old.IsSequence() && old.size() > 0)
+                if (const YAML::Node model = old[static_cast<std::size_t>(i) % old.size()]["model"]; model) r["model"] = model;
             robots.push_back(r);
         }
         world["robots"] = robots;

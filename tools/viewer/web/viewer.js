@@ -405,7 +405,7 @@ arena.addEventListener("click", (e) => {
     const d = Math.hypot(px - cx, py - cy);
     if (d < bestD) { bestD = d; best = i; }
   });
-  troupe.selected = bestD <= Math.max(12, troupe.transform.scale * g.robot_radius_m * 2) ? best : -1;
+  troupe.selected = bestD <= Math.max(12, troupe.transform.scale * modelOf(g, best).radius_m * 2) ? best : -1;
   troupe.dirty = true;
   troupe.cmd({ cmd: "select", robot: troupe.selected });
 });
