@@ -47,6 +47,7 @@ def main():
         ax.add_patch(patches.Circle((p["x_m"], p["y_m"]), pr, color=PUCK_COLOURS[p["colour"]], zorder=3))
     for robot in r["robots"]:
         x, y, yaw = robot["x_m"], robot["y_m"], robot["yaw_rad"]
+        rr = robot.get("radius_m", r["robot_radius_m"])  # its own model's (older results: the one radius)
         ax.add_patch(patches.Circle((x, y), rr, fill=False, lw=1.5, color="#333333", zorder=4))
         ax.add_patch(patches.Circle((x, y), a.obstacle_range_m, fill=False, ls=":", lw=0.8, color="#888888", zorder=2))
         c, s = math.cos(yaw), math.sin(yaw)

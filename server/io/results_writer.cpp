@@ -44,6 +44,7 @@ json robots_of(const Trial& trial) {
             behaviours[name] = {{"steps", b.steps}, {"episodes", b.episodes},
                                 {"longest_s", static_cast<double>(b.longest_steps) * dt}};
         robots.push_back({{"name", trial.world().robots[static_cast<std::size_t>(i)].name},
+                          {"model", sim.robot_model(i).name}, {"radius_m", sim.robot_model(i).body.radius_m},
                           {"x_m", pose.x_m}, {"y_m", pose.y_m}, {"yaw_rad", pose.yaw_rad},
                           {"carrying", sim.held_puck(i) >= 0 ? json(sim.held_puck(i)) : json(nullptr)},
                           {"steps_reported", t.steps_reported}, {"behaviours", behaviours},
