@@ -1,6 +1,7 @@
 // The bumper against hand-computed contacts: the arena's walls and interior
 // walls, another robot and a puck at known bearings, the contact tolerance,
 // arcs across the heading's seam, its world-file entry and the wire.
+#include "world_errors.hpp"
 #include "device_proxies.hpp"
 #include "devices/bumper.hpp"
 #include "devices/sense_devices.hpp"
@@ -117,19 +118,8 @@ const std::string kRobots = R"(robots:
   - {name: r1, x_m: 3, y_m: 2, heading_deg: 0}
 )";
 
-std::string load_error(const std::string& devices) {
-    try {
-        load_world_text(kWorld + devices + kRobots, "bad.yaml");
-    } catch (const WorldFileError& e) {
-        return e.what();
-    }
-    return "";
-}
-
 void expect_error(const std::string& devices, const std::string& where, const std::string& what) {
-    const std::string msg = load_error(devices);
-    EXPECT_NE(msg.find(where), std::string::npos) << "message: " << msg;
-    EXPECT_NE(msg.find(what), std::string::npos) << "message: " << msg;
+    test::expect_world_error(kWorld + devices + kRobots, where, what);
 }
 }  // namespace
 

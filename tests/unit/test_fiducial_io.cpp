@@ -2,6 +2,7 @@
 // devices entry and beacons list, and each bad input refused with a message
 // naming its key), the docs' keys table, the wire (encode_readings, then the
 // C++ proxies of readings_from) and the geometry viewers draw beacons from.
+#include "world_errors.hpp"
 #include "device_proxies.hpp"
 #include "devices/fiducial.hpp"
 #include "lcm_codec.hpp"
@@ -31,19 +32,8 @@ const std::string kFinderModel = R"(robot_models:
          range_noise_sd_m: 0.01, bearing_noise_sd_deg: 1}
 )";
 
-std::string error_of(const std::string& text) {
-    try {
-        load_world_text(text, "bad.yaml");
-    } catch (const WorldFileError& e) {
-        return e.what();
-    }
-    return "";
-}
-
 void expect_error(const std::string& text, const std::string& where, const std::string& what) {
-    const std::string msg = error_of(text);
-    EXPECT_NE(msg.find(where), std::string::npos) << "message: " << msg;
-    EXPECT_NE(msg.find(what), std::string::npos) << "message: " << msg;
+    test::expect_world_error(text, where, what);
 }
 
 std::string device(const std::string& entry) {

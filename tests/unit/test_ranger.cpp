@@ -1,6 +1,7 @@
 // The ranger against hand-computed geometry (walls, robots, pucks, occlusion,
 // cone width, range limits, the device's pose), its noise, its world-file
 // entry and its trip through the wire to the client's proxy.
+#include "world_errors.hpp"
 #include "device_proxies.hpp"
 #include "devices/ranger.hpp"
 #include "devices/sense_devices.hpp"
@@ -190,19 +191,8 @@ const std::string kRobots = R"(robots:
   - {name: r1, x_m: 3, y_m: 2, heading_deg: 0}
 )";
 
-std::string load_error(const std::string& devices) {
-    try {
-        load_world_text(kWorld + devices + kRobots, "bad.yaml");
-    } catch (const WorldFileError& e) {
-        return e.what();
-    }
-    return "";
-}
-
 void expect_error(const std::string& devices, const std::string& where, const std::string& what) {
-    const std::string msg = load_error(devices);
-    EXPECT_NE(msg.find(where), std::string::npos) << "message: " << msg;
-    EXPECT_NE(msg.find(what), std::string::npos) << "message: " << msg;
+    test::expect_world_error(kWorld + devices + kRobots, where, what);
 }
 }  // namespace
 

@@ -2,6 +2,7 @@
 // with its pose on the body) and each robot names one. The loader refuses a
 // bad model naming the key; the simulation gives each robot its own body,
 // limits and devices; a world without models is the study's robot.
+#include "world_errors.hpp"
 #include "device_sections.hpp"
 #include "devices/sense_devices.hpp"
 #include "lcm_codec.hpp"
@@ -39,14 +40,7 @@ robots:
   - {name: back, model: rear_laser, x_m: 5, y_m: 5}
 )";
 
-std::string error_of(const std::string& text) {
-    try {
-        load_world_text(text, "models.yaml");
-    } catch (const WorldFileError& e) {
-        return e.what();
-    }
-    return "";
-}
+std::string error_of(const std::string& text) { return test::world_error_of(text, "models.yaml"); }
 
 std::string with_models(const std::string& models, const std::string& robots = "robots: [{name: a, x_m: 3, y_m: 3}]\n") {
     return "arena: {width_m: 6, height_m: 6}\nhome: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\nrobot_models:\n" + models + robots;

@@ -1,5 +1,6 @@
 // The world loader: the study's worlds load as SPEC section 6 says, and each
 // class of bad input is refused with a message naming file, line and key.
+#include "world_errors.hpp"
 #include "world_keys.hpp"
 #include "world_loader.hpp"
 #include "special_files.hpp"
@@ -21,19 +22,10 @@ home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 4}
 )";
 
 // Loads text and returns the error message ("" when it loads).
-std::string error_of(const std::string& text) {
-    try {
-        load_world_text(text, "bad.yaml");
-    } catch (const WorldFileError& e) {
-        return e.what();
-    }
-    return "";
-}
+std::string error_of(const std::string& text) { return test::world_error_of(text); }
 
 void expect_error(const std::string& text, const std::string& where, const std::string& what) {
-    const std::string msg = error_of(text);
-    EXPECT_NE(msg.find(where), std::string::npos) << "message: " << msg;
-    EXPECT_NE(msg.find(what), std::string::npos) << "message: " << msg;
+    test::expect_world_error(text, where, what);
 }
 }  // namespace
 
