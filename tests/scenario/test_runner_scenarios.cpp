@@ -519,6 +519,16 @@ TEST(RunnerScenario, UnderUmaskZeroNothingTheRunnerWritesIsWritableByOthers) {
 
 namespace {
 
+// A /proc file's text, or "" when its process ended before or while it was read (the
+// kernel then fails the read with ESRCH, which an ifstream reports by throwing).
+std::string proc_text(const fs::path& path) {
+    try {
+        return Scene::text_of_file(path.string());
+    } catch (const std::exception&) {
+        return {};
+    }
+}
+
 // The pids of troupe-server and troupe-robot processes (with runners: troupe-run trial too)
 // whose command line holds marker, alive (not zombies).
 std::set<pid_t> trial_processes(const std::string& marker, bool with_runners = false) {
@@ -526,12 +536,12 @@ std::set<pid_t> trial_processes(const std::string& marker, bool with_runners = f
     for (const auto& e : fs::directory_iterator("/proc")) {
         const std::string name = e.path().filename().string();
         if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-        std::string cmdline = Scene::text_of_file((e.path() / "cmdline").string());
+        std::string cmdline = proc_text(e.path() / "cmdline");
         std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
         const bool ours = cmdline.find(marker) != std::string::npos &&
                           (cmdline.find("/troupe-server ") != std::string::npos || cmdline.find("/troupe-robot ") != std::string::npos ||
                            (with_runners && cmdline.find("/troupe-run trial ") != std::string::npos));
-        const std::string stat = Scene::text_of_file((e.path() / "stat").string());
+        const std::string stat = proc_text(e.path() / "stat");
         const auto paren = stat.rfind(')');
         const bool zombie = paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] == 'Z';
         if (ours && !zombie) out.insert(std::stoi(name));
