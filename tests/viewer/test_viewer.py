@@ -134,10 +134,14 @@ class ViewerTest(unittest.TestCase):
         """Robots' fill and pucks' colours at the pixels their positions map to."""
         seen_robots = 0
         for x, y, yaw in robots:
-            # Half a radius behind the centre: the body's fill, clear of the heading line and the ring.
-            px, py = to_pixel(x - 0.5 * robot_radius_m * math.cos(yaw), y - 0.5 * robot_radius_m * math.sin(yaw))
-            rgb = image.getpixel((int(round(px)), int(round(py))))
-            self.assertTrue(close_to(rgb, ROBOT_FILL), f"robot at ({x:.2f}, {y:.2f}): pixel ({px:.0f}, {py:.0f}) is {rgb}")
+            # Points half a radius from the centre, away from the heading line and inside the ring:
+            # the body's fill. A neighbour's name label may cover some of them, never all.
+            seen = []
+            for turn in (180, 135, 225, 90, 270):
+                a = yaw + math.radians(turn)
+                px, py = to_pixel(x + 0.5 * robot_radius_m * math.cos(a), y + 0.5 * robot_radius_m * math.sin(a))
+                seen.append(image.getpixel((int(round(px)), int(round(py)))))
+            self.assertTrue(any(close_to(rgb, ROBOT_FILL) for rgb in seen), f"robot at ({x:.2f}, {y:.2f}): pixels {seen}")
             seen_robots += 1
         seen_pucks = 0
         for x, y, colour in pucks:
