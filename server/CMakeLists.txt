@@ -3,6 +3,8 @@ add_library(troupe_core STATIC
   core/world_def.cpp
   core/world_event.cpp
   core/metric.cpp
+  core/floor_plan.cpp
+  core/wall_index.cpp
   core/devices/gripper.cpp
   core/devices/laser.cpp
   core/devices/blobfinder.cpp
@@ -28,6 +30,8 @@ target_link_libraries(troupe_trial PUBLIC troupe::core)
 # The server's I/O around the core: world files, results files, the LCM adapter, the observers' feed, and the server's rooms.
 add_library(troupe_server_io STATIC
   io/world_loader.cpp
+  io/floor_plan_image.cpp
+  io/floor_plan_section.cpp
   io/world_keys.cpp
   io/device_sections.cpp
   io/results_writer.cpp
@@ -45,7 +49,8 @@ add_library(troupe_server_io STATIC
   io/arena_server.cpp)
 add_library(troupe::server_io ALIAS troupe_server_io)
 target_include_directories(troupe_server_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
-target_link_libraries(troupe_server_io PUBLIC troupe::trial troupe::proto troupe::strict_yaml nlohmann_json::nlohmann_json)
+target_link_libraries(troupe_server_io PUBLIC troupe::trial troupe::proto troupe::strict_yaml nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::PNG PkgConfig::NETPBM)
 target_compile_definitions(troupe_server_io PRIVATE TROUPE_VERSION="${PROJECT_VERSION}")
 
 add_executable(troupe-server main.cpp)

@@ -7,6 +7,7 @@
 #include "colour.hpp"
 #include "geometry.hpp"
 #include "spatial_grid.hpp"
+#include "wall_index.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -17,6 +18,7 @@ struct SensorScene {
     double arena_width_m = 0.0;
     double arena_height_m = 0.0;
     std::vector<Segment> interior_walls;  // the arena's own four walls are handled analytically
+    WallIndex wall_index;                 // over interior_walls, built once they are all in (index_walls)
 
     std::vector<double> robot_radii_m;  // each robot's disc (its model's body)
     double max_robot_radius_m = 0.0;    // the largest of them: grid queries reach this far beyond a point
@@ -38,6 +40,20 @@ struct SensorScene {
     SensorScene(double width_m, double height_m, double robot_cell_m, double puck_cell_m)
         : arena_width_m(width_m), arena_height_m(height_m),
           robot_grid(width_m, height_m, robot_cell_m), puck_grid(width_m, height_m, puck_cell_m) {}
+
+    void index_walls() { wall_index.build(interior_walls, arena_width_m, arena_height_m); }
+
+    // Calls visit(wall) for each interior wall that may lie within reach of centre (and some
+    // beyond it): through the index, or over every wall when walls were added since it was built.
+    template <class Visit>
+    void for_each_wall_near(const Vec2& centre, double reach, Visit&& visit) const {
+        if (interior_walls.empty()) return;
+        if (wall_index.size() != interior_walls.size()) {
+            for (const Segment& wall : interior_walls) visit(wall);
+            return;
+        }
+        wall_index.for_each_near(centre, reach, [&](int s) { visit(interior_walls[static_cast<std::size_t>(s)]); });
+    }
 };
 
 }  // namespace troupe

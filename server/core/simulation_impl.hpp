@@ -7,6 +7,7 @@
 #include "simulation.hpp"
 
 #include "devices/sense_devices.hpp"
+#include "floor_plan.hpp"
 #include "rng.hpp"
 #include "sensor_scene.hpp"
 
@@ -65,6 +66,11 @@ struct Simulation::Impl {
         scene.puck_radius_m = w.puck_model.radius_m;
         scene.puck_height_m = w.puck_model.height_m;
         for (const WallDef& wall : w.walls) scene.interior_walls.push_back({wall.from, wall.to});
+        if (w.floor_plan) {  // its outline, after the segment walls
+            const std::vector<Segment> outline = outline_segments(*w.floor_plan);
+            scene.interior_walls.insert(scene.interior_walls.end(), outline.begin(), outline.end());
+        }
+        scene.index_walls();
         scene.beacons = w.beacons;
         world.robots.clear();
         world.pucks.clear();
@@ -126,6 +132,18 @@ struct Simulation::Impl {
         for (const WallDef& wall : world.walls)
             edge({static_cast<float>(wall.from.x()), static_cast<float>(wall.from.y())},
                  {static_cast<float>(wall.to.x()), static_cast<float>(wall.to.y())});
+        if (world.floor_plan) {  // merged rectangles of wall pixels as static boxes on the same body
+            for (const PixelRect& px : merge_occupied(*world.floor_plan)) {
+                const RectDef r = world_rect(*world.floor_plan, px);
+                b2PolygonShape shape;
+                shape.SetAsBox(static_cast<float>((r.x_max_m - r.x_min_m) / 2), static_cast<float>((r.y_max_m - r.y_min_m) / 2),
+                               b2Vec2(static_cast<float>(r.centre().x()), static_cast<float>(r.centre().y())), 0.0f);
+                b2FixtureDef fd;
+                fd.shape = &shape;
+                fd.friction = 0.3f;
+                ground->CreateFixture(&fd);
+            }
+        }
     }
 
     b2Body* make_disc(const Pose2& pose, double radius, double mass, float damping, float friction) {

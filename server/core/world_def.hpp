@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,22 @@ struct WallDef {
     Vec2 to;
 };
 
+// A floor plan: an occupancy grid decoded from an image (the io layer reads
+// the file; the core never does). Occupied pixels are static walls.
+struct FloorPlanDef {
+    int width_px = 0;
+    int height_px = 0;
+    std::vector<std::uint8_t> occupied;  // width_px * height_px, 1 = wall; row 0 = top (largest y)
+    double size_x_m = 0.0;    // width the whole image spans, metres
+    double size_y_m = 0.0;    // height the whole image spans, metres
+    double origin_x_m = 0.0;  // world position of the image's lower-left corner, metres
+    double origin_y_m = 0.0;
+
+    bool occupied_at(int col, int row) const {
+        return occupied[static_cast<std::size_t>(row) * static_cast<std::size_t>(width_px) + static_cast<std::size_t>(col)] != 0;
+    }
+};
+
 struct WorldDef {
     std::string name = "world";
     double time_step_s = 0.1;        // simulated seconds per step (SPEC section 2)
@@ -86,6 +103,7 @@ struct WorldDef {
     int physics_substeps = 1;        // Box2D steps per simulation step
     ArenaDef arena;
     std::vector<WallDef> walls;      // interior walls, besides the four arena walls
+    std::optional<FloorPlanDef> floor_plan;  // dark pixels of an image as static walls (core/floor_plan.hpp)
     RectDef home;                    // the home region
     PuckModelDef puck_model;
     std::vector<PuckDef> pucks;      // in index order; a grid is expanded by the loader

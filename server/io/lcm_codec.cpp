@@ -1,6 +1,7 @@
 #include "lcm_codec.hpp"
 
 #include "devices/sense_devices.hpp"
+#include "floor_plan.hpp"
 
 #include <cmath>
 #include <iterator>
@@ -236,6 +237,21 @@ void encode_geometry(const WorldDef& w, troupe_lcm::world_geometry_t& out) {
         out.beacon_x_m.push_back(static_cast<float>(b.x_m));
         out.beacon_y_m.push_back(static_cast<float>(b.y_m));
     }
+
+    out.floor_plan_x_min_m.clear();
+    out.floor_plan_y_min_m.clear();
+    out.floor_plan_x_max_m.clear();
+    out.floor_plan_y_max_m.clear();
+    if (w.floor_plan) {
+        for (const PixelRect& px : merge_occupied(*w.floor_plan)) {
+            const RectDef r = world_rect(*w.floor_plan, px);
+            out.floor_plan_x_min_m.push_back(static_cast<float>(r.x_min_m));
+            out.floor_plan_y_min_m.push_back(static_cast<float>(r.y_min_m));
+            out.floor_plan_x_max_m.push_back(static_cast<float>(r.x_max_m));
+            out.floor_plan_y_max_m.push_back(static_cast<float>(r.y_max_m));
+        }
+    }
+    out.floor_plan_rects_count = static_cast<std::int32_t>(out.floor_plan_x_min_m.size());
 }
 
 void encode_event(const AppliedEvent& a, std::int64_t trial_id, troupe_lcm::world_event_t& out) {

@@ -3,8 +3,10 @@
 #include "channel_prefix.hpp"
 #include "device_sections.hpp"
 #include "event_loader.hpp"
+#include "floor_plan_section.hpp"
 #include "plain_name.hpp"
 #include "world_keys.hpp"
+#include "floor_plan.hpp"
 #include "strict_yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -221,6 +223,10 @@ void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML:
     for (std::size_t i = 0; i < w.pucks.size(); ++i)
         bodies.push_back({{w.pucks[i].x_m, w.pucks[i].y_m}, w.puck_model.radius_m, "pucks[" + std::to_string(i) + "]", puck_marks[i]});
     for (const Body& b : bodies) require_inside(r, b.mark, b.what, w.arena, b.at.x(), b.at.y(), b.radius);
+    if (w.floor_plan)
+        for (const Body& b : bodies)
+            if (disc_meets_plan(*w.floor_plan, b.at, b.radius))
+                r.fail(b.mark, b.what, "at (" + Reader::num(b.at.x()) + ", " + Reader::num(b.at.y()) + ") overlaps a wall of the floor plan");
     // A hash grid of cells as wide as the widest body: two bodies that overlap lie in the same or
     // neighbouring cells, so the check is linear however the bodies lie (a long start line at one x too).
     const double cell_m = std::max(widest_robot, w.puck_model.radius_m) * 2;
@@ -241,23 +247,47 @@ void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML:
     }
 }
 
-WorldDef read_world(const YAML::Node& root, const Reader& r) {
+WorldDef read_world(const YAML::Node& root, const Reader& r, const std::string& world_path) {
     WorldDef w;
     if (!root.IsMap()) r.fail(root, "(top level)", "a world file is a mapping of keys (see docs/WORLDS.md)");
     r.only_keys(root, "", {"name", "time_step_s", "time_limit_s", "physics_substeps", "arena", "walls", "home", "pucks",
-                           "robot", "robot_models", "robots", "laser", "camera", "gripper", "events", "beacons"});
+                           "robot", "robot_models", "robots", "laser", "camera", "gripper", "events", "beacons", "floor_plan"});
     w.name = r.get<std::string>(root, "", "name", w.name);
     if (w.name.size() > kMaxWorldNameBytes)
         r.fail(root["name"], "name", "is " + std::to_string(w.name.size()) + " bytes; a world's name has at most " +
                                          std::to_string(kMaxWorldNameBytes) + " (it goes into every GEOMETRY message)");
     read_number_keys(r, root, "", world_number_keys(), w);
 
+    // A floor plan first: without an arena, the arena is the plan's extent (origin + size).
+    if (const YAML::Node plan = root["floor_plan"]; plan.IsDefined()) w.floor_plan = read_floor_plan(r, plan, world_path);
     const YAML::Node arena = root["arena"];
-    if (!arena.IsDefined()) r.fail(root, "arena", "missing (arena: {width_m: W, height_m: H})");
-    r.only_keys(arena, "arena", keys_of(world_number_keys(), "arena"));
-    for (const char* k : {"width_m", "height_m"})
-        if (!arena[k].IsDefined()) r.fail(arena, std::string("arena.") + k, "missing");
-    read_number_keys(r, arena, "arena", world_number_keys(), w);
+    if (arena.IsDefined() || !w.floor_plan) {
+        if (!arena.IsDefined()) r.fail(root, "arena", "missing (arena: {width_m: W, height_m: H})");
+        r.only_keys(arena, "arena", keys_of(world_number_keys(), "arena"));
+        for (const char* k : {"width_m", "height_m"})
+            if (!arena[k].IsDefined()) r.fail(arena, std::string("arena.") + k, "missing");
+        read_number_keys(r, arena, "arena", world_number_keys(), w);
+    } else {
+        const RectDef extent = plan_extent(*w.floor_plan);
+        if (!(extent.x_max_m > 0.0 && extent.y_max_m > 0.0))
+            r.fail(root["floor_plan"], "arena", "missing, and the floor plan lies wholly below or left of the origin (give arena)");
+        w.arena.width_m = extent.x_max_m;
+        w.arena.height_m = extent.y_max_m;
+        for (const double side : {w.arena.width_m, w.arena.height_m})
+            if (side < 0.5 || side > 1000.0)
+                r.fail(root["floor_plan"], "arena", "missing, and the floor plan's extent gives a " + Reader::num(w.arena.width_m) +
+                                                        " x " + Reader::num(w.arena.height_m) + " m arena; each side must be 0.5 to 1000 m (give arena)");
+    }
+    if (w.floor_plan) {
+        const RectDef extent = plan_extent(*w.floor_plan);
+        const double slack = 1e-9 * std::max(w.arena.width_m, w.arena.height_m);
+        if (extent.x_min_m < -slack || extent.y_min_m < -slack || extent.x_max_m > w.arena.width_m + slack ||
+            extent.y_max_m > w.arena.height_m + slack)
+            r.fail(root["floor_plan"], "floor_plan", "spans x " + Reader::num(extent.x_min_m) + ".." + Reader::num(extent.x_max_m) +
+                                                      ", y " + Reader::num(extent.y_min_m) + ".." + Reader::num(extent.y_max_m) +
+                                                      " m: it must lie inside the " + Reader::num(w.arena.width_m) + " x " +
+                                                      Reader::num(w.arena.height_m) + " m arena (origin_m + size_m)");
+    }
 
     if (const YAML::Node walls = root["walls"]; walls.IsDefined()) {
         if (!walls.IsSequence()) r.fail(walls, "walls", "must be a list of {from: [x, y], to: [x, y]}");
@@ -307,7 +337,7 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
 }  // namespace
 
 WorldDef load_world_text(const std::string& yaml_text, const std::string& name) {
-    return guard_yaml<WorldFileError>(name, [&] { return read_world(parse_strict_yaml<WorldFileError>(yaml_text, name), Reader(name)); });
+    return guard_yaml<WorldFileError>(name, [&] { return read_world(parse_strict_yaml<WorldFileError>(yaml_text, name), Reader(name), name); });
 }
 
 WorldDef load_world_file(const std::string& path) {

@@ -100,6 +100,20 @@ std::string prepare_params(const TrialSpec& spec, const std::string& dir) {
 std::string world_as_run(const TrialSpec& spec, std::vector<std::string>& robot_names) {
     YAML::Node world = load_config_file<WorldFileError>(spec.world, "world file");
     robot_names.clear();
+    // A floor plan's image is relative to the world file's folder: as run from the trial's folder, it is named in full;
+    // and a world without an arena has the plan's extent (docs/WORLDS.md "Floor plans").
+    if (YAML::Node plan = world["floor_plan"]; plan.IsMap()) {
+        if (const YAML::Node image = plan["image"]; image.IsScalar() && fs::path(image.Scalar()).is_relative())
+            plan["image"] = fs::absolute(fs::path(spec.world).parent_path() / image.Scalar()).lexically_normal().string();
+        if (!world["arena"] && plan["size_m"].IsSequence() && plan["size_m"].size() == 2) {
+            const YAML::Node origin = plan["origin_m"];
+            const bool has_origin = origin.IsSequence() && origin.size() == 2;
+            YAML::Node arena;
+            arena["width_m"] = plan["size_m"][0].as<double>() + (has_origin ? origin[0].as<double>() : 0.0);
+            arena["height_m"] = plan["size_m"][1].as<double>() + (has_origin ? origin[1].as<double>() : 0.0);
+            world["arena"] = arena;
+        }
+    }
     if (spec.robots > 0) {
         // N robots on the start line: the x and heading of the world's first
         // robot, spread in y over the world's robots' span (widened for more),

@@ -49,6 +49,14 @@ void draw(cairo_t* cr, const Scene& scene, const Transform& t, int width, int he
                     t.scale * (g.home_y_max_m - g.home_y_min_m));
     cairo_fill(cr);
     set_rgb(cr, kWallRgb);
+    // The floor plan's walls: filled rectangles.
+    const std::size_t plan_rects = std::min({g.floor_plan_x_min_m.size(), g.floor_plan_y_min_m.size(),
+                                             g.floor_plan_x_max_m.size(), g.floor_plan_y_max_m.size()});
+    for (std::size_t k = 0; k < plan_rects; ++k)
+        cairo_rectangle(cr, t.px(g.floor_plan_x_min_m[k]), t.py(g.floor_plan_y_max_m[k]),
+                        t.scale * (g.floor_plan_x_max_m[k] - g.floor_plan_x_min_m[k]),
+                        t.scale * (g.floor_plan_y_max_m[k] - g.floor_plan_y_min_m[k]));
+    if (plan_rects > 0) cairo_fill(cr);
     cairo_set_line_width(cr, 2.0);
     cairo_rectangle(cr, t.px(0), t.py(g.arena_height_m), t.scale * g.arena_width_m, t.scale * g.arena_height_m);
     cairo_stroke(cr);

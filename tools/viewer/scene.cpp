@@ -221,6 +221,16 @@ json robot_models_json(const troupe_lcm::world_geometry_t& g) {
     }
     return out;
 }
+
+// The floor plan's wall rectangles, [x_min, y_min, x_max, y_max] each (a short array is read as far as all four go).
+json floor_plan_json(const troupe_lcm::world_geometry_t& g) {
+    json out = json::array();
+    const std::size_t n = std::min({g.floor_plan_x_min_m.size(), g.floor_plan_y_min_m.size(), g.floor_plan_x_max_m.size(),
+                                    g.floor_plan_y_max_m.size()});
+    for (std::size_t i = 0; i < n; ++i)
+        out.push_back({g.floor_plan_x_min_m[i], g.floor_plan_y_min_m[i], g.floor_plan_x_max_m[i], g.floor_plan_y_max_m[i]});
+    return out;
+}
 }  // namespace
 
 json Scene::geometry_json() const {
@@ -239,7 +249,7 @@ json Scene::geometry_json() const {
             {"gripper", {{"reach_m", g.gripper_reach_m}, {"width_m", g.gripper_width_m}}},
             {"robots", g.robot_names}, {"puck_colors", g.puck_colors}, {"palette", palette_json()},
             {"models", models_json(g)}, {"robot_models", robot_models_json(g)},
-            {"beacons", beacons_json(g)}};
+            {"beacons", beacons_json(g)}, {"floor_plan", floor_plan_json(g)}};
 }
 
 json Scene::util_json() const {

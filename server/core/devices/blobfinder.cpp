@@ -16,8 +16,11 @@ struct Candidate {
 
 bool occluded(const SensorScene& scene, int self, const Vec2& eye, const Candidate& target,
               const std::vector<Candidate>& near) {
-    for (const Segment& wall : scene.interior_walls)
-        if (segments_cross(eye, target.position, wall)) return true;
+    bool walled = false;
+    scene.for_each_wall_near(eye, target.range_m, [&](const Segment& wall) {
+        if (!walled && segments_cross(eye, target.position, wall)) walled = true;
+    });
+    if (walled) return true;
     for (const Candidate& other : near) {
         if (other.puck == target.puck || other.range_m >= target.range_m) continue;
         if (segment_touches_disc(eye, target.position, other.position, scene.puck_radius_m)) return true;

@@ -64,10 +64,10 @@ void sense(const BumperDef& bumper, const SenseContext& ctx, BumperData& out) {
     if (scene.arena_width_m - c.x() <= touch_m) press({1.0, 0.0});
     if (c.y() <= touch_m) press({0.0, -1.0});
     if (scene.arena_height_m - c.y() <= touch_m) press({0.0, 1.0});
-    for (const Segment& wall : scene.interior_walls) {
+    scene.for_each_wall_near(c, touch_m, [&](const Segment& wall) {
         const Vec2 rel = nearest_on(wall, c) - c;
         if (rel.norm() <= touch_m && rel.norm() > 0.0) press(rel);
-    }
+    });
     scene.robot_grid.for_each_near(c, touch_m + scene.max_robot_radius_m, [&](int other) {
         if (other == ctx.self) return;
         const auto k = static_cast<std::size_t>(other);

@@ -32,8 +32,11 @@ struct Target {
 };
 
 bool hidden(const SensorScene& scene, int self, const Vec2& eye, const Target& t) {
-    for (const Segment& wall : scene.interior_walls)
-        if (segments_cross(eye, t.at, wall)) return true;
+    bool walled = false;
+    scene.for_each_wall_near(eye, t.item.range_m, [&](const Segment& wall) {
+        if (!walled && segments_cross(eye, t.at, wall)) walled = true;
+    });
+    if (walled) return true;
     bool behind = false;
     scene.robot_grid.for_each_near(eye, t.item.range_m + scene.max_robot_radius_m, [&](int robot) {
         if (behind || robot == self || robot == t.robot) return;

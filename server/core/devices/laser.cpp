@@ -29,6 +29,7 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
     // Beam directions by rotating the first one: one sin/cos pair per scan.
     thread_local std::vector<Vec2> dirs;
     thread_local std::vector<double> ranges;
+    thread_local std::vector<const Segment*> walls;  // within reach of the origin (and some beyond)
     dirs.resize(static_cast<std::size_t>(n));
     ranges.resize(static_cast<std::size_t>(n));
     const double cr = std::cos(out.resolution_rad), sr = std::sin(out.resolution_rad);
@@ -38,10 +39,12 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
         d = Vec2{cr * d.x() - sr * d.y(), sr * d.x() + cr * d.y()};
     }
 
+    walls.clear();
+    scene.for_each_wall_near(origin, laser.max_range_m, [&](const Segment& wall) { walls.push_back(&wall); });
     for (int j = 0; j < n; ++j) {
         const auto k = static_cast<std::size_t>(j);
         double r = ray_box_inside(origin, dirs[k], scene.arena_width_m, scene.arena_height_m);
-        for (const Segment& wall : scene.interior_walls) r = std::min(r, ray_segment(origin, dirs[k], wall));
+        for (const Segment* wall : walls) r = std::min(r, ray_segment(origin, dirs[k], *wall));
         ranges[k] = r;
     }
 

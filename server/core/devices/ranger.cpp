@@ -85,6 +85,7 @@ void sense(const RangerDef& ranger, const SenseContext& ctx, RangerData& out) {
     thread_local std::vector<Ray> ray;
     thread_local std::vector<double> hit;
     thread_local std::vector<Pose2> beam_pose;
+    thread_local std::vector<const Segment*> walls;  // within reach of a beam's origin (and some beyond)
     ray.resize(beams * rays);
     hit.resize(beams * rays);
     beam_pose.resize(beams);
@@ -97,12 +98,14 @@ void sense(const RangerDef& ranger, const SenseContext& ctx, RangerData& out) {
         const double yaw = wrap_angle(ctx.body_pose.yaw_rad + deg_to_rad(on.yaw_deg));
         beam_pose[b] = {origin.x(), origin.y(), yaw};
         const double first = n > 1 ? yaw - fov / 2 : yaw;
+        walls.clear();
+        scene.for_each_wall_near(origin, ranger.max_range_m, [&](const Segment& wall) { walls.push_back(&wall); });
         for (std::size_t j = 0; j < rays; ++j) {
             const double a = first + step * static_cast<double>(j);
             Ray& r = ray[b * rays + j];
             r = {origin, {std::cos(a), std::sin(a)}};
             double d = ray_box_inside(origin, r.dir, scene.arena_width_m, scene.arena_height_m);
-            for (const Segment& wall : scene.interior_walls) d = std::min(d, ray_segment(origin, r.dir, wall));
+            for (const Segment* wall : walls) d = std::min(d, ray_segment(origin, r.dir, *wall));
             hit[b * rays + j] = d;
         }
     }

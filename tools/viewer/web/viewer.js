@@ -255,6 +255,12 @@ function drawArena() {
   const [hx0, hy1] = P(g.home[0], g.home[3]);
   ctx.fillStyle = pal.home;
   ctx.fillRect(hx0, hy1, s * (g.home[1] - g.home[0]), s * (g.home[3] - g.home[2]));
+  // The floor plan's walls: filled rectangles [x_min, y_min, x_max, y_max].
+  ctx.fillStyle = pal.wall;
+  for (const [x0, y0, x1, y1] of g.floor_plan || []) {
+    const [cx, cy] = P(x0, y1);
+    ctx.fillRect(cx, cy, s * (x1 - x0), s * (y1 - y0));
+  }
   ctx.strokeStyle = pal.wall;
   ctx.lineWidth = 2;
   const [ax, ay] = P(0, g.arena[1]);
