@@ -90,7 +90,7 @@ const char* read_netpbm(std::FILE* file, double threshold, std::vector<std::uint
     occupied.assign(static_cast<std::size_t>(pam.width) * static_cast<std::size_t>(pam.height), 0);
     row = pnm_allocpamrow(&pam);
     const double top = pam.maxval > 0 ? static_cast<double>(pam.maxval) : 1.0;
-    // Channels: 1 gray, 2 gray + alpha, 3 RGB, 4 RGB + alpha (PAM tuple types carry the same layouts).
+    // Channels: 1 grey (PBM, PGM) or 3 RGB (PPM); 2 and 4 would carry alpha.
     const unsigned depth = pam.depth;
     const bool alpha = depth == 2 || depth >= 4;
     for (int y = 0; y < pam.height; ++y) {
@@ -129,7 +129,7 @@ OccupancyImage decode_netpbm(const std::string& bytes, double threshold) {
     if (failed != nullptr) {
         std::string why = netpbm_message.empty() ? "a damaged or truncated file" : netpbm_message;
         while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
-        throw ImageError("is not a readable PBM/PGM/PPM/PAM image: " + why);
+        throw ImageError("is not a readable PBM/PGM/PPM image: " + why);
     }
     out.width_px = info.width;
     out.height_px = info.height;
@@ -142,8 +142,8 @@ OccupancyImage decode_occupancy_image(const std::string& bytes, double threshold
     static const unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
     if (bytes.empty()) throw ImageError("is an empty file, not an image");
     if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPngSignature, 8) == 0) return decode_png(bytes, threshold);
-    if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7') return decode_netpbm(bytes, threshold);
-    throw ImageError("is not an image troupe reads (PNG, or PBM/PGM/PPM/PAM)");
+    if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6') return decode_netpbm(bytes, threshold);
+    throw ImageError("is not an image troupe reads (PNG, or PBM/PGM/PPM)");
 }
 
 OccupancyImage read_occupancy_image(const std::string& path, double threshold) {

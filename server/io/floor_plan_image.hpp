@@ -1,5 +1,5 @@
 // Decodes a floor-plan image file into an occupancy grid: PNG (libpng) or
-// PBM/PGM/PPM/PAM, binary or ASCII (libnetpbm). A pixel is wall when its
+// PBM/PGM/PPM, binary or ASCII (libnetpbm). A pixel is wall when its
 // luminance (0 black .. 1 white; Rec. 709 weights on the stored values of a
 // colour pixel) is below the threshold; a fully transparent pixel is free.
 // Bad input is an ImageError naming the problem (the loader adds file, line
