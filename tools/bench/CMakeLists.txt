@@ -3,6 +3,10 @@ add_executable(troupe-bench-core core_bench.cpp)
 target_include_directories(troupe-bench-core PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(troupe-bench-core PRIVATE troupe::server_io CLI11::CLI11)
 
+add_executable(troupe-bench-floor-plan floor_plan_bench.cpp)
+target_include_directories(troupe-bench-floor-plan PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(troupe-bench-floor-plan PRIVATE troupe::server_io CLI11::CLI11)
+
 add_executable(troupe-bench-controllers controller_bench.cpp)
 target_link_libraries(troupe-bench-controllers PRIVATE troupe::inprocess CLI11::CLI11)
 

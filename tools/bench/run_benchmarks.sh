@@ -77,3 +77,11 @@ rm -rf "$out"
 "$root/tools/in_netns.sh" /usr/bin/python3 "$root/tools/bench/viewer_fps.py" "$build" 256 $(( quick ? 2 : 5 ))
 # troupe-tune's search speed (target: 2,000 env1 trials per 10 minutes on 2 cores).
 for a in timer probabilistic; do "$root/tools/bench/tune_bench.sh" "$build" $a $(( quick ? 100 : 1000 )); done
+
+# 9. Floor plans: the shipped building (1000 x 800 px) and a 1000 x 1000 px variant drawn for the
+#    bench: load and build times, shapes, and steps per second against the same walls as YAML segments.
+"$bin/troupe-bench-floor-plan" --world "$root/worlds/building.yaml" --steps $(( quick ? 200 : 2000 )) --tag plan_building
+plan_dir=$(mktemp -d)
+/usr/bin/python3 "$root/tools/worlds/draw_building.py" --height-m 50 --out-dir "$plan_dir"
+"$bin/troupe-bench-floor-plan" --world "$plan_dir/building.yaml" --steps $(( quick ? 200 : 2000 )) --tag plan_1000px
+rm -rf "$plan_dir"

@@ -9,7 +9,9 @@ the lobby (as the homing behaviour does) finds a way out of any room.
 Only the Python standard library: the PNG is written with zlib and struct.
 
     python3 tools/worlds/draw_building.py        # rewrites both files
+    python3 tools/worlds/draw_building.py --height-m 50 --out-dir /tmp/b   # a 1000 x 1000 px variant elsewhere
 """
+import argparse
 import pathlib
 import random
 import struct
@@ -24,7 +26,7 @@ ROOM_COLUMNS = 4            # rooms in each band
 DOOR_M = 2.5                # a doorway's width between rooms and into the lobby
 DOOR_ACROSS_M = 2.0         # a doorway's width between bands
 
-W, H = round(WIDTH_M / PX_M), round(HEIGHT_M / PX_M)
+W, H = 0, 0  # pixels, set by main
 
 
 def px(m):
@@ -85,7 +87,7 @@ def write_png(img, path):
 def write_world(path, band_m, room_m):
     rng = random.Random(7)
     lines = [
-        "# A building: 50 x 40 m, a lobby along the left wall and sixteen rooms",
+        f"# A building: {WIDTH_M:g} x {HEIGHT_M:g} m, a lobby along the left wall and sixteen rooms",
         "# in four bands, joined by doorways. Drawn by tools/worlds/draw_building.py",
         "# (which also writes this file); docs/WORLDS.md \"Floor plans\".",
         "# 64 robots start in the lobby; 48 pucks lie in the rooms; home is the lobby's left part.",
@@ -93,9 +95,9 @@ def write_world(path, band_m, room_m):
         "time_step_s: 0.1",
         "time_limit_s: 7200",
         "floor_plan:",
-        "  image: plans/building.png   # 1000 x 800 px; dark pixels are walls",
+        f"  image: plans/building.png   # {W} x {H} px; dark pixels are walls",
         f"  size_m: [{WIDTH_M}, {HEIGHT_M}]",
-        "# No arena: it is the plan's extent, 50 x 40 m.",
+        f"# No arena: it is the plan's extent, {WIDTH_M:g} x {HEIGHT_M:g} m.",
         f"home: {{x_min_m: {WALL_M}, x_max_m: 3.0, y_min_m: {WALL_M}, y_max_m: {HEIGHT_M - WALL_M}}}",
         "pucks:",
         "  list:",
@@ -115,18 +117,25 @@ def write_world(path, band_m, room_m):
     n = 0
     for col, x in enumerate((3.8, 4.9)):
         for row in range(32):
-            y = 1.0 + row * 1.2 + (0.6 if col else 0.0)
+            y = 1.0 + row * 1.2 * HEIGHT_M / 40 + (0.6 if col else 0.0)
             lines.append(f"  - {{name: robot{n}, x_m: {x}, y_m: {y:.1f}, heading_deg: 0}}")
             n += 1
     path.write_text("\n".join(lines) + "\n")
 
 
 def main():
+    global W, H, HEIGHT_M
     root = pathlib.Path(__file__).resolve().parents[2]
+    ap = argparse.ArgumentParser(description="Draw the building floor plan and write its world file.")
+    ap.add_argument("--height-m", type=float, default=HEIGHT_M, help="the building's depth, metres (40)")
+    ap.add_argument("--out-dir", type=pathlib.Path, default=root / "worlds", help="where building.yaml and plans/ go")
+    args = ap.parse_args()
+    HEIGHT_M = args.height_m
+    W, H = round(WIDTH_M / PX_M), round(HEIGHT_M / PX_M)
     img, band_m, room_m = draw()
-    (root / "worlds" / "plans").mkdir(parents=True, exist_ok=True)
-    write_png(img, root / "worlds" / "plans" / "building.png")
-    write_world(root / "worlds" / "building.yaml", band_m, room_m)
+    (args.out_dir / "plans").mkdir(parents=True, exist_ok=True)
+    write_png(img, args.out_dir / "plans" / "building.png")
+    write_world(args.out_dir / "building.yaml", band_m, room_m)
 
 
 if __name__ == "__main__":
