@@ -3,9 +3,12 @@
 // Simulation (rectangles for Box2D, outline and wall index for the sensors),
 // and steps it with the scripted wander pilot on every robot. Then the same
 // walls written as segments in a YAML world (walls: the plan's outline, no
-// image), loaded and stepped alike. Prints "key: value" lines (docs/PERFORMANCE.md).
+// image), loaded and stepped alike; and one laser scan among those walls
+// through the wall index and testing every wall. Prints "key: value" lines (docs/PERFORMANCE.md).
 //   troupe-bench-floor-plan --world worlds/building.yaml --steps 2000
 #include "cli_parse.hpp"
+#include "devices/laser.hpp"
+#include "sensor_scene.hpp"
 #include "floor_plan.hpp"
 #include "main_guard.hpp"
 #include "scripted_pilot.hpp"
@@ -59,6 +62,34 @@ std::string as_segments(const std::string& text, const troupe::WorldDef& w, cons
     return out.str();
 }
 
+// One 181-beam laser scan among the plan's outline walls, from points on the floor, microseconds:
+// through the wall index, and testing every wall (as the sensors did before it).
+std::pair<double, double> laser_scan_us(const troupe::WorldDef& w, const std::vector<troupe::Segment>& outline) {
+    troupe::SensorScene indexed(w.arena.width_m, w.arena.height_m, 1.0, 0.5);
+    indexed.interior_walls = outline;
+    troupe::SensorScene scanned = indexed;  // no index: every wall
+    indexed.index_walls();
+    std::vector<troupe::Pose2> poses;
+    troupe::Stream pick(1, "bench/poses");
+    while (poses.size() < 256) {
+        const troupe::Pose2 p{pick.uniform(0.0, w.arena.width_m), pick.uniform(0.0, w.arena.height_m), pick.uniform(-3.14, 3.14)};
+        if (!troupe::disc_meets_plan(*w.floor_plan, p.position(), 0.15)) poses.push_back(p);
+    }
+    const troupe::LaserDef laser;
+    troupe::LaserScan out;
+    auto time_us = [&](const troupe::SensorScene& scene) {
+        const auto t0 = Clock::now();
+        int scans = 0;
+        for (int round = 0; round < 20; ++round)
+            for (const troupe::Pose2& p : poses) {
+                troupe::sense(laser, {scene, -1, p, 0.15, nullptr}, out);
+                ++scans;
+            }
+        return 1e6 * seconds_since(t0) / scans;
+    };
+    return {time_us(indexed), time_us(scanned)};
+}
+
 }  // namespace
 
 // main's body; main below runs it inside run_main (common/main_guard.hpp).
@@ -86,6 +117,7 @@ static int program_main(int argc, char** argv) {
     const std::size_t rects = troupe::merge_occupied(*w.floor_plan).size();
     const std::vector<troupe::Segment> outline = troupe::outline_segments(*w.floor_plan);
     const double plan_steps_per_s = steps_per_s(sim, steps);
+    const auto [scan_indexed_us, scan_every_wall_us] = laser_scan_us(w, outline);
 
     std::ifstream in(world_path);
     std::stringstream text;
@@ -110,6 +142,8 @@ static int program_main(int argc, char** argv) {
     std::printf("%s_build_ms: %.1f\n", k, 1000 * build_s);
     std::printf("%s_steps: %ld\n", k, steps);
     std::printf("%s_steps_per_s: %.0f\n", k, plan_steps_per_s);
+    std::printf("%s_laser_scan_us: %.2f\n", k, scan_indexed_us);
+    std::printf("%s_laser_scan_every_wall_us: %.2f\n", k, scan_every_wall_us);
     std::printf("%s_as_segments_yaml_kib: %.0f\n", k, static_cast<double>(yaml.size()) / 1024.0);
     std::printf("%s_as_segments_load_ms: %.1f\n", k, 1000 * segments_load_s);
     std::printf("%s_as_segments_build_ms: %.1f\n", k, 1000 * segments_build_s);
