@@ -95,6 +95,7 @@ bool Simulation::is_free(const Vec2& p, double radius) const {
         const double t = std::clamp((p - wall.from).dot(d) / d.squaredNorm(), 0.0, 1.0);
         if ((wall.from + t * d - p).norm() < radius) return false;
     }
+    if (s.world.floor_plan && disc_meets_plan(*s.world.floor_plan, p, radius)) return false;
     for (int i = 0; i < robot_count(); ++i)
         if ((robot_pose(i).position() - p).norm() < radius + s.robots[static_cast<std::size_t>(i)].model->body.radius_m) return false;
     for (int i = 0; i < puck_count(); ++i)

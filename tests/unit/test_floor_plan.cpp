@@ -493,3 +493,13 @@ TEST(WallIndex, ReportsEachWallOnceAndEveryWallWithinReach) {
         }
     }
 }
+
+TEST(FloorPlanSensing, APlaceOnAPlanWallIsNotFreeForAWorldEvent) {
+    WorldDef w = test::bare_world(10.0);
+    w.floor_plan = plan_of({"..........", "..........", ".....#####", "..........", ".........."}, 1.0, 0.0, 5.0);
+    Simulation sim(w, 1);
+    EXPECT_FALSE(sim.is_free({7.5, 7.5}, 0.1)) << "on the wall: row 2 spans y 7..8";
+    EXPECT_FALSE(sim.is_free({7.5, 6.95}, 0.1)) << "touching it from below";
+    EXPECT_TRUE(sim.is_free({7.5, 6.5}, 0.1));
+    EXPECT_TRUE(sim.is_free({2.5, 7.5}, 0.1));
+}
