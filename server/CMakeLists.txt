@@ -29,6 +29,9 @@ target_link_libraries(troupe_trial PUBLIC troupe::core)
 add_library(troupe_server_io STATIC
   io/world_loader.cpp
   io/world_keys.cpp
+  io/stage_syntax.cpp
+  io/stage_colours.cpp
+  io/stage_world.cpp
   io/device_sections.cpp
   io/results_writer.cpp
   io/lcm_codec.cpp
@@ -51,3 +54,7 @@ target_compile_definitions(troupe_server_io PRIVATE TROUPE_VERSION="${PROJECT_VE
 add_executable(troupe-server main.cpp)
 target_link_libraries(troupe-server PRIVATE troupe::server_io CLI11::CLI11)
 target_compile_definitions(troupe-server PRIVATE TROUPE_VERSION="${PROJECT_VERSION}")
+
+# Stage's world files (docs/STAGE.md): converted to a troupe world's YAML for a person to read and edit.
+add_executable(troupe-import-stage import_stage.cpp)
+target_link_libraries(troupe-import-stage PRIVATE troupe::server_io CLI11::CLI11)

@@ -30,7 +30,7 @@ static int program_main(int argc, char** argv) {
     double realtime = 0.0;
     bool print_keys = false;
     app.add_flag("--world-keys", print_keys, "Print the table of the world file's numeric keys (docs/WORLDS.md) and exit");
-    app.add_option("world", world_path, "World file (YAML, docs/WORLDS.md)")->check(CLI::ExistingFile);
+    app.add_option("world", world_path, "World file (YAML, docs/WORLDS.md; or a Stage .world, converted in memory: docs/STAGE.md)")->check(CLI::ExistingFile);
     app.add_option("--seed", opt.seed, "Trial seed: every random stream derives from it")->capture_default_str();
     app.add_flag("--lockstep", lockstep, "Lock-step clock (the default)");
     app.add_option("--realtime", realtime, "Real-time clock at SPEEDUP x wall-clock pace")

@@ -21,6 +21,7 @@ add_executable(troupe_unit_tests
   unit/test_fiducial_io.cpp
   unit/test_gripper.cpp
   unit/test_world_loader.cpp
+  unit/test_stage_world.cpp
   unit/test_robot_models.cpp
   unit/test_determinism.cpp
   unit/test_lcm_codec.cpp

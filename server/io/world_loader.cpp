@@ -4,6 +4,7 @@
 #include "device_sections.hpp"
 #include "event_loader.hpp"
 #include "plain_name.hpp"
+#include "stage_world.hpp"
 #include "world_keys.hpp"
 #include "strict_yaml.hpp"
 
@@ -311,6 +312,7 @@ WorldDef load_world_text(const std::string& yaml_text, const std::string& name) 
 }
 
 WorldDef load_world_file(const std::string& path) {
+    if (is_stage_world_path(path)) return load_stage_world_file(path);  // a Stage world, converted in memory (docs/STAGE.md)
     return load_world_text(read_config_file<WorldFileError>(path, "world file"), path);
 }
 

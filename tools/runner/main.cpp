@@ -324,7 +324,7 @@ static int program_main(int argc, char** argv) {
     std::string trial_out, url = "udpm://239.255.76.67:7667?ttl=0", engine = "lcm";
     const auto engines = CLI::IsMember(kEngines);
     double timeout_s = 900;
-    trial->add_option("world", spec.world, "World file")->required()->check(CLI::ExistingFile);
+    trial->add_option("world", spec.world, "World file (YAML; or a Stage .world: docs/STAGE.md)")->required()->check(CLI::ExistingFile);
     trial->add_option("--algorithm", spec.algorithm, "One of the controllers' algorithms")->required()
         ->check(CLI::Validator(
             [](std::string& v) {

@@ -12,6 +12,7 @@
 #include "receive.hpp"
 #include "results_writer.hpp"
 #include "strict_yaml.hpp"
+#include "stage_world.hpp"
 #include "world_loader.hpp"
 
 #include <lcm/lcm-cpp.hpp>
@@ -98,7 +99,9 @@ std::string prepare_params(const TrialSpec& spec, const std::string& dir) {
 }
 
 std::string world_as_run(const TrialSpec& spec, std::vector<std::string>& robot_names) {
-    YAML::Node world = load_config_file<WorldFileError>(spec.world, "world file");
+    // A Stage world (docs/STAGE.md) is converted in memory first; the rest edits its YAML alike.
+    YAML::Node world = is_stage_world_path(spec.world) ? parse_strict_yaml<WorldFileError>(stage_world_yaml(spec.world), spec.world)
+                                                      : load_config_file<WorldFileError>(spec.world, "world file");
     robot_names.clear();
     if (spec.robots > 0) {
         // N robots on the start line: the x and heading of the world's first
