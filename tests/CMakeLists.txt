@@ -168,3 +168,20 @@ foreach(case
                    ToolsKeys.${case})
   set_tests_properties(ToolsKeys.${case} PROPERTIES TIMEOUT 300 LABELS "tools")
 endforeach()
+
+# Stage world files (docs/STAGE.md) through the programs a user runs: troupe-import-stage
+# writes a world troupe loads (it checks that itself), refuses one it cannot represent naming
+# file, line and word; troupe-run runs a .world over real LCM (troupe-server converting it).
+set(TROUPE_STAGE_WORLDS ${PROJECT_SOURCE_DIR}/tests/worlds/stage)
+add_test(NAME StageImport.WritesAWorldTroupeLoads
+         COMMAND troupe-import-stage ${TROUPE_STAGE_WORLDS}/arena.world --out ${CMAKE_CURRENT_BINARY_DIR}/stage-arena.yaml)
+add_test(NAME StageImport.RefusesAnOmniDriveNamingFileLineAndWord
+         COMMAND troupe-import-stage ${TROUPE_STAGE_WORLDS}/errors/omni.world --out ${CMAKE_CURRENT_BINARY_DIR}/stage-omni.yaml)
+set_tests_properties(StageImport.RefusesAnOmniDriveNamingFileLineAndWord PROPERTIES
+                     PASS_REGULAR_EXPRESSION "omni.world:3: 'omni': troupe's robots have a differential drive")
+add_test(NAME StageImport.TroupeRunRunsAStageWorldOverLcm
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh $<TARGET_FILE:troupe-run> trial ${TROUPE_STAGE_WORLDS}/short.world
+                 --algorithm standard --seed 2 --lcm-url "udpm://239.255.76.67:7741?ttl=0"
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/stage-arena-trial)
+set_tests_properties(StageImport.TroupeRunRunsAStageWorldOverLcm PROPERTIES TIMEOUT 120 LABELS scenario
+                     PASS_REGULAR_EXPRESSION "trial done: .*stage-arena-trial/results.json")

@@ -46,6 +46,13 @@ std::string num(double v) {
 std::string yaml_quoted(const std::string& s) {
     std::string out = "\"";
     for (const char c : s) {
+        const auto u = static_cast<unsigned char>(c);
+        if (u < 0x20 || u == 0x7F) {  // a control character is escaped; YAML takes none as it stands
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\x%02X", u);
+            out += buf;
+            continue;
+        }
         if (c == '"' || c == '\\') out += '\\';
         out += c;
     }
@@ -337,7 +344,9 @@ private:
             {"wifi", "troupe has no radio model"},
         };
         const auto it = why.find(e.type);
-        fail(e.where, e.kind(), it != why.end() ? it->second : "'" + e.type + "' is not a Stage model type troupe converts (docs/STAGE.md lists them)");
+        fail(e.where, e.kind(), it != why.end() ? it->second
+                                          : (e.type == e.kind() ? std::string() : "a " + e.type + ": ") +
+                                                "not a Stage model type troupe converts (docs/STAGE.md lists them)");
     }
 
     // --- the arena ---
