@@ -2,6 +2,7 @@
 // world (YAML, docs/WORLDS.md) for a person to read and edit; what maps to
 // what is in docs/STAGE.md. Warnings go to stderr; an error (something
 // troupe cannot represent) names the Stage file, line and word, and exits 2.
+#include "cli_parse.hpp"
 #include "exit_status.hpp"
 #include "main_guard.hpp"
 #include "stage_world.hpp"
@@ -21,7 +22,7 @@ static int program_main(int argc, char** argv) {
     app.add_option("world", world_path, "Stage world file")->required()->check(CLI::ExistingFile);
     app.add_option("--out", out_path, "The troupe world to write (YAML; default: standard output)");
     app.add_flag("!--no-check", check, "Do not load the result with troupe's world loader after converting");
-    CLI11_PARSE(app, argc, argv);
+    TROUPE_CLI_PARSE(app, argc, argv);
 
     namespace fs = std::filesystem;
     troupe::StageConvertOptions options;

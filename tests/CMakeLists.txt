@@ -66,7 +66,7 @@ target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::inprocess nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE
   TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TROUPE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-test-flood troupe-robot troupe-run)
+add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-test-flood troupe-robot troupe-run troupe-import-stage)
 # The optional programs' tops are tested where they are built.
 if(TARGET troupe-view)
   add_dependencies(troupe_scenario_tests troupe-view)

@@ -207,7 +207,11 @@ private:
         std::vector<std::size_t> open;
         for (std::size_t i = 0; i < t_.size(); ++i) {
             switch (t_[i].kind) {
-            case Tok::Open: open.push_back(i); break;
+            case Tok::Open:
+                open.push_back(i);
+                if (open.size() > kMaxNesting)
+                    fail(t_[i].where, "(", "models nest deeper than " + std::to_string(kMaxNesting) + " levels");
+                break;
             case Tok::Close:
                 if (open.empty()) fail(t_[i].where, ")", "closes nothing (no '(' before it)");
                 match_[open.back()] = i;
@@ -322,6 +326,7 @@ private:
     }
 
     static constexpr std::size_t kMaxWork = 50'000'000;
+    static constexpr std::size_t kMaxNesting = 256;  // ( ... ) within ( ... ): the parser recurses once per level
     const std::vector<Token>& t_;
     const StageLimits& limits_;
     std::vector<std::size_t> match_;

@@ -43,6 +43,7 @@ TEST(ProgramTop, EveryBadCommandLineExitsTwoAndHelpExitsZero) {
         {"troupe-run",
          {{"--no-such-option"}, {"trial", "--algorithm", "timer", "--seed", "1"}, {"experiment"},
           {"trial", world, "--algorithm", "timer", "--seed", "1", "--layout", "-3"}, {"no-such-subcommand"}}},
+        {"troupe-import-stage", {{"--no-such-option"}, {}, {world}, {"no-such.world"}}},  // a YAML world is no Stage world
 #ifdef TROUPE_HAVE_VIEW
         {"troupe-view", {{"--no-such-option"}, {"render"}, {"--port", "70000"}, {"--fps", "0"}}},
 #endif

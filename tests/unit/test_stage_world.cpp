@@ -368,6 +368,9 @@ TEST(StageWorld, EnormousInputsAreBoundedErrorsNotHangs) {
     small.max_total_bytes = 1000;
     EXPECT_THROW(parse_stage_text(std::string(2000, ' '), "big.world", ".", small), StageSyntaxError);
     expect_error("name \"" + std::string(5000, 'x') + "\"\n", "t.world:1", "longer than 4096 characters");
+    std::string nested;
+    for (int i = 0; i < 100000; ++i) nested += "model ( ";
+    expect_error(nested, "t.world:1: '('", "models nest deeper than 256 levels");
     // A chain of 70 defines, each the parent of the next.
     std::string chain = "define m0 model ( )\n";
     for (int i = 1; i <= 70; ++i) chain += "define m" + std::to_string(i) + " m" + std::to_string(i - 1) + " ( )\n";
