@@ -433,3 +433,38 @@ TEST(StageWorld, TroupesLoaderNamesTheConvertedYamlWhenItRefusesTheWorld) {
         EXPECT_NE(std::string(e.what()).find("overlaps robots[0] (a)"), std::string::npos) << e.what();
     }
 }
+
+TEST(StageWorld, OriginsNestedModelsAndRgbaColoursArePlacedAsStagePlacesThem) {
+    const std::string text = kRoom +
+                             "model ( name \"shelf\" pose [1 1 0 90] origin [0.5 0 0 0] size [1 0.2 1]\n"
+                             "        model ( name \"box\" pose [1 0 0 0] size [0.2 0.2 0.2] ) )\n"
+                             "define crate model ( size [0.4 0.4 0.4] mass 3 color_rgba [0 0.5 1 1] )\n"
+                             "crate ( pose [-1 -1 0 0] )\n";
+    const YAML::Node y = YAML::Load(convert_stage_world_text(text, "o.world", ".").yaml);
+    ASSERT_EQ(y["obstacles"].size(), 2u);
+    // The shelf's body: its pose (1, 1) turned 90 degrees, moved by origin 0.5 along its own x: (1, 1.5), then + (5, 4).
+    double cx = 0, cy = 0;
+    for (const auto& v : y["obstacles"][0]["polygon"]) cx += v[0].as<double>() / 4, cy += v[1].as<double>() / 4;
+    EXPECT_NEAR(cx, 6.0, 1e-9);
+    EXPECT_NEAR(cy, 5.5, 1e-9);
+    // The box inside it, at [1 0] in the shelf's frame: (1, 2), then + (5, 4).
+    cx = cy = 0;
+    for (const auto& v : y["obstacles"][1]["polygon"]) cx += v[0].as<double>() / 4, cy += v[1].as<double>() / 4;
+    EXPECT_NEAR(cx, 6.0, 1e-9);
+    EXPECT_NEAR(cy, 6.0, 1e-9);
+    EXPECT_EQ(y["object_kinds"][0]["colour"].as<unsigned>(), 0x0080FFu);
+}
+
+TEST(StageWorld, OdometryErrorsAndSidewaysBoundsAreWarnedOfNotDropped) {
+    const StageConversion c = convert_stage_world_text(
+        kRoom + "position ( name \"r\" localization \"odom\" odom_error [0.05 0.05 0 0.1]\n"
+                "           velocity_bounds [-0.4 0.6 -0.2 0.2 0 0 -45 30] acceleration_bounds [-1 1 0 0 0 0 -90 90] )\n",
+        "v.world", ".");
+    EXPECT_TRUE(has(c.warnings, "v.world:3: warning: 'odom_error': troupe's odometry is exact"));
+    EXPECT_TRUE(has(c.warnings, "v.world:4: warning: 'velocity_bounds': a differential drive does not move sideways"));
+    EXPECT_TRUE(has(c.warnings, "v.world:4: warning: 'acceleration_bounds'"));
+    const YAML::Node m = YAML::Load(c.yaml)["robot_models"][0];
+    EXPECT_DOUBLE_EQ(m["max_speed_mps"].as<double>(), 0.6);
+    EXPECT_DOUBLE_EQ(m["max_turn_rate_dps"].as<double>(), 45.0);
+    EXPECT_EQ(m["name"].as<std::string>(), "position");  // no define: named after its type
+}
