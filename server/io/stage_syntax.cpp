@@ -76,10 +76,11 @@ public:
             throw StageSyntaxError(e.what());
         }
         included_.insert(key);
-        lex_text(text, path, fs::path(path).parent_path().string(), depth);
+        lex_text(text, path, from ? root_dir_ : fs::path(path).parent_path().string(), depth);
     }
 
     void lex_text(const std::string& text, const std::string& name, const std::string& dir, int depth) {
+        if (depth == 0) root_dir_ = dir;  // every include is read relative to the world file's folder, as Stage reads it
         total_bytes_ += text.size();
         if (total_bytes_ > limits_.max_total_bytes)
             fail({name, 1}, "", "the world and its includes exceed " + std::to_string(limits_.max_total_bytes) + " bytes");
@@ -111,7 +112,7 @@ public:
                     const std::string file = read_string(text, i, at);
                     if (!limits_.allow_includes) fail(at, "include", "includes are not read here (no folder to read '" + file + "' from)");
                     if (file.empty()) fail(at, "include", "the file name is empty");
-                    const std::string path = fs::path(file).is_absolute() ? file : (fs::path(dir) / file).string();
+                    const std::string path = fs::path(file).is_absolute() ? file : (fs::path(root_dir_) / file).string();
                     lex_file(path, &at, depth + 1, file);
                     continue;
                 }
@@ -170,6 +171,7 @@ private:
     const StageLimits& limits_;
     StageDocument& doc_;
     std::size_t total_bytes_ = 0;
+    std::string root_dir_;
     std::vector<std::string> open_files_;
     std::set<std::string> included_;
 };

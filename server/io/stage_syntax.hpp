@@ -5,7 +5,7 @@
 //
 // The language: `# comments`, words, numbers, "strings", tuples `[ ... ]`,
 // properties `word value`, entities `word ( ... )`, `include "file"` (relative
-// to the file that includes it) and `define NAME PARENT ( ... )`: an entity
+// to the world file's folder, also in an included file, as Stage reads it) and `define NAME PARENT ( ... )`: an entity
 // `NAME ( ... )` is its parent's entity with the define's properties and
 // children, then its own on top (a later property of the same name wins).
 // Every property and entity remembers the file and line it was written on.

@@ -291,9 +291,10 @@ TEST(StageWorld, SyntaxCoversCommentsStringsTuplesNestedBlocksAndOverrides) {
     EXPECT_EQ(e.find("name")->where.line, 6);
 }
 
-TEST(StageWorld, AnIncludeIsReadRelativeToItsFileAndIncludedOnce) {
+// As Stage reads them: an include in an included file is relative to the world file's folder too.
+TEST(StageWorld, AnIncludeIsReadRelativeToTheWorldFilesFolderAndIncludedOnce) {
     TempDir dir;
-    dir.write("parts/box.inc", "define box model ( size [0.5 0.5 0.5] )\ninclude \"more.inc\"\n");
+    dir.write("parts/box.inc", "define box model ( size [0.5 0.5 0.5] )\ninclude \"parts/more.inc\"\n");
     dir.write("parts/more.inc", "define tall box ( size [0.5 0.5 2] )\n");
     const std::string path = dir.write("w.world", kRoom + "include \"parts/box.inc\"\ninclude \"parts/box.inc\"\ntall ( pose [1 1 0 0] )\n");
     const StageConversion c = convert_stage_world_file(path);
