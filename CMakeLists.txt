@@ -77,7 +77,7 @@ endif()
 if(TROUPE_WARNINGS_AS_ERRORS)
   list(APPEND TROUPE_WARNINGS -Werror)
 endif()
-foreach(target troupe_core troupe_trial troupe_server_io troupe-server troupe_client troupe_control troupe-robot
+foreach(target troupe_core troupe_trial troupe_server_io troupe-server troupe-import-stage troupe_client troupe_control troupe-robot
                troupe_inprocess troupe_runner troupe-run troupe_viewer troupe-view
                troupe-bench-core troupe-bench-controllers troupe-bench-soak troupe-bench-lcm-floor troupe-bench-round
                troupe-scripted-robot troupe_unit_tests troupe_scenario_tests)

@@ -369,6 +369,10 @@ private:
 
     void convert(const Placed& p) {
         check_properties(*p.e, p.role);
+        if (p.role == Role::Home || p.role == Role::Puck || p.role == Role::Inert)
+            for (const StageEntity& c : p.e->children)
+                if (c.type == "block")
+                    warn(c.where, "block", std::string("a ") + role_name(p.role) + "'s outline is its size in troupe: the block is not converted");
         switch (p.role) {
         case Role::Floorplan: floor_plan(p); break;
         case Role::Home: home(p); break;
