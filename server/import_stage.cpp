@@ -21,11 +21,16 @@ static int program_main(int argc, char** argv) {
     bool check = true;
     app.add_option("world", world_path, "Stage world file")->required()->check(CLI::ExistingFile);
     app.add_option("--out", out_path, "The troupe world to write (YAML; default: standard output)");
+    std::vector<double> home;
+    app.add_option("--home", home, "The home when the Stage world names none: X_MIN,X_MAX,Y_MIN,Y_MAX in metres, troupe's frame "
+                                   "(origin at the floor plan's lower-left corner)")
+        ->delimiter(',')->expected(4);
     app.add_flag("!--no-check", check, "Do not load the result with troupe's world loader after converting");
     TROUPE_CLI_PARSE(app, argc, argv);
 
     namespace fs = std::filesystem;
     troupe::StageConvertOptions options;
+    if (!home.empty()) options.home = troupe::RectDef{home[0], home[1], home[2], home[3]};
     options.image_base_dir = out_path.empty() ? fs::current_path().string() : fs::absolute(out_path).parent_path().string();
     troupe::StageConversion c;
     try {

@@ -185,3 +185,9 @@ add_test(NAME StageImport.TroupeRunRunsAStageWorldOverLcm
                  --out ${CMAKE_CURRENT_BINARY_DIR}/stage-arena-trial)
 set_tests_properties(StageImport.TroupeRunRunsAStageWorldOverLcm PROPERTIES TIMEOUT 120 LABELS scenario
                      PASS_REGULAR_EXPRESSION "trial done: .*stage-arena-trial/results.json")
+add_test(NAME StageImport.AWorldWithoutAHomeSaysHowToGiveOne
+         COMMAND troupe-import-stage ${TROUPE_STAGE_WORLDS}/no_home.world --out ${CMAKE_CURRENT_BINARY_DIR}/stage-no-home.yaml)
+set_tests_properties(StageImport.AWorldWithoutAHomeSaysHowToGiveOne PROPERTIES
+                     PASS_REGULAR_EXPRESSION "no_home.world: no home: .*--home X_MIN,X_MAX,Y_MIN,Y_MAX")
+add_test(NAME StageImport.HomeGivenOnTheCommandLine
+         COMMAND troupe-import-stage ${TROUPE_STAGE_WORLDS}/no_home.world --home 0,1,0,6 --out ${CMAKE_CURRENT_BINARY_DIR}/stage-home.yaml)

@@ -196,9 +196,15 @@ public:
                                                "floorplan( size [16 16 0.8] pose [0 0 0 0] bitmap \"map.png\" ) (docs/STAGE.md)");
         arena_from_floorplan();
         for (const Placed& p : placed_) convert(p);
+        if (homes_.empty() && options_.home) {
+            const RectDef& h = *options_.home;
+            homes_.push_back("{x_min_m: " + num(h.x_min_m) + ", x_max_m: " + num(h.x_max_m) + ", y_min_m: " + num(h.y_min_m) +
+                             ", y_max_m: " + num(h.y_max_m) + "}   # --home");
+        }
         if (homes_.empty())
             throw WorldFileError(world_path_ + ": no home: a troupe world needs one; add a model named \"home\", e.g. "
-                                               "model( name \"home\" pose [x y 0 0] size [w h 0.01] obstacle_return 0 ) (docs/STAGE.md)");
+                                               "model( name \"home\" pose [x y 0 0] size [w h 0.01] obstacle_return 0 ), "
+                                               "or give troupe-import-stage --home X_MIN,X_MAX,Y_MIN,Y_MAX (docs/STAGE.md)");
         write();
         return out_;
     }

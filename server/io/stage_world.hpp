@@ -13,6 +13,7 @@
 #include "stage_syntax.hpp"
 #include "world_def.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,8 @@ struct StageConvertOptions {
     // floor_plan.image is written relative to this folder (the folder of the YAML file written);
     // empty: as an absolute path (a world converted in memory).
     std::string image_base_dir;
+    // The home when the Stage world names none: {x_min_m, x_max_m, y_min_m, y_max_m} in troupe's frame.
+    std::optional<RectDef> home;
     StageLimits limits;
 };
 
