@@ -438,6 +438,7 @@ private:
         for (const StageEntity& c : e.children) {
             if (c.type != "block") continue;
             check_properties(c, Role::Block);
+            no_children(c);
             const double n = number_or(c, "points", 0);
             if (n < 3 || n > 1024 || n != std::floor(n)) fail(c.where, "points", "a block has 3 to 1024 points (got " + num(n) + ")");
             std::vector<std::pair<double, double>> poly;
@@ -558,10 +559,11 @@ private:
         std::vector<Group> groups;
         int sensors = 0;
         for (const StageEntity& s : r.children) {
-            if (s.type == "block") { warn(s.where, "block", "draws only (a device has no body in troupe)"); continue; }
+            if (s.type == "block") { warn(s.where, "block", "draws only (a device has no body in troupe)"); no_children(s); continue; }
             if (s.type != "sensor") fail(s.where, s.kind(), "a ranger holds sensor( ... ) models only");
             ++sensors;
             check_properties(s, Role::Sensor);
+            no_children(s);
             const Pose sp = pose_of(s);
             const std::vector<double> range = tuple(s, "range", {0.0, 5.0});
             const double fov = s.find("fov") ? number_or(s, "fov", 0) : 0.1 * 180.0 / kPi;  // Stage's default: 0.1 rad
