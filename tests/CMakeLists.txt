@@ -22,6 +22,7 @@ add_executable(troupe_unit_tests
   unit/test_gripper.cpp
   unit/test_world_loader.cpp
   unit/test_floor_plan.cpp
+  unit/test_stage_world.cpp
   unit/test_robot_models.cpp
   unit/test_determinism.cpp
   unit/test_lcm_codec.cpp
@@ -67,7 +68,7 @@ target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::inprocess nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE
   TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TROUPE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-test-flood troupe-robot troupe-run)
+add_dependencies(troupe_scenario_tests troupe-server troupe-scripted-robot troupe-test-flood troupe-robot troupe-run troupe-import-stage)
 # The optional programs' tops are tested where they are built.
 if(TARGET troupe-view)
   add_dependencies(troupe_scenario_tests troupe-view)
@@ -169,3 +170,26 @@ foreach(case
                    ToolsKeys.${case})
   set_tests_properties(ToolsKeys.${case} PROPERTIES TIMEOUT 300 LABELS "tools")
 endforeach()
+
+# Stage world files (docs/STAGE.md) through the programs a user runs: troupe-import-stage
+# writes a world troupe loads (it checks that itself), refuses one it cannot represent naming
+# file, line and word; troupe-run runs a .world over real LCM (troupe-server converting it).
+set(TROUPE_STAGE_WORLDS ${PROJECT_SOURCE_DIR}/tests/worlds/stage)
+add_test(NAME StageImport.WritesAWorldTroupeLoads
+         COMMAND troupe-import-stage ${TROUPE_STAGE_WORLDS}/arena.world --out ${CMAKE_CURRENT_BINARY_DIR}/stage-arena.yaml)
+add_test(NAME StageImport.RefusesAnOmniDriveNamingFileLineAndWord
+         COMMAND troupe-import-stage ${TROUPE_STAGE_WORLDS}/errors/omni.world --out ${CMAKE_CURRENT_BINARY_DIR}/stage-omni.yaml)
+set_tests_properties(StageImport.RefusesAnOmniDriveNamingFileLineAndWord PROPERTIES
+                     PASS_REGULAR_EXPRESSION "omni.world:3: 'omni': troupe's robots have a differential drive")
+add_test(NAME StageImport.TroupeRunRunsAStageWorldOverLcm
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh $<TARGET_FILE:troupe-run> trial ${TROUPE_STAGE_WORLDS}/short.world
+                 --algorithm standard --seed 2 --lcm-url "udpm://239.255.76.67:7741?ttl=0"
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/stage-arena-trial)
+set_tests_properties(StageImport.TroupeRunRunsAStageWorldOverLcm PROPERTIES TIMEOUT 120 LABELS scenario
+                     PASS_REGULAR_EXPRESSION "trial done: .*stage-arena-trial/results.json")
+add_test(NAME StageImport.AWorldWithoutAHomeSaysHowToGiveOne
+         COMMAND troupe-import-stage ${TROUPE_STAGE_WORLDS}/no_home.world --out ${CMAKE_CURRENT_BINARY_DIR}/stage-no-home.yaml)
+set_tests_properties(StageImport.AWorldWithoutAHomeSaysHowToGiveOne PROPERTIES
+                     PASS_REGULAR_EXPRESSION "no_home.world: no home: .*--home X_MIN,X_MAX,Y_MIN,Y_MAX")
+add_test(NAME StageImport.HomeGivenOnTheCommandLine
+         COMMAND troupe-import-stage ${TROUPE_STAGE_WORLDS}/no_home.world --home 0,1,0,6 --out ${CMAKE_CURRENT_BINARY_DIR}/stage-home.yaml)
