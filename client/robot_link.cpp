@@ -110,6 +110,11 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     state_lcm_ = &lanes_.state(reply.state_url);
     state_wanted_ = reply.state_wanted;
     home_ = {reply.home_x_min_m, reply.home_x_max_m, reply.home_y_min_m, reply.home_y_max_m};
+    extra_homes_.clear();
+    const std::size_t homes = std::min({static_cast<std::size_t>(std::max(0, reply.homes_count)), reply.homes_x_min_m.size(),
+                                        reply.homes_x_max_m.size(), reply.homes_y_min_m.size(), reply.homes_y_max_m.size()});
+    for (std::size_t k = 0; k < homes; ++k)
+        extra_homes_.push_back({reply.homes_x_min_m[k], reply.homes_x_max_m[k], reply.homes_y_min_m[k], reply.homes_y_max_m[k]});
     last_heard_ = Clock::now();
 }
 

@@ -60,6 +60,8 @@ public:
     // The home region from the attach reply (world frame, metres).
     struct Home { double x_min_m = 0, x_max_m = 0, y_min_m = 0, y_max_m = 0; };
     const Home& home() const { return home_; }
+    // The home regions besides home() (none in most worlds).
+    const std::vector<Home>& extra_homes() const { return extra_homes_; }
 
     // True once per new step of readings; the readings stay valid until the next step arrives.
     bool take_readings();
@@ -97,6 +99,7 @@ private:
     bool lockstep_ = true;
     double time_step_s_ = 0.1;
     Home home_;
+    std::vector<Home> extra_homes_;
     troupe_lcm::robot_data_t data_{};
     std::int64_t last_step_ = -1;
     std::int64_t first_step_ = 0;      // the reply's step: the first DATA of the attachment

@@ -210,6 +210,11 @@ static int program_main(int argc, char** argv) {
                 const auto& h = r.link->home();
                 HomeRegion home = params.home_override ? params.home : HomeRegion{h.x_min_m, h.x_max_m, h.y_min_m, h.y_max_m};
                 r.controller = std::make_unique<Controller>(r.name, make_algorithm(algorithm, params), params, home, seed);
+                if (!params.home_override) {
+                    std::vector<HomeRegion> extra;
+                    for (const auto& e : r.link->extra_homes()) extra.push_back({e.x_min_m, e.x_max_m, e.y_min_m, e.y_max_m});
+                    r.controller->set_extra_homes(std::move(extra));
+                }
             }
             const Decision& d = r.controller->step(readings_from(r.link->readings()));
             r.link->send(d.command, std::string(name_of(d.behaviour)));

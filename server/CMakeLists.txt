@@ -1,6 +1,8 @@
 # The simulation core: Box2D world, device models, metric. No LCM, YAML or CLI.
 add_library(troupe_core STATIC
   core/world_def.cpp
+  core/polygon.cpp
+  core/obstacle_bodies.cpp
   core/world_event.cpp
   core/metric.cpp
   core/devices/gripper.cpp
@@ -28,6 +30,7 @@ target_link_libraries(troupe_trial PUBLIC troupe::core)
 # The server's I/O around the core: world files, results files, the LCM adapter, the observers' feed, and the server's rooms.
 add_library(troupe_server_io STATIC
   io/world_loader.cpp
+  io/obstacle_sections.cpp
   io/world_keys.cpp
   io/device_sections.cpp
   io/results_writer.cpp

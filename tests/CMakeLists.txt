@@ -32,6 +32,8 @@ add_executable(troupe_unit_tests
   unit/test_trial.cpp
   unit/test_trial_feed.cpp
   unit/test_obstacle.cpp
+  unit/test_obstacles_objects.cpp
+  unit/test_obstacle_sections.cpp
   unit/test_world_events.cpp
   unit/test_lanes.cpp
   unit/test_message_auth.cpp

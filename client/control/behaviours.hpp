@@ -48,7 +48,7 @@ private:
     int avoid_left_ = 0;          // steps of avoidance still to turn
     double avoid_rate_dps_ = 0.0; // signed
     int phase_ = 0, phase_steps_ = 0, total_steps_ = 0;
-    HomeRegion home_;
+    const HomeRegion& home_;  // the controller's: with several homes it changes to the nearest
 };
 
 }  // namespace troupe::client

@@ -1,5 +1,8 @@
 #include "controller.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace troupe::client {
 
 Controller::Controller(const std::string& robot_name, std::unique_ptr<Algorithm> algorithm, ControllerParams params,
@@ -7,7 +10,30 @@ Controller::Controller(const std::string& robot_name, std::unique_ptr<Algorithm>
     : params_(std::move(params)), home_(home), random_(seed, "robot/" + robot_name),
       algorithm_(std::move(algorithm)), behaviours_(params_, home_, random_) {}
 
+void Controller::set_extra_homes(std::vector<HomeRegion> homes) {
+    if (homes.empty()) return;
+    homes_.clear();
+    homes_.push_back(home_);
+    for (const HomeRegion& h : homes) homes_.push_back(h);
+}
+
+namespace {
+
+double distance_to(const HomeRegion& h, double x, double y) {
+    return std::hypot(x - std::clamp(x, h.x_min_m, h.x_max_m), y - std::clamp(y, h.y_min_m, h.y_max_m));
+}
+
+}  // namespace
+
 const Decision& Controller::step(const Readings& readings) {
+    if (!homes_.empty()) {
+        std::size_t nearest = 0;
+        for (std::size_t k = 1; k < homes_.size(); ++k)
+            if (distance_to(homes_[k], readings.gps.x_m, readings.gps.y_m) <
+                distance_to(homes_[nearest], readings.gps.x_m, readings.gps.y_m))
+                nearest = k;
+        home_ = homes_[nearest];
+    }
     Decision d;
     d.conditions = sense_conditions(readings, params_, home_);
     const Conditions& c = d.conditions;

@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace troupe::client {
 
@@ -33,6 +34,11 @@ public:
     Controller(const Controller&) = delete;
     Controller& operator=(const Controller&) = delete;
 
+    // More home regions besides the one given at construction: from then on the
+    // controller heads for, and counts as home, the one nearest its GPS position
+    // at each step (the first on a tie). None: the one home, as in the study.
+    void set_extra_homes(std::vector<HomeRegion> homes);
+
     const Decision& step(const Readings& readings);
     const Decision& last() const { return last_; }
     const Algorithm& algorithm() const { return *algorithm_; }
@@ -40,7 +46,8 @@ public:
 
 private:
     ControllerParams params_;
-    HomeRegion home_;
+    HomeRegion home_;                // the home it heads for now (Behaviours holds a reference to it)
+    std::vector<HomeRegion> homes_;  // every home, the first one first, when there are extra ones
     Stream random_;
     std::unique_ptr<Algorithm> algorithm_;
     Behaviours behaviours_;

@@ -1,5 +1,6 @@
 // The read-only view of the world that the sensor models see at a step
-// boundary: wall segments, robot and puck discs, and grids to find them.
+// boundary: wall segments, robot and puck discs, and grids to find them;
+// obstacle circles and movable objects (scene_shapes.hpp casts rays at them).
 // The Simulation fills it after physics; the models never touch Box2D.
 #pragma once
 
@@ -12,6 +13,21 @@
 #include <vector>
 
 namespace troupe {
+
+struct SceneDisc {
+    Vec2 centre;
+    double radius_m = 0.0;
+};
+
+// A movable object where it is at this step: a box (half extents along and
+// across its heading) or a disc.
+struct SceneObject {
+    Pose2 pose;
+    bool box = true;
+    double half_length_m = 0.0, half_width_m = 0.0;  // box
+    double radius_m = 0.0;          // disc: its radius; box: half its diagonal (a disc that holds it)
+    std::int32_t colour_rgb = -1;   // 0xRRGGBB blobfinders report; -1: they do not see it
+};
 
 struct SensorScene {
     double arena_width_m = 0.0;
@@ -34,6 +50,10 @@ struct SensorScene {
     SpatialGrid puck_grid;
 
     std::vector<BeaconDef> beacons;  // markers without a body, fixed for the trial (beacon.hpp)
+
+    // Obstacles: polygon edges are in interior_walls; circles are here, fixed for the trial.
+    std::vector<SceneDisc> static_discs;
+    std::vector<SceneObject> objects;  // movable objects, refreshed every step (empty in most worlds)
 
     SensorScene(double width_m, double height_m, double robot_cell_m, double puck_cell_m)
         : arena_width_m(width_m), arena_height_m(height_m),

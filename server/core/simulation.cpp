@@ -90,6 +90,9 @@ Pose2 Simulation::robot_pose(int robot) const { return Impl::pose_of(impl_->robo
 Pose2 Simulation::puck_pose(int puck) const { return Impl::pose_of(impl_->pucks[static_cast<std::size_t>(puck)].body); }
 PuckStatus Simulation::puck_status(int puck) const { return impl_->pucks[static_cast<std::size_t>(puck)].status; }
 Colour Simulation::puck_colour(int puck) const { return impl_->pucks[static_cast<std::size_t>(puck)].colour; }
+int Simulation::object_count() const { return static_cast<int>(impl_->objects.size()); }
+Pose2 Simulation::object_pose(int object) const { return Impl::pose_of(impl_->objects[static_cast<std::size_t>(object)].body); }
+int Simulation::object_kind(int object) const { return impl_->objects[static_cast<std::size_t>(object)].kind; }
 
 std::uint64_t Simulation::state_hash() const {
     std::uint64_t h = kFnvOffsetBasis;
@@ -105,6 +108,7 @@ std::uint64_t Simulation::state_hash() const {
         mix_body(p.body);
         h = fnv1a64_bytes(&p.status, sizeof p.status, h);
     }
+    for (const auto& o : impl_->objects) mix_body(o.body);  // none in most worlds: their hash is as before
     return h;
 }
 

@@ -92,6 +92,10 @@ public:
     Colour puck_colour(int puck) const;
     int held_puck(int robot) const;    // the puck in the robot's gripper; -1 when none
     int puck_holder(int puck) const;   // the robot holding the puck; -1 when none
+    // Movable objects (world().objects, in that order): where each is and its kind (into world().object_kinds).
+    int object_count() const;
+    Pose2 object_pose(int object) const;
+    int object_kind(int object) const;
 
     // Fault injection: moves a body, dropping a carried puck from its gripper.
     // Returns false for a pose outside the arena or a puck already home.

@@ -7,6 +7,7 @@
 #include "simulation.hpp"
 
 #include "devices/sense_devices.hpp"
+#include "obstacle_bodies.hpp"
 #include "rng.hpp"
 #include "sensor_scene.hpp"
 
@@ -40,12 +41,17 @@ struct Simulation::Impl {
         Colour colour;
         PuckStatus status = PuckStatus::InArena;
     };
+    struct Object {
+        b2Body* body = nullptr;
+        int kind = 0;  // into world.object_kinds
+    };
 
     WorldDef world;
     std::vector<RobotModel> models;  // world.models(), fixed for the trial
     b2World physics{b2Vec2(0.0f, 0.0f)};
     std::vector<Robot> robots;
     std::vector<Puck> pucks;
+    std::vector<Object> objects;  // movable objects: bodies made after every robot and puck of the file
     SensorScene scene;
     SequentialUtility metric;
     std::vector<Deposit> deposits;
@@ -65,6 +71,7 @@ struct Simulation::Impl {
         scene.puck_radius_m = w.puck_model.radius_m;
         scene.puck_height_m = w.puck_model.height_m;
         for (const WallDef& wall : w.walls) scene.interior_walls.push_back({wall.from, wall.to});
+        add_obstacles_to_scene(w.obstacles, scene.interior_walls, scene.static_discs);
         scene.beacons = w.beacons;
         world.robots.clear();
         world.pucks.clear();
@@ -72,6 +79,12 @@ struct Simulation::Impl {
         for (const RobotDef& def : w.robots) add_robot_body(def);
         pucks.reserve(w.pucks.size());
         for (const PuckDef& def : w.pucks) add_puck_body(def);
+        objects.reserve(w.objects.size());
+        for (const ObjectDef& def : w.objects) {
+            const ObjectKindDef& kind = w.object_kinds[static_cast<std::size_t>(def.kind)];
+            objects.push_back({make_object_body(physics, kind, def.start), def.kind});
+            scene.objects.push_back(scene_object_of(kind, def.start));
+        }
         sense();
     }
 
@@ -126,6 +139,7 @@ struct Simulation::Impl {
         for (const WallDef& wall : world.walls)
             edge({static_cast<float>(wall.from.x()), static_cast<float>(wall.from.y())},
                  {static_cast<float>(wall.to.x()), static_cast<float>(wall.to.y())});
+        add_obstacle_fixtures(ground, world.obstacles);  // after the walls: a world without obstacles adds none
     }
 
     b2Body* make_disc(const Pose2& pose, double radius, double mass, float damping, float friction) {
@@ -203,7 +217,7 @@ struct Simulation::Impl {
         p.body->SetTransform(b2Vec2(static_cast<float>(at.x()), static_cast<float>(at.y())), 0.0f);
         p.body->SetLinearVelocity(b2Vec2(0, 0));
         p.body->SetAngularVelocity(0);
-        const bool home = world.home.contains(at.x(), at.y());
+        const bool home = world.in_a_home(at.x(), at.y());
         events_now().releases.push_back({robot, puck, home});
         if (home) {
             p.status = PuckStatus::Home;  // removed from the arena, counted
@@ -282,6 +296,7 @@ struct Simulation::Impl {
             scene.puck_visible[p] = pucks[p].status == PuckStatus::InArena ? 1 : 0;
             scene.puck_positions[p] = position_of(static_cast<int>(p));
         }
+        for (std::size_t k = 0; k < objects.size(); ++k) scene.objects[k].pose = pose_of(objects[k].body);
         scene.robot_grid.rebuild(scene.robot_positions, scene.robot_present);
         scene.puck_grid.rebuild(scene.puck_positions, scene.puck_visible);
 

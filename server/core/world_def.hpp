@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,40 @@ struct WallDef {
     Vec2 to;
 };
 
+// Obstacles, movable objects and extra homes (docs/WORLDS.md "Obstacles, objects and homes").
+// A static shape that never moves: a simple polygon (convex or not) or a circle.
+struct ObstacleDef {
+    enum class Shape : std::uint8_t { Polygon, Circle };
+    Shape shape = Shape::Polygon;
+    std::vector<Vec2> vertices;  // polygon: 3 or more, world frame, metres, either winding
+    Vec2 centre{0.0, 0.0};       // circle: centre, metres
+    double radius_m = 0.0;       // circle: radius, metres
+};
+
+// A kind of movable object that robots push (a box or a disc).
+struct ObjectKindDef {
+    enum class Shape : std::uint8_t { Box, Disc };
+    std::string name;
+    Shape shape = Shape::Box;
+    double length_m = 0.4;              // box: along its heading, metres
+    double width_m = 0.3;               // box: across it, metres
+    double radius_m = 0.2;              // disc: radius, metres
+    double mass_kg = 5.0;               // mass, kilograms
+    double friction = 0.3;              // Box2D friction coefficient
+    double floor_damping_per_s = 4.0;   // linear and angular damping standing for floor friction, 1/s
+    std::optional<std::int32_t> colour_rgb;  // 0xRRGGBB blobfinders report; none: they do not see it
+    // Half the largest extent: a disc about the centre holds the whole object.
+    double bound_radius_m() const {
+        return shape == Shape::Disc ? radius_m : 0.5 * std::hypot(length_m, width_m);
+    }
+};
+
+// One movable object: its kind (index into WorldDef::object_kinds) and start pose.
+struct ObjectDef {
+    int kind = 0;
+    Pose2 start;
+};
+
 struct WorldDef {
     std::string name = "world";
     double time_step_s = 0.1;        // simulated seconds per step (SPEC section 2)
@@ -99,6 +134,18 @@ struct WorldDef {
     GripperDef gripper;
     std::vector<RobotModel> robot_models;  // the robot_models section, after the default one
     std::vector<WorldEvent> events;  // changes during the trial, in the file's order (applied by step, then that order)
+    std::vector<ObstacleDef> obstacles;        // static shapes, in the file's order
+    std::vector<ObjectKindDef> object_kinds;   // kinds of movable object
+    std::vector<ObjectDef> objects;            // movable objects, bodies made after robots and pucks
+    std::vector<RectDef> homes;                // home regions besides `home`
+
+    // True when (x, y) lies in `home` or in one of `homes`: a puck released there is deposited.
+    bool in_a_home(double x, double y) const {
+        if (home.contains(x, y)) return true;
+        for (const RectDef& h : homes)
+            if (h.contains(x, y)) return true;
+        return false;
+    }
 
     std::int64_t time_limit_steps() const {
         return static_cast<std::int64_t>(time_limit_s / time_step_s + 0.5);

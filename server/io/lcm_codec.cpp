@@ -75,7 +75,7 @@ void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out) {
         const Blob& s = in.blobfinder.blobs[i];
         troupe_lcm::blobfinder_blob_t& d = b.blobs[i];
         d.id = static_cast<std::int32_t>(i);
-        d.color = rgb_of(s.colour);
+        d.color = rgb_of(s);
         d.area = s.area_px;
         d.x = s.x_px;
         d.y = s.y_px;
@@ -236,6 +236,60 @@ void encode_geometry(const WorldDef& w, troupe_lcm::world_geometry_t& out) {
         out.beacon_x_m.push_back(static_cast<float>(b.x_m));
         out.beacon_y_m.push_back(static_cast<float>(b.y_m));
     }
+    encode_obstacles_and_objects(w, out);
+}
+
+void encode_obstacles_and_objects(const WorldDef& w, troupe_lcm::world_geometry_t& out) {
+    out.polygon_vertex_counts.clear();
+    out.polygon_x_m.clear();
+    out.polygon_y_m.clear();
+    out.circle_x_m.clear();
+    out.circle_y_m.clear();
+    out.circle_radius_m.clear();
+    for (const ObstacleDef& o : w.obstacles) {
+        if (o.shape == ObstacleDef::Shape::Circle) {
+            out.circle_x_m.push_back(static_cast<float>(o.centre.x()));
+            out.circle_y_m.push_back(static_cast<float>(o.centre.y()));
+            out.circle_radius_m.push_back(static_cast<float>(o.radius_m));
+            continue;
+        }
+        out.polygon_vertex_counts.push_back(static_cast<std::int32_t>(o.vertices.size()));
+        for (const Vec2& v : o.vertices) {
+            out.polygon_x_m.push_back(static_cast<float>(v.x()));
+            out.polygon_y_m.push_back(static_cast<float>(v.y()));
+        }
+    }
+    out.polygons_count = static_cast<std::int32_t>(out.polygon_vertex_counts.size());
+    out.polygon_vertices_count = static_cast<std::int32_t>(out.polygon_x_m.size());
+    out.circles_count = static_cast<std::int32_t>(out.circle_x_m.size());
+    out.object_kinds_count = static_cast<std::int32_t>(w.object_kinds.size());
+    out.object_kind_names.clear();
+    out.object_kind_shapes.clear();
+    out.object_kind_length_m.clear();
+    out.object_kind_width_m.clear();
+    out.object_kind_colors.clear();
+    for (const ObjectKindDef& k : w.object_kinds) {
+        const bool box = k.shape == ObjectKindDef::Shape::Box;
+        out.object_kind_names.push_back(k.name);
+        out.object_kind_shapes.push_back(box ? troupe_lcm::world_geometry_t::OBJECT_BOX : troupe_lcm::world_geometry_t::OBJECT_DISC);
+        out.object_kind_length_m.push_back(static_cast<float>(box ? k.length_m : 2 * k.radius_m));
+        out.object_kind_width_m.push_back(static_cast<float>(box ? k.width_m : 2 * k.radius_m));
+        out.object_kind_colors.push_back(k.colour_rgb ? *k.colour_rgb : -1);
+    }
+    out.objects_count = static_cast<std::int32_t>(w.objects.size());
+    out.object_kinds.clear();
+    for (const ObjectDef& o : w.objects) out.object_kinds.push_back(o.kind);
+    out.homes_count = static_cast<std::int32_t>(w.homes.size());
+    out.homes_x_min_m.clear();
+    out.homes_x_max_m.clear();
+    out.homes_y_min_m.clear();
+    out.homes_y_max_m.clear();
+    for (const RectDef& h : w.homes) {
+        out.homes_x_min_m.push_back(h.x_min_m);
+        out.homes_x_max_m.push_back(h.x_max_m);
+        out.homes_y_min_m.push_back(h.y_min_m);
+        out.homes_y_max_m.push_back(h.y_max_m);
+    }
 }
 
 void encode_event(const AppliedEvent& a, std::int64_t trial_id, troupe_lcm::world_event_t& out) {
@@ -344,6 +398,17 @@ void SnapshotEncoder::encode(const Trial& trial, const std::vector<std::uint8_t>
         out.puck_x_m[p] = static_cast<float>(pose.x_m);
         out.puck_y_m[p] = static_cast<float>(pose.y_m);
         out.puck_status[p] = static_cast<std::int8_t>(sim.puck_status(static_cast<int>(p)));
+    }
+    const auto k = static_cast<std::size_t>(sim.object_count());
+    out.objects_count = static_cast<std::int32_t>(k);
+    out.object_x_m.resize(k);
+    out.object_y_m.resize(k);
+    out.object_yaw_rad.resize(k);
+    for (std::size_t o = 0; o < k; ++o) {
+        const Pose2 pose = sim.object_pose(static_cast<int>(o));
+        out.object_x_m[o] = static_cast<float>(pose.x_m);
+        out.object_y_m[o] = static_cast<float>(pose.y_m);
+        out.object_yaw_rad[o] = static_cast<float>(pose.yaw_rad);
     }
 }
 

@@ -24,6 +24,8 @@ void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out);
 RobotCommand decode_command(const troupe_lcm::robot_cmd_t& in);
 
 void encode_geometry(const WorldDef& world, troupe_lcm::world_geometry_t& out);
+// Its obstacles, object kinds, objects' kinds and extra homes (the message's last block; encode_geometry calls it).
+void encode_obstacles_and_objects(const WorldDef& world, troupe_lcm::world_geometry_t& out);
 
 // An applied world event as <prefix>/EVENT announces it.
 void encode_event(const AppliedEvent& applied, std::int64_t trial_id, troupe_lcm::world_event_t& out);

@@ -41,6 +41,13 @@ void RobotAdmission::on_attach(const lcm::ReceiveBuffer* rbuf, const std::string
     reply.home_x_max_m = sim.world().home.x_max_m;
     reply.home_y_min_m = sim.world().home.y_min_m;
     reply.home_y_max_m = sim.world().home.y_max_m;
+    reply.homes_count = static_cast<std::int32_t>(sim.world().homes.size());
+    for (const RectDef& h : sim.world().homes) {
+        reply.homes_x_min_m.push_back(h.x_min_m);
+        reply.homes_x_max_m.push_back(h.x_max_m);
+        reply.homes_y_min_m.push_back(h.y_min_m);
+        reply.homes_y_max_m.push_back(h.y_max_m);
+    }
     RobotLinks& links = s_.links;
     const int i = links.index_of(req.robot);
     if (!authentic) {

@@ -1,5 +1,7 @@
 #include "world_keys.hpp"
 
+#include "obstacle_sections.hpp"
+
 #include <cmath>
 
 namespace troupe {
@@ -61,7 +63,7 @@ const WorldKey* find_world_key(std::string_view path) { return find_key(world_nu
 std::string world_keys_markdown() {
     WorldDef defaults;
     defaults.arena = {std::nan(""), std::nan("")};  // required: no default
-    return markdown_rows<WorldDef>(kKeys, defaults);
+    return markdown_rows<WorldDef>(kKeys, defaults) + markdown_rows<ObjectKindDef>(object_kind_keys(), ObjectKindDef{});
 }
 
 }  // namespace troupe

@@ -3,6 +3,7 @@
 #include "channel_prefix.hpp"
 #include "device_sections.hpp"
 #include "event_loader.hpp"
+#include "obstacle_sections.hpp"
 #include "plain_name.hpp"
 #include "world_keys.hpp"
 #include "strict_yaml.hpp"
@@ -209,8 +210,8 @@ void read_beacons(const Reader& r, const YAML::Node& list, WorldDef& w) {
 }
 
 void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML::Node>& puck_marks,
-                     const std::vector<YAML::Node>& robot_marks) {
-    struct Body { Vec2 at; double radius; std::string what; YAML::Node mark; };
+                     const std::vector<YAML::Node>& robot_marks, const std::vector<YAML::Node>& object_marks) {
+    struct Body { Vec2 at; double radius; std::string what; YAML::Node mark; Footprint shape{}; };
     std::vector<Body> bodies;
     std::vector<double> model_radius;
     for (const RobotModel& m : w.models()) model_radius.push_back(m.body.radius_m);
@@ -221,9 +222,18 @@ void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML:
     for (std::size_t i = 0; i < w.pucks.size(); ++i)
         bodies.push_back({{w.pucks[i].x_m, w.pucks[i].y_m}, w.puck_model.radius_m, "pucks[" + std::to_string(i) + "]", puck_marks[i]});
     for (const Body& b : bodies) require_inside(r, b.mark, b.what, w.arena, b.at.x(), b.at.y(), b.radius);
+    double widest_object = 0.0;  // movable objects (their footprint is a box or a disc; the loader saw them inside)
+    for (std::size_t i = 0; i < w.objects.size(); ++i) {
+        const ObjectKindDef& kind = w.object_kinds[static_cast<std::size_t>(w.objects[i].kind)];
+        const Footprint f = footprint_of(kind, w.objects[i].start);
+        widest_object = std::max(widest_object, f.radius_m);
+        bodies.push_back({f.at, f.radius_m, "objects[" + std::to_string(i) + "] (a " + kind.name + ")", object_marks[i], f});
+    }
+    for (Body& b : bodies)
+        if (b.shape.radius_m == 0.0) b.shape = Footprint{b.at, b.radius};
     // A hash grid of cells as wide as the widest body: two bodies that overlap lie in the same or
     // neighbouring cells, so the check is linear however the bodies lie (a long start line at one x too).
-    const double cell_m = std::max(widest_robot, w.puck_model.radius_m) * 2;
+    const double cell_m = std::max({widest_robot, w.puck_model.radius_m, widest_object}) * 2;
     auto cell_key = [](std::int64_t cx, std::int64_t cy) { return static_cast<std::uint64_t>(cx) << 32 | static_cast<std::uint32_t>(cy); };
     std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -235,7 +245,7 @@ void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML:
                 const auto near = cells.find(cell_key(cx + dx, cy + dy));
                 if (near == cells.end()) continue;
                 for (const std::size_t j : near->second)
-                    if ((bodies[j].at - q.at).norm() < bodies[j].radius + q.radius) r.fail(q.mark, q.what, "overlaps " + bodies[j].what);
+                    if (footprints_overlap(bodies[j].shape, q.shape)) r.fail(q.mark, q.what, "overlaps " + bodies[j].what);
             }
         cells[cell_key(cx, cy)].push_back(i);
     }
@@ -245,7 +255,8 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
     WorldDef w;
     if (!root.IsMap()) r.fail(root, "(top level)", "a world file is a mapping of keys (see docs/WORLDS.md)");
     r.only_keys(root, "", {"name", "time_step_s", "time_limit_s", "physics_substeps", "arena", "walls", "home", "pucks",
-                           "robot", "robot_models", "robots", "laser", "camera", "gripper", "events", "beacons"});
+                           "robot", "robot_models", "robots", "laser", "camera", "gripper", "events", "beacons",
+                           "obstacles", "object_kinds", "objects", "homes"});
     w.name = r.get<std::string>(root, "", "name", w.name);
     if (w.name.size() > kMaxWorldNameBytes)
         r.fail(root["name"], "name", "is " + std::to_string(w.name.size()) + " bytes; a world's name has at most " +
@@ -285,6 +296,8 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
     read_robots(r, root, w, robot_marks);
     check_robot_fiducial_ids(r, w, robot_marks);
     read_beacons(r, root["beacons"], w);
+    std::vector<YAML::Node> object_marks;
+    read_obstacle_sections(r, root, w, object_marks);
 
     if (const YAML::Node n = root["laser"]; n.IsDefined()) {
         r.only_keys(n, "laser", keys_of(world_number_keys(), "laser"));
@@ -299,7 +312,7 @@ WorldDef read_world(const YAML::Node& root, const Reader& r) {
         r.only_keys(n, "gripper", keys_of(world_number_keys(), "gripper"));
         read_number_keys(r, n, "gripper", world_number_keys(), w);
     }
-    check_placement(r, w, puck_marks, robot_marks);
+    check_placement(r, w, puck_marks, robot_marks, object_marks);
     w.events = read_events(r, root["events"], w, "world");
     return w;
 }

@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const troupe::WorldFileError&) {
         return 0;
     }
-    if (w.robots.size() + w.pucks.size() > 2000) return 0;  // loads; too big to step here
+    if (w.robots.size() + w.pucks.size() + w.objects.size() > 2000) return 0;  // loads; too big to step here
     troupe::Trial trial(w, 1);
     trial.start();
     for (int k = 0; k < 5 && !trial.finished(); ++k) trial.step();

@@ -86,6 +86,9 @@ def main():
     rep.data_url, rep.command_url = "udpm://239.255.76.67:7670?ttl=0", "udpm://239.255.76.67:7668?ttl=0"
     rep.state_url, rep.state_wanted = "udpm://239.255.76.67:7669?ttl=0", True
     write("fuzz_robot_messages", "attach_reply_lanes", 0, rep)
+    rep.homes_count = 1
+    rep.homes_x_min_m, rep.homes_x_max_m, rep.homes_y_min_m, rep.homes_y_max_m = [7.25], [8.75], [0.0], [1.5]
+    write("fuzz_robot_messages", "attach_reply_two_homes", 0, rep)
     data = robot_data_t()
     data.header, data.sim_time_s = header(), 0.5
     data.laser.min_angle_rad, data.laser.max_angle_rad, data.laser.resolution_rad = -1.5708, 1.5708, 0.017453
@@ -112,12 +115,20 @@ def main():
     g.robots_count, g.robot_names = 1, ["robot0"]
     g.pucks_count, g.puck_colors = 2, [0xFF0000, 0x0000FF]
     g.walls_count = 0
+    g.polygons_count, g.polygon_vertex_counts, g.polygon_vertices_count = 1, [3], 3
+    g.polygon_x_m, g.polygon_y_m = [1.0, 2.0, 1.5], [1.0, 1.0, 2.0]
+    g.circles_count, g.circle_x_m, g.circle_y_m, g.circle_radius_m = 1, [4.5], [4.5], [0.3]
+    g.object_kinds_count, g.object_kind_names, g.object_kind_shapes = 1, ["crate"], [g.OBJECT_BOX]
+    g.object_kind_length_m, g.object_kind_width_m, g.object_kind_colors = [0.4], [0.3], [0xFFFF00]
+    g.objects_count, g.object_kinds = 1, [0]
+    g.homes_count, g.homes_x_min_m, g.homes_x_max_m, g.homes_y_min_m, g.homes_y_max_m = 1, [5.0], [6.0], [0.0], [1.0]
     snap = world_snapshot_t()
     snap.header, snap.robots_count, snap.pucks_count = header(robot=""), 1, 2
     snap.robot_x_m, snap.robot_y_m, snap.robot_yaw_rad = [3.0], [3.0], [0.0]
     snap.robot_status, snap.robot_behaviour, snap.robot_carrying = [1], [0], [-1]
     snap.behaviours_count, snap.behaviour_names = 1, ["homing"]
     snap.puck_x_m, snap.puck_y_m, snap.puck_status = [2.0, 4.0], [2.0, 4.0], [0, 1]
+    snap.objects_count, snap.object_x_m, snap.object_y_m, snap.object_yaw_rad = 1, [3.0], [1.5], [0.3]
     seq = b""
     for channel, msg in ((0, g), (1, snap), (2, ts), (3, data), (4, st)):
         body = msg.encode()

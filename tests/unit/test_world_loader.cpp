@@ -2,6 +2,7 @@
 // class of bad input is refused with a message naming file, line and key.
 #include "world_errors.hpp"
 #include "world_keys.hpp"
+#include "obstacle_sections.hpp"
 #include "world_loader.hpp"
 #include "special_files.hpp"
 
@@ -112,7 +113,7 @@ TEST(WorldKeys, TheDocsListEveryKeyAsTheTableHasIt) {
     for (std::string row; std::getline(rows, row); ++n)
         EXPECT_NE(docs.find(row), std::string::npos) << "docs/WORLDS.md lacks (or differs from) the row\n" << row
                                                      << "\n(print them with troupe-server --world-keys)";
-    EXPECT_EQ(n, static_cast<int>(world_number_keys().size()));
+    EXPECT_EQ(n, static_cast<int>(world_number_keys().size() + object_kind_keys().size()));
 }
 
 TEST(WorldLoaderErrors, PuckOutsideTheArena) {

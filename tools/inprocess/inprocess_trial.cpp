@@ -17,7 +17,13 @@ std::unique_ptr<client::Controller> InProcessTrial::make_controller(const std::s
     const client::HomeRegion home = params_.home_override
                                         ? params_.home
                                         : client::HomeRegion{w.home.x_min_m, w.home.x_max_m, w.home.y_min_m, w.home.y_max_m};
-    return std::make_unique<client::Controller>(robot, client::make_algorithm(algorithm_, params_), params_, home, seed_);
+    auto controller = std::make_unique<client::Controller>(robot, client::make_algorithm(algorithm_, params_), params_, home, seed_);
+    if (!params_.home_override) {
+        std::vector<client::HomeRegion> extra;
+        for (const RectDef& h : w.homes) extra.push_back({h.x_min_m, h.x_max_m, h.y_min_m, h.y_max_m});
+        controller->set_extra_homes(std::move(extra));
+    }
+    return controller;
 }
 
 // What troupe-run does to robot processes when the server announces an event:

@@ -14,6 +14,8 @@ inline constexpr std::int32_t kTrailRgb = 0xB0B0B0;
 inline constexpr std::int32_t kRobotRgb = 0xD8D8D8;
 inline constexpr std::int32_t kDetachedRobotRgb = 0xFFFFFF;
 inline constexpr std::int32_t kBeaconRgb = 0x1F77B4;  // beacons: small labelled diamonds
+inline constexpr std::int32_t kObstacleRgb = 0x9A9A9A;  // static obstacles, outlined in kWallRgb
+inline constexpr std::int32_t kObjectRgb = 0xB08850;    // a movable object whose kind has no colour
 
 // The study's six behaviours; any other name is drawn in kOtherBehaviourRgb.
 inline constexpr std::pair<std::string_view, std::int32_t> kBehaviourRgb[] = {

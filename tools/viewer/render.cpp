@@ -36,6 +36,62 @@ void disc(cairo_t* cr, double x, double y, double r) {
     cairo_arc(cr, x, y, r, 0, 2 * M_PI);
 }
 
+// Extra homes, then obstacles: polygons and circles, grey with a wall-coloured outline.
+void draw_obstacles_and_homes(cairo_t* cr, const troupe_lcm::world_geometry_t& g, const Transform& t) {
+    const std::size_t homes = std::min({g.homes_x_min_m.size(), g.homes_x_max_m.size(), g.homes_y_min_m.size(), g.homes_y_max_m.size()});
+    set_rgb(cr, kHomeRgb);
+    for (std::size_t k = 0; k < homes; ++k) {
+        cairo_rectangle(cr, t.px(g.homes_x_min_m[k]), t.py(g.homes_y_max_m[k]), t.scale * (g.homes_x_max_m[k] - g.homes_x_min_m[k]),
+                        t.scale * (g.homes_y_max_m[k] - g.homes_y_min_m[k]));
+        cairo_fill(cr);
+    }
+    cairo_set_line_width(cr, 1.5);
+    std::size_t v = 0;
+    const std::size_t vertices = std::min(g.polygon_x_m.size(), g.polygon_y_m.size());
+    for (const std::int32_t count : g.polygon_vertex_counts) {
+        cairo_new_path(cr);
+        for (std::int32_t k = 0; k < count && v < vertices; ++k, ++v) cairo_line_to(cr, t.px(g.polygon_x_m[v]), t.py(g.polygon_y_m[v]));
+        cairo_close_path(cr);
+        set_rgb(cr, kObstacleRgb);
+        cairo_fill_preserve(cr);
+        set_rgb(cr, kWallRgb);
+        cairo_stroke(cr);
+    }
+    const std::size_t circles = std::min({g.circle_x_m.size(), g.circle_y_m.size(), g.circle_radius_m.size()});
+    for (std::size_t k = 0; k < circles; ++k) {
+        disc(cr, t.px(g.circle_x_m[k]), t.py(g.circle_y_m[k]), t.scale * g.circle_radius_m[k]);
+        set_rgb(cr, kObstacleRgb);
+        cairo_fill_preserve(cr);
+        set_rgb(cr, kWallRgb);
+        cairo_stroke(cr);
+    }
+}
+
+// Movable objects where the snapshot has them, in their kind's colour, boxes turned to their heading.
+void draw_objects(cairo_t* cr, const troupe_lcm::world_geometry_t& g, const troupe_lcm::world_snapshot_t& s, const Transform& t) {
+    const std::size_t kinds = std::min({g.object_kind_shapes.size(), g.object_kind_length_m.size(), g.object_kind_width_m.size(),
+                                        g.object_kind_colors.size()});
+    const std::size_t n = std::min({static_cast<std::size_t>(std::max(0, s.objects_count)), s.object_x_m.size(), s.object_y_m.size(),
+                                    s.object_yaw_rad.size(), g.object_kinds.size()});
+    cairo_set_line_width(cr, 1.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(g.object_kinds[i]);
+        if (g.object_kinds[i] < 0 || k >= kinds) continue;
+        const double length = t.scale * g.object_kind_length_m[k], width = t.scale * g.object_kind_width_m[k];
+        cairo_save(cr);
+        cairo_translate(cr, t.px(s.object_x_m[i]), t.py(s.object_y_m[i]));
+        cairo_rotate(cr, -s.object_yaw_rad[i]);
+        cairo_new_path(cr);
+        if (g.object_kind_shapes[k] == troupe_lcm::world_geometry_t::OBJECT_DISC) cairo_arc(cr, 0, 0, length / 2, 0, 2 * M_PI);
+        else cairo_rectangle(cr, -length / 2, -width / 2, length, width);
+        set_rgb(cr, g.object_kind_colors[k] >= 0 ? g.object_kind_colors[k] : kObjectRgb);
+        cairo_fill_preserve(cr);
+        set_rgb(cr, kWallRgb);
+        cairo_stroke(cr);
+        cairo_restore(cr);
+    }
+}
+
 using Trails = std::vector<std::deque<std::pair<double, double>>>;
 
 void draw(cairo_t* cr, const Scene& scene, const Transform& t, int width, int height, Trails& trails, int trail_len) {
@@ -57,6 +113,7 @@ void draw(cairo_t* cr, const Scene& scene, const Transform& t, int width, int he
         cairo_line_to(cr, t.px(g.wall_x1_m[i]), t.py(g.wall_y1_m[i]));
         cairo_stroke(cr);
     }
+    draw_obstacles_and_homes(cr, g, t);
     // Beacons: a small diamond each, with its id.
     cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr, 9.0);
@@ -95,6 +152,7 @@ void draw(cairo_t* cr, const Scene& scene, const Transform& t, int width, int he
         disc(cr, t.px(s.puck_x_m[p]), t.py(s.puck_y_m[p]), puck_px);
         cairo_fill(cr);
     }
+    draw_objects(cr, g, s, t);
     // Robots: body, heading, behaviour ring, name.
     cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr, std::clamp(std::max(3.0, t.scale * g.robot_radius_m) * 0.9, 7.0, 12.0));

@@ -48,7 +48,7 @@ json palette_json() {
     for (const auto& [name, rgb] : kBehaviourRgb) behaviours[std::string(name)] = css(rgb);
     return {{"home", css(kHomeRgb)}, {"wall", css(kWallRgb)}, {"trail", css(kTrailRgb)}, {"robot", css(kRobotRgb)},
             {"detached", css(kDetachedRobotRgb)}, {"behaviours", behaviours}, {"other", css(kOtherBehaviourRgb)},
-            {"beacon", css(kBeaconRgb)}};
+            {"beacon", css(kBeaconRgb)}, {"obstacle", css(kObstacleRgb)}, {"object", css(kObjectRgb)}};
 }
 
 const char* paddles_name(std::int8_t p) { return p == 1 ? "open" : p == 2 ? "closed" : "moving"; }
@@ -221,6 +221,33 @@ json robot_models_json(const troupe_lcm::world_geometry_t& g) {
     }
     return out;
 }
+// Obstacles, object kinds, each object's kind and the extra homes (world_geometry_t's last block):
+// {polygons: [[[x, y], ...], ...], circles: [[x, y, r], ...], homes: [[x0, x1, y0, y1], ...],
+//  object_kinds: [{name, shape: "box"|"disc", length_m, width_m, color}], objects: [kind, ...]}.
+json obstacles_json(const troupe_lcm::world_geometry_t& g) {
+    json polygons = json::array(), circles = json::array(), homes = json::array(), kinds = json::array();
+    std::size_t v = 0;
+    for (const std::int32_t count : g.polygon_vertex_counts) {
+        json poly = json::array();
+        for (std::int32_t k = 0; k < count && v < g.polygon_x_m.size() && v < g.polygon_y_m.size(); ++k, ++v)
+            poly.push_back({g.polygon_x_m[v], g.polygon_y_m[v]});
+        polygons.push_back(poly);
+    }
+    const std::size_t nc = std::min({g.circle_x_m.size(), g.circle_y_m.size(), g.circle_radius_m.size()});
+    for (std::size_t i = 0; i < nc; ++i) circles.push_back({g.circle_x_m[i], g.circle_y_m[i], g.circle_radius_m[i]});
+    const std::size_t nh = std::min({g.homes_x_min_m.size(), g.homes_x_max_m.size(), g.homes_y_min_m.size(), g.homes_y_max_m.size()});
+    for (std::size_t i = 0; i < nh; ++i) homes.push_back({g.homes_x_min_m[i], g.homes_x_max_m[i], g.homes_y_min_m[i], g.homes_y_max_m[i]});
+    const std::size_t nk = std::min({g.object_kind_names.size(), g.object_kind_shapes.size(), g.object_kind_length_m.size(),
+                                     g.object_kind_width_m.size(), g.object_kind_colors.size()});
+    for (std::size_t i = 0; i < nk; ++i)
+        kinds.push_back({{"name", g.object_kind_names[i]},
+                         {"shape", g.object_kind_shapes[i] == troupe_lcm::world_geometry_t::OBJECT_DISC ? "disc" : "box"},
+                         {"length_m", g.object_kind_length_m[i]}, {"width_m", g.object_kind_width_m[i]},
+                         {"color", g.object_kind_colors[i]}});
+    json objects = json::array();
+    for (const std::int32_t k : g.object_kinds) objects.push_back(k >= 0 && static_cast<std::size_t>(k) < nk ? k : 0);
+    return {{"polygons", polygons}, {"circles", circles}, {"homes", homes}, {"object_kinds", kinds}, {"objects", objects}};
+}
 }  // namespace
 
 json Scene::geometry_json() const {
@@ -239,7 +266,7 @@ json Scene::geometry_json() const {
             {"gripper", {{"reach_m", g.gripper_reach_m}, {"width_m", g.gripper_width_m}}},
             {"robots", g.robot_names}, {"puck_colors", g.puck_colors}, {"palette", palette_json()},
             {"models", models_json(g)}, {"robot_models", robot_models_json(g)},
-            {"beacons", beacons_json(g)}};
+            {"beacons", beacons_json(g)}, {"obstacles", obstacles_json(g)}};
 }
 
 json Scene::util_json() const {
@@ -280,6 +307,7 @@ json Scene::frame_json(const FrameOptions& options, bool replay) const {
                    {"status", s.robot_status}, {"behaviour", s.robot_behaviour}, {"carrying", s.robot_carrying}};
     f["behaviours"] = s.behaviour_names;
     f["pucks"] = {{"x", rounded(s.puck_x_m)}, {"y", rounded(s.puck_y_m)}, {"status", s.puck_status}};
+    if (s.objects_count > 0) f["objects"] = {{"x", rounded(s.object_x_m)}, {"y", rounded(s.object_y_m)}, {"yaw", rounded(s.object_yaw_rad)}};
     if (options.lasers && geometry_) {
         // Every 5th beam of each robot's latest scan: enough to see what it sees.
         json lasers = json::array();

@@ -8,12 +8,17 @@
 // robot's gripper cannot be taken). The arena's own walls cannot occlude: the
 // arena is convex. Blob geometry follows a pinhole camera: the puck's angular
 // width and its height seen from camera.height_m give the bounding box.
+// Movable objects whose kind has a colour are reported too, as blobs of that
+// colour (object >= 0), sized by the object's extent across the line of sight
+// and reaching from the floor to the image's middle row; any object, obstacle
+// circle or polygon edge hides what lies behind it.
 // A model has at most one: it is robot_data_t's `blobfinder`.
 #pragma once
 
 #include "colour.hpp"
 #include "devices/device.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace troupe {
@@ -36,7 +41,12 @@ struct Blob {
     int left_px = 0, right_px = 0, top_px = 0, bottom_px = 0;  // bounding box, inclusive
     double range_m = 0.0;
     double bearing_rad = 0.0;  // robot frame, CCW (left) positive
+    int object = -1;                 // a movable object's blob: its index (colour is then unused)
+    std::int32_t object_rgb = 0;     // and its kind's colour, 0xRRGGBB
 };
+
+// The blob's colour word on the wire, 0xRRGGBB: a puck's colour or an object kind's.
+inline std::int32_t rgb_of(const Blob& b) { return b.object >= 0 ? b.object_rgb : rgb_of(b.colour); }
 
 struct BlobfinderData {
     int width_px = 0, height_px = 0;  // 0 x 0: the robot has no camera

@@ -1,5 +1,7 @@
 #include "devices/bumper.hpp"
 
+#include "scene_shapes.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -66,6 +68,14 @@ void sense(const BumperDef& bumper, const SenseContext& ctx, BumperData& out) {
     if (scene.arena_height_m - c.y() <= touch_m) press({0.0, 1.0});
     for (const Segment& wall : scene.interior_walls) {
         const Vec2 rel = nearest_on(wall, c) - c;
+        if (rel.norm() <= touch_m && rel.norm() > 0.0) press(rel);
+    }
+    for (const SceneDisc& d : scene.static_discs) {
+        const Vec2 rel = d.centre - c;
+        if (rel.norm() <= touch_m + d.radius_m && rel.norm() > 0.0) press(rel);
+    }
+    for (const SceneObject& o : scene.objects) {
+        const Vec2 rel = nearest_on_object(o, c) - c;
         if (rel.norm() <= touch_m && rel.norm() > 0.0) press(rel);
     }
     scene.robot_grid.for_each_near(c, touch_m + scene.max_robot_radius_m, [&](int other) {

@@ -1,5 +1,7 @@
 #include "devices/fiducial.hpp"
 
+#include "scene_shapes.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -34,6 +36,7 @@ struct Target {
 bool hidden(const SensorScene& scene, int self, const Vec2& eye, const Target& t) {
     for (const Segment& wall : scene.interior_walls)
         if (segments_cross(eye, t.at, wall)) return true;
+    if (sight_crosses_obstacle_or_object(scene, eye, t.at, -1)) return true;
     bool behind = false;
     scene.robot_grid.for_each_near(eye, t.item.range_m + scene.max_robot_radius_m, [&](int robot) {
         if (behind || robot == self || robot == t.robot) return;

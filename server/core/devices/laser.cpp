@@ -1,5 +1,7 @@
 #include "devices/laser.hpp"
 
+#include "scene_shapes.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -42,6 +44,7 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
         const auto k = static_cast<std::size_t>(j);
         double r = ray_box_inside(origin, dirs[k], scene.arena_width_m, scene.arena_height_m);
         for (const Segment& wall : scene.interior_walls) r = std::min(r, ray_segment(origin, dirs[k], wall));
+        r = std::min(r, ray_obstacles_and_objects(scene, origin, dirs[k], laser.max_range_m));
         ranges[k] = r;
     }
 

@@ -1,5 +1,7 @@
 #include "devices/ranger.hpp"
 
+#include "scene_shapes.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -103,6 +105,7 @@ void sense(const RangerDef& ranger, const SenseContext& ctx, RangerData& out) {
             r = {origin, {std::cos(a), std::sin(a)}};
             double d = ray_box_inside(origin, r.dir, scene.arena_width_m, scene.arena_height_m);
             for (const Segment& wall : scene.interior_walls) d = std::min(d, ray_segment(origin, r.dir, wall));
+            d = std::min(d, ray_obstacles_and_objects(scene, origin, r.dir, ranger.max_range_m));
             hit[b * rays + j] = d;
         }
     }

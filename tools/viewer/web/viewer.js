@@ -241,6 +241,45 @@ function drawBeacons(ctx, g, P) {
   }
 }
 
+// Obstacles, extra homes and movable objects (geometry.obstacles, frame.objects).
+function drawHomesAndObstacles(ctx, g, P, s) {
+  const o = g.obstacles;
+  if (!o) return;
+  ctx.fillStyle = g.palette.home;
+  for (const [x0, x1, y0, y1] of o.homes) {
+    const [hx, hy] = P(x0, y1);
+    ctx.fillRect(hx, hy, s * (x1 - x0), s * (y1 - y0));
+  }
+  ctx.fillStyle = g.palette.obstacle || "#9a9a9a";
+  ctx.strokeStyle = g.palette.wall;
+  ctx.lineWidth = 1.5;
+  for (const poly of o.polygons) {
+    if (poly.length < 3) continue;
+    ctx.beginPath(); ctx.moveTo(...P(...poly[0]));
+    for (const v of poly.slice(1)) ctx.lineTo(...P(...v));
+    ctx.closePath(); ctx.fill(); ctx.stroke();
+  }
+  for (const [cx, cy, r] of o.circles) { circle(ctx, ...P(cx, cy), s * r); ctx.fill(); ctx.stroke(); }
+}
+
+function drawObjects(ctx, g, f, P, s) {
+  const o = g.obstacles;
+  if (!o || !f.objects) return;
+  ctx.lineWidth = 1;
+  ctx.strokeStyle = "#4d3b1f";
+  for (let i = 0; i < f.objects.x.length; i++) {
+    const kind = o.object_kinds[o.objects[i] || 0];
+    if (!kind) continue;
+    ctx.fillStyle = kind.color >= 0 ? RGB(kind.color) : (g.palette.object || "#b08850");
+    const [x, y] = P(f.objects.x[i], f.objects.y[i]);
+    if (kind.shape === "disc") { circle(ctx, x, y, s * kind.length_m / 2); ctx.fill(); ctx.stroke(); continue; }
+    ctx.save(); ctx.translate(x, y); ctx.rotate(-f.objects.yaw[i]);
+    ctx.fillRect(-s * kind.length_m / 2, -s * kind.width_m / 2, s * kind.length_m, s * kind.width_m);
+    ctx.strokeRect(-s * kind.length_m / 2, -s * kind.width_m / 2, s * kind.length_m, s * kind.width_m);
+    ctx.restore();
+  }
+}
+
 function drawArena() {
   const g = troupe.geometry, f = troupe.frame;
   const ctx = arena.getContext("2d");
@@ -262,8 +301,10 @@ function drawArena() {
   for (const [x0, y0, x1, y1] of g.walls) {
     ctx.beginPath(); ctx.moveTo(...P(x0, y0)); ctx.lineTo(...P(x1, y1)); ctx.stroke();
   }
+  drawHomesAndObstacles(ctx, g, P, s);
   drawBeacons(ctx, g, P);
   if (!f || !f.robots) return;
+  drawObjects(ctx, g, f, P, s);
   const R = f.robots, n = R.x.length;
   // Camera cones and laser rays under the bodies.
   if ($("show-cameras").checked) {
