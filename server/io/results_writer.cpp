@@ -82,6 +82,19 @@ json pucks_of(const Trial& trial) {
     return pucks;
 }
 
+// Movable objects where they started and where they are (docs/WORLDS.md "Obstacles, objects and homes").
+json objects_of(const Simulation& sim) {
+    json objects = json::array();
+    for (int o = 0; o < sim.object_count(); ++o) {
+        const Pose2 pose = sim.object_pose(o);
+        const ObjectDef& def = sim.world().objects[static_cast<std::size_t>(o)];
+        objects.push_back({{"index", o}, {"kind", sim.world().object_kinds[static_cast<std::size_t>(sim.object_kind(o))].name},
+                           {"x_m", pose.x_m}, {"y_m", pose.y_m}, {"yaw_rad", pose.yaw_rad},
+                           {"start", {{"x_m", def.start.x_m}, {"y_m", def.start.y_m}, {"yaw_rad", def.start.yaw_rad}}}});
+    }
+    return objects;
+}
+
 }  // namespace
 
 json results_document(const Trial& trial, const TrialInfo& info) {
@@ -104,7 +117,7 @@ json results_document(const Trial& trial, const TrialInfo& info) {
     for (std::size_t i = 0; i < stats.robots().size(); ++i)
         if (stats.robots()[i].detaches > 0) detaches[w.robots[i].name] = stats.robots()[i].detaches;
 
-    const json out = {
+    json out = {
         {"troupe_version", TROUPE_VERSION},
         {"world", w.name},
         {"world_file", info.world_file},
@@ -144,6 +157,7 @@ json results_document(const Trial& trial, const TrialInfo& info) {
         {"robot_detaches", detaches},
         {"state_hash", hex16(sim.state_hash())},
     };
+    if (sim.object_count() > 0) out["objects"] = objects_of(sim);  // only a world with objects has the key
     return out;
 }
 

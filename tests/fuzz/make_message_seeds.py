@@ -112,7 +112,7 @@ def main():
     g = world_geometry_t()
     g.header, g.world = header(robot=""), "w"
     g.arena_width_m = g.arena_height_m = 6.0
-    g.robots_count, g.robot_names = 1, ["robot0"]
+    g.robots_count, g.robot_names, g.robot_models = 1, ["robot0"], [0]
     g.pucks_count, g.puck_colors = 2, [0xFF0000, 0x0000FF]
     g.walls_count = 0
     g.polygons_count, g.polygon_vertex_counts, g.polygon_vertices_count = 1, [3], 3
