@@ -2,6 +2,9 @@
 // world events (robots and pucks added, removed, failed, recovered).
 #include "simulation_impl.hpp"
 
+#include "polygon.hpp"
+#include "scene_shapes.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -95,6 +98,21 @@ bool Simulation::is_free(const Vec2& p, double radius) const {
         const double t = std::clamp((p - wall.from).dot(d) / d.squaredNorm(), 0.0, 1.0);
         if ((wall.from + t * d - p).norm() < radius) return false;
     }
+    // Clear of every obstacle and movable object too (none in most worlds): a joining robot or a moved puck is not put on one.
+    for (const ObstacleDef& o : s.world.obstacles) {
+        if (o.shape == ObstacleDef::Shape::Circle) {
+            if ((o.centre - p).norm() < radius + o.radius_m) return false;
+            continue;
+        }
+        if (polygon_contains(o.vertices, p)) return false;
+        for (const Segment& e : polygon_edges(o.vertices)) {
+            const Vec2 d = e.b - e.a;
+            const double t = std::clamp((p - e.a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+            if ((e.a + t * d - p).norm() < radius) return false;
+        }
+    }
+    for (const SceneObject& o : s.scene.objects)
+        if ((nearest_on_object(o, p) - p).norm() < radius) return false;
     for (int i = 0; i < robot_count(); ++i)
         if ((robot_pose(i).position() - p).norm() < radius + s.robots[static_cast<std::size_t>(i)].model->body.radius_m) return false;
     for (int i = 0; i < puck_count(); ++i)

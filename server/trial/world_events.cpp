@@ -81,7 +81,7 @@ bool WorldEvents::random_free_pose(const Trial& trial, double radius_m, double w
         const double x = random_.uniform(edge, w.arena.width_m - edge);
         const double y = random_.uniform(edge, w.arena.height_m - edge);
         const double yaw = random_.uniform(-kPi, kPi);
-        if (w.home.contains(x, y)) continue;
+        if (w.in_a_home(x, y)) continue;
         if (!trial.sim().is_free({x, y}, margin)) continue;
         out = {x, y, yaw};
         return true;

@@ -223,3 +223,18 @@ TEST(ExtraHomes, APuckReleasedOutsideEveryHomeStays) {
     for (int i = 0; i < 10; ++i) sim.step();
     EXPECT_EQ(sim.puck_status(0), PuckStatus::InArena);
 }
+
+TEST(ObstacleSensing, NoFreePlaceOnAnObstacleOrAnObject) {
+    WorldDef w = test::bare_world();
+    w.obstacles.push_back(polygon({{4, 4}, {6, 4}, {6, 6}, {4, 6}}));
+    w.obstacles.push_back(circle(8, 2, 0.3));
+    w.object_kinds.push_back(crate());
+    w.objects.push_back({0, {8, 8, 0}});
+    Simulation sim(w, 1);
+    EXPECT_FALSE(sim.is_free({5, 5}, 0.1));      // inside the square
+    EXPECT_FALSE(sim.is_free({3.95, 5}, 0.1));   // overlapping its edge
+    EXPECT_TRUE(sim.is_free({3.8, 5}, 0.1));
+    EXPECT_FALSE(sim.is_free({8.35, 2}, 0.1));   // overlapping the circle
+    EXPECT_FALSE(sim.is_free({8.25, 8}, 0.1));   // overlapping the crate (its face at x = 8.2)
+    EXPECT_TRUE(sim.is_free({8.35, 8}, 0.1));
+}
