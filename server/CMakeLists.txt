@@ -1,6 +1,8 @@
 # The simulation core: Box2D world, device models, metric. No LCM, YAML or CLI.
 add_library(troupe_core STATIC
   core/world_def.cpp
+  core/polygon.cpp
+  core/obstacle_bodies.cpp
   core/world_event.cpp
   core/metric.cpp
   core/floor_plan.cpp
@@ -32,6 +34,7 @@ add_library(troupe_server_io STATIC
   io/world_loader.cpp
   io/floor_plan_image.cpp
   io/floor_plan_section.cpp
+  io/obstacle_sections.cpp
   io/world_keys.cpp
   io/stage_syntax.cpp
   io/stage_colours.cpp

@@ -34,6 +34,8 @@ add_executable(troupe_unit_tests
   unit/test_trial.cpp
   unit/test_trial_feed.cpp
   unit/test_obstacle.cpp
+  unit/test_obstacles_objects.cpp
+  unit/test_obstacle_sections.cpp
   unit/test_world_events.cpp
   unit/test_lanes.cpp
   unit/test_message_auth.cpp
@@ -63,7 +65,8 @@ add_executable(troupe_scenario_tests
   scenario/test_input_scenarios.cpp
   scenario/test_ranger_bumper_scenarios.cpp
   scenario/test_fiducial_scenarios.cpp
-  scenario/test_floor_plan_scenarios.cpp)
+  scenario/test_floor_plan_scenarios.cpp
+  scenario/test_obstacle_scenarios.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::inprocess nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE
