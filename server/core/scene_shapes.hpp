@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace troupe {
 
@@ -35,13 +36,28 @@ inline double ray_object(const Vec2& origin, const Vec2& dir, const SceneObject&
     return std::max(t_in, 0.0);
 }
 
-// The first obstacle circle or object along the ray, within reach_m of origin (farther ones are skipped), or kNoHit.
-inline double ray_obstacles_and_objects(const SensorScene& scene, const Vec2& origin, const Vec2& dir, double reach_m) {
-    double t = kNoHit;
+// The obstacle circles and objects within reach_m of a sensor's origin, gathered
+// once per scan so that each ray tests only these (none in most worlds).
+struct ShapesNear {
+    std::vector<const SceneDisc*> discs;
+    std::vector<const SceneObject*> objects;
+    bool empty() const { return discs.empty() && objects.empty(); }
+};
+
+inline void gather_shapes_near(const SensorScene& scene, const Vec2& origin, double reach_m, ShapesNear& out) {
+    out.discs.clear();
+    out.objects.clear();
     for (const SceneDisc& d : scene.static_discs)
-        if ((d.centre - origin).norm() - d.radius_m <= reach_m) t = std::min(t, ray_disc(origin, dir, d.centre, d.radius_m));
+        if ((d.centre - origin).norm() - d.radius_m <= reach_m) out.discs.push_back(&d);
     for (const SceneObject& o : scene.objects)
-        if ((o.pose.position() - origin).norm() - o.radius_m <= reach_m) t = std::min(t, ray_object(origin, dir, o));
+        if ((o.pose.position() - origin).norm() - o.radius_m <= reach_m) out.objects.push_back(&o);
+}
+
+// The first of the gathered circles and objects along the ray, or kNoHit.
+inline double ray_shapes(const ShapesNear& near, const Vec2& origin, const Vec2& dir) {
+    double t = kNoHit;
+    for (const SceneDisc* d : near.discs) t = std::min(t, ray_disc(origin, dir, d->centre, d->radius_m));
+    for (const SceneObject* o : near.objects) t = std::min(t, ray_object(origin, dir, *o));
     return t;
 }
 

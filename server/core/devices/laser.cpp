@@ -32,6 +32,7 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
     thread_local std::vector<Vec2> dirs;
     thread_local std::vector<double> ranges;
     thread_local std::vector<const Segment*> walls;  // within reach of the origin (and some beyond)
+    thread_local ShapesNear shapes;                  // obstacle circles and objects within reach
     dirs.resize(static_cast<std::size_t>(n));
     ranges.resize(static_cast<std::size_t>(n));
     const double cr = std::cos(out.resolution_rad), sr = std::sin(out.resolution_rad);
@@ -43,11 +44,13 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
 
     walls.clear();
     scene.for_each_wall_near(origin, laser.max_range_m, [&](const Segment& wall) { walls.push_back(&wall); });
+    gather_shapes_near(scene, origin, laser.max_range_m, shapes);
+    const bool any_shape = !shapes.empty();
     for (int j = 0; j < n; ++j) {
         const auto k = static_cast<std::size_t>(j);
         double r = ray_box_inside(origin, dirs[k], scene.arena_width_m, scene.arena_height_m);
         for (const Segment* wall : walls) r = std::min(r, ray_segment(origin, dirs[k], *wall));
-        r = std::min(r, ray_obstacles_and_objects(scene, origin, dirs[k], laser.max_range_m));
+        if (any_shape) r = std::min(r, ray_shapes(shapes, origin, dirs[k]));
         ranges[k] = r;
     }
 

@@ -88,6 +88,7 @@ void sense(const RangerDef& ranger, const SenseContext& ctx, RangerData& out) {
     thread_local std::vector<double> hit;
     thread_local std::vector<Pose2> beam_pose;
     thread_local std::vector<const Segment*> walls;  // within reach of a beam's origin (and some beyond)
+    thread_local ShapesNear shapes;                  // obstacle circles and objects within reach of it
     ray.resize(beams * rays);
     hit.resize(beams * rays);
     beam_pose.resize(beams);
@@ -102,13 +103,15 @@ void sense(const RangerDef& ranger, const SenseContext& ctx, RangerData& out) {
         const double first = n > 1 ? yaw - fov / 2 : yaw;
         walls.clear();
         scene.for_each_wall_near(origin, ranger.max_range_m, [&](const Segment& wall) { walls.push_back(&wall); });
+        gather_shapes_near(scene, origin, ranger.max_range_m, shapes);
+        const bool any_shape = !shapes.empty();
         for (std::size_t j = 0; j < rays; ++j) {
             const double a = first + step * static_cast<double>(j);
             Ray& r = ray[b * rays + j];
             r = {origin, {std::cos(a), std::sin(a)}};
             double d = ray_box_inside(origin, r.dir, scene.arena_width_m, scene.arena_height_m);
             for (const Segment* wall : walls) d = std::min(d, ray_segment(origin, r.dir, *wall));
-            d = std::min(d, ray_obstacles_and_objects(scene, origin, r.dir, ranger.max_range_m));
+            if (any_shape) d = std::min(d, ray_shapes(shapes, origin, r.dir));
             hit[b * rays + j] = d;
         }
     }
