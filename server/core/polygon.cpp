@@ -126,4 +126,14 @@ bool polygon_contains(const std::vector<Vec2>& v, const Vec2& p) {
     return inside;
 }
 
+bool disc_meets_polygon(const std::vector<Vec2>& vertices, const Vec2& p, double radius_m) {
+    if (polygon_contains(vertices, p)) return true;
+    for (const Segment& e : polygon_edges(vertices)) {
+        const Vec2 d = e.b - e.a;
+        const double t = std::clamp((p - e.a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        if ((e.a + t * d - p).norm() < radius_m) return true;
+    }
+    return false;
+}
+
 }  // namespace troupe

@@ -31,4 +31,8 @@ std::vector<Segment> polygon_edges(const std::vector<Vec2>& vertices);
 // True when p lies inside the polygon or on its boundary (crossing number).
 bool polygon_contains(const std::vector<Vec2>& vertices, const Vec2& p);
 
+// True when a disc of radius_m about p overlaps the polygon: its centre inside,
+// or an edge nearer than radius_m.
+bool disc_meets_polygon(const std::vector<Vec2>& vertices, const Vec2& p, double radius_m);
+
 }  // namespace troupe

@@ -105,12 +105,7 @@ bool Simulation::is_free(const Vec2& p, double radius) const {
             if ((o.centre - p).norm() < radius + o.radius_m) return false;
             continue;
         }
-        if (polygon_contains(o.vertices, p)) return false;
-        for (const Segment& e : polygon_edges(o.vertices)) {
-            const Vec2 d = e.b - e.a;
-            const double t = std::clamp((p - e.a).dot(d) / d.squaredNorm(), 0.0, 1.0);
-            if ((e.a + t * d - p).norm() < radius) return false;
-        }
+        if (disc_meets_polygon(o.vertices, p, radius)) return false;
     }
     for (const SceneObject& o : s.scene.objects)
         if ((nearest_on_object(o, p) - p).norm() < radius) return false;

@@ -9,6 +9,7 @@
 #include "stage_world.hpp"
 #include "world_keys.hpp"
 #include "floor_plan.hpp"
+#include "polygon.hpp"
 #include "strict_yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -212,6 +213,54 @@ void read_beacons(const Reader& r, const YAML::Node& list, WorldDef& w) {
     }
 }
 
+// No body starts on a static obstacle (a movable object counts as the disc that holds it).
+// Obstacles' bounding boxes go into a hash grid of 1 m cells or wider, so the check stays
+// about linear; one that spans more than 256 cells is tested against every body instead.
+template <typename Body>
+void check_clear_of_obstacles(const Reader& r, const std::vector<ObstacleDef>& obstacles, const std::vector<Body>& bodies) {
+    double widest_m = 0.0;
+    for (const Body& b : bodies) widest_m = std::max(widest_m, b.radius);
+    const double cell_m = std::max(1.0, 2 * widest_m);
+    auto cell_of = [&](double v) { return static_cast<std::int64_t>(std::floor(v / cell_m)); };
+    auto cell_key = [](std::int64_t cx, std::int64_t cy) { return static_cast<std::uint64_t>(cx) << 32 | static_cast<std::uint32_t>(cy); };
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
+    std::vector<std::size_t> big;
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+        const ObstacleDef& o = obstacles[k];
+        double x0 = o.centre.x() - o.radius_m, x1 = o.centre.x() + o.radius_m, y0 = o.centre.y() - o.radius_m, y1 = o.centre.y() + o.radius_m;
+        if (o.shape == ObstacleDef::Shape::Polygon) {
+            x0 = y0 = kNoHit;
+            x1 = y1 = -kNoHit;
+            for (const Vec2& v : o.vertices) {
+                x0 = std::min(x0, v.x()), x1 = std::max(x1, v.x());
+                y0 = std::min(y0, v.y()), y1 = std::max(y1, v.y());
+            }
+        }
+        const std::int64_t cx0 = cell_of(x0), cx1 = cell_of(x1), cy0 = cell_of(y0), cy1 = cell_of(y1);
+        if ((cx1 - cx0 + 1) * (cy1 - cy0 + 1) > 256) {
+            big.push_back(k);
+            continue;
+        }
+        for (std::int64_t cx = cx0; cx <= cx1; ++cx)
+            for (std::int64_t cy = cy0; cy <= cy1; ++cy) cells[cell_key(cx, cy)].push_back(k);
+    }
+    auto meets = [&](const Body& b, std::size_t k) {
+        const ObstacleDef& o = obstacles[k];
+        const bool hit = o.shape == ObstacleDef::Shape::Circle ? (o.centre - b.at).norm() < b.radius + o.radius_m
+                                                               : disc_meets_polygon(o.vertices, b.at, b.radius);
+        if (hit) r.fail(b.mark, b.what, "at (" + Reader::num(b.at.x()) + ", " + Reader::num(b.at.y()) + ") overlaps obstacles[" +
+                                            std::to_string(k) + "]");
+    };
+    for (const Body& b : bodies) {
+        for (const std::size_t k : big) meets(b, k);
+        const std::int64_t cx = cell_of(b.at.x()), cy = cell_of(b.at.y());
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+            for (std::int64_t dy = -1; dy <= 1; ++dy)
+                if (const auto near = cells.find(cell_key(cx + dx, cy + dy)); near != cells.end())
+                    for (const std::size_t k : near->second) meets(b, k);
+    }
+}
+
 void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML::Node>& puck_marks,
                      const std::vector<YAML::Node>& robot_marks, const std::vector<YAML::Node>& object_marks) {
     struct Body { Vec2 at; double radius; std::string what; YAML::Node mark; Footprint shape{}; };
@@ -238,6 +287,7 @@ void check_placement(const Reader& r, const WorldDef& w, const std::vector<YAML:
         for (const Body& b : bodies)
             if (disc_meets_plan(*w.floor_plan, b.at, b.radius))
                 r.fail(b.mark, b.what, "at (" + Reader::num(b.at.x()) + ", " + Reader::num(b.at.y()) + ") overlaps a wall of the floor plan");
+    if (!w.obstacles.empty()) check_clear_of_obstacles(r, w.obstacles, bodies);
     // A hash grid of cells as wide as the widest body: two bodies that overlap lie in the same or
     // neighbouring cells, so the check is linear however the bodies lie (a long start line at one x too).
     const double cell_m = std::max({widest_robot, w.puck_model.radius_m, widest_object}) * 2;

@@ -148,3 +148,17 @@ TEST(ObstacleSections, TheShippedObstaclesWorldLoads) {
     EXPECT_EQ(w.homes.size(), 1u);
     EXPECT_EQ(w.robots.size(), 4u);
 }
+
+// A body may not start on a static obstacle: inside a polygon, touching its
+// edge, or on a circle; a movable object counts as the disc that holds it.
+TEST(ObstacleSections, ABodyOnAnObstacle) {
+    expect_error(kBase + "obstacles: [{polygon: [[1.5, 1.5], [3, 1.5], [3, 3], [1.5, 3]]}]\n", "robots[0] (a)",
+                 "at (2, 2) overlaps obstacles[0]");
+    expect_error(kBase + "obstacles: [{polygon: [[2.1, 1], [4, 1], [4, 3], [2.1, 3]]}]\n", "robots[0] (a)", "overlaps obstacles[0]");  // its edge 0.1 m from the centre
+    expect_error(kBase + "obstacles: [{circle: [3, 3], radius_m: 0.5}, {circle: [5.2, 8], radius_m: 0.2}]\n", "pucks[0]",
+                 "overlaps obstacles[1]");
+    expect_error(kBase + kKinds + "obstacles: [{circle: [7, 7], radius_m: 0.5}]\nobjects: [{kind: crate, x_m: 7, y_m: 7.6}]\n",
+                 "objects[0] (a crate)", "overlaps obstacles[0]");
+    // Beside an obstacle, clear of it: loads.
+    EXPECT_EQ(test::world_error_of(kBase + "obstacles: [{polygon: [[2.3, 1], [4, 1], [4, 3]]}, {circle: [5, 7], radius_m: 0.5}]\n"), "");
+}
