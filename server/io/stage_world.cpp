@@ -384,7 +384,9 @@ private:
         case Role::Home: home(p); break;
         case Role::Obstacle: obstacle(p); beacon(p); break;
         case Role::Inert:
-            warn(p.e->where, string_or(*p.e, "name", p.e->kind()), "blocks nothing (obstacle_return 0) and is no home: nothing in troupe stands for it");
+            warn(p.e->where, string_or(*p.e, "name", p.e->kind()),
+                 number_or(*p.e, "fiducial_return", 0) != 0 ? "blocks nothing (obstacle_return 0): a beacon fiducial finders see stands for it"
+                                                            : "blocks nothing (obstacle_return 0) and is no home: nothing in troupe stands for it");
             beacon(p);
             break;
         case Role::Puck: puck(p); break;

@@ -1,9 +1,11 @@
 // Stage world files (server/io/stage_world.cpp, docs/STAGE.md): the worlds of
-// tests/worlds/stage are converted, and what troupe's loader takes today is
-// loaded and run; the keys other parts of the schema add (floor_plan,
-// obstacles, object_kinds, objects, homes) are checked in the YAML text.
-// Every error names the Stage file, line and word.
+// tests/worlds/stage are converted, checked in the YAML text, then loaded
+// with troupe's loader and run: the floor plan's walls, obstacles, movable
+// objects, pucks, beacons and homes where Stage puts them. Every error names
+// the Stage file, line and word.
+#include "floor_plan.hpp"
 #include "inprocess_trial.hpp"
+#include "simulation.hpp"
 #include "stage_syntax.hpp"
 #include "stage_world.hpp"
 #include "world_loader.hpp"
@@ -205,19 +207,19 @@ TEST(StageWorld, TheOfficeWorldGivesAFloorPlanObstaclesObjectsAndHomes) {
     EXPECT_FALSE(y["floor_plan"]["origin_m"].IsDefined());  // the plan spans the arena: [0, 0]
     EXPECT_DOUBLE_EQ(y["arena"]["width_m"].as<double>(), 12.0);
     // The home and a second home turned by 90 degrees (its size [1 2] spans 2 m in x).
-    EXPECT_DOUBLE_EQ(y["home"]["x_max_m"].as<double>(), 2.0);
+    EXPECT_DOUBLE_EQ(y["home"]["x_max_m"].as<double>(), 3.0);
     ASSERT_EQ(y["homes"].size(), 1u);
-    EXPECT_DOUBLE_EQ(y["homes"][0]["x_min_m"].as<double>(), 10.0);
-    EXPECT_DOUBLE_EQ(y["homes"][0]["x_max_m"].as<double>(), 12.0);
-    EXPECT_DOUBLE_EQ(y["homes"][0]["y_min_m"].as<double>(), 7.5);
-    EXPECT_DOUBLE_EQ(y["homes"][0]["y_max_m"].as<double>(), 8.5);
-    // The desk: a 1.2 x 0.6 box turned 30 degrees about (6, 6).
+    EXPECT_DOUBLE_EQ(y["homes"][0]["x_min_m"].as<double>(), 9.0);
+    EXPECT_DOUBLE_EQ(y["homes"][0]["x_max_m"].as<double>(), 11.0);
+    EXPECT_DOUBLE_EQ(y["homes"][0]["y_min_m"].as<double>(), 6.5);
+    EXPECT_DOUBLE_EQ(y["homes"][0]["y_max_m"].as<double>(), 7.5);
+    // The desk: a 1.2 x 0.6 box turned 30 degrees about (4, 5.5).
     ASSERT_EQ(y["obstacles"].size(), 2u);
     const YAML::Node desk = y["obstacles"][0]["polygon"];
     ASSERT_EQ(desk.size(), 4u);
     const double c30 = std::cos(M_PI / 6), s30 = std::sin(M_PI / 6);
-    EXPECT_NEAR(desk[0][0].as<double>(), 6 - 0.6 * c30 + 0.3 * s30, 1e-8);
-    EXPECT_NEAR(desk[0][1].as<double>(), 6 - 0.6 * s30 - 0.3 * c30, 1e-8);
+    EXPECT_NEAR(desk[0][0].as<double>(), 4 - 0.6 * c30 + 0.3 * s30, 1e-8);
+    EXPECT_NEAR(desk[0][1].as<double>(), 5.5 - 0.6 * s30 - 0.3 * c30, 1e-8);
     // The pillar: a hexagon block scaled, as Stage scales blocks, to fill its size [0.4 0.4].
     const YAML::Node pillar = y["obstacles"][1]["polygon"];
     ASSERT_EQ(pillar.size(), 6u);
@@ -242,13 +244,98 @@ TEST(StageWorld, TheOfficeWorldGivesAFloorPlanObstaclesObjectsAndHomes) {
     EXPECT_DOUBLE_EQ(y["objects"][0]["heading_deg"].as<double>(), 45.0);
     EXPECT_EQ(y["objects"][2]["kind"].as<std::string>(), "object");
     EXPECT_DOUBLE_EQ(y["objects"][2]["x_m"].as<double>(), 4.0);
-    // One robot: its fiducial_return 1 is its own, so it is its fiducial id.
-    ASSERT_EQ(y["robots"].size(), 1u);
-    EXPECT_EQ(y["robots"][0]["fiducial_id"].as<int>(), 1);
+    ASSERT_EQ(y["pucks"]["list"].size(), 2u);
+    ASSERT_EQ(y["beacons"].size(), 1u);
+    EXPECT_EQ(y["beacons"][0]["id"].as<int>(), 3);
+    EXPECT_TRUE(has(c.warnings, "office.world:55: warning: 'tag3': blocks nothing (obstacle_return 0): a beacon fiducial finders see stands for it"));
+    ASSERT_EQ(y["robots"].size(), 2u);
     // In memory (no folder given) the image is an absolute path, so a copy of the YAML elsewhere still finds it.
     const YAML::Node in_memory = YAML::Load(convert_stage_world_file(kDir + "/office.world").yaml);
     EXPECT_TRUE(fs::path(in_memory["floor_plan"]["image"].as<std::string>()).is_absolute());
     EXPECT_TRUE(fs::exists(in_memory["floor_plan"]["image"].as<std::string>()));
+}
+
+// Stage centres the 12 x 9 m plan on its pose (6, 4.5): its pixels span x 0..12, y 0..9, and troupe's
+// frame is Stage's. The ring wall is 1 m thick, the partition fills x 6..7, y 3..7.
+TEST(StageWorld, TheOfficeWorldLoadsWithItsPlanObstaclesObjectsPucksBeaconAndHomes) {
+    const WorldDef w = load_world_file(kDir + "/office.world");
+    ASSERT_TRUE(w.floor_plan.has_value());
+    EXPECT_DOUBLE_EQ(w.arena.width_m, 12.0);
+    EXPECT_DOUBLE_EQ(w.arena.height_m, 9.0);
+    EXPECT_EQ(w.floor_plan->width_px, 12);
+    EXPECT_EQ(w.floor_plan->height_px, 9);
+    EXPECT_TRUE(disc_meets_plan(*w.floor_plan, {6.5, 5.0}, 0.01));   // the partition
+    EXPECT_TRUE(disc_meets_plan(*w.floor_plan, {0.5, 4.0}, 0.01));   // the west wall
+    EXPECT_FALSE(disc_meets_plan(*w.floor_plan, {6.5, 2.0}, 0.4));   // the way round the partition's south end
+    EXPECT_DOUBLE_EQ(w.home.x_min_m, 1.0);
+    ASSERT_EQ(w.homes.size(), 1u);
+    EXPECT_TRUE(w.in_a_home(10.0, 7.0));  // the dock
+    ASSERT_EQ(w.obstacles.size(), 2u);
+    double desk_x = 0, desk_y = 0;
+    for (const Vec2& v : w.obstacles[0].vertices) desk_x += v.x() / 4, desk_y += v.y() / 4;
+    EXPECT_NEAR(desk_x, 4.0, 1e-9);
+    EXPECT_NEAR(desk_y, 5.5, 1e-9);
+    ASSERT_EQ(w.objects.size(), 3u);
+    EXPECT_DOUBLE_EQ(w.objects[0].start.x_m, 8.0);
+    EXPECT_NEAR(w.objects[0].start.yaw_rad, M_PI / 4, 1e-12);
+    EXPECT_DOUBLE_EQ(w.objects[2].start.x_m, 4.0);
+    EXPECT_EQ(w.object_kinds[static_cast<std::size_t>(w.objects[2].kind)].name, "object");
+    ASSERT_EQ(w.pucks.size(), 2u);
+    EXPECT_DOUBLE_EQ(w.pucks[1].x_m, 5.5);
+    ASSERT_EQ(w.beacons.size(), 1u);
+    EXPECT_EQ(w.beacons[0].id, 3);
+    EXPECT_DOUBLE_EQ(w.beacons[0].x_m, 10.95);
+    ASSERT_EQ(w.robots.size(), 2u);
+    const Simulation sim(w, 1);
+    EXPECT_EQ(sim.object_count(), 3);
+    EXPECT_EQ(sim.puck_count(), 2);
+}
+
+TEST(StageWorld, InTheOfficeTheLaserSeesThePlansWallsAndACrateWhereStagePutsThem) {
+    const WorldDef w = load_world_file(kDir + "/office.world");
+    Simulation sim(w, 1);
+    sim.step();
+    // p1 at (10, 4) faces west; its laser sits 0.05 m ahead, at (9.95, 4).
+    const LaserScan& p1 = sim.readings(0).laser;
+    ASSERT_EQ(p1.ranges_m.size(), 181u);
+    EXPECT_NEAR(p1.ranges_m[90], 9.95 - 7.0, 1e-3);  // the partition's east face
+    EXPECT_NEAR(p1.ranges_m[0], 8.0 - 4.0, 1e-3);    // to its right (north): the ring's inner face at y = 8
+    EXPECT_NEAR(p1.ranges_m[180], 4.0 - 1.0, 1e-3);  // to its left (south): at y = 1
+    // p2 at (9.5, 2) faces the crate at (8, 2), a 0.5 x 0.4 box turned 45 degrees: y = 2 meets its
+    // long south side (y = -0.2 in the box's frame) where x = 0.2 there, at 8 + 0.2 * sqrt(2).
+    const double face_x = 8.0 + 0.2 * std::sqrt(2.0);
+    EXPECT_NEAR(sim.readings(1).laser.ranges_m[90], 9.45 - face_x, 2e-3);
+}
+
+TEST(StageWorld, InTheOfficeARobotPushesACrateAndThePartitionStopsTheOther) {
+    const WorldDef w = load_world_file(kDir + "/office.world");
+    Simulation sim(w, 1);
+    for (int k = 0; k < 120; ++k) {
+        for (int r = 0; r < 2; ++r) sim.set_command(r, RobotCommand{0.3, 0.0});
+        sim.step();
+    }
+    const Pose2 p1 = sim.robot_pose(0), crate = sim.object_pose(0);
+    EXPECT_GT(p1.x_m, 7.0 + 0.22 - 0.02);  // at the partition's east face, not through it
+    EXPECT_LT(p1.x_m, 7.5);
+    EXPECT_LT(crate.x_m, 7.0);  // p2 drove 3.6 m west into it from 1 m away
+    EXPECT_NEAR(sim.object_pose(1).x_m, 9.0, 1e-9);  // the other crate: nobody touched it
+}
+
+TEST(StageWorld, TheOfficeWorldRunsAFewHundredStepsOfTheStandardController) {
+    const WorldDef w = load_world_file(kDir + "/office.world");
+    InProcessTrial trial(w, "standard", 5);
+    for (int k = 0; k < 300; ++k) trial.step();
+    const Simulation& sim = trial.trial().sim();
+    EXPECT_NEAR(sim.sim_time_s(), 300 * w.time_step_s, 1e-9);
+    double moved = 0;
+    for (int r = 0; r < 2; ++r) {
+        const Pose2 p = sim.robot_pose(r);
+        moved = std::max(moved, std::hypot(p.x_m - w.robots[static_cast<std::size_t>(r)].start.x_m,
+                                           p.y_m - w.robots[static_cast<std::size_t>(r)].start.y_m));
+        EXPECT_FALSE(disc_meets_plan(*w.floor_plan, {p.x_m, p.y_m}, 0.2)) << "robot " << r << " in a wall";
+    }
+    EXPECT_GT(moved, 0.5);
+    EXPECT_EQ(sim.object_count(), 3);
 }
 
 TEST(StageWorld, ColoursAreX11NamesGreyLevelsOrHex) {
