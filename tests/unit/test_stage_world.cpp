@@ -310,8 +310,10 @@ TEST(StageWorld, InTheOfficeTheLaserSeesThePlansWallsAndACrateWhereStagePutsThem
 TEST(StageWorld, InTheOfficeARobotPushesACrateAndThePartitionStopsTheOther) {
     const WorldDef w = load_world_file(kDir + "/office.world");
     Simulation sim(w, 1);
+    RobotCommand ahead;
+    ahead.forward_mps = 0.3;
     for (int k = 0; k < 120; ++k) {
-        for (int r = 0; r < 2; ++r) sim.set_command(r, RobotCommand{0.3, 0.0});
+        for (int r = 0; r < 2; ++r) sim.set_command(r, ahead);
         sim.step();
     }
     const Pose2 p1 = sim.robot_pose(0), crate = sim.object_pose(0);
@@ -319,6 +321,26 @@ TEST(StageWorld, InTheOfficeARobotPushesACrateAndThePartitionStopsTheOther) {
     EXPECT_LT(p1.x_m, 7.5);
     EXPECT_LT(crate.x_m, 7.0);  // p2 drove 3.6 m west into it from 1 m away
     EXPECT_NEAR(sim.object_pose(1).x_m, 9.0, 1e-9);  // the other crate: nobody touched it
+}
+
+TEST(StageWorld, APlanCentredOnTheOriginIsReadNextToTheWorldAndShiftedAsStageCentresIt) {
+    TempDir dir;
+    // 4 x 4 pixels of 2 m: a ring wall round Stage's x, y -2..2.
+    dir.write("maps/ring.pgm", "P2\n4 4\n255\n0 0 0 0\n0 255 255 0\n0 255 255 0\n0 0 0 0\n");
+    const std::string path = dir.write("sub/ring.world", "include \"" + kDir + "/pioneer_parts.inc\"\n"
+                                                         "floorplan ( bitmap \"../maps/ring.pgm\" size [ 8 8 1 ] pose [ 0 0 0 0 ] )\n"
+                                                         "model ( name \"home\" pose [ -1 1 0 0 ] size [ 1 1 0.01 ] obstacle_return 0 )\n"
+                                                         "pioneer ( name \"r\" pose [ 0.5 -1 0 0 ] )\n");
+    const WorldDef w = load_world_file(path);
+    EXPECT_DOUBLE_EQ(w.robots[0].start.x_m, 4.5);  // Stage's (x, y) is troupe's (x + 4, y + 4)
+    EXPECT_DOUBLE_EQ(w.robots[0].start.y_m, 3.0);
+    Simulation sim(w, 1);
+    sim.step();
+    const LaserScan& scan = sim.readings(0).laser;
+    ASSERT_EQ(scan.ranges_m.size(), 181u);
+    EXPECT_NEAR(scan.ranges_m[90], 2.0 - 0.55, 1e-3);  // east: the wall's face at Stage x = 2, from the laser at x = 0.55
+    EXPECT_NEAR(scan.ranges_m[0], 1.0, 1e-3);          // south: its face at y = -2
+    EXPECT_NEAR(scan.ranges_m[180], 3.0, 1e-3);        // north: at y = 2
 }
 
 TEST(StageWorld, TheOfficeWorldRunsAFewHundredStepsOfTheStandardController) {
