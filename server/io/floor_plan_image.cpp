@@ -9,6 +9,7 @@
 #include <png.h>
 
 #include <csetjmp>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -78,7 +79,9 @@ const char* read_netpbm(std::FILE* file, double threshold, std::vector<std::uint
         pm_setjmpbuf(previous);
         return "error";
     }
-    pnm_readpaminit(file, &pam, PAM_STRUCT_SIZE(tuple_type));
+    // The struct's size up to tuple_type, as libnetpbm's PAM_STRUCT_SIZE gives it, but without
+    // that macro's member access through a null pointer (undefined behaviour UBSan stops on).
+    pnm_readpaminit(file, &pam, static_cast<int>(offsetof(struct pam, tuple_type) + sizeof pam.tuple_type));
     info.width = pam.width;
     info.height = pam.height;
     if (pam.width <= 0 || pam.height <= 0 || pam.width > kMaxPlanSidePx || pam.height > kMaxPlanSidePx ||
