@@ -6,7 +6,7 @@
 
 namespace troupe {
 
-std::vector<PixelRect> merge_occupied(const FloorPlanDef& plan) {
+std::vector<PixelRect> merge_occupied(const FloorPlanDef& plan, std::size_t limit) {
     const int w = plan.width_px, h = plan.height_px;
     std::vector<PixelRect> rects;
     // open[c]: the rectangle whose run began at column c in the row above, or -1.
@@ -26,6 +26,7 @@ std::vector<PixelRect> merge_occupied(const FloorPlanDef& plan) {
             } else {
                 index = static_cast<int>(rects.size());
                 rects.push_back({begin, col, row, row + 1});
+                if (rects.size() > limit) return rects;
             }
             next[static_cast<std::size_t>(begin)] = index;
             next_opened.push_back(begin);

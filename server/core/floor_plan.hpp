@@ -22,7 +22,9 @@ struct PixelRect {
 // Covers exactly the occupied pixels with non-overlapping rectangles: runs
 // along each row, then a run continues the rectangle above it when both
 // span the same columns. Ordered by top row, then left column.
-std::vector<PixelRect> merge_occupied(const FloorPlanDef& plan);
+// With a limit, it stops once it has made more than limit rectangles (what it has made is
+// then only a count's worth: the caller refuses the plan), so a noisy image costs no more.
+std::vector<PixelRect> merge_occupied(const FloorPlanDef& plan, std::size_t limit = static_cast<std::size_t>(-1));
 
 // A pixel rectangle in the world frame (metres).
 RectDef world_rect(const FloorPlanDef& plan, const PixelRect& r);

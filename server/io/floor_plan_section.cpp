@@ -55,8 +55,8 @@ FloorPlanDef read_floor_plan(const StrictYamlReader<WorldFileError>& r, const YA
         r.fail(n["size_m"], "floor_plan.size_m", "gives " + Reader::num(px_x) + " x " + Reader::num(px_y) + " m pixels (" +
                                                      std::to_string(plan.width_px) + " x " + std::to_string(plan.height_px) +
                                                      " px); a pixel must be at least " + Reader::num(kMinPlanPixelM) + " m a side");
-    if (const std::size_t rects = merge_occupied(plan).size(); rects > kMaxPlanRects)
-        r.fail(image, "floor_plan.image", "'" + name + "' makes " + std::to_string(rects) + " wall rectangles; a floor plan may make at most " +
+    if (merge_occupied(plan, kMaxPlanRects).size() > kMaxPlanRects)
+        r.fail(image, "floor_plan.image", "'" + name + "' makes more wall rectangles than a floor plan may make, " +
                                               std::to_string(kMaxPlanRects) + " (is it dithered or noisy? draw walls as solid dark areas)");
     return plan;
 }

@@ -270,6 +270,7 @@ private:
         for (const std::string& s : expanding_)
             if (s == word) fail(d->second.where, word, "is defined in terms of itself (a define cycle)");
         expanding_.push_back(word);
+        const Nesting level(*this, at);
         StageEntity e = instantiate(d->second.parent, d->second.where, depth + 1);
         e.defines.insert(e.defines.begin(), word);
         body(d->second.begin, d->second.end, e, depth + 1);
@@ -294,6 +295,7 @@ private:
         switch (next.kind) {
         case Tok::Open: {
             const std::size_t close = match_[i + 1];
+            const Nesting level(*this, w.where);
             StageEntity child = instantiate(w.text, w.where, depth);
             body(i + 2, close, child, depth);
             into.children.push_back(std::move(child));
@@ -318,16 +320,38 @@ private:
 
     static StageValue value_of(const Token& t) { return {t.kind == Tok::String, t.text, t.number}; }
 
+    // A later property of the same name replaces the earlier one in place. The
+    // search is linear, so a model holds at most kMaxProperties distinct names.
     static void set(StageEntity& e, StageProperty p) {
         for (StageProperty& q : e.properties)
             if (q.name == p.name) {
                 q = std::move(p);
                 return;
             }
+        if (e.properties.size() >= kMaxProperties)
+            fail(p.where, p.name, "a model has at most " + std::to_string(kMaxProperties) + " different properties");
         e.properties.push_back(std::move(p));
     }
 
-    static constexpr std::size_t kMaxWork = 50'000'000;
+    // One level of recursion (a model inside a model, or a define inside a define);
+    // both together are bounded, so hostile nesting cannot exhaust the stack.
+    struct Nesting {
+        Parser& parser;
+        Nesting(Parser& p, const StageWhere& at) : parser(p) {
+            if (++parser.nesting_ > kMaxRecursion)
+                fail(at, "(", "models and defines nest deeper than " + std::to_string(kMaxRecursion) + " levels together");
+        }
+        ~Nesting() { --parser.nesting_; }
+        Nesting(const Nesting&) = delete;
+        Nesting& operator=(const Nesting&) = delete;
+    };
+
+    // Tokens read with the defines expanded: a legitimate world of a thousand robots reads a
+    // few hundred thousand; the bound keeps a define blow-up to some hundred megabytes.
+    static constexpr std::size_t kMaxWork = 2'000'000;
+    static constexpr std::size_t kMaxProperties = 512;
+    static constexpr int kMaxRecursion = 512;
+    int nesting_ = 0;
     static constexpr std::size_t kMaxNesting = 256;  // ( ... ) within ( ... ): the parser recurses once per level
     const std::vector<Token>& t_;
     const StageLimits& limits_;

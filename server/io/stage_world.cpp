@@ -442,7 +442,7 @@ private:
             check_properties(c, Role::Block);
             no_children(c);
             const double n = number_or(c, "points", 0);
-            if (n < 3 || n > 1024 || n != std::floor(n)) fail(c.where, "points", "a block has 3 to 1024 points (got " + num(n) + ")");
+            if (n < 3 || n > 256 || n != std::floor(n)) fail(c.where, "points", "a block has 3 to 256 points (a troupe polygon's most) (got " + num(n) + ")");
             std::vector<std::pair<double, double>> poly;
             for (int i = 0; i < static_cast<int>(n); ++i) {
                 const std::string key = "point[" + std::to_string(i) + "]";
@@ -526,7 +526,7 @@ private:
         }
         if (number_or(e, "blob_return", 1) != 0) kind += ", colour: " + hex_colour(colour_of(e).value_or(0xFF0000));
         kind += "}";
-        const std::string name = unique_variant(kinds_, plain(e.kind() == "model" ? "object" : e.kind()), kind);
+        const std::string name = unique_variant(kinds_, plain(e.kind() == "model" ? "object" : e.kind()), kind, e);
         const Pose body = body_of(p);
         require_inside(e, body.x, body.y);
         objects_.push_back("  - {kind: " + name + ", x_m: " + num(tx(body.x)) + ", y_m: " + num(ty(body.y)) + ", heading_deg: " + num(body.a_deg) +
@@ -534,16 +534,23 @@ private:
     }
 
     // A name for the text: the first variant of a base takes the base, a different one base_2, base_3, ...
-    static std::string unique_variant(std::vector<std::pair<std::string, std::string>>& variants, const std::string& base, const std::string& text) {
+    // At most kMaxVariants in all (troupe's loader takes 1,024 robot models and object
+    // kinds), so the linear search stays short however many models a world has.
+    std::string unique_variant(std::vector<std::pair<std::string, std::string>>& variants, const std::string& base, const std::string& text,
+                               const StageEntity& e) const {
         int count = 0;
         for (const auto& [n, t] : variants) {
             if (n == base || n.rfind(base + "_", 0) == 0) ++count;
             if ((n == base || n.rfind(base + "_", 0) == 0) && t == text) return n;
         }
+        if (variants.size() >= kMaxVariants)
+            fail(e.where, e.kind(), "more than " + std::to_string(kMaxVariants) +
+                                        " different robot models or object kinds (troupe takes at most 1024 of each)");
         const std::string name = count == 0 ? base : base + "_" + std::to_string(count + 1);
         variants.emplace_back(name, text);
         return name;
     }
+    static constexpr std::size_t kMaxVariants = 1025;
     static std::string plain(const std::string& s) {
         std::string out;
         for (const char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') ? c : '_';
@@ -708,7 +715,7 @@ private:
         std::string text = model + "\n    devices:";
         if (devices.empty()) text += " []";
         for (const std::string& d : devices) text += "\n      - " + d;
-        const std::string model_name = unique_variant(models_, plain(e.kind()), text);
+        const std::string model_name = unique_variant(models_, plain(e.kind()), text, e);
 
         std::string name = string_or(e, "name", "");
         if (name.empty()) name = "robot" + std::to_string(robots_.size());

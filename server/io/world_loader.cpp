@@ -244,7 +244,13 @@ void check_clear_of_obstacles(const Reader& r, const std::vector<ObstacleDef>& o
         for (std::int64_t cx = cx0; cx <= cx1; ++cx)
             for (std::int64_t cy = cy0; cy <= cy1; ++cy) cells[cell_key(cx, cy)].push_back(k);
     }
+    // Obstacles piled over one another (or many wide ones) could still make this quadratic: bounded.
+    constexpr std::uint64_t kMaxTests = 50'000'000;
+    std::uint64_t tests = 0;
     auto meets = [&](const Body& b, std::size_t k) {
+        if (++tests > kMaxTests)
+            r.fail(b.mark, b.what, "the obstacles lie so thick over one another that checking the bodies against them takes more than " +
+                                       std::to_string(kMaxTests) + " tests");
         const ObstacleDef& o = obstacles[k];
         const bool hit = o.shape == ObstacleDef::Shape::Circle ? (o.centre - b.at).norm() < b.radius + o.radius_m
                                                                : disc_meets_polygon(o.vertices, b.at, b.radius);

@@ -317,6 +317,12 @@ TEST(FloorPlanErrors, EachBadInputIsNamedWithFileLineAndKey) {
     write_file("truncated.pgm", "P5 10 10 255\nabc");
     write_file("junk_ascii.pbm", "P1 3 2\n0 1 x\n");
     fs::create_directories(temp_dir() + "/a_folder.png");
+    {  // A checkerboard of 400 x 400 px: 80,000 one-pixel walls, more rectangles than a plan may make.
+        std::string board = "P5 400 400 255\n";
+        for (int r = 0; r < 400; ++r)
+            for (int c = 0; c < 400; ++c) board.push_back((r + c) % 2 ? '\xff' : '\x00');
+        write_file("checkerboard.pgm", board);
+    }
     // A PNG whose header claims 20000 x 20000 px and has (almost) no pixel data.
     {
         auto chunk = [](const std::string& kind_and_data) {
@@ -353,6 +359,7 @@ TEST(FloorPlanErrors, EachBadInputIsNamedWithFileLineAndKey) {
         {"image: ok.pgm, size_m: [2, 1e9]", "", "floor_plan.size_m", "at most 1000 m"},
         {"image: ok.pgm, size_m: [0.01, 1]", "", "floor_plan.size_m", "a pixel must be at least 0.005 m"},
         {"image: ok.pgm, size_m: [2]", "", "floor_plan.size_m", "must be a pair"},
+        {"image: checkerboard.pgm, size_m: [40, 40]", "", "floor_plan.image", "more wall rectangles than a floor plan may make, 65536"},
         {"image: ok.pgm, size_m: [2, 1], threshold: 1.5", "", "floor_plan.threshold", "from 0 (black) to 1 (white)"},
         {"image: ok.pgm, size_m: [2, 1], threshold: -0.1", "", "floor_plan.threshold", "from 0 (black) to 1 (white)"},
         {"image: ok.pgm, size_m: [2, 1], colour: red", "", "floor_plan.colour", "unknown key"},

@@ -474,6 +474,17 @@ TEST(StageWorld, EnormousInputsAreBoundedErrorsNotHangs) {
     const auto start = std::chrono::steady_clock::now();
     expect_error(text, "t.world", "more than 200000 entities");
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+    // A define of 400 properties used 6,000 times: 4.8 million tokens to read, past the bound
+    // (which keeps what the expansion holds in memory to some hundred megabytes).
+    std::string wide = "define a model ( ";
+    for (int i = 0; i < 400; ++i) wide += "p" + std::to_string(i) + " 1 ";
+    wide += ")\n";
+    for (int i = 0; i < 6000; ++i) wide += "a ( )\n";
+    expect_error(wide, "t.world", "the defines expand to too much (more than 2000000 tokens read)");
+    // Plain models past the bound on models.
+    std::string crowd;
+    for (int i = 0; i < 200001; ++i) crowd += "model ( )\n";
+    expect_error(crowd, "t.world:200001", "more than 200000 entities");
     StageLimits small;
     small.max_total_bytes = 1000;
     EXPECT_THROW(parse_stage_text(std::string(2000, ' '), "big.world", ".", small), StageSyntaxError);
@@ -486,6 +497,21 @@ TEST(StageWorld, EnormousInputsAreBoundedErrorsNotHangs) {
     for (int i = 1; i <= 70; ++i) chain += "define m" + std::to_string(i) + " m" + std::to_string(i - 1) + " ( )\n";
     chain += "m70 ( )\n";
     expect_error(chain, "t.world", "defines nest deeper than 64 levels");
+    // Each define uses the one before at the bottom of 200 plain levels: under the bound of
+    // each kind, but 12,000 levels of recursion together; bounded together.
+    std::string deep = "define d0 model ( )\n";
+    for (int i = 1; i <= 60; ++i) {
+        deep += "define d" + std::to_string(i) + " model ( ";
+        for (int k = 0; k < 200; ++k) deep += "model ( ";
+        deep += "d" + std::to_string(i - 1) + " ( ) ";
+        for (int k = 0; k < 200; ++k) deep += ") ";
+        deep += ")\n";
+    }
+    deep += "d60 ( )\n";
+    expect_error(deep, "t.world", "models and defines nest deeper than 512 levels together");
+    std::string many = "model ( ";
+    for (int i = 0; i < 600; ++i) many += "p" + std::to_string(i) + " 1 ";
+    expect_error(many + ")\n", "t.world:1: 'p512'", "a model has at most 512 different properties");
 }
 
 TEST(StageWorld, WhatTroupeCannotRepresentIsAnErrorNamingFileLineAndWord) {
