@@ -382,7 +382,14 @@ private:
         switch (p.role) {
         case Role::Floorplan: floor_plan(p); break;
         case Role::Home: home(p); break;
-        case Role::Obstacle: obstacle(p); beacon(p); break;
+        case Role::Obstacle:
+            obstacle(p);
+            if (number_or(*p.e, "fiducial_return", 0) != 0)
+                warn(p.e->where, string_or(*p.e, "name", p.e->kind()),
+                     "an obstacle with a fiducial_return: troupe's beacon for it lies at its centre, where the obstacle's own edges hide "
+                     "it from fiducial finders with occlusion (give the beacon a model of its own with obstacle_return 0 beside it)");
+            beacon(p);
+            break;
         case Role::Inert:
             warn(p.e->where, string_or(*p.e, "name", p.e->kind()),
                  number_or(*p.e, "fiducial_return", 0) != 0 ? "blocks nothing (obstacle_return 0): a beacon fiducial finders see stands for it"
