@@ -31,6 +31,7 @@ add_executable(troupe_unit_tests
   unit/test_algorithms.cpp
   unit/test_params.cpp
   unit/test_runner.cpp
+  unit/test_eta_estimator.cpp
   unit/test_trial.cpp
   unit/test_trial_feed.cpp
   unit/test_obstacle.cpp

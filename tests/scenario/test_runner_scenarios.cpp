@@ -618,3 +618,76 @@ TEST(RunnerScenario, ASigkilledExperimentLeavesNoTrialRunning) {
     for (const pid_t pid : left) ::kill(pid, SIGKILL);
     EXPECT_FALSE(any_file_named(s.path("out"), "secret"));
 }
+
+// A running trial shows the simulated time it has reached in its folder
+// (progress.json, for the experiment's progress line), over LCM from the
+// server's STATUS and in process from the engine, and takes it away at its end.
+TEST(RunnerScenario, ARunningTrialShowsTheSimulatedTimeItHasReachedAndTakesItAwayAtItsEnd) {
+    Scene s;
+    for (const std::string engine : {"lcm", "inprocess"}) {
+        const std::string dir = s.path("trial-" + engine);
+        // env4 with Probabilistic runs long (its relays): seconds of wall time on either engine.
+        Process p({kBin + "/troupe-run", "--no-plots", "trial", std::string(TROUPE_SOURCE_DIR) + "/worlds/env4.yaml", "--engine", engine,
+                   "--algorithm", "probabilistic", "--seed", "2007", "--time-limit-s", engine == "lcm" ? "1500" : "20000", "--out", dir,
+                   "--lcm-url", s.url()},
+                  s.log());
+        double seen_s = 0;
+        int readings = 0;
+        while (p.running()) {
+            std::ifstream in(fs::path(dir) / "progress.json");
+            const json j = in ? json::parse(in, nullptr, false) : json();
+            if (j.is_object() && j.contains("sim_time_s")) {
+                const double t = j["sim_time_s"].get<double>();
+                EXPECT_GE(t, seen_s) << engine << ": simulated time does not go back";
+                seen_s = std::max(seen_s, t);
+                ++readings;
+            }
+            std::this_thread::sleep_for(20ms);
+        }
+        ASSERT_EQ(p.wait_for(0ms), 0) << s.log_text();
+        EXPECT_GT(readings, 0) << engine;
+        EXPECT_GT(seen_s, 0) << engine;
+        std::ifstream r(fs::path(dir) / "results.json");
+        const json results = json::parse(r);
+        EXPECT_LE(seen_s, results["sim_time_s"].get<double>()) << engine;
+        EXPECT_FALSE(fs::exists(fs::path(dir) / "progress.json")) << engine << ": the progress file outlived its trial";
+    }
+}
+
+// The progress line of an experiment in process with a long tail (env1's short
+// trials, then env4's long ones): it counts the work, ends at 100 % and leaves
+// no progress file behind.
+TEST(RunnerScenario, TheProgressLineCountsWorkAndEndsAtAllOfIt) {
+    Scene s;
+    std::ofstream(s.path("exp.yaml")) << "name: tail\nworlds: [" << TROUPE_SOURCE_DIR << "/worlds/env1.yaml, " << TROUPE_SOURCE_DIR
+                                      << "/worlds/env4.yaml]\nalgorithms: [probabilistic]\ntrials: 2\nbase_seed: 2007\n";
+    ASSERT_EQ(run_experiment(s, s.path("exp.yaml"), "out", {"--engine", "inprocess", "--jobs", "1"}), 0) << s.log_text();
+    std::vector<std::string> lines;
+    std::istringstream log(s.log_text());
+    for (std::string line; std::getline(log, line);)
+        if (line.find(" done, ") != std::string::npos && line.find("ETA") != std::string::npos) lines.push_back(line);
+    ASSERT_GE(lines.size(), 4u) << s.log_text();
+    bool estimated = false;
+    for (const std::string& line : lines) {
+        EXPECT_NE(line.find(" of the work, elapsed "), std::string::npos) << line;
+        // Once a trial has ended, lengths are known and the ETA is a time.
+        if (line.find("] 0/4 done") == std::string::npos) {
+            EXPECT_EQ(line.find("ETA ?"), std::string::npos) << line;
+            estimated = true;
+        }
+    }
+    EXPECT_TRUE(estimated);
+    EXPECT_NE(lines.back().find("4/4 done, 0 running, 0 failed, 100 % of the work"), std::string::npos) << lines.back();
+    EXPECT_NE(lines.back().find("ETA 0m00s"), std::string::npos) << lines.back();
+    for (const auto& e : fs::recursive_directory_iterator(s.path("out/trials")))
+        EXPECT_NE(e.path().filename(), "progress.json") << e.path();
+    // The env4 trials are the longer: the work of the two env1 trials is well under half.
+    const auto trials = read_csv(s.path("out/trials.csv"));
+    double env1_s = 0, all_s = 0;
+    for (std::size_t row = 1; row < trials.size(); ++row) {
+        const double t = std::stod(trials[row][column(trials, "sim_time_s")]);
+        all_s += t;
+        if (trials[row][column(trials, "world")] == "env1") env1_s += t;
+    }
+    EXPECT_LT(env1_s, all_s / 2);
+}

@@ -4,6 +4,7 @@
 //   troupe-run merge DIR... --out DIR
 //   troupe-run score < requests.jsonl   (one in-process trial per JSON line; a tuner's worker)
 #include "cli_parse.hpp"
+#include "eta_estimator.hpp"
 #include "experiment.hpp"
 #include "score_worker.hpp"
 #include "summary.hpp"
@@ -116,13 +117,18 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
     // Each reading and layout, as one trial of it would see its world and parameters: keys that
     // are each in range can still not hold together (a turn rate's minimum above its maximum).
     std::set<std::string> checked;
+    std::map<std::string, double> world_time_limit_s;  // by checked cell: the world's limit as run, for the progress line
+    auto checked_cell = [](const TrialSpec& t) {
+        return t.world + "|" + t.params + "|" + t.reading + "|" + std::to_string(t.layout) + "|" + std::to_string(t.robots) + "|" +
+               t.condition + "|" + troupe::number_text_exact(t.time_limit_s);
+    };
     for (const TrialSpec& t : trials) {
-        const std::string cell = t.world + "|" + t.params + "|" + t.reading + "|" + std::to_string(t.layout) + "|" + std::to_string(t.robots);
+        const std::string cell = checked_cell(t);
         if (!checked.insert(cell).second) continue;
         try {
             std::vector<std::string> names;
             const std::string world = world_as_run(t, names);
-            if (!world.empty()) troupe::load_world_text(world, t.world);
+            world_time_limit_s[cell] = (world.empty() ? troupe::load_world_file(t.world) : troupe::load_world_text(world, t.world)).time_limit_s;
             const std::string params = params_as_run(t);
             if (!params.empty()) troupe::client::load_params_text(params, t.params.empty() ? "the default parameters" : t.params);
         } catch (const std::exception& err) {
@@ -144,16 +150,23 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
     std::map<std::string, int> expected;
     std::vector<TrialSpec> todo;
     int already = 0;
+    EtaEstimator eta(jobs);
     for (const TrialSpec& t : trials) {
         keys.insert(t.key);
         ++expected[t.cell()];
         bool done = false;
         if (fs::exists(trials_dir / t.key / "trial.json")) {
-            try { done = read_trial((trials_dir / t.key).string()).ok(); } catch (...) {}
+            try {
+                const TrialRecord r = read_trial((trials_dir / t.key).string());
+                done = r.ok();
+                // A trial an earlier run finished: its length and speed tell of the rest.
+                if (done) eta.add_earlier(t.cell(), t.world_name, r.sim_time_s, r.wall_time_s);
+            } catch (...) {}
         }
         if (done) ++already;
         else todo.push_back(t);
     }
+    auto time_limit_s = [&](const TrialSpec& t) { return world_time_limit_s[checked_cell(t)]; };
     std::fprintf(stderr, "troupe-run: %s: %zu trials, %d already done, %zu to run with %d jobs (engine %s)\n",
                  e.name.c_str(), trials.size(), already, todo.size(), jobs, engine.c_str());
 
@@ -162,6 +175,8 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
         std::unique_ptr<troupe::Process> process;
         int slot;
         fs::path partial;
+        Clock::time_point started;
+        double sim_done_s = 0;  // from its progress file
     };
     std::vector<Running> running;
     std::vector<int> free_slots;
@@ -170,18 +185,34 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
     int done = 0, failed = 0;
     const auto started = Clock::now();
     const bool tty = ::isatty(2);
+    // The progress line counts expected work, simulated time (tools/runner/eta_estimator.hpp).
     auto progress = [&](bool final_line) {
         const int total = static_cast<int>(todo.size());
         const int width = 30;
-        const int filled = total ? width * (done + failed) / total : width;
-        const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
-        const double eta = done + failed > 0 ? elapsed / (done + failed) * (total - done - failed) : -1;
-        std::fprintf(stderr, "%s[%s%s] %d/%d done, %zu running, %d failed, elapsed %s, ETA %s%s", tty ? "\r" : "",
+        const auto now = Clock::now();
+        std::vector<TrialWork> in_slots, waiting;
+        for (Running& r : running) {
+            r.sim_done_s = std::max(r.sim_done_s, read_trial_progress_s(r.partial.string()));
+            in_slots.push_back({r.spec.cell(), r.spec.world_name, time_limit_s(r.spec), r.sim_done_s, std::chrono::duration<double>(now - r.started).count()});
+        }
+        for (std::size_t i = next; i < todo.size(); ++i) waiting.push_back({todo[i].cell(), todo[i].world_name, time_limit_s(todo[i]), 0, 0});
+        const EtaEstimate estimate = eta.estimate(in_slots, waiting);
+        const double fraction = next >= todo.size() && running.empty() ? 1.0 : estimate.fraction_done();
+        const int filled = fraction >= 0 ? static_cast<int>(width * std::clamp(fraction, 0.0, 1.0))
+                                         : (total ? width * (done + failed) / total : width);
+        const double elapsed = std::chrono::duration<double>(now - started).count();
+        const std::string share = fraction >= 0 ? std::to_string(static_cast<int>(100 * fraction)) + " %" : "?";
+        std::fprintf(stderr, "%s[%s%s] %d/%d done, %zu running, %d failed, %s of the work, elapsed %s, ETA %s%s", tty ? "\r" : "",
                      std::string(static_cast<std::size_t>(filled), '#').c_str(),
                      std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done, total, running.size(),
-                     failed, duration(elapsed).c_str(), duration(eta).c_str(), tty && !final_line ? "" : "\n");
+                     failed, share.c_str(), duration(elapsed).c_str(), duration(estimate.remaining_wall_s).c_str(),
+                     tty && !final_line ? "" : "\n");
         std::fflush(stderr);
     };
+    // A terminal's line is redrawn every second; a log's gets a line when a trial starts or
+    // ends, and every 30 s between (a tail of long trials is not silent).
+    const auto redraw_every = tty ? std::chrono::seconds(1) : std::chrono::seconds(30);
+    auto last_drawn = Clock::now();
 
     while ((next < todo.size() || !running.empty()) && !g_stop) {
         bool changed = false;
@@ -193,7 +224,13 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
                                     "troupe-run trial exited with status " + std::to_string(r.process->wait_for(std::chrono::milliseconds(0))) +
                                         " without a record (see runner.log)");
             bool ok = false;
-            try { ok = read_trial(r.partial.string()).ok(); } catch (...) {}
+            double sim_time_s = r.sim_done_s;
+            try {
+                const TrialRecord finished = read_trial(r.partial.string());
+                ok = finished.ok();
+                if (finished.sim_time_s > 0) sim_time_s = finished.sim_time_s;
+            } catch (...) {}
+            eta.add_finished(r.spec.cell(), r.spec.world_name, sim_time_s, std::chrono::duration<double>(Clock::now() - r.started).count(), ok);
             const fs::path final_dir = trials_dir / (r.spec.key + (ok ? "" : ".failed"));
             fs::remove_all(final_dir);
             fs::rename(r.partial, final_dir);  // a whole folder appears at once
@@ -249,10 +286,13 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
                 std::ofstream(events) << doc << "\n";
                 args.insert(args.end(), {"--events", events});
             }
-            running.push_back({t, std::make_unique<troupe::Process>(args, (partial / "runner.log").string()), slot, partial});
+            running.push_back({t, std::make_unique<troupe::Process>(args, (partial / "runner.log").string()), slot, partial, Clock::now()});
             changed = true;
         }
-        if (changed) progress(false);
+        if (changed || Clock::now() - last_drawn >= redraw_every) {
+            progress(false);
+            last_drawn = Clock::now();
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     if (g_stop) {

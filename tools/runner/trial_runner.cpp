@@ -17,6 +17,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 #include <nlohmann/json.hpp>
+#include <troupe_lcm/trial_status_t.hpp>
 #include <troupe_lcm/world_event_t.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -208,6 +209,42 @@ std::string prepare_world(const TrialSpec& spec, const std::string& dir, std::ve
 
 namespace {
 
+// Writes the trial's progress file at most twice a wall-clock second.
+class ProgressFile {
+public:
+    explicit ProgressFile(const std::string& dir) : path_((fs::path(dir) / kTrialProgressFile).string()) {}
+    ~ProgressFile() {
+        std::error_code ignored;
+        fs::remove(path_, ignored);
+    }
+    ProgressFile(const ProgressFile&) = delete;
+    ProgressFile& operator=(const ProgressFile&) = delete;
+
+    void reached(double sim_time_s) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now < next_) return;
+        next_ = now + 500ms;
+        try {
+            write_file_atomically(path_, nlohmann::json{{"sim_time_s", sim_time_s}}.dump() + "\n");
+        } catch (const std::exception&) {
+            // Progress is for the eye only: a full disk must not end the trial.
+        }
+    }
+
+private:
+    std::string path_;
+    std::chrono::steady_clock::time_point next_{};
+};
+
+// The simulated time of the server's STATUS, for the progress file.
+struct StatusListener {
+    ProgressFile* progress;
+    void on_status(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+        troupe_lcm::trial_status_t s{};
+        if (decode_message(rbuf, s) && std::isfinite(s.sim_time_s) && s.sim_time_s >= 0) progress->reached(s.sim_time_s);
+    }
+};
+
 // troupe-robot exits kExitServerSilent when the server falls silent. After a
 // trial that ended well that only means it missed the server's goodbye; it is
 // a failure when the server had detached that robot during the trial.
@@ -363,18 +400,18 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
         return out;
     }
     RobotProcesses robots(spec, opt, log, secret);
-    // Listening for the trial's world events (before anything can happen) only when some need a
-    // process started or killed: a listener in the trial's multicast group receives all its
-    // traffic, which costs the trial several per cent (docs/PERFORMANCE.md, "Watching costs").
-    std::unique_ptr<lcm::LCM> lcm;
-    if (needs_processes(world)) {
-        lcm = std::make_unique<lcm::LCM>(opt.lcm_url);
-        if (!lcm->good()) {
-            out.reason = "cannot open LCM at '" + opt.lcm_url + "'";
-            return out;
-        }
-        lcm->subscribe("TROUPE/EVENT", &RobotProcesses::on_event, &robots);
+    // Listening on the trial's base port only (its lanes carry the readings and commands):
+    // the server's STATUS every 50 steps for the progress file, and the world events that
+    // start or kill a robot process (before anything can happen).
+    ProgressFile progress(dir);
+    StatusListener status{&progress};
+    auto lcm = std::make_unique<lcm::LCM>(opt.lcm_url);
+    if (!lcm->good()) {
+        out.reason = "cannot open LCM at '" + opt.lcm_url + "'";
+        return out;
     }
+    lcm->subscribe("TROUPE/STATUS", &StatusListener::on_status, &status);
+    if (needs_processes(world)) lcm->subscribe("TROUPE/EVENT", &RobotProcesses::on_event, &robots);
     const std::string log_file = (fs::path(dir) / kTrialLogFile).string();
     std::vector<std::string> server_args{opt.bin_dir + "/troupe-server", world, "--seed", std::to_string(spec.seed),
                                          "--results", results, "--lcm-url", opt.lcm_url, "--quiet", "--status-every", std::to_string(kObserverFeed.status_every),
@@ -388,8 +425,7 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
     while (server.running()) {
         if (stop) break;
         if (std::chrono::steady_clock::now() > deadline) { timed_out = true; break; }
-        if (lcm) lcm->handleTimeout(20);
-        else std::this_thread::sleep_for(20ms);
+        lcm->handleTimeout(20);
     }
     if (server.running()) {
         server.kill(SIGTERM);  // writes its results, marked interrupted
@@ -422,7 +458,9 @@ EngineResult run_in_process(const TrialSpec& spec, const std::string& world_path
         }
         const auto started = std::chrono::steady_clock::now();
         const auto deadline = started + std::chrono::duration<double>(opt.timeout_s);
+        ProgressFile progress(dir);
         while (!trial.trial().finished()) {
+            progress.reached(trial.trial().sim().sim_time_s());
             if (stop) { trial.trial().end(TrialEnd::Interrupted); out.reason = "interrupted"; break; }
             if (std::chrono::steady_clock::now() > deadline) {
                 trial.trial().end(TrialEnd::Interrupted);
@@ -496,6 +534,15 @@ std::string check_launcher(const std::string& launcher, const std::vector<std::s
     if (launcher.find("{command}") == std::string::npos) return "--launcher must contain {command}";
     if (launcher.find("{host}") != std::string::npos && hosts.empty()) return "--launcher uses {host}: give --hosts";
     return "";
+}
+
+double read_trial_progress_s(const std::string& dir) {
+    std::ifstream in(fs::path(dir) / kTrialProgressFile);
+    if (!in) return 0;
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("sim_time_s") || !j["sim_time_s"].is_number()) return 0;
+    const double s = j["sim_time_s"].get<double>();
+    return std::isfinite(s) && s > 0 ? s : 0;
 }
 
 void record_failed_trial(const TrialSpec& spec, const std::string& dir, const std::string& engine, const std::string& reason) {

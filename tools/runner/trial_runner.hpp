@@ -47,6 +47,12 @@ inline const char* kTrialLogFile = "trial.lcmlog";
 // through a launcher runs; other trials over LCM keep theirs in memory only.
 inline const char* kTrialSecretFile = "secret";
 
+// While a trial runs, the simulated time it has reached, for the experiment's progress line:
+// {"sim_time_s": S}, rewritten about twice a second and removed when the trial ends.
+inline const char* kTrialProgressFile = "progress.json";
+// The simulated time a running trial's folder says it has reached; 0 when it says nothing yet.
+double read_trial_progress_s(const std::string& dir);
+
 struct TrialOutcome {
     bool ok = false;
     std::string reason;  // why it failed; "" when ok
