@@ -690,4 +690,16 @@ TEST(RunnerScenario, TheProgressLineCountsWorkAndEndsAtAllOfIt) {
         if (trials[row][column(trials, "world")] == "env1") env1_s += t;
     }
     EXPECT_LT(env1_s, all_s / 2);
+
+    // Run again into a folder beside it: the lengths (and, the engine the same, the speeds)
+    // are known from the first, so even the first line has an ETA.
+    const auto log_before = s.log_text().size();
+    ASSERT_EQ(run_experiment(s, s.path("exp.yaml"), "again", {"--engine", "inprocess", "--jobs", "1"}), 0) << s.log_text();
+    const std::string again = s.log_text().substr(log_before);
+    EXPECT_NE(again.find("lengths of 4 trials to run known from results beside"), std::string::npos) << again;
+    const std::size_t first = again.find("] 0/4 done, 1 running");
+    ASSERT_NE(first, std::string::npos) << again;
+    const std::string first_line = again.substr(first, again.find('\n', first) - first);
+    EXPECT_EQ(first_line.find("ETA ?"), std::string::npos) << first_line;
+    EXPECT_NE(first_line.find(" 0 % of the work"), std::string::npos) << first_line;
 }

@@ -16,39 +16,70 @@ using troupe::run::TrialWork;
 
 TEST(EtaEstimator, NoEstimateBeforeAnythingIsKnown) {
     const EtaEstimator eta(2);
-    const EtaEstimate e = eta.estimate({}, {{"a", "wa", 1000, 0, 0}});
+    const EtaEstimate e = eta.estimate({}, {{"a", "wa", "", 1000, 0, 0}});
     EXPECT_LT(e.remaining_wall_s, 0);
     EXPECT_LT(e.fraction_done(), 0);
 }
 
 TEST(EtaEstimator, LengthIsTheMeanOfTheGroupsTrialsLongerThanWhatItHasRun) {
     EtaEstimator eta(1);
-    eta.add_finished("a", "wa", 100, 1, true);
-    eta.add_finished("a", "wa", 300, 3, true);
-    eta.add_finished("b", "wb", 5000, 50, true);
-    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", 0, 0, 1}), 200);
-    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", 0, 150, 1}), 300);  // outran the 100 s one
+    eta.add_finished("a", "wa", "", 100, 1, true);
+    eta.add_finished("a", "wa", "", 300, 3, true);
+    eta.add_finished("b", "wb", "", 5000, 50, true);
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", "", 0, 0, 1}), 200);
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", "", 0, 150, 1}), 300);  // outran the 100 s one
     // Outran its group: every finished trial longer than it, then twice what it has run.
-    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", 0, 400, 1}), 5000);
-    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", 0, 6000, 1}), 12000);
-    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", 7000, 6000, 1}), 7000);  // never past its limit
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", "", 0, 400, 1}), 5000);
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", "", 0, 6000, 1}), 12000);
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", "", 7000, 6000, 1}), 7000);  // never past its limit
     // A group not seen yet: its world's trials, else all finished trials.
-    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a2", "wb", 0, 0, 1}), 5000);
-    EXPECT_NEAR(*eta.expected_length_s({"c", "wc", 0, 0, 1}), 5400.0 / 3, 1e-9);
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a2", "wb", "", 0, 0, 1}), 5000);
+    EXPECT_NEAR(*eta.expected_length_s({"c", "wc", "", 0, 0, 1}), 5400.0 / 3, 1e-9);
+}
+
+// A cell not seen yet: its kind's lengths in other worlds, scaled by how its
+// world compares with theirs in the kinds both have run.
+TEST(EtaEstimator, ACellNotSeenYetTakesItsKindScaledToItsWorld) {
+    EtaEstimator eta(1);
+    eta.add_finished("env1/standard", "env1", "/standard", 100, 1, true);
+    eta.add_finished("env1/timer", "env1", "/timer", 200, 1, true);
+    eta.add_finished("env1/probabilistic", "env1", "/probabilistic", 1000, 1, true);
+    eta.add_finished("env4/standard", "env4", "/standard", 300, 1, true);  // 3 x env1's
+    eta.add_finished("env4/timer", "env4", "/timer", 200, 1, true);        // 1 x
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"env4/probabilistic", "env4", "/probabilistic", 0, 0, 1}), 2000);
+    // Past the scaled lengths: twice what it has run.
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"env4/probabilistic", "env4", "/probabilistic", 0, 2500, 1}), 5000);
+    // Waiting, alike.
+    const EtaEstimate e = eta.estimate({}, {{"env4/probabilistic", "env4", "/probabilistic", 0, 0, 0}});
+    EXPECT_DOUBLE_EQ(e.work_left_s, 2000);
+    // No kind in common with any other world: its world's trials.
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"env9/x", "env4", "/x", 0, 0, 1}), 250);
+}
+
+TEST(EtaEstimator, ATrialRunBeforeIsAsLongAsItWasThen) {
+    EtaEstimator eta(1);
+    eta.add_finished("a", "wa", "", 100, 10, true);
+    TrialWork known{"a", "wa", "", 0, 0, 0, 2000};
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s(known), 2000);
+    EXPECT_DOUBLE_EQ(eta.estimate({}, {known}).remaining_wall_s, 200);
+    // Past it (it cannot be the same trial): the model again.
+    known.sim_done_s = 2500;
+    known.wall_elapsed_s = 1;
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s(known), 5000);
 }
 
 TEST(EtaEstimator, FailedTrialsCountAsWorkButNotAsLengths) {
     EtaEstimator eta(1);
-    eta.add_finished("a", "wa", 100, 1, true);
-    eta.add_finished("a", "wa", 7, 1, false);
-    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", 0, 0, 1}), 100);
+    eta.add_finished("a", "wa", "", 100, 1, true);
+    eta.add_finished("a", "wa", "", 7, 1, false);
+    EXPECT_DOUBLE_EQ(*eta.expected_length_s({"a", "wa", "", 0, 0, 1}), 100);
     EXPECT_DOUBLE_EQ(eta.estimate({}, {}).work_done_s, 107);
 }
 
 TEST(EtaEstimator, EarlierRunsGiveLengthsAndSpeeds) {
     EtaEstimator eta(1);
-    eta.add_earlier("long", "wlong", 4000, 40);
-    const EtaEstimate e = eta.estimate({}, {{"long", "wlong", 0, 0, 0}, {"long", "wlong", 0, 0, 0}});
+    eta.add_earlier("long", "wlong", "", 4000, 40);
+    const EtaEstimate e = eta.estimate({}, {{"long", "wlong", "", 0, 0, 0}, {"long", "wlong", "", 0, 0, 0}});
     EXPECT_DOUBLE_EQ(e.remaining_wall_s, 80);
     // Work done counts this run's only.
     EXPECT_DOUBLE_EQ(e.work_done_s, 0);
@@ -57,22 +88,22 @@ TEST(EtaEstimator, EarlierRunsGiveLengthsAndSpeeds) {
 
 TEST(EtaEstimator, SpeedIsTheGroupsElseEveryones) {
     EtaEstimator eta(1);
-    eta.add_finished("fast", "wfast", 1000, 10, true);  // 100 sim s per s
-    eta.add_earlier("slow", "wslow", 1000, 100);         // 10
-    EXPECT_DOUBLE_EQ(*eta.speed({"fast", "wfast", 0, 0, 0}, {}), 100);
-    EXPECT_DOUBLE_EQ(*eta.speed({"slow", "wslow", 0, 0, 0}, {}), 10);
-    EXPECT_DOUBLE_EQ(*eta.speed({"new", "wnew", 0, 0, 0}, {}), 100);
+    eta.add_finished("fast", "wfast", "", 1000, 10, true);  // 100 sim s per s
+    eta.add_earlier("slow", "wslow", "", 1000, 100);         // 10
+    EXPECT_DOUBLE_EQ(*eta.speed({"fast", "wfast", "", 0, 0, 0}, {}), 100);
+    EXPECT_DOUBLE_EQ(*eta.speed({"slow", "wslow", "", 0, 0, 0}, {}), 10);
+    EXPECT_DOUBLE_EQ(*eta.speed({"new", "wnew", "", 0, 0, 0}, {}), 100);
     // A running trial of its group counts with this run's.
-    EXPECT_DOUBLE_EQ(*eta.speed({"slow", "wslow", 0, 0, 0}, {{"slow", "wslow", 0, 200, 10}}), 20);
+    EXPECT_DOUBLE_EQ(*eta.speed({"slow", "wslow", "", 0, 0, 0}, {{"slow", "wslow", "", 0, 200, 10}}), 20);
 }
 
 // The case: four long trials side by side at the end of an
 // experiment. The time left is the longest's, and is not near zero.
 TEST(EtaEstimator, ATailOfLongTrialsSideBySideCountsTheLongest) {
     EtaEstimator eta(4);
-    for (int i = 0; i < 20; ++i) eta.add_finished("short", "wshort", 100, 1, true);  // 100 sim s per s
-    eta.add_earlier("long", "wlong", 12000, 120);
-    const std::vector<TrialWork> running{{"long", "wlong", 0, 6000, 60}, {"long", "wlong", 0, 3000, 30}, {"long", "wlong", 0, 9000, 90}, {"long", "wlong", 0, 1200, 12}};
+    for (int i = 0; i < 20; ++i) eta.add_finished("short", "wshort", "", 100, 1, true);  // 100 sim s per s
+    eta.add_earlier("long", "wlong", "", 12000, 120);
+    const std::vector<TrialWork> running{{"long", "wlong", "", 0, 6000, 60}, {"long", "wlong", "", 0, 3000, 30}, {"long", "wlong", "", 0, 9000, 90}, {"long", "wlong", "", 0, 1200, 12}};
     const EtaEstimate e = eta.estimate(running, {});
     EXPECT_DOUBLE_EQ(e.remaining_wall_s, (12000.0 - 1200) / 100);
     EXPECT_DOUBLE_EQ(e.work_left_s, 4 * 12000.0 - 6000 - 3000 - 9000 - 1200);
@@ -80,16 +111,16 @@ TEST(EtaEstimator, ATailOfLongTrialsSideBySideCountsTheLongest) {
 
 TEST(EtaEstimator, WaitingTrialsTakeTheSlotThatFreesFirst) {
     EtaEstimator eta(2);
-    eta.add_earlier("a", "wa", 100, 10);  // 10 s a trial
+    eta.add_earlier("a", "wa", "", 100, 10);  // 10 s a trial
     // Slot 1 frees in 5 s, slot 2 in 8 s: three waiting trials end at 15, 18, 25.
-    const EtaEstimate e = eta.estimate({{"a", "wa", 0, 50, 5}, {"a", "wa", 0, 20, 2}}, {{"a", "wa", 0, 0, 0}, {"a", "wa", 0, 0, 0}, {"a", "wa", 0, 0, 0}});
+    const EtaEstimate e = eta.estimate({{"a", "wa", "", 0, 50, 5}, {"a", "wa", "", 0, 20, 2}}, {{"a", "wa", "", 0, 0, 0}, {"a", "wa", "", 0, 0, 0}, {"a", "wa", "", 0, 0, 0}});
     EXPECT_DOUBLE_EQ(e.remaining_wall_s, 25);
 }
 
 namespace {
 
 struct Synthetic {
-    std::string group, world;
+    std::string group, world, kind;
     double length_s;  // simulated
     double speed;     // simulated s per wall s in its slot
 };
@@ -114,8 +145,8 @@ std::vector<Checkpoint> play(const std::vector<Synthetic>& trials, int slots, do
     while (finished < trials.size()) {
         while (static_cast<int>(running.size()) < slots && next < trials.size()) running.push_back({next++, 0, now});
         std::vector<TrialWork> in_slots, waiting;
-        for (const Slot& s : running) in_slots.push_back({trials[s.trial].group, trials[s.trial].world, 43200, s.done_s, now - s.started_s});
-        for (std::size_t i = next; i < trials.size(); ++i) waiting.push_back({trials[i].group, trials[i].world, 43200, 0, 0});
+        for (const Slot& s : running) in_slots.push_back({trials[s.trial].group, trials[s.trial].world, trials[s.trial].kind, 43200, s.done_s, now - s.started_s});
+        for (std::size_t i = next; i < trials.size(); ++i) waiting.push_back({trials[i].group, trials[i].world, trials[i].kind, 43200, 0, 0});
         const double by_count = finished > 0 ? now / static_cast<double>(finished) * static_cast<double>(trials.size() - finished) : -1;
         out.push_back({now, eta.estimate(in_slots, waiting).remaining_wall_s, by_count});
         now += tick_s;
@@ -123,7 +154,7 @@ std::vector<Checkpoint> play(const std::vector<Synthetic>& trials, int slots, do
             Slot& s = running[i];
             s.done_s += trials[s.trial].speed * tick_s;
             if (s.done_s + 1e-9 >= trials[s.trial].length_s) {
-                eta.add_finished(trials[s.trial].group, trials[s.trial].world, trials[s.trial].length_s, now - s.started_s, true);
+                eta.add_finished(trials[s.trial].group, trials[s.trial].world, trials[s.trial].kind, trials[s.trial].length_s, now - s.started_s, true);
                 ++finished;
                 running.erase(running.begin() + static_cast<long>(i));
             } else {
@@ -141,21 +172,24 @@ const Checkpoint& at_fraction(const std::vector<Checkpoint>& points, double end_
     });
 }
 
-// Like the study's experiment: four worlds x three algorithms x five trials,
-// cell by cell, the last world's trials ten to twenty times as long as the first's
-// and slower to simulate, two slots.
+// Like the study's experiment (docs/RESULTS.md): four worlds x three
+// algorithms x five trials, cell by cell, two slots; one algorithm six to ten
+// times as long as the others in every world, the last world's trials two to
+// three times the others' and slower to simulate, so the last cell, not seen
+// before it starts, is nearly half of all the work.
 std::vector<Synthetic> long_tail_experiment() {
     std::vector<Synthetic> trials;
-    const double base_length_s[4] = {400, 900, 2500, 7000};
+    const double world_length_s[4] = {700, 650, 600, 1700};
     const double speed[4] = {600, 500, 450, 300};
-    const double algorithm_factor[3] = {1.0, 1.3, 0.8};
+    const double algorithm_factor[3] = {1.0, 1.2, 8.0};
     for (int world = 0; world < 4; ++world)
         for (int algorithm = 0; algorithm < 3; ++algorithm)
             for (int trial = 0; trial < 5; ++trial) {
-                // Lengths spread -40 % .. +60 % within a cell, in no order.
-                const double spread = 0.6 + 1.0 * ((trial * 3 + world + algorithm) % 5) / 4.0;
-                trials.push_back({"env" + std::to_string(world + 1) + "|" + std::to_string(algorithm), "env" + std::to_string(world + 1),
-                                  base_length_s[world] * algorithm_factor[algorithm] * spread, speed[world]});
+                // Lengths spread -30 % .. +30 % within a cell, in no order; the last cell longer still.
+                const double spread = 0.7 + 0.6 * ((trial * 3 + world + algorithm) % 5) / 4.0;
+                const double tail = world == 3 && algorithm == 2 ? 1.5 : 1.0;
+                const std::string w = "env" + std::to_string(world + 1), a = std::to_string(algorithm);
+                trials.push_back({w + "|" + a, w, a, world_length_s[world] * algorithm_factor[algorithm] * spread * tail, speed[world]});
             }
     return trials;
 }
@@ -185,8 +219,8 @@ TEST(EtaEstimator, ALongTailExperimentsEtaIsWithinAFactorOfTwoAtHalfWay) {
 // slots. After the first pass the earlier run's lengths are known: within 10 %.
 TEST(EtaEstimator, AResumedExperimentKnowsItsLongTrials) {
     std::vector<Synthetic> trials;
-    for (int i = 0; i < 16; ++i) trials.push_back({"short", "wshort", 300.0 + 40 * (i % 4), 500});
-    for (int i = 0; i < 4; ++i) trials.push_back({"long", "wlong", 30000.0 + 2000 * i, 250});
+    for (int i = 0; i < 16; ++i) trials.push_back({"short", "wshort", "", 300.0 + 40 * (i % 4), 500});
+    for (int i = 0; i < 4; ++i) trials.push_back({"long", "wlong", "", 30000.0 + 2000 * i, 250});
     double end_s = 0;
     const std::vector<Checkpoint> points = play(trials, 4, 0.05, end_s);
     const Checkpoint& half = at_fraction(points, end_s, 0.5);
@@ -195,9 +229,9 @@ TEST(EtaEstimator, AResumedExperimentKnowsItsLongTrials) {
 
     // The same long trials again, their lengths known from the run before.
     EtaEstimator eta(4);
-    for (int i = 0; i < 4; ++i) eta.add_earlier("long", "wlong", 30000.0 + 2000 * i, (30000.0 + 2000 * i) / 250);
+    for (int i = 0; i < 4; ++i) eta.add_earlier("long", "wlong", "", 30000.0 + 2000 * i, (30000.0 + 2000 * i) / 250);
     std::vector<TrialWork> running;
-    for (int i = 0; i < 4; ++i) running.push_back({"long", "wlong", 43200, 250.0 * 10, 10});
+    for (int i = 0; i < 4; ++i) running.push_back({"long", "wlong", "", 43200, 250.0 * 10, 10});
     const double actual_s = (36000.0 - 2500) / 250;
     EXPECT_NEAR(eta.estimate(running, {}).remaining_wall_s, actual_s, 0.1 * actual_s);
 }

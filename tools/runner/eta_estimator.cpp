@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <functional>
 #include <queue>
+#include <type_traits>
 
 namespace troupe::run {
 
@@ -25,15 +26,47 @@ std::optional<double> mean_beyond(const std::vector<double>& lengths, double don
 
 EtaEstimator::EtaEstimator(int slots) : slots_(std::max(1, slots)) {}
 
-void EtaEstimator::add_length(const std::string& group, const std::string& world, double sim_time_s) {
-    lengths_[group].push_back(sim_time_s);
+double EtaEstimator::Cell::mean() const {
+    double sum = 0;
+    for (double l : lengths) sum += l;
+    return lengths.empty() ? 0 : sum / static_cast<double>(lengths.size());
+}
+
+void EtaEstimator::add_length(const std::string& group, const std::string& world, const std::string& kind, double sim_time_s) {
+    Cell& c = cells_[group];
+    c.world = world;
+    c.kind = kind;
+    c.lengths.push_back(sim_time_s);
     world_lengths_[world].push_back(sim_time_s);
     all_lengths_.push_back(sim_time_s);
 }
 
-void EtaEstimator::add_earlier(const std::string& group, const std::string& world, double sim_time_s, double wall_time_s) {
+std::vector<double> EtaEstimator::scaled_lengths(const std::string& world, const std::string& kind) const {
+    std::vector<double> out;
+    if (kind.empty()) return out;
+    for (const auto& [name, other] : cells_) {
+        if (other.kind != kind || other.world == world || other.lengths.empty()) continue;
+        // How much longer this world's trials are than the other world's, kind for kind.
+        double ratio_sum = 0;
+        int kinds = 0;
+        for (const auto& [name_here, here] : cells_) {
+            if (here.world != world || here.lengths.empty()) continue;
+            for (const auto& [name_there, there] : cells_)
+                if (there.world == other.world && there.kind == here.kind && !there.lengths.empty() && there.mean() > 0) {
+                    ratio_sum += here.mean() / there.mean();
+                    ++kinds;
+                }
+        }
+        if (kinds == 0) continue;
+        for (double l : other.lengths) out.push_back(l * ratio_sum / kinds);
+    }
+    return out;
+}
+
+void EtaEstimator::add_earlier(const std::string& group, const std::string& world, const std::string& kind, double sim_time_s,
+                               double wall_time_s) {
     if (sim_time_s <= 0) return;
-    add_length(group, world, sim_time_s);
+    add_length(group, world, kind, sim_time_s);
     if (wall_time_s > 0) {
         speed_earlier_[group].sim_s += sim_time_s;
         speed_earlier_[group].wall_s += wall_time_s;
@@ -42,10 +75,11 @@ void EtaEstimator::add_earlier(const std::string& group, const std::string& worl
     }
 }
 
-void EtaEstimator::add_finished(const std::string& group, const std::string& world, double sim_time_s, double wall_time_s, bool ok) {
+void EtaEstimator::add_finished(const std::string& group, const std::string& world, const std::string& kind, double sim_time_s,
+                                double wall_time_s, bool ok) {
     if (sim_time_s < 0) sim_time_s = 0;
     finished_work_s_ += sim_time_s;
-    if (ok && sim_time_s > 0) add_length(group, world, sim_time_s);
+    if (ok && sim_time_s > 0) add_length(group, world, kind, sim_time_s);
     if (sim_time_s > 0 && wall_time_s > 0) {
         speed_now_[group].sim_s += sim_time_s;
         speed_now_[group].wall_s += wall_time_s;
@@ -59,7 +93,11 @@ void EtaEstimator::add_finished(const std::string& group, const std::string& wor
 std::optional<double> EtaEstimator::expected_length_s(const TrialWork& trial) const {
     const double done_s = trial.sim_done_s;
     std::optional<double> length;
-    if (const auto it = lengths_.find(trial.group); it != lengths_.end()) length = mean_beyond(it->second, done_s);
+    if (trial.known_length_s > done_s) length = trial.known_length_s;
+    if (!length) {
+        const auto cell = cells_.find(trial.group);
+        length = cell != cells_.end() ? mean_beyond(cell->second.lengths, done_s) : mean_beyond(scaled_lengths(trial.world, trial.kind), done_s);
+    }
     if (const auto it = world_lengths_.find(trial.world); !length && it != world_lengths_.end()) length = mean_beyond(it->second, done_s);
     if (!length) length = mean_beyond(all_lengths_, done_s);
     // Longer than every trial seen: as long again as it has run (a trial that has
@@ -112,17 +150,22 @@ EtaEstimate EtaEstimator::estimate(const std::vector<TrialWork>& running, const 
         out.work_left_s += *length - r.sim_done_s;
         ends.push((*length - r.sim_done_s) / *v);
     }
-    auto mean_of = [](const std::map<std::string, std::vector<double>>& finished, const std::map<std::string, std::vector<double>>& expected,
+    auto mean_of = [](std::vector<double> finished, const std::map<std::string, std::vector<double>>& expected,
                       const std::string& name) -> std::optional<double> {
-        std::vector<double> all;
-        if (const auto it = finished.find(name); it != finished.end()) all = it->second;
-        if (const auto it = expected.find(name); it != expected.end()) all.insert(all.end(), it->second.begin(), it->second.end());
-        return mean_beyond(all, 0);
+        if (const auto it = expected.find(name); it != expected.end()) finished.insert(finished.end(), it->second.begin(), it->second.end());
+        return mean_beyond(finished, 0);
+    };
+    auto lengths_of = [](const auto& by, const std::string& name) {
+        const auto it = by.find(name);
+        return it != by.end() ? it->second : typename std::decay_t<decltype(by)>::mapped_type{};
     };
     while (static_cast<int>(ends.size()) < slots_) ends.push(0.0);
     for (const TrialWork& w : waiting) {
-        std::optional<double> length = mean_of(lengths_, group_expected, w.group);
-        if (!length) length = mean_of(world_lengths_, world_expected, w.world);
+        std::optional<double> length;
+        if (w.known_length_s > 0) length = w.known_length_s;
+        if (!length) length = mean_of(lengths_of(cells_, w.group).lengths, group_expected, w.group);
+        if (!length) length = mean_beyond(scaled_lengths(w.world, w.kind), 0);
+        if (!length) length = mean_of(lengths_of(world_lengths_, w.world), world_expected, w.world);
         if (!length) length = mean_beyond(all_lengths_, 0);
         if (length && w.time_limit_s > 0) length = std::min(*length, w.time_limit_s);
         const std::optional<double> v = speed(w, running);

@@ -4,14 +4,20 @@
 // little once the short ones are done and long ones are left.
 //
 // The model (docs/EXPERIMENTS.md, "Progress"):
-//   - Work is simulated time. A running trial's expected length is the mean
+//   - Work is simulated time. A trial an earlier run ran already (the same
+//     key in another results folder: results are deterministic) is as long
+//     as it was then. Otherwise a running trial's expected length is the mean
 //     length of the finished trials of its group (world, algorithm,
 //     parameters, team: a cell) that ran longer than it has run so far;
+//     failing that (a cell not seen yet), of the finished trials of its kind
+//     (the cell but for the world) in other worlds, each scaled by how much
+//     longer its world's trials are than theirs in the kinds both have run;
 //     failing that, of its world's; failing that, of every finished trial;
 //     failing that (it has outrun them all) twice what it has run; never past
 //     its time limit. A waiting trial's is the mean over its group's finished
 //     trials and the expected lengths of its running ones; failing that, the
-//     same over its world's; failing that, over every finished trial.
+//     scaled trials of its kind; failing that, the same as for its group over
+//     its world's; failing that, over every finished trial.
 //     Finished trials are this run's and those an earlier run left (a resumed
 //     experiment's).
 //   - Speed is simulated seconds per wall-clock second of one trial in its
@@ -37,9 +43,11 @@ namespace troupe::run {
 struct TrialWork {
     std::string group;          // trials expected alike in length (the runner's cell)
     std::string world;          // trials expected nearer alike than the rest (the world's)
+    std::string kind;           // the group but for the world (algorithm, parameters, ...); "" = none
     double time_limit_s = 0;    // simulated; 0 = none known
     double sim_done_s = 0;      // simulated time it has run; 0 while waiting
     double wall_elapsed_s = 0;  // wall-clock time since it started; 0 while waiting
+    double known_length_s = 0;  // simulated; the same trial's length in an earlier run (results are deterministic); 0 = unknown
 };
 
 struct EtaEstimate {
@@ -57,10 +65,11 @@ public:
     explicit EtaEstimator(int slots);
 
     // A trial an earlier run finished (its length counts; its speed only where this run has none).
-    void add_earlier(const std::string& group, const std::string& world, double sim_time_s, double wall_time_s);
+    void add_earlier(const std::string& group, const std::string& world, const std::string& kind, double sim_time_s, double wall_time_s);
     // A trial this run finished (failed ones too: their time was spent, but
     // their length says nothing of the others').
-    void add_finished(const std::string& group, const std::string& world, double sim_time_s, double wall_time_s, bool ok);
+    void add_finished(const std::string& group, const std::string& world, const std::string& kind, double sim_time_s, double wall_time_s,
+                      bool ok);
 
     // The expected total simulated length of a running trial that has run its sim_done_s.
     std::optional<double> expected_length_s(const TrialWork& trial) const;
@@ -75,9 +84,17 @@ private:
         double sim_s, wall_s;
     };
     int slots_;
-    void add_length(const std::string& group, const std::string& world, double sim_time_s);
+    struct Cell {
+        std::string world, kind;
+        std::vector<double> lengths;
+        double mean() const;
+    };
+    void add_length(const std::string& group, const std::string& world, const std::string& kind, double sim_time_s);
+    // A cell not seen yet: the lengths of its kind in other worlds, scaled to its world.
+    std::vector<double> scaled_lengths(const std::string& world, const std::string& kind) const;
 
-    std::map<std::string, std::vector<double>> lengths_, world_lengths_;  // ok trials' lengths by group and world, earlier and now
+    std::map<std::string, Cell> cells_;                     // ok trials' lengths by group, earlier and now
+    std::map<std::string, std::vector<double>> world_lengths_;  // and by world
     std::vector<double> all_lengths_;
     std::map<std::string, Sample> speed_now_, speed_earlier_, world_speed_now_;  // summed by group, by world
     Sample all_now_{0, 0}, all_earlier_{0, 0};

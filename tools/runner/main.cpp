@@ -151,6 +151,8 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
     std::vector<TrialSpec> todo;
     int already = 0;
     EtaEstimator eta(jobs);
+    // A trial's cell but for its world: what the progress line compares across worlds.
+    auto kind_of = [](const TrialSpec& t) { return t.cell().substr(t.world_name.size()); };
     for (const TrialSpec& t : trials) {
         keys.insert(t.key);
         ++expected[t.cell()];
@@ -160,12 +162,43 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
                 const TrialRecord r = read_trial((trials_dir / t.key).string());
                 done = r.ok();
                 // A trial an earlier run finished: its length and speed tell of the rest.
-                if (done) eta.add_earlier(t.cell(), t.world_name, r.sim_time_s, r.wall_time_s);
+                if (done && r.outcome != "interrupted")
+                    eta.add_earlier(t.cell(), t.world_name, kind_of(t), r.sim_time_s, r.engine == engine ? r.wall_time_s : 0);
             } catch (...) {}
         }
         if (done) ++already;
         else todo.push_back(t);
     }
+    // The same trials (the same keys) in the other results folders beside this one, e.g. an
+    // earlier run on the other engine: results are deterministic, so their lengths are these'.
+    std::map<std::string, double> known_length_s;
+    try {
+        const fs::path here = fs::absolute(out).lexically_normal();
+        for (const fs::directory_entry& sibling : fs::directory_iterator(here.parent_path())) {
+            const fs::path theirs = sibling.path() / "trials";
+            if (sibling.path().lexically_normal() == here || !fs::is_directory(theirs)) continue;
+            for (const TrialSpec& t : todo) {
+                if (known_length_s.count(t.key) || !fs::exists(theirs / t.key / "results.json")) continue;
+                try {
+                    const TrialRecord r = read_trial((theirs / t.key).string());
+                    if (!r.ok() || r.outcome == "interrupted" || r.sim_time_s <= 0) continue;
+                    known_length_s[t.key] = r.sim_time_s;
+                    eta.add_earlier(t.cell(), t.world_name, kind_of(t), r.sim_time_s, r.engine == engine ? r.wall_time_s : 0);
+                } catch (const std::exception&) {
+                    // A damaged folder of another run tells nothing.
+                }
+            }
+        }
+    } catch (const fs::filesystem_error&) {
+        // An unreadable folder beside this one: the progress line goes on without it.
+    }
+    if (!known_length_s.empty())
+        std::fprintf(stderr, "troupe-run: lengths of %zu trials to run known from results beside %s (for the progress line)\n",
+                     known_length_s.size(), out.c_str());
+    auto known_s = [&](const TrialSpec& t) {
+        const auto it = known_length_s.find(t.key);
+        return it != known_length_s.end() ? it->second : 0.0;
+    };
     auto time_limit_s = [&](const TrialSpec& t) { return world_time_limit_s[checked_cell(t)]; };
     std::fprintf(stderr, "troupe-run: %s: %zu trials, %d already done, %zu to run with %d jobs (engine %s)\n",
                  e.name.c_str(), trials.size(), already, todo.size(), jobs, engine.c_str());
@@ -193,9 +226,9 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
         std::vector<TrialWork> in_slots, waiting;
         for (Running& r : running) {
             r.sim_done_s = std::max(r.sim_done_s, read_trial_progress_s(r.partial.string()));
-            in_slots.push_back({r.spec.cell(), r.spec.world_name, time_limit_s(r.spec), r.sim_done_s, std::chrono::duration<double>(now - r.started).count()});
+            in_slots.push_back({r.spec.cell(), r.spec.world_name, kind_of(r.spec), time_limit_s(r.spec), r.sim_done_s, std::chrono::duration<double>(now - r.started).count(), known_s(r.spec)});
         }
-        for (std::size_t i = next; i < todo.size(); ++i) waiting.push_back({todo[i].cell(), todo[i].world_name, time_limit_s(todo[i]), 0, 0});
+        for (std::size_t i = next; i < todo.size(); ++i) waiting.push_back({todo[i].cell(), todo[i].world_name, kind_of(todo[i]), time_limit_s(todo[i]), 0, 0, known_s(todo[i])});
         const EtaEstimate estimate = eta.estimate(in_slots, waiting);
         const double fraction = next >= todo.size() && running.empty() ? 1.0 : estimate.fraction_done();
         const int filled = fraction >= 0 ? static_cast<int>(width * std::clamp(fraction, 0.0, 1.0))
@@ -230,7 +263,7 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
                 ok = finished.ok();
                 if (finished.sim_time_s > 0) sim_time_s = finished.sim_time_s;
             } catch (...) {}
-            eta.add_finished(r.spec.cell(), r.spec.world_name, sim_time_s, std::chrono::duration<double>(Clock::now() - r.started).count(), ok);
+            eta.add_finished(r.spec.cell(), r.spec.world_name, kind_of(r.spec), sim_time_s, std::chrono::duration<double>(Clock::now() - r.started).count(), ok);
             const fs::path final_dir = trials_dir / (r.spec.key + (ok ? "" : ".failed"));
             fs::remove_all(final_dir);
             fs::rename(r.partial, final_dir);  // a whole folder appears at once
