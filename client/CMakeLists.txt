@@ -1,6 +1,6 @@
 # The robot side: the protocol library (attach, readings, commands), the
 # client-side device proxies, and the behaviour-based controllers.
-add_library(troupe_client STATIC robot_link.cpp client_lanes.cpp device_proxies.cpp)
+add_library(troupe_client STATIC robot_link.cpp client_lanes.cpp bundle_reader.cpp command_bundle.cpp device_proxies.cpp)
 add_library(troupe::client ALIAS troupe_client)
 target_include_directories(troupe_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(troupe_client PUBLIC troupe::proto troupe::common)

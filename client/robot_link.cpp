@@ -55,7 +55,7 @@ void RobotLink::send_request() {
     req.client_nonce = client_nonce_;
     req.data_url = lanes_.data_url();
     opt_.secret.sign(req);
-    lcm_.publish(opt_.channel_prefix + "/ATTACH", &req);
+    lcm_.publish(opt_.channel_prefix + (opt_.bundled && lanes_.data() ? "/ATTACH_BUNDLED" : "/ATTACH"), &req);
     last_request_ = Clock::now();
 }
 
@@ -120,8 +120,12 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 
 void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     if (state_ != LinkState::Attached) return;
-    troupe_lcm::robot_data_t msg{};
-    if (!decode_message(rbuf, msg) || msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) return;
+    if (!decode_message(rbuf, incoming_)) return;
+    take_data(incoming_);
+}
+
+void RobotLink::take_data(troupe_lcm::robot_data_t& msg) {
+    if (state_ != LinkState::Attached || msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) return;
     // Any DATA of the trial for this robot is the server heard, a step sent again included: under a
     // flood of the command lane the server may send one step many times before the answer gets through.
     last_heard_ = Clock::now();
@@ -131,7 +135,7 @@ void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     }
     // Old, before the attachment, or a repeat of a step still being decided.
     if (msg.header.step <= last_step_ || msg.header.step < first_step_) return;
-    data_ = std::move(msg);
+    std::swap(data_, msg);  // msg's vectors come back with data_'s capacity, for the next decode
     last_step_ = data_.header.step;
     fresh_ = true;
 }
@@ -190,7 +194,9 @@ void RobotLink::send(const Command& command, const std::string& behaviour) {
     cmd_.behaviour = behaviour;
     answered_step_ = cmd_.header.step;
     opt_.secret.sign(cmd_);
-    command_lcm_->publish(cmd_channel_, &cmd_);
+    // Bundled only on the command lane: a server that serves no lanes hears CMD alone.
+    if (commands_ && command_lcm_ != &lcm_) commands_->add(*command_lcm_, cmd_);
+    else command_lcm_->publish(cmd_channel_, &cmd_);
 }
 
 void RobotLink::detach(const std::string& reason) {

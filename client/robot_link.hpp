@@ -9,6 +9,7 @@
 #pragma once
 
 #include "client_lanes.hpp"
+#include "command_bundle.hpp"
 #include "device_proxies.hpp"
 #include "message_auth.hpp"
 
@@ -31,6 +32,9 @@ struct LinkOptions {
     // (an unsigned request with this robot's nonce) before the link gives up, a request period
     // (250 ms) short of it (its secret is then the wrong one).
     int attach_timeout_ms = 10000;
+    // Ask for this robot's readings in bundles with the process's other robots (attach on
+    // <prefix>/ATTACH_BUNDLED; docs/PROTOCOL.md, "Bundled readings"); only on a data lane, read by a BundleReader.
+    bool bundled = false;
 };
 
 enum class LinkState {
@@ -66,6 +70,12 @@ public:
     // True once per new step of readings; the readings stay valid until the next step arrives.
     bool take_readings();
     const troupe_lcm::robot_data_t& readings() const { return data_; }
+    const std::string& robot() const { return opt_.robot; }
+    // Readings for this robot, as decoded from its DATA or from a bundle: taken (by swap) when they are
+    // this attachment's next step, else left as they are.
+    void take_data(troupe_lcm::robot_data_t& msg);
+    // Commands sent on the command lane go into this bundle (flushed by its owner) instead of a datagram each.
+    void bundle_commands(CommandBundle& bundle) { commands_ = &bundle; }
     // Milliseconds since the last readings (or since attaching).
     std::int64_t silent_ms() const;
 
@@ -101,6 +111,7 @@ private:
     Home home_;
     std::vector<Home> extra_homes_;
     troupe_lcm::robot_data_t data_{};
+    troupe_lcm::robot_data_t incoming_{};  // DATA as decoded, before take_data()
     std::int64_t last_step_ = -1;
     std::int64_t first_step_ = 0;      // the reply's step: the first DATA of the attachment
     std::int64_t answered_step_ = -1;  // step of the last command sent
@@ -108,6 +119,7 @@ private:
     std::chrono::steady_clock::time_point last_heard_{}, last_request_{}, attach_started_{}, first_mac_refusal_{};
     std::string cmd_channel_;
     troupe_lcm::robot_cmd_t cmd_{};
+    CommandBundle* commands_ = nullptr;
 };
 
 // The wire's gripper_cmd_t action for a proxy command.

@@ -5,6 +5,7 @@
 #include "control/controller.hpp"
 #include "control/param_keys.hpp"
 #include "control/state_message.hpp"
+#include "bundle_reader.hpp"
 #include "robot_link.hpp"
 
 #include "exit_status.hpp"
@@ -76,6 +77,11 @@ static int program_main(int argc, char** argv) {
     app.add_option("--attach-timeout-ms", attach_timeout_ms, "Give up when no server answers the attach within this")
         ->capture_default_str();
     app.add_option("--silence-ms", silence_ms, "Stop and leave when the server is silent this long")->capture_default_str();
+    bool bundle = false;
+    app.add_flag("--bundle", bundle,
+                 "Ask for the readings of this process's robots bundled, a few datagrams a step for all of them, and send their "
+                 "commands bundled likewise (needs --data-lane or --data-url and a server that knows bundles; "
+                 "docs/PROTOCOL.md, \"Bundled readings\")");
     app.add_flag("--wait", wait, "Keep waiting for a server and re-attach when it goes silent or restarts");
     app.add_flag("--no-state", no_state,
                  "Do not publish <prefix>/<robot>/STATE (on lanes it goes out only when the server says someone hears it)");
@@ -153,6 +159,10 @@ static int program_main(int argc, char** argv) {
         std::fprintf(stderr, "troupe-robot: --data-lane needs a udpm:// LCM URL with room for the lane's port\n");
         return troupe::kExitUsage;
     }
+    if (bundle && data_url.empty()) {
+        std::fprintf(stderr, "troupe-robot: --bundle needs a data lane (--data-lane K or --data-url URL): bundles travel on data lanes only\n");
+        return troupe::kExitUsage;
+    }
     ClientLanes lanes(lcm, url, data_url);
     if (std::string why; !lanes.good(why)) {
         std::fprintf(stderr, "troupe-robot: %s\n", why.c_str());
@@ -161,11 +171,17 @@ static int program_main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
 
+    BundleReader bundles(lanes, prefix);
+    CommandBundle commands(prefix);
     std::vector<Robot> robots;
     for (const std::string& n : names) {
         Robot r;
         r.name = n;
-        r.link = std::make_unique<RobotLink>(lanes, LinkOptions{prefix, n, silence_ms, secret, attach_timeout_ms});
+        r.link = std::make_unique<RobotLink>(lanes, LinkOptions{prefix, n, silence_ms, secret, attach_timeout_ms, bundle});
+        if (bundle) {
+            bundles.add(*r.link);
+            r.link->bundle_commands(commands);
+        }
         r.state_channel = prefix + "/" + n + "/STATE";
         r.attach_started = std::chrono::steady_clock::now();
         r.link->start_attach();
@@ -221,6 +237,7 @@ static int program_main(int argc, char** argv) {
             // STATE is for watching: not sent where, by the server's word, nobody hears it.
             if (!no_state && r.link->state_wanted()) publish_state(r, r.link->readings());
         }
+        commands.flush();  // the pass's commands, bundled (none unless --bundle)
     }
     for (Robot& r : robots) r.link->detach(g_stop ? "stopped by a signal" : "leaving");
     return exit_code;

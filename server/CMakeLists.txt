@@ -43,6 +43,7 @@ add_library(troupe_server_io STATIC
   io/results_writer.cpp
   io/lcm_codec.cpp
   io/event_log.cpp
+  io/readings_bundles.cpp
   io/robot_links.cpp
   io/trial_feed.cpp
   io/server_transport.cpp

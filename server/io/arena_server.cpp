@@ -87,6 +87,8 @@ struct ArenaServer::Impl {
         lcm::LCM& lcm = net.base();
         const std::size_t team = state.links.size();
         net.deepen(lcm.subscribe(state.channel("ATTACH"), &RobotAdmission::on_attach, &admission), team);
+        // The same request from a client that wants its readings bundled (docs/PROTOCOL.md, "Bundled readings").
+        net.deepen(lcm.subscribe(state.channel("ATTACH_BUNDLED"), &RobotAdmission::on_attach, &admission), team);
         net.deepen(lcm.subscribe(opt.channel_prefix + "/[^/]+/CMD", &RobotAdmission::on_command, &admission), team);
         lcm.subscribe(state.channel("DETACH"), &RobotAdmission::on_detach, &admission);
         lcm.subscribe(state.channel("SUPERVISOR"), &SupervisorService::on_supervisor, &supervisor);
@@ -94,8 +96,10 @@ struct ArenaServer::Impl {
         if (net.recording() || net.mirror())
             net.deepen(lcm.subscribe(opt.channel_prefix + "/[^/]+/STATE", &ServerTransport::on_state, &net), team);
         // The lanes queue in the kernel's socket buffer (kLaneReceiveBufferBytes), not in LCM's 30-message queues.
-        if (LaneReceiver* lane = net.command_lane())
+        if (LaneReceiver* lane = net.command_lane()) {
             lane->subscribe(opt.channel_prefix + "/[^/]+/CMD", &RobotAdmission::on_command, &admission);
+            lane->subscribe(opt.channel_prefix + "/CMD_BUNDLE", &RobotAdmission::on_command_bundle, &admission);
+        }
         if (LaneReceiver* lane = net.state_lane())
             lane->subscribe(opt.channel_prefix + "/[^/]+/STATE", &ServerTransport::on_state, &net);
         if (lcm::LCM* monitor = net.monitor())

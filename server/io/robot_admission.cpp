@@ -7,6 +7,7 @@
 
 #include <troupe_lcm/attach_reply_t.hpp>
 #include <troupe_lcm/attach_request_t.hpp>
+#include <troupe_lcm/commands_bundle_t.hpp>
 #include <troupe_lcm/detach_t.hpp>
 #include <troupe_lcm/robot_cmd_t.hpp>
 
@@ -82,6 +83,9 @@ void RobotAdmission::on_attach(const lcm::ReceiveBuffer* rbuf, const std::string
             // The step of the first DATA this attachment gets; none of an earlier step follows.
             // A repeat of the request (its reply lost) is answered with the same step.
             links[i].first_step = sim.step_index() + (s_.round_open && links[i].answered ? 1 : 0);
+            // Bundles only on a data lane, and only as the attachment asked at its start: a repeat of
+            // the request on the other channel changes nothing.
+            links[i].bundled = lane >= 0 && chan == s_.channel("ATTACH_BUNDLED");
         }
         if (lane >= 0) {
             reply.data_url = req.data_url;
@@ -108,6 +112,30 @@ void RobotAdmission::on_command(const lcm::ReceiveBuffer* rbuf, const std::strin
         links.refuse(i, "it did not decode as robot_cmd_t");
         return;
     }
+    take_command(i, cmd, rbuf, chan);
+}
+
+void RobotAdmission::on_command_bundle(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+    troupe_lcm::commands_bundle_t bundle{};
+    if (!decode_message(rbuf, bundle)) {
+        net_.record_received(rbuf, chan);
+        ++s_.counters.garbled;
+        return;
+    }
+    const bool copied = net_.recording() || net_.mirror();
+    const auto count = static_cast<std::size_t>(bundle.commands_count);
+    for (std::size_t k = 0; k < count && k < bundle.commands.size(); ++k) {
+        const troupe_lcm::robot_cmd_t& cmd = bundle.commands[k];
+        // The recording holds each command as its robot's own CMD, as without bundles.
+        const std::string own = copied ? s_.opt.channel_prefix + "/" + cmd.header.robot + "/CMD" : std::string();
+        if (copied) net_.record_only(own, cmd);
+        take_command(s_.links.index_of(cmd.header.robot), cmd, nullptr, own);
+    }
+}
+
+void RobotAdmission::take_command(int i, const troupe_lcm::robot_cmd_t& cmd, const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
+    RobotLinks& links = s_.links;
+    ServerCounters& counters = s_.counters;
     if (!s_.opt.secret.verify(cmd)) {
         ++counters.bad_mac;
         links.refuse(i, "its MAC did not verify with the trial's secret");
@@ -118,7 +146,8 @@ void RobotAdmission::on_command(const lcm::ReceiveBuffer* rbuf, const std::strin
         links.refuse(i, "it named trial " + std::to_string(cmd.header.trial_id) + ", not " + std::to_string(s_.trial_id));
         return;
     }
-    net_.mirror_received(rbuf, chan);
+    if (rbuf) net_.mirror_received(rbuf, chan);
+    else if (net_.mirror()) net_.mirror_sent(chan, cmd);
     if (i < 0) { ++counters.unknown_robot; return; }
     if (cmd.header.robot != s_.robot_name(i)) {
         ++counters.unknown_robot;

@@ -1,5 +1,5 @@
 // Who may take part, and which commands count: the server's handlers of
-// P/ATTACH, P/NAME/CMD and P/DETACH. Each message is vetted in one order
+// P/ATTACH (and P/ATTACH_BUNDLED), P/NAME/CMD (and the P/CMD_BUNDLE of several) and P/DETACH. Each message is vetted in one order
 // (decodes, MAC with a trial secret, this trial, a robot of the world on its
 // own channel, attached, the nonce of its attachment, the step) and what fails
 // is counted (server_counters.hpp) and, for a command, noted on the robot's
@@ -11,6 +11,7 @@
 #include "server_transport.hpp"
 
 #include <lcm/lcm-cpp.hpp>
+#include <troupe_lcm/robot_cmd_t.hpp>
 
 #include <string>
 
@@ -22,12 +23,18 @@ public:
 
     void on_attach(const lcm::ReceiveBuffer* rbuf, const std::string& chan);
     void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan);
+    // A commands_bundle_t: each command in it vetted as though it had come alone on its robot's CMD channel.
+    void on_command_bundle(const lcm::ReceiveBuffer* rbuf, const std::string& chan);
     void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string& chan);
 
     // Ends robot i's attachment (its motors stop, the trial's record says why); tell_robot: a P/DETACH from the server says so.
     void detach(int i, const std::string& reason, bool tell_robot);
 
 private:
+    // A decoded command for robot i (-1: none of the world's) heard on chan; rbuf: the datagram it
+    // came in alone (null: from a bundle), for the mirror.
+    void take_command(int i, const troupe_lcm::robot_cmd_t& cmd, const lcm::ReceiveBuffer* rbuf, const std::string& chan);
+
     ServerState& s_;
     ServerTransport& net_;
 };

@@ -37,6 +37,7 @@ public:
         int refused_in_round = 0;
         std::string last_refusal;
         int lane = -1;             // data lane its DATA goes out on (-1: the base URL)
+        bool bundled = false;      // its DATA goes out in readings_bundle_t on its lane (it attached on ATTACH_BUNDLED)
         std::string data_channel;  // <prefix>/<robot>/DATA, built once
     };
 

@@ -6,16 +6,35 @@
 
 namespace troupe {
 
-void StepLoop::publish_data(int i) {
+void StepLoop::fill_data(int i, troupe_lcm::robot_data_t& msg) const {
     const Simulation& sim = s_.sim;
-    data_msg_.header.trial_id = s_.trial_id;
-    data_msg_.header.step = sim.step_index();
-    data_msg_.header.robot = s_.robot_name(i);
-    data_msg_.sim_time_s = sim.sim_time_s();
-    encode_readings(sim.readings(i), data_msg_);
+    msg.header.trial_id = s_.trial_id;
+    msg.header.step = sim.step_index();
+    msg.header.robot = s_.robot_name(i);
+    msg.sim_time_s = sim.sim_time_s();
+    encode_readings(sim.readings(i), msg);
+}
+
+void StepLoop::publish_data(int i) {
+    fill_data(i, data_msg_);
     const std::string& chan = s_.links[i].data_channel;
     net_.publish(chan, data_msg_, &net_.data_lcm(s_.links[i].lane));
     net_.mirror_sent(chan, data_msg_);
+}
+
+void StepLoop::publish_round() {
+    bundles_.begin(s_.trial_id, s_.sim.step_index());
+    for (int i = 0; i < static_cast<int>(s_.links.size()); ++i) {
+        const RobotLinks::Link& link = s_.links[i];
+        if (!link.attached) continue;
+        if (!link.bundled) {
+            publish_data(i);
+            continue;
+        }
+        fill_data(i, bundles_.next(link.lane));
+        bundles_.add(link.lane, link.data_channel);
+    }
+    bundles_.flush();
 }
 
 void StepLoop::run(ClockPolicy& clock, const std::atomic<bool>& stop) {
@@ -30,8 +49,7 @@ void StepLoop::run(ClockPolicy& clock, const std::atomic<bool>& stop) {
     while (!stop && !s_.trial.finished()) {
         if (!waits_.wait_while_paused(stop)) break;
         if (!clock.prepare_round(stop)) break;
-        for (int i = 0; i < static_cast<int>(s_.links.size()); ++i)
-            if (s_.links[i].attached) publish_data(i);
+        publish_round();
         s_.round_open = true;
         if (!clock.await_round(stop)) break;  // END_TRIAL ends the round too
         s_.trial.step();

@@ -8,6 +8,7 @@
 #pragma once
 
 #include "event_actions.hpp"
+#include "readings_bundles.hpp"
 #include "server_state.hpp"
 #include "server_transport.hpp"
 #include "team_waits.hpp"
@@ -37,18 +38,24 @@ public:
 class StepLoop {
 public:
     StepLoop(ServerState& state, ServerTransport& transport, TeamWaits& waits, EventActions& events)
-        : s_(state), net_(transport), waits_(waits), events_(events) {}
+        : s_(state), net_(transport), waits_(waits), events_(events), bundles_(transport, state.channel("DATA_BUNDLE")) {}
 
     void run(ClockPolicy& clock, const std::atomic<bool>& stop);
     // Robot i's readings of the current step, on its data lane when it has one.
     void publish_data(int i);
+    // Every attached robot's readings of the current step: bundled on its data lane for the
+    // robots that asked for bundles (readings_bundles.hpp), one message each for the rest.
+    void publish_round();
 
 private:
     ServerState& s_;
     ServerTransport& net_;
     TeamWaits& waits_;
     EventActions& events_;
+    void fill_data(int i, troupe_lcm::robot_data_t& msg) const;
+
     troupe_lcm::robot_data_t data_msg_{};
+    ReadingsBundles bundles_;
 };
 
 }  // namespace troupe

@@ -1,13 +1,16 @@
 // Lanes over real LCM (docs/PROTOCOL.md, "Lanes"): a robot process on its own
 // data lane hears only its robots' readings, the trial is the same trial as
 // on one URL, a client without lanes still takes part, and the monitor can
-// still see everything.
+// still see everything. Bundled readings (docs/PROTOCOL.md, "Bundled
+// readings"): processes that ask for bundles and processes that do not, in one
+// trial, make the trial the in-process engine makes.
 #include "lcm_lanes.hpp"
 #include "scenario.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 #include <troupe_lcm/attach_reply_t.hpp>
 #include <troupe_lcm/attach_request_t.hpp>
+#include <troupe_lcm/readings_bundle_t.hpp>
 
 #include <gtest/gtest.h>
 
@@ -20,6 +23,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <thread>
 
 using nlohmann::json;
@@ -40,10 +44,13 @@ std::vector<std::string> server(const Scene& s, const std::string& world, const 
     return a;
 }
 
-// One troupe-robot process for the robots named, on data lane `lane` (-1: the base URL).
+// One troupe-robot process for the robots named, on data lane `lane` (-1: the base URL);
+// a lane of kBundled + K: data lane K, the process asking for bundled readings.
+constexpr int kBundled = 1000;
 std::vector<std::string> robots(const Scene& s, const std::string& names, int lane) {
     std::vector<std::string> a{kBin + "/troupe-robot", "--robots", names, "--algorithm", "timer", "--lcm-url", s.url(), "--seed", "7"};
-    if (lane >= 0) a.insert(a.end(), {"--data-lane", std::to_string(lane)});
+    if (lane >= kBundled) a.insert(a.end(), {"--data-lane", std::to_string(lane - kBundled), "--bundle"});
+    else if (lane >= 0) a.insert(a.end(), {"--data-lane", std::to_string(lane)});
     return a;
 }
 
@@ -244,4 +251,133 @@ TEST(LaneScenario, AnAttachAskingForAUrlThatIsNotADataLaneIsServedOnTheBaseAndCo
     srv.kill(SIGTERM);
     srv.wait_for(10s);
     EXPECT_GE(s.results("r.json")["counters"]["refused_lanes"].get<int>(), 1);
+}
+
+TEST(LaneScenario, BundledAndUnbundledClientsInOneTrialMakeTheInProcessTrialBitForBit) {
+    Scene s;
+    const std::string world = env1_with_limit(s, 200);
+    Listener lane0(troupe::data_lane_url(s.url(), 0));
+    Listener commands(troupe::command_lane_url(s.url()));
+    // Two robots bundled on lane 0, one on lane 1 that asks for no bundle, and one on the base URL
+    // that knows nothing of lanes (its attach request as a client before bundles sends it).
+    const json mixed = run(s, world, "mixed.json", {{"robot0,robot1", kBundled + 0}, {"robot2", 1}, {"robot3", -1}});
+    lane0.stop();
+    commands.stop();
+    const json plain = run(s, world, "plain.json", {{"robot0,robot1", 0}, {"robot2", 1}, {"robot3", -1}});
+    EXPECT_EQ(plain.dump(), mixed.dump()) << "bundles change how readings travel, not the trial";
+    EXPECT_EQ(mixed["counters"]["attaches"], 4);
+    EXPECT_EQ(mixed["counters"]["detaches_deadline"], 0);
+    EXPECT_GT(mixed["steps"].get<int>(), 1000);
+    // Lane 0 carried bundles, a step's readings of both robots in one each, and no robot's own DATA
+    // but for the few the server sends again when a command is late.
+    const int steps = mixed["steps"].get<int>();
+    EXPECT_GE(lane0.heard["TROUPE/DATA_BUNDLE"], steps);
+    EXPECT_LE(lane0.heard["TROUPE/DATA_BUNDLE"], steps + 5);
+    EXPECT_LT(lane0.heard["TROUPE/robot0/DATA"] + lane0.heard["TROUPE/robot1/DATA"], steps / 20);
+    // Their commands came back bundled too, one datagram a step; robot2's alone, as ever.
+    EXPECT_GE(commands.heard["TROUPE/CMD_BUNDLE"], steps);
+    EXPECT_LT(commands.heard["TROUPE/robot0/CMD"] + commands.heard["TROUPE/robot1/CMD"], steps / 20);
+    EXPECT_GE(commands.heard["TROUPE/robot2/CMD"], steps);
+
+    // The same trial in process: the same state hash.
+    Process in({kBin + "/troupe-run", "--no-plots", "trial", world, "--engine", "inprocess", "--algorithm", "timer", "--seed", "7",
+                "--out", s.path("inprocess")},
+               s.log());
+    ASSERT_EQ(in.wait_for(120s), 0) << s.log_text();
+    const json inprocess = s.results("inprocess/results.json");
+    EXPECT_EQ(inprocess["state_hash"], mixed["state_hash"]);
+    EXPECT_EQ(inprocess["steps"], mixed["steps"]);
+    EXPECT_EQ(inprocess["deposits"], mixed["deposits"]);
+}
+
+TEST(LaneScenario, BundledReadingsAreRecordedAndMirroredAsEachRobotsOwnData) {
+    Scene s;
+    const std::string world = env1_with_limit(s, 60);
+    Listener monitor(s.url(1));
+    run(s, world, "r.json", {{"robot0,robot1,robot2,robot3", kBundled + 0}},
+        {"--start-wait-ms", "5000", "--monitor-url", s.url(1), "--monitor-lanes"});
+    monitor.stop();
+    for (int i = 0; i < 4; ++i)
+        EXPECT_GT(monitor.heard["TROUPE/robot" + std::to_string(i) + "/DATA"], 500) << "robot" << i;
+    EXPECT_EQ(monitor.heard.count("TROUPE/DATA_BUNDLE"), 0u) << "the monitor sees each robot's readings, as without bundles";
+}
+
+TEST(LaneScenario, ABundleAskedForWithoutADataLaneIsAClearError) {
+    Scene s;
+    Process p({kBin + "/troupe-robot", "--robot", "robot0", "--algorithm", "timer", "--lcm-url", s.url(), "--bundle"}, s.log());
+    EXPECT_EQ(p.wait_for(10s), 2);
+    EXPECT_NE(s.log_text().find("--bundle needs a data lane"), std::string::npos) << s.log_text();
+}
+
+// Every bundle on one lane, decoded, with its datagram's size.
+struct BundleListener {
+    lcm::LCM lcm;
+    std::vector<std::pair<troupe_lcm::readings_bundle_t, int>> bundles;
+    int garbled = 0;
+    std::atomic<bool> done{false};
+    std::thread thread;
+    explicit BundleListener(const std::string& url) : lcm(url) {
+        EXPECT_TRUE(lcm.good());
+        lcm.subscribe("TROUPE/DATA_BUNDLE", &BundleListener::on, this)->setQueueCapacity(100000);
+        thread = std::thread([this] { while (!done) lcm.handleTimeout(20); });
+    }
+    ~BundleListener() { stop(); }
+    void stop() {
+        done = true;
+        if (thread.joinable()) thread.join();
+    }
+    void on(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+        troupe_lcm::readings_bundle_t b{};
+        if (b.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) ++garbled;
+        else bundles.emplace_back(std::move(b), static_cast<int>(rbuf->data_size));
+    }
+};
+
+TEST(LaneScenario, ManyRobotsOfOneProcessGetAStepsReadingsInAsFewDatagramsAsFit) {
+    Scene s;
+    // 128 robots: their readings (about 1 kB each) take more than one datagram.
+    const std::string world = s.path("scale128.yaml");
+    Process gen({"/usr/bin/python3", std::string(TROUPE_SOURCE_DIR) + "/tools/bench/scale_world.py", "128", world, "--time-limit-s", "5"},
+                s.log());
+    ASSERT_EQ(gen.wait_for(30s), 0) << s.log_text();
+    std::string names;
+    for (int i = 0; i < 128; ++i) names += (i ? ",robot" : "robot") + std::to_string(i);
+    BundleListener lane0(troupe::data_lane_url(s.url(), 0));
+    Process srv(server(s, world, "r.json"), s.log());
+    Process robots({kBin + "/troupe-robot", "--robots", names, "--algorithm", "standard", "--lcm-url", s.url(), "--seed", "7",
+                    "--data-lane", "0", "--bundle"},
+                   s.log());
+    ASSERT_EQ(srv.wait_for(120s), 0) << s.log_text();
+    EXPECT_EQ(robots.wait_for(10s), 0) << s.log_text();
+    lane0.stop();
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["counters"]["detaches_deadline"], 0);
+    EXPECT_EQ(lane0.garbled, 0);
+    ASSERT_FALSE(lane0.bundles.empty());
+    // Per step: every robot once, each bundle one datagram, and no bundle that the next one's first robot would have fitted in.
+    const int limit = 65499 - static_cast<int>(std::string("TROUPE/DATA_BUNDLE").size()) - 1;
+    std::map<std::int64_t, std::vector<std::size_t>> of_step;
+    for (std::size_t k = 0; k < lane0.bundles.size(); ++k) of_step[lane0.bundles[k].first.step].push_back(k);
+    EXPECT_GE(static_cast<int>(of_step.size()), r["steps"].get<int>());
+    for (const auto& [step, ks] : of_step) {
+        std::set<std::string> robots_seen;
+        for (std::size_t j = 0; j < ks.size(); ++j) {
+            const auto& [b, size] = lane0.bundles[ks[j]];
+            EXPECT_LE(b.getEncodedSize(), limit);
+            EXPECT_EQ(b.getEncodedSize(), size);
+            for (const auto& d : b.robots) {
+                EXPECT_EQ(d.header.step, step);
+                robots_seen.insert(d.header.robot);
+            }
+            if (j + 1 < ks.size()) {
+                EXPECT_GT(b.getEncodedSize() + lane0.bundles[ks[j + 1]].first.robots[0]._getEncodedSizeNoHash(), limit)
+                    << "step " << step << ": bundle " << j << " had room for the next robot";
+            }
+        }
+        EXPECT_EQ(robots_seen.size(), 128u) << "step " << step;
+    }
+    // 128 robots' readings are larger than one datagram: more than one bundle a step, few enough.
+    const auto& first = of_step.begin()->second;
+    EXPECT_GE(first.size(), 2u);
+    EXPECT_LE(first.size(), 4u);
 }

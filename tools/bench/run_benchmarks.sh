@@ -45,6 +45,11 @@ for rp in "16 16 5000" "64 8 3000" "256 16 1000" "1024 16 300"; do
   read -r n p s <<<"$rp"
   "$root/tools/bench/scale_lcm_bench.sh" "$build" $n $p $(( quick ? s / 5 : s )) | grep -v '_resent:'
 done
+# The same with each process's readings bundled (docs/PROTOCOL.md, "Bundled readings").
+for rp in "64 1 3000" "64 8 3000" "256 4 1000" "256 16 1000" "1024 16 300"; do
+  read -r n p s <<<"$rp"
+  "$root/tools/bench/scale_lcm_bench.sh" "$build" $n $p $(( quick ? s / 5 : s )) on on | grep -v '_resent:'
+done
 "$bin/troupe-bench-round" --benchmark_min_time=$([[ $quick == 1 ]] && echo 0.1 || echo 1) 2>/dev/null |
   awk '/^(LockStepRound|LinearLookup)\// { split($1, a, "/"); print "round_" tolower(a[1]) "_" a[2] "_us: " $2 }
        /^CommandMac / { print "round_command_mac_sign_and_verify_us: " $2 }'

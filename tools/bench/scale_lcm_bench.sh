@@ -5,10 +5,13 @@
 # namespace when allowed. LANES "on" (default): each process hears its DATA on
 # its own data lane; "off": everything on the one URL. Prints
 # lcm_<ROBOTS>r_<PROCESSES>p_* figures (lcm_onegroup_... with LANES off),
-# the server's peak memory among them.
-#   scale_lcm_bench.sh BUILD ROBOTS PROCESSES STEPS [LANES]
+# the server's peak memory among them. BUNDLE "on": each process asks for its
+# robots' readings bundled (troupe-robot --bundle; lanes only), the figures
+# then named lcm_bundled_<ROBOTS>r_<PROCESSES>p_*.
+#   scale_lcm_bench.sh BUILD ROBOTS PROCESSES STEPS [LANES [BUNDLE]]
 set -euo pipefail
-build=$1 robots=$2 procs=$3 steps=$4 lanes=${5:-on}
+build=$1 robots=$2 procs=$3 steps=$4 lanes=${5:-on} bundle=${6:-off}
+if [[ $bundle == on && $lanes != on ]]; then echo "scale_lcm_bench.sh: BUNDLE on needs LANES on" >&2; exit 2; fi
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 if [[ ${TROUPE_IN_NETNS:-0} != 1 ]]; then
   TROUPE_IN_NETNS=1 exec "$root/tools/in_netns.sh" "$0" "$@"
@@ -26,6 +29,7 @@ for (( p = 0; p < procs; ++p )); do
   for (( i = p * per; i < (p + 1) * per && i < robots; ++i )); do names+="${names:+,}robot$i"; done
   [[ -z $names ]] && continue
   lane=(); [[ $lanes == on ]] && lane=(--data-lane $p)
+  [[ $bundle == on ]] && lane+=(--bundle)
   "$build/bin/troupe-robot" --robots "$names" --algorithm standard --seed 1 --lcm-url "$url" --no-state "${lane[@]}" &
 done
 peak_kib=0
@@ -35,10 +39,10 @@ while kill -0 $server 2>/dev/null; do
   sleep 0.2
 done
 wait $server
-/usr/bin/python3 - "$dir/r.json" "$robots" "$procs" "$lanes" "$peak_kib" <<'PY'
+/usr/bin/python3 - "$dir/r.json" "$robots" "$procs" "$lanes" "$peak_kib" "$bundle" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-k = f"lcm_{'' if sys.argv[4] == 'on' else 'onegroup_'}{sys.argv[2]}r_{sys.argv[3]}p"
+k = f"lcm_{'' if sys.argv[4] == 'on' else 'onegroup_'}{'bundled_' if sys.argv[6] == 'on' else ''}{sys.argv[2]}r_{sys.argv[3]}p"
 wall = r["stepping_wall_time_s"]
 print(f"{k}_steps: {r['steps']}")
 print(f"{k}_steps_per_s: {r['steps'] / wall:.0f}")
