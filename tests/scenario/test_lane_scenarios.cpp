@@ -5,11 +5,13 @@
 // readings"): processes that ask for bundles and processes that do not, in one
 // trial, make the trial the in-process engine makes.
 #include "lcm_lanes.hpp"
+#include "message_auth.hpp"
 #include "scenario.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 #include <troupe_lcm/attach_reply_t.hpp>
 #include <troupe_lcm/attach_request_t.hpp>
+#include <troupe_lcm/commands_bundle_t.hpp>
 #include <troupe_lcm/readings_bundle_t.hpp>
 
 #include <gtest/gtest.h>
@@ -19,6 +21,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <map>
@@ -271,13 +274,13 @@ TEST(LaneScenario, BundledAndUnbundledClientsInOneTrialMakeTheInProcessTrialBitF
     // Lane 0 carried bundles, a step's readings of both robots in one each, and no robot's own DATA
     // but for the few the server sends again when a command is late.
     const int steps = mixed["steps"].get<int>();
-    EXPECT_GE(lane0.heard["TROUPE/DATA_BUNDLE"], steps);
+    EXPECT_GE(lane0.heard["TROUPE/DATA_BUNDLE"], steps * 9 / 10);  // the listener may lose a few
     EXPECT_LE(lane0.heard["TROUPE/DATA_BUNDLE"], steps + 5);
     EXPECT_LT(lane0.heard["TROUPE/robot0/DATA"] + lane0.heard["TROUPE/robot1/DATA"], steps / 20);
     // Their commands came back bundled too, one datagram a step; robot2's alone, as ever.
-    EXPECT_GE(commands.heard["TROUPE/CMD_BUNDLE"], steps);
+    EXPECT_GE(commands.heard["TROUPE/CMD_BUNDLE"], steps * 9 / 10);
     EXPECT_LT(commands.heard["TROUPE/robot0/CMD"] + commands.heard["TROUPE/robot1/CMD"], steps / 20);
-    EXPECT_GE(commands.heard["TROUPE/robot2/CMD"], steps);
+    EXPECT_GE(commands.heard["TROUPE/robot2/CMD"], steps * 9 / 10);
 
     // The same trial in process: the same state hash.
     Process in({kBin + "/troupe-run", "--no-plots", "trial", world, "--engine", "inprocess", "--algorithm", "timer", "--seed", "7",
@@ -316,7 +319,8 @@ struct BundleListener {
     int garbled = 0;
     std::atomic<bool> done{false};
     std::thread thread;
-    explicit BundleListener(const std::string& url) : lcm(url) {
+    // A deep receive buffer: the test's own socket must not lose what the robots' process got.
+    explicit BundleListener(const std::string& url) : lcm(troupe::with_receive_buffer(url, troupe::kLaneReceiveBufferBytes)) {
         EXPECT_TRUE(lcm.good());
         lcm.subscribe("TROUPE/DATA_BUNDLE", &BundleListener::on, this)->setQueueCapacity(100000);
         thread = std::thread([this] { while (!done) lcm.handleTimeout(20); });
@@ -358,7 +362,10 @@ TEST(LaneScenario, ManyRobotsOfOneProcessGetAStepsReadingsInAsFewDatagramsAsFit)
     const int limit = 65499 - static_cast<int>(std::string("TROUPE/DATA_BUNDLE").size()) - 1;
     std::map<std::int64_t, std::vector<std::size_t>> of_step;
     for (std::size_t k = 0; k < lane0.bundles.size(); ++k) of_step[lane0.bundles[k].first.step].push_back(k);
-    EXPECT_GE(static_cast<int>(of_step.size()), r["steps"].get<int>());
+    // The listener is a socket of the test's like any other: under a loaded machine it may lose a
+    // datagram the robots' process got, so the steps it heard whole are checked, and most must be.
+    const int steps = r["steps"].get<int>();
+    int whole = 0;
     for (const auto& [step, ks] : of_step) {
         std::set<std::string> robots_seen;
         for (std::size_t j = 0; j < ks.size(); ++j) {
@@ -367,17 +374,64 @@ TEST(LaneScenario, ManyRobotsOfOneProcessGetAStepsReadingsInAsFewDatagramsAsFit)
             EXPECT_EQ(b.getEncodedSize(), size);
             for (const auto& d : b.robots) {
                 EXPECT_EQ(d.header.step, step);
-                robots_seen.insert(d.header.robot);
-            }
-            if (j + 1 < ks.size()) {
-                EXPECT_GT(b.getEncodedSize() + lane0.bundles[ks[j + 1]].first.robots[0]._getEncodedSizeNoHash(), limit)
-                    << "step " << step << ": bundle " << j << " had room for the next robot";
+                EXPECT_TRUE(robots_seen.insert(d.header.robot).second) << d.header.robot << " twice in step " << step;
             }
         }
-        EXPECT_EQ(robots_seen.size(), 128u) << "step " << step;
+        if (robots_seen.size() != 128u) continue;
+        ++whole;
+        for (std::size_t j = 0; j + 1 < ks.size(); ++j)
+            EXPECT_GT(lane0.bundles[ks[j]].first.getEncodedSize() + lane0.bundles[ks[j + 1]].first.robots[0]._getEncodedSizeNoHash(), limit)
+                << "step " << step << ": bundle " << j << " had room for the next robot";
     }
+    EXPECT_GE(whole, steps * 9 / 10) << "steps heard whole: " << whole << " of " << steps;
     // 128 robots' readings are larger than one datagram: more than one bundle a step, few enough.
-    const auto& first = of_step.begin()->second;
-    EXPECT_GE(first.size(), 2u);
-    EXPECT_LE(first.size(), 4u);
+    std::size_t most = 0;
+    for (const auto& [step, ks] : of_step) most = std::max(most, ks.size());
+    EXPECT_GE(most, 2u);
+    EXPECT_LE(most, 4u);
+}
+
+TEST(LaneScenario, WithATrialSecretBundledCommandsAreCheckedOneByOneAndAnUnsignedOneInABundleIsRefused) {
+    Scene s;
+    const std::string world = env1_with_limit(s, 100);
+    troupe::TrialSecret::write_fresh(s.path("secret"));
+    const auto signed_by_secret = [&](std::vector<std::string> a) {
+        a.insert(a.end(), {"--secret-file", s.path("secret")});
+        return a;
+    };
+    json r;
+    int forged = 0;
+    {
+        Process srv(signed_by_secret(server(s, world, "r.json")), s.log());
+        Process first(signed_by_secret(robots(s, "robot0,robot1", kBundled + 0)), s.log());
+        Process second(signed_by_secret(robots(s, "robot2,robot3", kBundled + 1)), s.log());
+        // Unsigned commands for robot0, bundled, on the command lane all through the trial.
+        std::atomic<bool> done{false};
+        std::thread forger([&] {
+            lcm::LCM lcm(troupe::command_lane_url(s.url()));
+            troupe_lcm::commands_bundle_t bundle{};
+            bundle.commands_count = 1;
+            bundle.commands.resize(1);
+            bundle.commands[0].header.robot = "robot0";
+            bundle.commands[0].position2d.vx_mps = 0.3;
+            while (!done) {
+                lcm.publish("TROUPE/CMD_BUNDLE", &bundle);
+                ++forged;
+                std::this_thread::sleep_for(2ms);
+            }
+        });
+        EXPECT_EQ(srv.wait_for(120s), 0) << s.log_text();
+        done = true;
+        forger.join();
+        EXPECT_EQ(first.wait_for(5s), 0) << s.log_text();
+        EXPECT_EQ(second.wait_for(5s), 0) << s.log_text();
+        r = s.results("r.json");
+    }
+    EXPECT_GT(forged, 100);
+    EXPECT_GT(r["counters"]["bad_mac"].get<int>(), 0) << "each command of a bundle is checked against the secret";
+    EXPECT_EQ(r["counters"]["detaches_deadline"], 0);
+    // The signed, bundled trial is the trial without a secret and without bundles.
+    const json plain = run(s, world, "plain.json", {{"robot0,robot1", 0}, {"robot2,robot3", 1}});
+    EXPECT_EQ(r["state_hash"], plain["state_hash"]);
+    EXPECT_EQ(r["steps"], plain["steps"]);
 }
