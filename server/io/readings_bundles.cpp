@@ -28,8 +28,9 @@ void ReadingsBundles::add(int lane, const std::string& data_channel) {
     net_.record_only(data_channel, spare_);
     net_.mirror_sent(data_channel, spare_);
     if (kBundleHeadBytes + size > limit) {
-        // Too large for any bundle: this robot's readings go out alone, as without bundles.
-        net_.publish(data_channel, spare_, &net_.data_lcm(lane));
+        // Too large for any bundle: this robot's readings go out alone, as without bundles
+        // (on the lane only: the recording has them already).
+        net_.data_lcm(lane).publish(data_channel, &spare_);
         return;
     }
     if (l.open && l.bytes + size > limit) send(lane);
