@@ -55,7 +55,7 @@ add_library(troupe_server_io STATIC
   io/arena_server.cpp)
 add_library(troupe::server_io ALIAS troupe_server_io)
 target_include_directories(troupe_server_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io)
-target_link_libraries(troupe_server_io PUBLIC troupe::trial troupe::proto troupe::strict_yaml nlohmann_json::nlohmann_json
+target_link_libraries(troupe_server_io PUBLIC troupe::trial troupe::proto troupe::strict_yaml troupe::compact_log nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::PNG PkgConfig::NETPBM)
 target_compile_definitions(troupe_server_io PRIVATE TROUPE_VERSION="${PROJECT_VERSION}")
 

@@ -5,18 +5,32 @@
 
 namespace troupe {
 
-EventLogWriter::EventLogWriter(const std::string& path) : log_(path, "w") {
-    if (!log_.good()) throw std::runtime_error(path + ": cannot write the log");
+bool compact_recording_path(const std::string& path) {
+    return path.size() > 5 && path.compare(path.size() - 5, 5, ".tlog") == 0;
 }
 
-void EventLogWriter::write_raw(const std::string& channel, const void* data, std::size_t size, std::int64_t timestamp_us) {
+EventLogWriter::EventLogWriter(const std::string& path) {
+    if (compact_recording_path(path)) {
+        compact_ = std::make_unique<compact_log::Writer>(path);
+        return;
+    }
+    log_ = std::make_unique<lcm::LogFile>(path, "w");
+    if (!log_->good()) throw std::runtime_error(path + ": cannot write the log");
+}
+
+void EventLogWriter::write_raw(const std::string& channel, const void* data, std::size_t size, std::int64_t timestamp_us,
+                               const compact_log::EventHint& hint) {
+    if (compact_) {
+        compact_->write(channel, data, size, timestamp_us, hint);
+        return;
+    }
     lcm::LogEvent e;
     e.eventnum = 0;  // LogFile numbers the events itself
     e.timestamp = timestamp_us;
     e.channel = channel;
     e.datalen = static_cast<std::int32_t>(size);
     e.data = const_cast<void*>(data);
-    log_.writeEvent(&e);
+    log_->writeEvent(&e);
 }
 
 std::int64_t EventLogWriter::now_us() {

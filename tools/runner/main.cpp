@@ -94,8 +94,10 @@ void write_outputs(const std::string& root, const std::string& title, const std:
 }
 
 int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& engine, const std::string& url,
-              double timeout_s, bool record, const std::string& launcher, const std::vector<std::string>& hosts) {
-    const RunOptions opt{engine, bin_dir(), url, timeout_s, record, launcher, hosts};
+              double timeout_s, bool record, const std::string& launcher, const std::vector<std::string>& hosts,
+              const std::string& record_format) {
+    RunOptions opt{engine, bin_dir(), url, timeout_s, record, launcher, hosts};
+    opt.record_format = record_format;
     const TrialOutcome o = run_trial(spec, out, opt, g_stop);
     if (!o.ok) std::fprintf(stderr, "troupe-run: trial %s failed: %s\n", spec.key.c_str(), o.reason.c_str());
     else std::fprintf(stderr, "troupe-run: trial done: %s/results.json\n", out.c_str());
@@ -365,6 +367,10 @@ static int program_main(int argc, char** argv) {
         ->delimiter(',');
     bool record = false;
     trial->add_flag("--record", record, "Also write the trial's traffic to OUT/trial.lcmlog (an LCM event log; troupe-view --replay)");
+    std::string record_format = "lcmlog";
+    trial->add_option("--record-format", record_format,
+                      "With --record: lcmlog (OUT/trial.lcmlog) or compact (OUT/trial.tlog, about a tenth the size; docs/VIEWER.md)")
+        ->capture_default_str()->check(CLI::IsMember({"lcmlog", "compact"}));
 
     auto* experiment = app.add_subcommand("experiment", "Run every trial of an experiment file, resuming what is done");
     std::string file, shard_text, exp_out;
@@ -418,7 +424,7 @@ static int program_main(int argc, char** argv) {
                 out << list;
                 spec.events_yaml = out.c_str();
             }
-            return cmd_trial(spec, trial_out, engine, url, timeout_s, record, launcher, hosts);
+            return cmd_trial(spec, trial_out, engine, url, timeout_s, record, launcher, hosts, record_format);
         }
         if (*experiment) {
             // The kernel binds send sockets to ports from its ephemeral range; one there takes a lane's port for good.

@@ -375,7 +375,7 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
         }
         lcm->subscribe("TROUPE/EVENT", &RobotProcesses::on_event, &robots);
     }
-    const std::string log_file = (fs::path(dir) / kTrialLogFile).string();
+    const std::string log_file = (fs::path(dir) / trial_log_file(opt)).string();
     std::vector<std::string> server_args{opt.bin_dir + "/troupe-server", world, "--seed", std::to_string(spec.seed),
                                          "--results", results, "--lcm-url", opt.lcm_url, "--quiet", "--status-every", std::to_string(kObserverFeed.status_every),
                                          "--snapshot-every", std::to_string(kObserverFeed.snapshot_every), "--secret-file", secret.path()};
@@ -417,7 +417,7 @@ EngineResult run_in_process(const TrialSpec& spec, const std::string& world_path
         std::unique_ptr<TrialRecorder> recorder;
         if (opt.record) {
             const auto id = static_cast<std::int64_t>(fnv1a64("trial-id/" + std::to_string(spec.seed)) >> 1) | 1;
-            recorder = std::make_unique<TrialRecorder>((fs::path(dir) / kTrialLogFile).string(), "TROUPE", id, kObserverFeed);
+            recorder = std::make_unique<TrialRecorder>((fs::path(dir) / trial_log_file(opt)).string(), "TROUPE", id, kObserverFeed);
             trial.record(*recorder);
         }
         const auto started = std::chrono::steady_clock::now();

@@ -33,6 +33,9 @@ struct RunOptions {
     // E.g. "ssh {host} {command}", "srun -N1 -n1 -w {host} {command}".
     std::string launcher;
     std::vector<std::string> hosts;
+    // With record: "lcmlog" (DIR/trial.lcmlog, lcm-logger's format) or "compact" (DIR/trial.tlog,
+    // about a tenth the size: common/compact_log.hpp; troupe-view export makes an LCM log of it).
+    std::string record_format = "lcmlog";
 };
 
 // What the launcher template runs: the template with {host} and {command}
@@ -43,6 +46,8 @@ std::string check_launcher(const std::string& launcher, const std::vector<std::s
 
 // The log a recorded trial leaves beside its results.
 inline const char* kTrialLogFile = "trial.lcmlog";
+inline const char* kTrialCompactLogFile = "trial.tlog";
+inline const char* trial_log_file(const RunOptions& opt) { return opt.record_format == "compact" ? kTrialCompactLogFile : kTrialLogFile; }
 // The trial's fresh secret, readable by its owner only, in the trial folder while a trial
 // through a launcher runs; other trials over LCM keep theirs in memory only.
 inline const char* kTrialSecretFile = "secret";

@@ -14,7 +14,7 @@ find_package(Threads REQUIRED)
 add_library(troupe_viewer STATIC scene.cpp http_guard.cpp page_messages.cpp web_server.cpp live_source.cpp log_index.cpp replay_source.cpp render.cpp)
 add_library(troupe::viewer ALIAS troupe_viewer)
 target_include_directories(troupe_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(troupe_viewer PUBLIC troupe::proto troupe::common nlohmann_json::nlohmann_json
+target_link_libraries(troupe_viewer PUBLIC troupe::proto troupe::common troupe::compact_log nlohmann_json::nlohmann_json
                       PRIVATE troupe_civetweb PkgConfig::CAIRO Threads::Threads)
 
 add_executable(troupe-view main.cpp)

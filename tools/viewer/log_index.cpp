@@ -29,11 +29,15 @@ LogIndex::LogIndex(const std::string& path, const std::string& channel_prefix, c
     : prefix_(channel_prefix), log_(checked(path), "r") {
     if (!log_.good()) throw std::runtime_error(path + ": cannot read the log");
     FILE* f = log_.getFilePtr();
+    if (compact_log::is_compact(f)) {
+        index_compact(path, stop);
+        return;
+    }
     // LCM's reader skips what is not an event, byte by byte, to the end: a file that does not begin
     // with one is not a log, and is refused before that.
     std::uint8_t head[4] = {};
     if (std::fread(head, 1, sizeof head, f) != sizeof head || std::memcmp(head, kEventSync, sizeof head) != 0)
-        throw std::runtime_error(path + ": not an LCM log (it does not begin with an event)");
+        throw std::runtime_error(path + ": not an LCM log (it does not begin with an event) nor a compact recording");
     fseeko(f, 0, SEEK_SET);
     const std::string world = prefix_ + "/WORLD", geometry = prefix_ + "/GEOMETRY";
     while (true) {
@@ -81,9 +85,78 @@ std::vector<std::array<double, 2>> LogIndex::util_history() const {
     return out;
 }
 
+void LogIndex::index_compact(const std::string& path, const std::atomic<bool>* stop) {
+    compact_ = std::make_unique<compact_log::Reader>(log_.getFilePtr(), path);
+    compact_log::BlockHead head;
+    while (compact_->next_head(head)) {
+        if (stop != nullptr && *stop) throw LogInterrupted(path + ": indexing stopped by a signal");
+        const long long b = static_cast<long long>(blocks_.size());
+        blocks_.push_back(head.offset);
+        for (const compact_log::SnapshotEntry& s : head.snapshots) {
+            if (!snapshots_.empty() && s.step <= snapshots_.back().step) continue;  // out of order or repeated
+            snapshots_.push_back({s.step, s.sim_time_s, s.util_final, b, s.event});
+        }
+    }
+    const std::string world = prefix_ + "/WORLD", geometry = prefix_ + "/GEOMETRY";
+    for (std::size_t b = 0; b < blocks_.size() && geometry_.empty(); ++b)
+        for (const compact_log::Event& e : block(b))
+            if (e.channel == geometry) {
+                troupe_lcm::world_geometry_t g{};
+                if (!decode_message(e.data.data(), e.data.size(), g)) continue;
+                trial_id_ = g.header.trial_id;
+                geometry_ = e.data;
+                break;
+            }
+    if (snapshots_.empty()) throw std::runtime_error(path + ": no " + world + " snapshot in the recording");
+    if (geometry_.empty()) throw std::runtime_error(path + ": no " + geometry + " in the recording");
+}
+
+const std::vector<compact_log::Event>& LogIndex::block(std::size_t b) {
+    if (b != cached_block_) {
+        cached_block_ = static_cast<std::size_t>(-1);
+        compact_->read_block(blocks_.at(b), cached_events_);
+        cached_block_ = b;
+    }
+    return cached_events_;
+}
+
+void LogIndex::export_lcmlog(const std::string& out) {
+    lcm::LogFile to(out, "w");
+    if (!to.good()) throw std::runtime_error(out + ": cannot write the log");
+    auto put = [&](const std::string& channel, const void* data, std::size_t size, std::int64_t timestamp_us) {
+        lcm::LogEvent e;
+        e.eventnum = 0;
+        e.timestamp = timestamp_us;
+        e.channel = channel;
+        e.datalen = static_cast<std::int32_t>(size);
+        e.data = const_cast<void*>(data);
+        to.writeEvent(&e);
+    };
+    if (compact_) {
+        for (std::size_t b = 0; b < blocks_.size(); ++b)
+            for (const compact_log::Event& e : block(b)) put(e.channel, e.data.data(), e.data.size(), e.timestamp_us);
+    } else {
+        fseeko(log_.getFilePtr(), 0, SEEK_SET);
+        while (const lcm::LogEvent* e = log_.readNextEvent()) put(e->channel, e->data, static_cast<std::size_t>(e->datalen), e->timestamp);
+    }
+    if (std::fflush(to.getFilePtr()) != 0) throw std::runtime_error(out + ": cannot write the log");
+}
+
 void LogIndex::load(std::size_t i, Scene& scene) {
     scene.clear();
     scene.take(prefix_ + "/GEOMETRY", geometry_.data(), geometry_.size(), 0.0);
+    if (compact_) {
+        const Snapshot& s = snapshots_.at(i);
+        const std::vector<compact_log::Event>& events = block(static_cast<std::size_t>(s.offset));
+        const std::string world = prefix_ + "/WORLD", geometry = prefix_ + "/GEOMETRY";
+        for (std::size_t k = s.event; k < events.size(); ++k) {
+            const compact_log::Event& e = events[k];
+            if (k > s.event && e.channel == world) break;
+            if (e.channel == geometry) continue;  // already known
+            scene.take(e.channel, e.data.data(), e.data.size(), 0.0);
+        }
+        return;
+    }
     fseeko(log_.getFilePtr(), snapshots_.at(i).offset, SEEK_SET);
     const lcm::LogEvent* e = log_.readNextEvent();  // the snapshot itself
     if (e != nullptr) scene.take(e->channel, e->data, static_cast<std::size_t>(e->datalen), 0.0);

@@ -1,11 +1,15 @@
-// An LCM event log of one trial (lcm-logger's format, as `troupe-run
-// --record` writes it), indexed by step: where each world snapshot is in the
+// A recording of one trial, indexed by step: an LCM event log
+// (lcm-logger's format, as `troupe-run --record` writes it) or a compact one
+// (common/compact_log.hpp, `--record-format compact`), told apart by their first
+// bytes. The index holds where each world snapshot is in the
 // file, its simulated time and Util, and the trial's geometry. Replay and
 // render read a step's state through it without holding the log in memory.
-// Only a regular file that begins with an LCM event is read: a device, a
+// A compact recording is indexed from its blocks' snapshot tables alone.
+// Only a regular file that begins with an LCM event or the compact format's mark is read: a device, a
 // FIFO or a file of zeros is refused at once, and indexing stops when asked.
 #pragma once
 
+#include "compact_log.hpp"
 #include "scene.hpp"
 
 #include <lcm/lcm-cpp.hpp>
@@ -32,11 +36,13 @@ public:
         std::int64_t step = 0;
         double sim_time_s = 0.0;
         double util_final = 0.0;
-        long long offset = 0;  // where its event starts in the file
+        long long offset = 0;  // where its event starts in the file (an LCM log) or its block's index (compact)
+        std::uint32_t event = 0;  // compact: its index among its block's events
     };
 
-    // Reads the whole log once. Throws std::runtime_error when it cannot be read, is not
-    // a regular file (InputFileError), is not an LCM log, or holds no world snapshot of prefix
+    // Reads the whole log once (a compact one: its snapshot tables). Throws std::runtime_error when
+    // it cannot be read, is not a regular file (InputFileError), is neither an LCM log nor a compact
+    // one, is damaged (compact_log::FormatError, naming the block's offset), or holds no world snapshot of prefix
     // (of its first trial, when it holds several); LogInterrupted when stop is set meanwhile.
     LogIndex(const std::string& path, const std::string& channel_prefix, const std::atomic<bool>* stop = nullptr);
 
@@ -52,11 +58,21 @@ public:
     // and everything logged after it up to the next one (the robots' readings
     // and states of that step, the latest status).
     void load(std::size_t i, Scene& scene);
+    bool compact() const { return compact_ != nullptr; }
+    // Writes every event of the recording, in order, as an LCM event log at out (lcm-logplayer's input).
+    void export_lcmlog(const std::string& out);
     // Util_Final against simulated time, one point per snapshot.
     std::vector<std::array<double, 2>> util_history() const;
 
 private:
     void feed_until_next_snapshot(Scene& scene);
+    void index_compact(const std::string& path, const std::atomic<bool>* stop);
+    const std::vector<compact_log::Event>& block(std::size_t b);  // decoded, the last one kept
+
+    std::unique_ptr<compact_log::Reader> compact_;  // set for a compact recording
+    std::vector<long long> blocks_;                  // compact: where each block starts
+    std::size_t cached_block_ = static_cast<std::size_t>(-1);
+    std::vector<compact_log::Event> cached_events_;
 
     std::string prefix_;
     lcm::LogFile log_;

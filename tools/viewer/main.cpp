@@ -3,6 +3,7 @@
 //   troupe-view [--lcm-url URL] [--channel-prefix P] [--port N]     live: join a trial's LCM traffic
 //   troupe-view --replay LOG [--speed X]                             replay a recorded trial, with a time slider
 //   troupe-view render LOG --out trial.mp4|trial.gif|frame.png [--from S --to S --fps N --speed X]
+//   troupe-view export LOG --out trial.lcmlog                        a recording as a plain LCM log (for lcm-logplayer)
 // The address it prints carries the run's token: only a page opened from it
 // may pause, step or end the trial (docs/VIEWER.md, "Who may do what").
 // Exit status (docs/PROTOCOL.md): 0 when stopped by a signal after serving or
@@ -96,7 +97,7 @@ int main(int argc, char** argv) {
     app.add_option("--port", web.port, "HTTP port of the page")->capture_default_str()->check(CLI::Range(1, 65535));
     app.add_option("--bind", web.bind, "Address to serve on (0.0.0.0: every interface)")->capture_default_str();
     app.add_option("--fps", web.fps, "Frames per second sent to each page")->capture_default_str()->check(CLI::Range(1.0, 120.0));
-    app.add_option("--replay", replay, "Replay this LCM log (troupe-run --record, lcm-logger) instead of watching live")
+    app.add_option("--replay", replay, "Replay this recording (troupe-run --record: an LCM log or a compact .tlog; lcm-logger) instead of watching live")
         ->check(CLI::ExistingFile);
     app.add_option("--speed", speed, "Replay: simulated seconds per wall second")->capture_default_str()->check(CLI::PositiveNumber);
 
@@ -110,6 +111,10 @@ int main(int argc, char** argv) {
     render_cmd->add_option("--fps", ro.fps, "Frames per second of the clip")->capture_default_str()->check(CLI::Range(1.0, 120.0));
     render_cmd->add_option("--speed", ro.speed, "Simulated seconds per second of the clip")->capture_default_str()->check(CLI::PositiveNumber);
     render_cmd->add_option("--width", ro.width_px, "Image width, pixels")->capture_default_str()->check(CLI::Range(64, 4096));
+    auto* export_cmd = app.add_subcommand("export", "Write a recording (a compact .tlog, or an LCM log) as a plain LCM log, which lcm-logplayer plays");
+    std::string export_in, export_out;
+    export_cmd->add_option("log", export_in, "The recording")->required()->check(CLI::ExistingFile);
+    export_cmd->add_option("--out", export_out, "The LCM log to write")->required();
     TROUPE_CLI_PARSE(app, argc, argv)
     if (const std::string why = troupe::channel_prefix_error(prefix); !why.empty()) {
         std::fprintf(stderr, "troupe-view: --channel-prefix: %s\n", why.c_str());
@@ -117,6 +122,11 @@ int main(int argc, char** argv) {
     }
 
     try {
+        if (*export_cmd) {
+            LogIndex log(export_in, prefix);
+            log.export_lcmlog(export_out);
+            return troupe::kExitOk;
+        }
         if (*render_cmd) {
             LogIndex log(log_path, prefix);
             return render(log, prefix, ro);
