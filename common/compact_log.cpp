@@ -472,6 +472,7 @@ void decode_events(const std::uint8_t* data, std::size_t size, const std::string
     std::vector<std::string> names;
     std::vector<std::vector<std::uint8_t>> last;  // per channel, its last body
     std::int64_t timestamp_us = 0;
+    std::uint64_t decoded = 0;
     std::vector<std::int64_t> q;
     while (!c.done()) {
         Event e;
@@ -489,6 +490,8 @@ void decode_events(const std::uint8_t* data, std::size_t size, const std::string
         timestamp_us += unzigzag(c.varint());
         e.timestamp_us = timestamp_us;
         const std::uint64_t size = c.bounded(kMaxBlockBytes, "an event's length");
+        decoded += size;  // the writer cuts a block before its messages pass half the bound
+        if (decoded > 2ull * kMaxBlockBytes) c.fail("its messages add up to more than a block holds");
         std::uint64_t offset_b = 0, count = 0, nearest = 0;
         if (flags & kLaser) {
             offset_b = c.bounded(size, "a scan's place");
@@ -509,7 +512,8 @@ void decode_events(const std::uint8_t* data, std::size_t size, const std::string
                 const std::uint64_t same = bc[id].bounded(body_size - at, "a run");
                 const std::uint64_t fresh = bc[id].bounded(body_size - at - same, "a run");
                 if (same + fresh == 0) c.fail("a run of nothing");
-                std::memcpy(prev.data() + at + same, bc[id].bytes(fresh), fresh);
+                const std::uint8_t* bytes = bc[id].bytes(fresh);
+                if (fresh > 0) std::memcpy(prev.data() + at + same, bytes, fresh);
                 at += same + fresh;
             }
         } else {
@@ -527,7 +531,7 @@ void decode_events(const std::uint8_t* data, std::size_t size, const std::string
                 r[static_cast<std::size_t>(want)] = std::nextafter(r[static_cast<std::size_t>(want)], -std::numeric_limits<float>::infinity());
             for (std::uint64_t i = 0; i < count; ++i) put_be_float(e.data.data() + offset_b + 4 * i, r[i]);
             std::memcpy(e.data.data() + offset_b + 4 * count, prev.data() + offset_b, body_size - offset_b);
-        } else {
+        } else if (body_size > 0) {
             std::memcpy(e.data.data(), prev.data(), body_size);
         }
         events.push_back(std::move(e));

@@ -78,7 +78,11 @@ rm -rf "$out"
 # troupe-tune's search speed (target: 2,000 env1 trials per 10 minutes on 2 cores).
 for a in timer probabilistic; do "$root/tools/bench/tune_bench.sh" "$build" $a $(( quick ? 100 : 1000 )); done
 
-# 9. Floor plans: the shipped building (1000 x 800 px) and a 1000 x 1000 px variant drawn for the
+# 9. Recordings: bytes a step of an env1 trial each way, the index of a 60,000-step compact
+#    recording, and what --record --record-format compact costs a trial (interleaved pairs).
+"$root/tools/bench/record_bench.sh" "$build" $(( quick ? 2 : 5 ))
+
+# 10. Floor plans: the shipped building (1000 x 800 px) and a 1000 x 1000 px variant drawn for the
 #    bench: load and build times, shapes, and steps per second against the same walls as YAML segments.
 "$bin/troupe-bench-floor-plan" --world "$root/worlds/building.yaml" --steps $(( quick ? 200 : 2000 )) --tag plan_building
 plan_dir=$(mktemp -d)

@@ -105,7 +105,8 @@ int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& 
 }
 
 int cmd_experiment(const std::string& file, const std::string& engine, int jobs, const std::string& shard_text,
-                   std::string out, double timeout_s, bool plots, int port_base, bool record, const std::string& launcher,
+                   std::string out, double timeout_s, bool plots, int port_base, bool record, const std::string& record_format,
+                   const std::string& launcher,
                    const std::vector<std::string>& hosts) {
     ExperimentDef e;
     try {
@@ -239,7 +240,7 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
                 args.insert(args.end(), {"--hosts", list});
             }
             if (!t.params.empty()) args.insert(args.end(), {"--params", t.params});
-            if (record) args.push_back("--record");
+            if (record) args.insert(args.end(), {"--record", "--record-format", record_format});
             if (!t.condition.empty()) args.insert(args.end(), {"--condition", t.condition});
             if (!t.reading.empty()) args.insert(args.end(), {"--reading", t.reading});
             for (const Setting& s : t.settings) args.insert(args.end(), {"--set", s.key + "=" + troupe::number_text_exact(s.value)});
@@ -385,6 +386,8 @@ static int program_main(int argc, char** argv) {
     experiment->add_option("--timeout-s", timeout_s, "Wall-clock limit per trial")->capture_default_str();
     experiment->add_option("--port-base", port_base, "First LCM port; trial slot i uses port-base + 259 i and the 258 ports above it (its lanes)")->capture_default_str();
     experiment->add_flag("--record", record, "Write each trial's traffic to its folder's trial.lcmlog");
+    experiment->add_option("--record-format", record_format, "With --record: lcmlog (trial.lcmlog) or compact (trial.tlog; docs/VIEWER.md)")
+        ->capture_default_str()->check(CLI::IsMember({"lcmlog", "compact"}));
     experiment->add_option("--launcher", launcher, std::string(launcher_help) + "; trials then run with ttl=1 outside a private network namespace");
     experiment->add_option("--hosts", hosts, "Hosts for {host}, comma-separated")->delimiter(',');
 
@@ -441,7 +444,7 @@ static int program_main(int argc, char** argv) {
         }
         if (app.got_subcommand("score")) return serve_scores(std::cin, std::cout) > 0 ? 1 : 0;
         if (*experiment)
-            return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, launcher, hosts);
+            return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, record_format, launcher, hosts);
         return cmd_merge(dirs, merge_out, !no_plots);
     } catch (const std::bad_alloc&) {
         throw;  // run_main's to report
