@@ -15,10 +15,12 @@ add_library(troupe_core STATIC
   core/devices/fiducial.cpp
   core/devices/sense_devices.cpp
   core/simulation.cpp
-  core/simulation_changes.cpp)
+  core/simulation_changes.cpp
+  core/worker_pool.cpp)
 add_library(troupe::core ALIAS troupe_core)
 target_include_directories(troupe_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
-target_link_libraries(troupe_core PUBLIC Eigen3::Eigen troupe::common PRIVATE box2d::box2d)
+find_package(Threads REQUIRED)
+target_link_libraries(troupe_core PUBLIC Eigen3::Eigen troupe::common Threads::Threads PRIVATE box2d::box2d)
 
 # A whole trial around the core: hooks, the record that explains it (server/trial/trial.hpp).
 add_library(troupe_trial STATIC

@@ -1,5 +1,6 @@
 // troupe-server: loads a world file and serves the trial over LCM.
 #include "cli_parse.hpp"
+#include "worker_pool.hpp"
 #include "channel_prefix.hpp"
 #include "arena_server.hpp"
 #include "exit_status.hpp"
@@ -65,9 +66,14 @@ static int program_main(int argc, char** argv) {
     std::string secret_file;
     app.add_option("--secret-file", secret_file,
                    "Take attach requests, commands, detaches and supervisor messages only with a MAC of this secret (docs/PROTOCOL.md, \"Authentication\")");
+    app.add_option("--threads", opt.threads,
+                   "Threads that sense the robots, this one included (0: the machine's cores); any number gives the same "
+                   "trial bit for bit. The default leaves the other cores to the robots' processes")
+        ->capture_default_str()->check(CLI::Range(0, 1024));
     app.add_flag("--quiet", opt.quiet, "Print only errors");
     app.set_version_flag("--version", TROUPE_VERSION);
     TROUPE_CLI_PARSE(app, argc, argv)
+    if (opt.threads == 0) opt.threads = troupe::machine_threads();
     if (const std::string why = troupe::channel_prefix_error(opt.channel_prefix); !why.empty()) {
         std::fprintf(stderr, "troupe-server: --channel-prefix: %s\n", why.c_str());
         return troupe::kExitUsage;

@@ -17,10 +17,17 @@ inline constexpr double kNoHit = std::numeric_limits<double>::infinity();
 constexpr double deg_to_rad(double deg) { return deg * (kPi / 180.0); }
 constexpr double rad_to_deg(double rad) { return rad * (180.0 / kPi); }
 
-// Wraps an angle to (-pi, pi].
+// Wraps an angle to (-pi, pi]. The value is fmod's: for the angles sensors
+// meet (a sum or difference of two wrapped angles, within four turns) the
+// remainder is found without calling it, and is the same double, since
+// fmod(x, y) is x for 0 <= |x| < y, and x - y is exact for y <= x < 2y (Sterbenz).
 inline double wrap_angle(double a) {
-    a = std::fmod(a + kPi, 2.0 * kPi);
-    if (a <= 0.0) a += 2.0 * kPi;
+    constexpr double turn = 2.0 * kPi;
+    const double x = a + kPi;
+    if (x >= turn && x < 2.0 * turn) a = x - turn;
+    else if (x > -turn && x < turn) a = x;
+    else a = std::fmod(x, turn);
+    if (a <= 0.0) a += turn;
     return a - kPi;
 }
 
@@ -75,12 +82,16 @@ inline double ray_disc(const Vec2& origin, const Vec2& dir, const Vec2& centre, 
 
 // Distance from origin (inside the box [0,w]x[0,h]) along the unit direction
 // dir to the box's boundary: the arena's own four walls, two divisions a ray.
+// Both divisions are made and the unused one discarded, without branches: a
+// laser's beams fan across both signs, and which wall a beam meets was a branch
+// mispredicted every few beams. The result is the branching form's, bit for bit:
+// for |dir.x| > 1e-12, min(inf, (w - x) / dx) or min(inf, -x / dx) by its sign,
+// then the same with y, then max(0, t).
 inline double ray_box_inside(const Vec2& o, const Vec2& dir, double w, double h) {
-    double t = kNoHit;
-    if (dir.x() > 1e-12) t = std::min(t, (w - o.x()) / dir.x());
-    else if (dir.x() < -1e-12) t = std::min(t, -o.x() / dir.x());
-    if (dir.y() > 1e-12) t = std::min(t, (h - o.y()) / dir.y());
-    else if (dir.y() < -1e-12) t = std::min(t, -o.y() / dir.y());
+    const double qx = (dir.x() > 0.0 ? w - o.x() : -o.x()) / dir.x();
+    const double qy = (dir.y() > 0.0 ? h - o.y() : -o.y()) / dir.y();
+    const double tx = std::abs(dir.x()) > 1e-12 ? std::min(kNoHit, qx) : kNoHit;
+    const double t = std::abs(dir.y()) > 1e-12 ? std::min(tx, qy) : tx;
     return std::max(0.0, t);
 }
 

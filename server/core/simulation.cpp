@@ -3,6 +3,7 @@
 #include "hash.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace troupe {
@@ -65,12 +66,49 @@ void Simulation::step() {
     impl_->step_events = std::move(impl_->pending_events);
     impl_->pending_events = {};
     impl_->stepping = true;
+    if (impl_->profile == nullptr) {
+        impl_->actuate();
+        impl_->advance_physics();
+        impl_->update_metric_and_clock();
+        impl_->stepping = false;
+        impl_->sense();
+        return;
+    }
+    // The same phases, each timed.
+    using Clock = std::chrono::steady_clock;
+    auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    StepProfile& p = *impl_->profile;
+    const auto t0 = Clock::now();
     impl_->actuate();
+    const auto t1 = Clock::now();
     impl_->advance_physics();
+    const auto t2 = Clock::now();
     impl_->update_metric_and_clock();
     impl_->stepping = false;
-    impl_->sense();
+    impl_->refresh_scene();
+    const auto t3 = Clock::now();
+    impl_->profile_devices = {};
+    impl_->sense_robots();
+    const auto t4 = Clock::now();
+    p.actuate_s += seconds(t0, t1);
+    p.physics_s += seconds(t1, t2);
+    p.bookkeeping_s += seconds(t2, t3);
+    p.sensing_s += seconds(t3, t4);
+    p.laser_s += impl_->profile_devices.laser_s;
+    p.blobfinder_s += impl_->profile_devices.blobfinder_s;
+    p.other_devices_s += impl_->profile_devices.other_s;
+    ++p.steps;
 }
+
+void Simulation::set_threads(int threads) {
+    threads = std::max(1, threads);
+    if (threads == this->threads()) return;
+    impl_->pool = threads > 1 ? std::make_unique<WorkerPool>(threads) : nullptr;
+}
+
+int Simulation::threads() const { return impl_->pool ? impl_->pool->threads() : 1; }
+
+void Simulation::set_profile(StepProfile* profile) { impl_->profile = profile; }
 
 std::int64_t Simulation::step_index() const { return impl_->step; }
 double Simulation::sim_time_s() const { return static_cast<double>(impl_->step) * impl_->world.time_step_s; }

@@ -48,6 +48,21 @@ struct SimStepEvents {
     std::vector<ReleaseEvent> releases;
 };
 
+// Where the steps' time went, summed over the steps taken while a profile was
+// attached (Simulation::set_profile). Sensing is split by device only with one
+// thread; with more, the split fields stay 0 and sensing_s is the wall time.
+struct StepProfile {
+    std::int64_t steps = 0;
+    double actuate_s = 0.0;      // commands, gripper actions, grasps and releases
+    double physics_s = 0.0;      // Box2D's step and carried pucks placed
+    double bookkeeping_s = 0.0;  // metric, clock, and the scene's refresh (positions, grids)
+    double sensing_s = 0.0;      // every robot's readings
+    double laser_s = 0.0;
+    double blobfinder_s = 0.0;
+    double gripper_s = 0.0;        // break-beam and gripper state, GPS, position2d
+    double other_devices_s = 0.0;  // rangers, bumpers, fiducial finders
+};
+
 struct Deposit {
     std::int64_t step = 0;  // the step during which the puck was released in home
     Colour colour = Colour::Red;
@@ -73,6 +88,13 @@ public:
     bool set_command(int robot, const RobotCommand& command);
 
     void step();
+
+    // Sensing on `threads` threads in all (>= 1; the default is 1). Any count gives
+    // the same readings and state bit for bit: each robot's sensing writes only its own.
+    void set_threads(int threads);
+    int threads() const;
+    // Times each phase of every step into *profile until set_profile(nullptr); the caller owns it.
+    void set_profile(StepProfile* profile);
 
     std::int64_t step_index() const;
     double sim_time_s() const;

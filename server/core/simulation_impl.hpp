@@ -11,11 +11,14 @@
 #include "obstacle_bodies.hpp"
 #include "rng.hpp"
 #include "sensor_scene.hpp"
+#include "worker_pool.hpp"
 
 #include <box2d/box2d.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,6 +63,8 @@ struct Simulation::Impl {
     SimStepEvents step_events;     // of the step being taken, or of the last one
     SimStepEvents pending_events;  // made between steps (world events): they belong to the next one
     bool stepping = false;
+    std::unique_ptr<WorkerPool> pool;  // none: sensing on the caller's thread
+    StepProfile* profile = nullptr;    // the caller's, while attached
     std::uint64_t seed;
     std::int64_t step = 0;
     EndReason end = EndReason::Running;
@@ -305,6 +310,12 @@ struct Simulation::Impl {
     }
 
     void sense() {
+        refresh_scene();
+        sense_robots();
+    }
+
+    // The scene as the bodies are now: positions, headings, visibility and the grids.
+    void refresh_scene() {
         for (std::size_t i = 0; i < robots.size(); ++i) {
             const Pose2 pose = pose_of(robots[i].body);
             scene.robot_positions[i] = pose.position();
@@ -317,20 +328,42 @@ struct Simulation::Impl {
         for (std::size_t k = 0; k < objects.size(); ++k) scene.objects[k].pose = pose_of(objects[k].body);
         scene.robot_grid.rebuild(scene.robot_positions, scene.robot_present);
         scene.puck_grid.rebuild(scene.puck_positions, scene.puck_visible);
+    }
 
-        for (std::size_t i = 0; i < robots.size(); ++i) {
-            Robot& r = robots[i];
-            const Pose2 pose = pose_of(r.body);
-            RobotReadings& out = r.readings;
-            out.gps = pose;
-            sense_position2d(r, pose, out.position2d);
-            sense_devices(r.model->devices, {scene, static_cast<int>(i), pose, r.model->body.radius_m, nullptr}, r.noise, out);
-            if (!r.gripper) continue;
+    // Robots per chunk of the worker pool: fewer would cost more in hand-offs than they save.
+    static constexpr int kRobotsPerChunk = 8;
+
+    // Every robot's readings from the scene. A robot's sensing reads the scene and the
+    // bodies and writes only its own readings and noise streams, so the robots may be
+    // sensed on any threads in any order with the same result.
+    void sense_robots() {
+        const int n = static_cast<int>(robots.size());
+        const bool split = profile != nullptr && pool == nullptr;
+        auto sense_range = [this, split](int first, int last) {
+            for (int i = first; i < last; ++i) sense_robot(i, split ? &profile_devices : nullptr);
+        };
+        if (pool) pool->parallel_for(n, kRobotsPerChunk, sense_range);
+        else sense_range(0, n);
+    }
+
+    DeviceTimes profile_devices;  // the device split of the attached profile (one thread only)
+
+    void sense_robot(int i, DeviceTimes* times) {
+        Robot& r = robots[static_cast<std::size_t>(i)];
+        const Pose2 pose = pose_of(r.body);
+        RobotReadings& out = r.readings;
+        using Clock = std::chrono::steady_clock;
+        const Clock::time_point t0 = times != nullptr ? Clock::now() : Clock::time_point{};
+        out.gps = pose;
+        sense_position2d(r, pose, out.position2d);
+        if (r.gripper) {
             out.gripper.paddles = r.gripper->paddles();
             out.gripper.lift = r.gripper->lift();
             out.gripper.stored = r.held_puck >= 0 ? 1 : 0;
             out.gripper.break_beam = r.held_puck >= 0 || puck_in_beam(r) >= 0;
         }
+        if (times != nullptr) profile->gripper_s += std::chrono::duration<double>(Clock::now() - t0).count();
+        sense_devices(r.model->devices, {scene, i, pose, r.model->body.radius_m, nullptr}, r.noise, out, times);
     }
 
     void sense_position2d(const Robot& r, const Pose2& pose, Position2dData& out) const {

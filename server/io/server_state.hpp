@@ -24,6 +24,7 @@ struct ServerState {
     ServerState(const WorldDef& world, ServerOptions options)
         : trial(world, options.seed), sim(trial.sim()), opt(std::move(options)), links(opt.channel_prefix, !opt.secret.empty()) {
         for (const RobotDef& r : world.robots) links.add(r.name);
+        sim.set_threads(opt.threads);
     }
 
     Trial trial;

@@ -1,6 +1,9 @@
 #include "geometry.hpp"
 #include "rng.hpp"
 
+#include <cstring>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 using namespace troupe;
@@ -54,4 +57,48 @@ TEST(Rng, UniformMeanAndBounds) {
         sum += u;
     }
     EXPECT_NEAR(sum / 100000, 0.0, 0.2);
+}
+
+namespace {
+// The forms these functions had before they were made faster: the new ones must give the same doubles.
+double wrap_angle_by_fmod(double a) {
+    a = std::fmod(a + kPi, 2.0 * kPi);
+    if (a <= 0.0) a += 2.0 * kPi;
+    return a - kPi;
+}
+double ray_box_inside_branching(const Vec2& o, const Vec2& dir, double w, double h) {
+    double t = kNoHit;
+    if (dir.x() > 1e-12) t = std::min(t, (w - o.x()) / dir.x());
+    else if (dir.x() < -1e-12) t = std::min(t, -o.x() / dir.x());
+    if (dir.y() > 1e-12) t = std::min(t, (h - o.y()) / dir.y());
+    else if (dir.y() < -1e-12) t = std::min(t, -o.y() / dir.y());
+    return std::max(0.0, t);
+}
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+}  // namespace
+
+TEST(Geometry, WrapAngleGivesFmodsDoubleBitForBit) {
+    Stream s(5, "wrap");
+    std::vector<double> angles{0.0, -0.0, kPi, -kPi, 2 * kPi, -2 * kPi, 3 * kPi, -3 * kPi, 4 * kPi, -4 * kPi, 1e-300, -1e-300,
+                               std::nextafter(kPi, 0.0), std::nextafter(-kPi, 0.0), std::nextafter(3 * kPi, 0.0),
+                               std::nextafter(3 * kPi, 10.0), 1e6, -1e6, 123.456};
+    for (int k = 0; k < 200000; ++k) angles.push_back(s.uniform(-14.0, 14.0));
+    for (int k = 0; k < 2000; ++k) angles.push_back(s.uniform(-1e4, 1e4));
+    for (const double a : angles) ASSERT_TRUE(same_bits(wrap_angle(a), wrap_angle_by_fmod(a))) << std::hexfloat << a;
+    EXPECT_TRUE(std::isnan(wrap_angle(std::nan(""))));
+}
+
+TEST(Geometry, RayBoxInsideGivesTheBranchingFormsDoubleBitForBit) {
+    Stream s(6, "box");
+    const double w = 8.75, h = 6.5;
+    std::vector<Vec2> dirs{{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1e-13, 1}, {-1e-13, -1}, {1, 1e-13}, {1e-12, 1}, {-1e-12, 1}};
+    for (int k = 0; k < 100000; ++k) {
+        const double a = s.uniform(-kPi, kPi);
+        dirs.push_back({std::cos(a), std::sin(a)});
+    }
+    for (const Vec2& d : dirs) {
+        for (const Vec2& o : {Vec2{s.uniform(0, w), s.uniform(0, h)}, Vec2{0, 0}, Vec2{w, h}, Vec2{0, h}, Vec2{w, 0}})
+            ASSERT_TRUE(same_bits(ray_box_inside(o, d, w, h), ray_box_inside_branching(o, d, w, h)))
+                << o.transpose() << " / " << d.transpose();
+    }
 }

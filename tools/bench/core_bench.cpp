@@ -3,16 +3,19 @@
 // Prints one "key: value" line per figure (keys in docs/PERFORMANCE.md).
 //   troupe-bench-core --world worlds/env1.yaml --steps 20000
 //   troupe-bench-core --robots 256 --steps 500     (a proportionally larger arena)
+//   troupe-bench-core --robots 1024 --threads 2 --profile   (sensing on 2 threads; time per phase)
 #include "cli_parse.hpp"
 #include "bench_worlds.hpp"
 #include "scripted_pilot.hpp"
 #include "simulation.hpp"
+#include "worker_pool.hpp"
 #include "world_loader.hpp"
 #include "main_guard.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sys/resource.h>
@@ -26,6 +29,11 @@ static int program_main(int argc, char** argv) {
     app.add_option("--world", world_path, "World file to run");
     app.add_option("--robots", robots, "Instead of a world: N robots in a proportionally larger arena");
     app.add_option("--steps", steps, "Steps to time")->capture_default_str();
+    int threads = 1;
+    bool profile = false;
+    app.add_option("--threads", threads, "Threads for sensing, the caller's included (0: the machine's cores)")
+        ->capture_default_str()->check(CLI::Range(0, 1024));
+    app.add_flag("--profile", profile, "Also time each phase of the step (with --threads 1, each device) and print it");
     TROUPE_CLI_PARSE(app, argc, argv)
     if (world_path.empty() == (robots == 0)) {
         std::fprintf(stderr, "troupe-bench-core: give exactly one of --world or --robots\n");
@@ -34,6 +42,9 @@ static int program_main(int argc, char** argv) {
     troupe::WorldDef w = robots > 0 ? troupe::bench::scale_world(robots) : troupe::load_world_file(world_path);
     w.time_limit_s = 1e9;
     troupe::Simulation sim(w, 1);
+    sim.set_threads(threads == 0 ? troupe::machine_threads() : threads);
+    troupe::StepProfile phases;
+    if (profile) sim.set_profile(&phases);
     const int n = sim.robot_count();
 
     const auto t0 = std::chrono::steady_clock::now();
@@ -62,6 +73,19 @@ static int program_main(int argc, char** argv) {
     std::printf("%s_realtime_factor: %.0f\n", tag, static_cast<double>(steps) * w.time_step_s / wall);
     std::printf("%s_pilot_share: %.3f\n", tag, pilot_s / wall);
     std::printf("%s_peak_rss_mib: %.1f\n", tag, static_cast<double>(usage.ru_maxrss) / 1024.0);
+    std::printf("%s_threads: %d\n", tag, sim.threads());
+    if (profile) {
+        // Microseconds per step in each phase, and its share of the whole step (the pilot's included).
+        const double per_step_us = 1e6 / static_cast<double>(std::max<std::int64_t>(1, phases.steps));
+        const struct { const char* name; double s; } rows[] = {
+            {"pilot", pilot_s},           {"actuate", phases.actuate_s},   {"physics", phases.physics_s},
+            {"bookkeeping", phases.bookkeeping_s}, {"sensing", phases.sensing_s}, {"laser", phases.laser_s},
+            {"blobfinder", phases.blobfinder_s},   {"gripper", phases.gripper_s}, {"other_devices", phases.other_devices_s}};
+        for (const auto& row : rows) {
+            std::printf("%s_phase_%s_us_per_step: %.2f\n", tag, row.name, row.s * per_step_us);
+            std::printf("%s_phase_%s_share: %.3f\n", tag, row.name, row.s / wall);
+        }
+    }
     return 0;
 }
 

@@ -94,8 +94,8 @@ void write_outputs(const std::string& root, const std::string& title, const std:
 }
 
 int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& engine, const std::string& url,
-              double timeout_s, bool record, const std::string& launcher, const std::vector<std::string>& hosts) {
-    const RunOptions opt{engine, bin_dir(), url, timeout_s, record, launcher, hosts};
+              double timeout_s, bool record, const std::string& launcher, const std::vector<std::string>& hosts, int threads) {
+    const RunOptions opt{engine, bin_dir(), url, timeout_s, record, launcher, hosts, threads};
     const TrialOutcome o = run_trial(spec, out, opt, g_stop);
     if (!o.ok) std::fprintf(stderr, "troupe-run: trial %s failed: %s\n", spec.key.c_str(), o.reason.c_str());
     else std::fprintf(stderr, "troupe-run: trial done: %s/results.json\n", out.c_str());
@@ -104,7 +104,7 @@ int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& 
 
 int cmd_experiment(const std::string& file, const std::string& engine, int jobs, const std::string& shard_text,
                    std::string out, double timeout_s, bool plots, int port_base, bool record, const std::string& launcher,
-                   const std::vector<std::string>& hosts) {
+                   const std::vector<std::string>& hosts, int threads) {
     ExperimentDef e;
     try {
         e = load_experiment_file(file);
@@ -238,6 +238,8 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
             }
             if (!t.params.empty()) args.insert(args.end(), {"--params", t.params});
             if (record) args.push_back("--record");
+            // Trials side by side take a core each; one trial alone may take them all (in process).
+            args.insert(args.end(), {"--threads", std::to_string(threads > 0 ? threads : (jobs > 1 ? 1 : 0))});
             if (!t.condition.empty()) args.insert(args.end(), {"--condition", t.condition});
             if (!t.reading.empty()) args.insert(args.end(), {"--reading", t.reading});
             for (const Setting& s : t.settings) args.insert(args.end(), {"--set", s.key + "=" + troupe::number_text_exact(s.value)});
@@ -363,6 +365,10 @@ static int program_main(int argc, char** argv) {
     trial->add_option("--launcher", launcher, launcher_help);
     trial->add_option("--hosts", hosts, "Hosts for {host}, comma-separated: robot process k runs on host k mod their number")
         ->delimiter(',');
+    int threads = 0;
+    const char* threads_help = "Threads that sense the robots (any number gives the same trial bit for bit). 0: in process "
+                               "the machine's cores, over LCM 1 for troupe-server (the robots' processes want the others)";
+    trial->add_option("--threads", threads, threads_help)->capture_default_str()->check(CLI::Range(0, 1024));
     bool record = false;
     trial->add_flag("--record", record, "Also write the trial's traffic to OUT/trial.lcmlog (an LCM event log; troupe-view --replay)");
 
@@ -379,6 +385,9 @@ static int program_main(int argc, char** argv) {
     experiment->add_option("--timeout-s", timeout_s, "Wall-clock limit per trial")->capture_default_str();
     experiment->add_option("--port-base", port_base, "First LCM port; trial slot i uses port-base + 259 i and the 258 ports above it (its lanes)")->capture_default_str();
     experiment->add_flag("--record", record, "Write each trial's traffic to its folder's trial.lcmlog");
+    experiment->add_option("--threads", threads, "Threads per trial (as for 'trial'). 0: 1 when --jobs > 1 (the trials "
+                                                 "side by side take the cores), else as for 'trial'")
+        ->capture_default_str()->check(CLI::Range(0, 1024));
     experiment->add_option("--launcher", launcher, std::string(launcher_help) + "; trials then run with ttl=1 outside a private network namespace");
     experiment->add_option("--hosts", hosts, "Hosts for {host}, comma-separated")->delimiter(',');
 
@@ -418,7 +427,7 @@ static int program_main(int argc, char** argv) {
                 out << list;
                 spec.events_yaml = out.c_str();
             }
-            return cmd_trial(spec, trial_out, engine, url, timeout_s, record, launcher, hosts);
+            return cmd_trial(spec, trial_out, engine, url, timeout_s, record, launcher, hosts, threads);
         }
         if (*experiment) {
             // The kernel binds send sockets to ports from its ephemeral range; one there takes a lane's port for good.
@@ -435,7 +444,7 @@ static int program_main(int argc, char** argv) {
         }
         if (app.got_subcommand("score")) return serve_scores(std::cin, std::cout) > 0 ? 1 : 0;
         if (*experiment)
-            return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, launcher, hosts);
+            return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, launcher, hosts, threads);
         return cmd_merge(dirs, merge_out, !no_plots);
     } catch (const std::bad_alloc&) {
         throw;  // run_main's to report

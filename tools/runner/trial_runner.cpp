@@ -13,6 +13,7 @@
 #include "results_writer.hpp"
 #include "strict_yaml.hpp"
 #include "stage_world.hpp"
+#include "worker_pool.hpp"
 #include "world_loader.hpp"
 
 #include <lcm/lcm-cpp.hpp>
@@ -381,6 +382,7 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
                                          "--snapshot-every", std::to_string(kObserverFeed.snapshot_every), "--secret-file", secret.path()};
     // Recording: the server writes what it sends and receives, so no datagram is missing from the log.
     if (opt.record) server_args.insert(server_args.end(), {"--record", log_file});
+    server_args.insert(server_args.end(), {"--threads", std::to_string(opt.threads > 0 ? opt.threads : 1)});
     Process server(server_args, log, secret.inherit());
     for (const std::string& name : names) robots.start(name);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(opt.timeout_s);
@@ -413,6 +415,7 @@ EngineResult run_in_process(const TrialSpec& spec, const std::string& world_path
         const WorldDef world = load_world_file(world_path);
         const client::ControllerParams params = spec.params.empty() ? client::ControllerParams{} : client::load_params_file(spec.params);
         InProcessTrial trial(world, spec.algorithm, spec.seed, params);
+        trial.trial().sim().set_threads(opt.threads > 0 ? opt.threads : machine_threads());
         // In process there is no server to choose a nonce: the recording's trial id follows from the seed.
         std::unique_ptr<TrialRecorder> recorder;
         if (opt.record) {

@@ -33,6 +33,10 @@ struct RunOptions {
     // E.g. "ssh {host} {command}", "srun -N1 -n1 -w {host} {command}".
     std::string launcher;
     std::vector<std::string> hosts;
+    // Threads that sense the robots (Simulation::set_threads): in process the trial's own;
+    // over LCM troupe-server's --threads. 0: the machine's cores in process, 1 over LCM
+    // (where the robots' processes want the other cores).
+    int threads = 0;
 };
 
 // What the launcher template runs: the template with {host} and {command}

@@ -35,22 +35,27 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
     thread_local ShapesNear shapes;                  // obstacle circles and objects within reach
     dirs.resize(static_cast<std::size_t>(n));
     ranges.resize(static_cast<std::size_t>(n));
-    const double cr = std::cos(out.resolution_rad), sr = std::sin(out.resolution_rad);
-    Vec2 d{std::cos(first), std::sin(first)};
-    for (int j = 0; j < n; ++j) {
-        dirs[static_cast<std::size_t>(j)] = d;
-        d = Vec2{cr * d.x() - sr * d.y(), sr * d.x() + cr * d.y()};
-    }
-
     walls.clear();
     scene.for_each_wall_near(origin, laser.max_range_m, [&](const Segment& wall) { walls.push_back(&wall); });
     gather_shapes_near(scene, origin, laser.max_range_m, shapes);
     const bool any_shape = !shapes.empty();
+
+    // The running direction is kept in two scalars (as a Vec2 on the stack its halves
+    // were stored apart and loaded together, a store-forwarding stall each beam), and
+    // each beam is cast in the same pass: the rotation is a chain of dependent multiplies
+    // the processor would otherwise wait on, and the casts fill that wait.
+    const double cr = std::cos(out.resolution_rad), sr = std::sin(out.resolution_rad);
+    double dx = std::cos(first), dy = std::sin(first);
     for (int j = 0; j < n; ++j) {
         const auto k = static_cast<std::size_t>(j);
-        double r = ray_box_inside(origin, dirs[k], scene.arena_width_m, scene.arena_height_m);
-        for (const Segment* wall : walls) r = std::min(r, ray_segment(origin, dirs[k], *wall));
-        if (any_shape) r = std::min(r, ray_shapes(shapes, origin, dirs[k]));
+        const Vec2 dir{dx, dy};
+        dirs[k] = dir;
+        const double nx = cr * dx - sr * dy, ny = sr * dx + cr * dy;
+        dx = nx;
+        dy = ny;
+        double r = ray_box_inside(origin, dir, scene.arena_width_m, scene.arena_height_m);
+        for (const Segment* wall : walls) r = std::min(r, ray_segment(origin, dir, *wall));
+        if (any_shape) r = std::min(r, ray_shapes(shapes, origin, dir));
         ranges[k] = r;
     }
 

@@ -1,6 +1,7 @@
 #include "devices/sense_devices.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <string>
 
 namespace troupe {
@@ -8,6 +9,8 @@ namespace troupe {
 namespace {
 Stream* stream_or_null(std::optional<Stream>& s) { return s ? &*s : nullptr; }
 SenseContext with_noise(const SenseContext& ctx, Stream* noise) { return {ctx.scene, ctx.self, ctx.body_pose, ctx.body_radius_m, noise}; }
+// The model's listed devices (rangers, bumpers, fiducial finders), in DeviceDefs order.
+void sense_listed(const DeviceDefs& d, const SenseContext& ctx, DeviceStreams& streams, RobotReadings& out);
 }  // namespace
 
 DeviceStreams make_device_streams(const DeviceDefs& d, std::uint64_t seed, const std::string& robot_name) {
@@ -23,9 +26,29 @@ DeviceStreams make_device_streams(const DeviceDefs& d, std::uint64_t seed, const
     return s;
 }
 
-void sense_devices(const DeviceDefs& d, const SenseContext& ctx, DeviceStreams& streams, RobotReadings& out) {
+void sense_devices(const DeviceDefs& d, const SenseContext& ctx, DeviceStreams& streams, RobotReadings& out,
+                   DeviceTimes* times) {
+    if (times != nullptr) {  // the same calls, each timed
+        using Clock = std::chrono::steady_clock;
+        const auto t0 = Clock::now();
+        if (d.laser) sense(*d.laser, with_noise(ctx, stream_or_null(streams.laser)), out.laser);
+        const auto t1 = Clock::now();
+        if (d.blobfinder) sense(*d.blobfinder, with_noise(ctx, stream_or_null(streams.blobfinder)), out.blobfinder);
+        const auto t2 = Clock::now();
+        sense_listed(d, ctx, streams, out);
+        const auto t3 = Clock::now();
+        times->laser_s += std::chrono::duration<double>(t1 - t0).count();
+        times->blobfinder_s += std::chrono::duration<double>(t2 - t1).count();
+        times->other_s += std::chrono::duration<double>(t3 - t2).count();
+        return;
+    }
     if (d.laser) sense(*d.laser, with_noise(ctx, stream_or_null(streams.laser)), out.laser);
     if (d.blobfinder) sense(*d.blobfinder, with_noise(ctx, stream_or_null(streams.blobfinder)), out.blobfinder);
+    sense_listed(d, ctx, streams, out);
+}
+
+namespace {
+void sense_listed(const DeviceDefs& d, const SenseContext& ctx, DeviceStreams& streams, RobotReadings& out) {
     out.devices.rangers.resize(d.rangers.size());
     for (std::size_t k = 0; k < d.rangers.size(); ++k)
         sense(d.rangers[k], with_noise(ctx, stream_or_null(streams.rangers[k])), out.devices.rangers[k]);
@@ -35,6 +58,7 @@ void sense_devices(const DeviceDefs& d, const SenseContext& ctx, DeviceStreams& 
     for (std::size_t k = 0; k < d.fiducials.size(); ++k)
         sense(d.fiducials[k], with_noise(ctx, stream_or_null(streams.fiducials[k])), out.devices.fiducials[k]);
 }
+}  // namespace
 
 double robot_reach_m(const std::vector<RobotModel>& models) {
     double reach = 0.0;

@@ -24,8 +24,16 @@ struct DeviceStreams {
 
 DeviceStreams make_device_streams(const DeviceDefs& devices, std::uint64_t seed, const std::string& robot_name);
 
+// Seconds spent per kind of device, added to when sense_devices is given one (a profile).
+struct DeviceTimes {
+    double laser_s = 0.0;
+    double blobfinder_s = 0.0;
+    double other_s = 0.0;  // rangers, bumpers, fiducial finders
+};
+
 // Everything but the gripper's state, which the Simulation owns (it moves pucks).
-void sense_devices(const DeviceDefs& devices, const SenseContext& ctx, DeviceStreams& streams, RobotReadings& out);
+void sense_devices(const DeviceDefs& devices, const SenseContext& ctx, DeviceStreams& streams, RobotReadings& out,
+                   DeviceTimes* times = nullptr);
 
 // How far any device of these models sees robots, and pucks (the scene's grid cells follow them).
 double robot_reach_m(const std::vector<RobotModel>& models);
