@@ -36,6 +36,10 @@ struct RunOptions {
     // With record: "lcmlog" (DIR/trial.lcmlog, lcm-logger's format) or "compact" (DIR/trial.tlog,
     // about a tenth the size: common/compact_log.hpp; troupe-view export makes an LCM log of it).
     std::string record_format = "lcmlog";
+    // Threads that sense the robots (Simulation::set_threads): in process the trial's own;
+    // over LCM troupe-server's --threads. 0: the machine's cores in process, 1 over LCM
+    // (where the robots' processes want the other cores).
+    int threads = 0;
 };
 
 // What the launcher template runs: the template with {host} and {command}
