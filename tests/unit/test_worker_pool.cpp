@@ -99,7 +99,9 @@ TEST(WorkerPool, RunsEveryIndexOnceForAnyCountChunkAndThreads) {
             for (const int chunk : {1, 3, 8, 64}) {
                 std::vector<std::atomic<int>> hits(static_cast<std::size_t>(count));
                 pool.parallel_for(count, chunk, [&](int begin, int end) {
-                    if (threads > 1) EXPECT_LE(end - begin, chunk);
+                    if (threads > 1) {
+                        EXPECT_LE(end - begin, chunk);
+                    }
                     for (int i = begin; i < end; ++i) hits[static_cast<std::size_t>(i)].fetch_add(1);
                 });
                 for (int i = 0; i < count; ++i) ASSERT_EQ(hits[static_cast<std::size_t>(i)].load(), 1) << threads << " " << count << " " << chunk;

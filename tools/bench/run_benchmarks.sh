@@ -10,14 +10,26 @@ bin=$build/bin
 echo "machine_cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
 echo "machine_cores: $(nproc)"
 
-# 1. The core in-process on env1 with 4 scripted robots.
+# 1. The core in-process on env1 with 4 scripted robots, on one thread; then its
+#    step's time by phase (--profile, one thread: each device timed).
 steps=$(( quick ? 5000 : 40000 ))
 "$bin/troupe-bench-core" --world "$root/worlds/env1.yaml" --steps $steps
+"$bin/troupe-bench-core" --world "$root/worlds/env1.yaml" --steps $steps --profile | grep _phase_ |
+  sed "s/^core_world_phase_/core_world_profile_/"
 
-# 2. The core with 16 .. 1024 robots in proportionally larger arenas (one process each: peak memory is its own).
+# 2. The core with 16 .. 1024 robots in proportionally larger arenas (one process each: peak memory is its own),
+#    on one thread and on every core (core_N_t<T>_*), and the profile at 64 and 1,024.
+cores=$(nproc)
 for n in 16 64 256 1024; do
   s=$(( quick ? 50 : (n <= 64 ? 5000 : (n == 256 ? 1000 : 300)) ))
   "$bin/troupe-bench-core" --robots $n --steps $s | sed "s/^core_scale_/core_${n}_/"
+  for t in $(seq 2 "$cores"); do
+    "$bin/troupe-bench-core" --robots $n --steps $s --threads $t | grep -E '_steps_per_s|_robot_steps_per_s' |
+      sed "s/^core_scale_/core_${n}_t${t}_/"
+  done
+  if [[ $n == 64 || $n == 1024 ]]; then
+    "$bin/troupe-bench-core" --robots $n --steps $s --profile | grep _phase_ | sed "s/^core_scale_phase_/core_${n}_profile_/"
+  fi
 done
 
 # 3. The controllers: decision cost, and whole in-process env1 trials.

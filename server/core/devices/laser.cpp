@@ -40,19 +40,20 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
     gather_shapes_near(scene, origin, laser.max_range_m, shapes);
     const bool any_shape = !shapes.empty();
 
-    // The running direction is kept in two scalars (as a Vec2 on the stack its halves
-    // were stored apart and loaded together, a store-forwarding stall each beam), and
-    // each beam is cast in the same pass: the rotation is a chain of dependent multiplies
-    // the processor would otherwise wait on, and the casts fill that wait.
+    // The running direction is kept in two scalars: as a Vec2 on the stack its two
+    // halves were stored apart and loaded together, a store-forwarding stall each beam.
+    // (Casting each beam in the same pass measured slower.)
     const double cr = std::cos(out.resolution_rad), sr = std::sin(out.resolution_rad);
     double dx = std::cos(first), dy = std::sin(first);
     for (int j = 0; j < n; ++j) {
-        const auto k = static_cast<std::size_t>(j);
-        const Vec2 dir{dx, dy};
-        dirs[k] = dir;
+        dirs[static_cast<std::size_t>(j)] = Vec2{dx, dy};
         const double nx = cr * dx - sr * dy, ny = sr * dx + cr * dy;
         dx = nx;
         dy = ny;
+    }
+    for (int j = 0; j < n; ++j) {
+        const auto k = static_cast<std::size_t>(j);
+        const Vec2& dir = dirs[k];
         double r = ray_box_inside(origin, dir, scene.arena_width_m, scene.arena_height_m);
         for (const Segment* wall : walls) r = std::min(r, ray_segment(origin, dir, *wall));
         if (any_shape) r = std::min(r, ray_shapes(shapes, origin, dir));
