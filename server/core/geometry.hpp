@@ -3,6 +3,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -93,6 +96,30 @@ inline double ray_box_inside(const Vec2& o, const Vec2& dir, double w, double h)
     const double tx = std::abs(dir.x()) > 1e-12 ? std::min(kNoHit, qx) : kNoHit;
     const double t = std::abs(dir.y()) > 1e-12 ? std::min(tx, qy) : tx;
     return std::max(0.0, t);
+}
+
+// ray_box_inside for each of n directions: out[k] for dirs[k], the same doubles.
+// On x86-64 two beams at a time in SSE2 registers, the choices made by masks.
+inline void ray_box_inside_each(const Vec2& o, const Vec2* dirs, int n, double w, double h, double* out) {
+    int k = 0;
+#if defined(__SSE2__)
+    const __m128d zero = _mm_setzero_pd(), inf = _mm_set1_pd(kNoHit), tiny = _mm_set1_pd(1e-12);
+    const __m128d sign = _mm_set1_pd(-0.0);
+    const __m128d ahead_x = _mm_set1_pd(w - o.x()), behind_x = _mm_set1_pd(-o.x());
+    const __m128d ahead_y = _mm_set1_pd(h - o.y()), behind_y = _mm_set1_pd(-o.y());
+    auto select = [](__m128d mask, __m128d yes, __m128d no) { return _mm_or_pd(_mm_and_pd(mask, yes), _mm_andnot_pd(mask, no)); };
+    for (; k + 1 < n; k += 2) {
+        const __m128d a = _mm_loadu_pd(dirs[k].data()), b = _mm_loadu_pd(dirs[k + 1].data());
+        const __m128d dx = _mm_unpacklo_pd(a, b), dy = _mm_unpackhi_pd(a, b);
+        const __m128d qx = _mm_div_pd(select(_mm_cmpgt_pd(dx, zero), ahead_x, behind_x), dx);
+        const __m128d qy = _mm_div_pd(select(_mm_cmpgt_pd(dy, zero), ahead_y, behind_y), dy);
+        // min_pd(x, y) is x < y ? x : y, and max_pd(x, y) is x > y ? x : y: std::min(y, x) and std::max(y, x).
+        const __m128d tx = select(_mm_cmpgt_pd(_mm_andnot_pd(sign, dx), tiny), _mm_min_pd(qx, inf), inf);
+        const __m128d t = select(_mm_cmpgt_pd(_mm_andnot_pd(sign, dy), tiny), _mm_min_pd(qy, tx), tx);
+        _mm_storeu_pd(out + k, _mm_max_pd(t, zero));
+    }
+#endif
+    for (; k < n; ++k) out[k] = ray_box_inside(o, dirs[k], w, h);
 }
 
 // True when the segment from p to q passes within radius of centre.

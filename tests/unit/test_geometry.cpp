@@ -101,4 +101,14 @@ TEST(Geometry, RayBoxInsideGivesTheBranchingFormsDoubleBitForBit) {
             ASSERT_TRUE(same_bits(ray_box_inside(o, d, w, h), ray_box_inside_branching(o, d, w, h)))
                 << o.transpose() << " / " << d.transpose();
     }
+    // The batch form (two beams at a time where the processor can), odd counts included.
+    for (const Vec2& o : {Vec2{s.uniform(0, w), s.uniform(0, h)}, Vec2{0, 0}, Vec2{w, h}, Vec2{1e-9, h - 1e-9}}) {
+        std::vector<double> batch(dirs.size());
+        for (const int n : {0, 1, 2, 7, static_cast<int>(dirs.size())}) {
+            ray_box_inside_each(o, dirs.data(), n, w, h, batch.data());
+            for (int k = 0; k < n; ++k)
+                ASSERT_TRUE(same_bits(batch[static_cast<std::size_t>(k)], ray_box_inside_branching(o, dirs[static_cast<std::size_t>(k)], w, h)))
+                    << o.transpose() << " / " << dirs[static_cast<std::size_t>(k)].transpose();
+        }
+    }
 }

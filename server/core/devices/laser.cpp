@@ -51,14 +51,16 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
         dx = nx;
         dy = ny;
     }
-    for (int j = 0; j < n; ++j) {
-        const auto k = static_cast<std::size_t>(j);
-        const Vec2& dir = dirs[k];
-        double r = ray_box_inside(origin, dir, scene.arena_width_m, scene.arena_height_m);
-        for (const Segment* wall : walls) r = std::min(r, ray_segment(origin, dir, *wall));
-        if (any_shape) r = std::min(r, ray_shapes(shapes, origin, dir));
-        ranges[k] = r;
-    }
+    ray_box_inside_each(origin, dirs.data(), n, scene.arena_width_m, scene.arena_height_m, ranges.data());
+    if (!walls.empty() || any_shape)
+        for (int j = 0; j < n; ++j) {
+            const auto k = static_cast<std::size_t>(j);
+            const Vec2& dir = dirs[k];
+            double r = ranges[k];
+            for (const Segment* wall : walls) r = std::min(r, ray_segment(origin, dir, *wall));
+            if (any_shape) r = std::min(r, ray_shapes(shapes, origin, dir));
+            ranges[k] = r;
+        }
 
     const double reach_any = laser.max_range_m + scene.max_robot_radius_m;
     scene.robot_grid.for_each_near(origin, reach_any, [&](int other) {
