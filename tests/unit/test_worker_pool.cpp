@@ -72,9 +72,10 @@ RunResult controller_run(const WorldDef& w, const std::string& algorithm, int th
 }
 
 // The scripted wander pilot of the benchmarks on every robot.
-RunResult scripted_run(const WorldDef& w, int threads, int steps) {
+RunResult scripted_run(const WorldDef& w, int threads, int steps, StepProfile* profile = nullptr) {
     Simulation sim(w, 3);
     sim.set_threads(threads);
+    sim.set_profile(profile);
     std::uint64_t readings = kFnvOffsetBasis;
     for (int k = 0; k < steps; ++k) {
         for (int i = 0; i < sim.robot_count(); ++i) {
@@ -158,19 +159,8 @@ TEST(CoreThreads, WorldsWithObjectsPlansAndMixedModelsGiveTheSameTrialOnAnyNumbe
 TEST(CoreThreads, AProfileSplitsTheStepIntoPhasesAndChangesNothing) {
     const WorldDef w = bench::scale_world(16);
     const RunResult plain = scripted_run(w, 1, 200);
-    Simulation sim(w, 3);
     StepProfile profile;
-    sim.set_profile(&profile);
-    for (int k = 0; k < 200; ++k) {
-        for (int i = 0; i < sim.robot_count(); ++i) {
-            const RobotReadings& r = sim.readings(i);
-            test::PilotInput in{r.gps.x_m, r.gps.y_m, r.gps.yaw_rad, r.gripper.break_beam, 1, 1, r.laser.ranges_m};
-            const test::PilotOutput out = test::wander(in, 0.05 * (i % 7) - 0.15);
-            sim.set_command(i, {out.forward_mps, out.turn_radps, GripperAction::None});
-        }
-        sim.step();
-    }
-    EXPECT_EQ(sim.state_hash(), plain.state);
+    EXPECT_EQ(scripted_run(w, 1, 200, &profile), plain);
     EXPECT_EQ(profile.steps, 200);
     EXPECT_GT(profile.physics_s, 0.0);
     EXPECT_GT(profile.laser_s, 0.0);
