@@ -49,6 +49,10 @@ void put_varint(std::vector<std::uint8_t>& out, std::uint64_t v) {
 }
 std::uint64_t zigzag(std::int64_t v) { return (static_cast<std::uint64_t>(v) << 1) ^ static_cast<std::uint64_t>(v >> 63); }
 std::int64_t unzigzag(std::uint64_t v) { return static_cast<std::int64_t>(v >> 1) ^ -static_cast<std::int64_t>(v & 1); }
+// a + b modulo 2^64: a crafted delta must not overflow a signed sum (the result is checked after).
+std::int64_t wrapping_add(std::int64_t a, std::int64_t b) {
+    return static_cast<std::int64_t>(static_cast<std::uint64_t>(a) + static_cast<std::uint64_t>(b));
+}
 
 float be_float(const std::uint8_t* p) {
     const std::uint32_t u = std::uint32_t{p[0]} << 24 | std::uint32_t{p[1]} << 16 | std::uint32_t{p[2]} << 8 | std::uint32_t{p[3]};
@@ -456,6 +460,9 @@ void decode_events(const std::uint8_t* data, std::size_t size, const std::string
     Cursor head(raw.data(), raw.size(), where);
     const std::uint64_t channels = head.bounded(raw.size(), "a channel count");
     const std::uint64_t meta_size = head.bounded(raw.size(), "a length"), laser_size = head.bounded(raw.size(), "a length");
+    // Each channel's name is spelt out in the meta part (three bytes at the least), so a block
+    // cannot name more channels than that part could hold: a small file cannot ask for gigabytes.
+    if (channels > meta_size / 3 + 1) head.fail("more channels than its events could name");
     std::vector<std::uint64_t> body_sizes(channels);
     std::uint64_t total = meta_size + laser_size;
     for (auto& n : body_sizes) {
@@ -487,7 +494,7 @@ void decode_events(const std::uint8_t* data, std::size_t size, const std::string
             last.emplace_back();
         }
         e.channel = names[id];
-        timestamp_us += unzigzag(c.varint());
+        timestamp_us = wrapping_add(timestamp_us, unzigzag(c.varint()));
         e.timestamp_us = timestamp_us;
         const std::uint64_t size = c.bounded(kMaxBlockBytes, "an event's length");
         decoded += size;  // the writer cuts a block before its messages pass half the bound
@@ -500,7 +507,7 @@ void decode_events(const std::uint8_t* data, std::size_t size, const std::string
             nearest = c.bounded(count, "a nearest beam");
             q.resize(count);
             for (std::uint64_t i = 0; i < count; ++i) {
-                q[i] = predicted(q.data(), static_cast<int>(i)) + unzigzag(lc.varint());
+                q[i] = wrapping_add(predicted(q.data(), static_cast<int>(i)), unzigzag(lc.varint()));
                 if (q[i] < 0 || q[i] > 1000000000) c.fail("a range out of range");
             }
         }

@@ -29,10 +29,17 @@ int machine_threads() {
 }
 
 WorkerPool::WorkerPool(int threads) {
-    for (int k = 1; k < threads; ++k) workers_.emplace_back([this] { worker_loop(); });
+    try {
+        for (int k = 1; k < threads; ++k) workers_.emplace_back([this] { worker_loop(); });
+    } catch (...) {  // the system gave fewer threads: stop those started, then say so
+        stop_workers();
+        throw;
+    }
 }
 
-WorkerPool::~WorkerPool() {
+WorkerPool::~WorkerPool() { stop_workers(); }
+
+void WorkerPool::stop_workers() {
     stopping_.store(true, std::memory_order_release);
     generation_.fetch_add(1, std::memory_order_acq_rel);
     generation_.notify_all();

@@ -62,6 +62,7 @@ private:
     void run(const Job& job);
     void take_chunks();
     void worker_loop();
+    void stop_workers();
 
     std::vector<std::thread> workers_;
     Job job_;

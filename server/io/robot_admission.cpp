@@ -123,13 +123,23 @@ void RobotAdmission::on_command_bundle(const lcm::ReceiveBuffer* rbuf, const std
         return;
     }
     const bool copied = net_.recording() || net_.mirror();
+    bool recorded_whole = false;  // the bundle as it came, once, when it names no robot of the trial
     const auto count = static_cast<std::size_t>(bundle.commands_count);
     for (std::size_t k = 0; k < count && k < bundle.commands.size(); ++k) {
         const troupe_lcm::robot_cmd_t& cmd = bundle.commands[k];
-        // The recording holds each command as its robot's own CMD, as without bundles.
+        // The recording holds each command as its robot's own CMD, as without bundles; a name
+        // that is no robot's is not made into a channel (it could be any length): it is
+        // recorded inside the bundle as it came.
+        const int i = s_.links.index_of(cmd.header.robot);
+        if (i < 0) {
+            if (copied && !recorded_whole) net_.record_received(rbuf, chan);
+            recorded_whole = true;
+            take_command(i, cmd, nullptr, std::string());  // counted; not mirrored under a made-up name
+            continue;
+        }
         const std::string own = copied ? s_.opt.channel_prefix + "/" + cmd.header.robot + "/CMD" : std::string();
         if (copied) net_.record_only(own, cmd);
-        take_command(s_.links.index_of(cmd.header.robot), cmd, nullptr, own);
+        take_command(i, cmd, nullptr, own);
     }
 }
 
@@ -147,7 +157,7 @@ void RobotAdmission::take_command(int i, const troupe_lcm::robot_cmd_t& cmd, con
         return;
     }
     if (rbuf) net_.mirror_received(rbuf, chan);
-    else if (net_.mirror()) net_.mirror_sent(chan, cmd);
+    else if (net_.mirror() && !chan.empty()) net_.mirror_sent(chan, cmd);
     if (i < 0) { ++counters.unknown_robot; return; }
     if (cmd.header.robot != s_.robot_name(i)) {
         ++counters.unknown_robot;

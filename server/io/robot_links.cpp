@@ -35,6 +35,7 @@ bool RobotLinks::attach(int i, std::int64_t client_nonce, int lane, Clock::time_
     link.attached = true;
     link.client_nonce = client_nonce;
     link.lane = lane;
+    if (lane < 0) link.bundled = false;  // bundles travel on a data lane only
     link.last_command = now;
     return fresh;
 }

@@ -27,7 +27,8 @@ void StepLoop::publish_round() {
     for (int i = 0; i < static_cast<int>(s_.links.size()); ++i) {
         const RobotLinks::Link& link = s_.links[i];
         if (!link.attached) continue;
-        if (!link.bundled) {
+        // A repeat of the attach request may have moved the robot off its lane: bundles need one.
+        if (!link.bundled || link.lane < 0) {
             publish_data(i);
             continue;
         }

@@ -435,3 +435,38 @@ TEST(LaneScenario, WithATrialSecretBundledCommandsAreCheckedOneByOneAndAnUnsigne
     EXPECT_EQ(r["state_hash"], plain["state_hash"]);
     EXPECT_EQ(r["steps"], plain["steps"]);
 }
+
+TEST(LaneScenario, ARepeatOfABundledAttachWithoutItsLaneLeavesTheServerRunning) {
+    // A repeat of an attach request (same robot, same nonce: heard on the wire) that names no
+    // data lane moves the robot off its lane; its readings must then go out one by one on the
+    // base URL, not into a bundle of lane -1 (which took the server down).
+    Scene s;
+    const std::string world = env1_with_limit(s, 300);
+    Process srv(server(s, world, "r.json", {"--deadline-ms", "3000"}), s.log());
+    lcm::LCM lcm(s.url());
+    ASSERT_TRUE(lcm.good());
+    struct Heard {
+        std::vector<troupe_lcm::attach_request_t> got;
+        void on(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::attach_request_t* r) { got.push_back(*r); }
+    } heard;
+    lcm.subscribe("TROUPE/ATTACH_BUNDLED", &Heard::on, &heard);
+    Process first(robots(s, "robot0,robot1", kBundled + 0), s.log());
+    Process second(robots(s, "robot2,robot3", kBundled + 1), s.log());
+    const auto give_up = std::chrono::steady_clock::now() + 10s;
+    while (heard.got.empty() && std::chrono::steady_clock::now() < give_up) lcm.handleTimeout(50);
+    ASSERT_FALSE(heard.got.empty()) << s.log_text();
+    troupe_lcm::attach_request_t repeat = heard.got[0];
+    repeat.data_url = "";
+    for (int k = 0; k < 20; ++k) {
+        lcm.publish("TROUPE/ATTACH", &repeat);
+        lcm.publish("TROUPE/ATTACH_BUNDLED", &repeat);
+        lcm.handleTimeout(20);
+    }
+    EXPECT_EQ(srv.wait_for(120s), 0) << s.log_text();
+    first.kill(SIGTERM);
+    second.kill(SIGTERM);
+    first.wait_for(5s);
+    second.wait_for(5s);
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["steps"].get<int>(), 3000) << "the trial ran to its limit (300 s)";
+}
