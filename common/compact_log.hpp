@@ -3,8 +3,9 @@
 // block begins at a world snapshot and holds up to kSnapshotsPerBlock of them;
 // a small table of its snapshots (step, simulated time, Util_Final) is
 // compressed apart from the events, so an index reads the tables and skips the
-// events. Within a block a message is stored XORed with the last message of
-// its channel (most bytes of a step repeat the step before), and a laser's
+// events. Within a block a message is stored as runs of bytes unchanged from,
+// and bytes new against, the last message of its channel (most bytes of a
+// step repeat the step before), and a laser's
 // ranges, flagged by the writer, are kept to the millimetre (the precision
 // troupe-view shows) as second differences along the scan, with the beam the
 // viewer calls nearest kept exactly. Every length is bounded and every block
