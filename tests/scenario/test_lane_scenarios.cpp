@@ -73,22 +73,31 @@ json run(const Scene& s, const std::string& world, const std::string& results,
     return r;
 }
 
-// Counts the channels heard on one URL, on a thread of its own.
-struct Listener {
+// An LCM instance read on a thread of its own until stopped (or destroyed), for the listeners below.
+struct ListeningThread {
     lcm::LCM lcm;
-    std::map<std::string, int> heard;
     std::atomic<bool> done{false};
     std::thread thread;
-    explicit Listener(const std::string& url) : lcm(url) {
-        EXPECT_TRUE(lcm.good());
-        lcm.subscribe(".*", &Listener::on, this)->setQueueCapacity(100000);
+    explicit ListeningThread(const std::string& url) : lcm(url) { EXPECT_TRUE(lcm.good()); }
+    ~ListeningThread() { stop(); }
+    // Hands every message on channels matching pattern to owner->on, from now until stopped.
+    template <class Owner>
+    void start(const std::string& pattern, void (Owner::*on)(const lcm::ReceiveBuffer*, const std::string&), Owner* owner) {
+        lcm.subscribe(pattern, on, owner)->setQueueCapacity(100000);
         thread = std::thread([this] { while (!done) lcm.handleTimeout(20); });
     }
-    ~Listener() { stop(); }
     void stop() {
         done = true;
         if (thread.joinable()) thread.join();
     }
+};
+
+// Counts the channels heard on one URL.
+struct Listener {
+    std::map<std::string, int> heard;
+    ListeningThread reader;  // after what it fills: it stops before that goes
+    explicit Listener(const std::string& url) : reader(url) { reader.start(".*", &Listener::on, this); }
+    void stop() { reader.stop(); }
     void on(const lcm::ReceiveBuffer*, const std::string& channel) {
         if (channel != "LCM_SELF_TEST") ++heard[channel];  // LCM's own, sent by every instance that opens
     }
@@ -314,22 +323,14 @@ TEST(LaneScenario, ABundleAskedForWithoutADataLaneIsAClearError) {
 
 // Every bundle on one lane, decoded, with its datagram's size.
 struct BundleListener {
-    lcm::LCM lcm;
     std::vector<std::pair<troupe_lcm::readings_bundle_t, int>> bundles;
     int garbled = 0;
-    std::atomic<bool> done{false};
-    std::thread thread;
+    ListeningThread reader;  // after what it fills: it stops before that goes
     // A deep receive buffer: the test's own socket must not lose what the robots' process got.
-    explicit BundleListener(const std::string& url) : lcm(troupe::with_receive_buffer(url, troupe::kLaneReceiveBufferBytes)) {
-        EXPECT_TRUE(lcm.good());
-        lcm.subscribe("TROUPE/DATA_BUNDLE", &BundleListener::on, this)->setQueueCapacity(100000);
-        thread = std::thread([this] { while (!done) lcm.handleTimeout(20); });
+    explicit BundleListener(const std::string& url) : reader(troupe::with_receive_buffer(url, troupe::kLaneReceiveBufferBytes)) {
+        reader.start("TROUPE/DATA_BUNDLE", &BundleListener::on, this);
     }
-    ~BundleListener() { stop(); }
-    void stop() {
-        done = true;
-        if (thread.joinable()) thread.join();
-    }
+    void stop() { reader.stop(); }
     void on(const lcm::ReceiveBuffer* rbuf, const std::string&) {
         troupe_lcm::readings_bundle_t b{};
         if (b.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) ++garbled;
