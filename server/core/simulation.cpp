@@ -66,38 +66,28 @@ void Simulation::step() {
     impl_->step_events = std::move(impl_->pending_events);
     impl_->pending_events = {};
     impl_->stepping = true;
-    if (impl_->profile == nullptr) {
-        impl_->actuate();
-        impl_->advance_physics();
+    // Runs phase, adding its time to profile->*field when a profile is attached.
+    StepProfile* const profile = impl_->profile;
+    auto timed = [profile](double StepProfile::*field, auto&& phase) {
+        if (profile == nullptr) return phase();
+        const auto t0 = std::chrono::steady_clock::now();
+        phase();
+        profile->*field += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    timed(&StepProfile::actuate_s, [this] { impl_->actuate(); });
+    timed(&StepProfile::physics_s, [this] { impl_->advance_physics(); });
+    timed(&StepProfile::bookkeeping_s, [this] {
         impl_->update_metric_and_clock();
         impl_->stepping = false;
-        impl_->sense();
-        return;
-    }
-    // The same phases, each timed.
-    using Clock = std::chrono::steady_clock;
-    auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
-    StepProfile& p = *impl_->profile;
-    const auto t0 = Clock::now();
-    impl_->actuate();
-    const auto t1 = Clock::now();
-    impl_->advance_physics();
-    const auto t2 = Clock::now();
-    impl_->update_metric_and_clock();
-    impl_->stepping = false;
-    impl_->refresh_scene();
-    const auto t3 = Clock::now();
+        impl_->refresh_scene();
+    });
     impl_->profile_devices = {};
-    impl_->sense_robots();
-    const auto t4 = Clock::now();
-    p.actuate_s += seconds(t0, t1);
-    p.physics_s += seconds(t1, t2);
-    p.bookkeeping_s += seconds(t2, t3);
-    p.sensing_s += seconds(t3, t4);
-    p.laser_s += impl_->profile_devices.laser_s;
-    p.blobfinder_s += impl_->profile_devices.blobfinder_s;
-    p.other_devices_s += impl_->profile_devices.other_s;
-    ++p.steps;
+    timed(&StepProfile::sensing_s, [this] { impl_->sense_robots(); });
+    if (profile == nullptr) return;
+    profile->laser_s += impl_->profile_devices.laser_s;
+    profile->blobfinder_s += impl_->profile_devices.blobfinder_s;
+    profile->other_devices_s += impl_->profile_devices.other_s;
+    ++profile->steps;
 }
 
 void Simulation::set_threads(int threads) {

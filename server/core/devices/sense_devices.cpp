@@ -28,23 +28,20 @@ DeviceStreams make_device_streams(const DeviceDefs& d, std::uint64_t seed, const
 
 void sense_devices(const DeviceDefs& d, const SenseContext& ctx, DeviceStreams& streams, RobotReadings& out,
                    DeviceTimes* times) {
-    if (times != nullptr) {  // the same calls, each timed
-        using Clock = std::chrono::steady_clock;
-        const auto t0 = Clock::now();
+    // Runs sense_kind, adding its time to times->*field when a profile asks.
+    auto timed = [times](double DeviceTimes::*field, auto&& sense_kind) {
+        if (times == nullptr) return sense_kind();
+        const auto t0 = std::chrono::steady_clock::now();
+        sense_kind();
+        times->*field += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    timed(&DeviceTimes::laser_s, [&] {
         if (d.laser) sense(*d.laser, with_noise(ctx, stream_or_null(streams.laser)), out.laser);
-        const auto t1 = Clock::now();
+    });
+    timed(&DeviceTimes::blobfinder_s, [&] {
         if (d.blobfinder) sense(*d.blobfinder, with_noise(ctx, stream_or_null(streams.blobfinder)), out.blobfinder);
-        const auto t2 = Clock::now();
-        sense_listed(d, ctx, streams, out);
-        const auto t3 = Clock::now();
-        times->laser_s += std::chrono::duration<double>(t1 - t0).count();
-        times->blobfinder_s += std::chrono::duration<double>(t2 - t1).count();
-        times->other_s += std::chrono::duration<double>(t3 - t2).count();
-        return;
-    }
-    if (d.laser) sense(*d.laser, with_noise(ctx, stream_or_null(streams.laser)), out.laser);
-    if (d.blobfinder) sense(*d.blobfinder, with_noise(ctx, stream_or_null(streams.blobfinder)), out.blobfinder);
-    sense_listed(d, ctx, streams, out);
+    });
+    timed(&DeviceTimes::other_s, [&] { sense_listed(d, ctx, streams, out); });
 }
 
 namespace {
