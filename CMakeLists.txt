@@ -6,6 +6,7 @@ option(TROUPE_BUILD_BENCHMARKS "Build the benchmarks behind 'tools/troupe bench'
 option(TROUPE_BUILD_JAVA "Build the Java jar of the LCM types (for lcm-spy)" ON)
 option(TROUPE_WARNINGS_AS_ERRORS "Make compiler warnings errors (CI does)" OFF)
 option(TROUPE_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; tests/fuzz)" OFF)
+option(TROUPE_BUILD_PYTHON "Build troupe_engine, the in-process trial library for Python (pybind11)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,6 +19,12 @@ endif()
 # Bit-for-bit repeatable trials need the compiler not to fuse a*b+c differently
 # from one build site to another.
 add_compile_options(-ffp-contract=off)
+
+# The libraries are linked into the Python extension module too, so they are
+# position-independent; without semantic interposition the compiler still
+# inlines and calls them directly, as in an executable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 find_package(box2d 2.4 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -47,6 +54,9 @@ add_subdirectory(client)
 add_subdirectory(tools/inprocess)
 add_subdirectory(tools/runner)
 add_subdirectory(tools/viewer)
+if(TROUPE_BUILD_PYTHON)
+  add_subdirectory(client/python/engine)
+endif()
 
 if(TROUPE_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
@@ -80,7 +90,7 @@ if(TROUPE_WARNINGS_AS_ERRORS)
   list(APPEND TROUPE_WARNINGS -Werror)
 endif()
 foreach(target troupe_core troupe_trial troupe_server_io troupe-server troupe-import-stage troupe_client troupe_control troupe-robot
-               troupe_inprocess troupe_runner troupe-run troupe_viewer troupe-view
+               troupe_inprocess troupe_runner troupe-run troupe_viewer troupe-view troupe_engine
                troupe-bench-core troupe-bench-controllers troupe-bench-soak troupe-bench-lcm-floor troupe-bench-round
                troupe-scripted-robot troupe_unit_tests troupe_scenario_tests)
   if(TARGET ${target})

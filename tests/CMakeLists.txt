@@ -151,6 +151,30 @@ foreach(case
   set_tests_properties(PythonSdk.${case} PROPERTIES TIMEOUT 300 LABELS "scenario;python")
 endforeach()
 
+# troupe.engine and troupe.envs: the in-process bindings (build/python/troupe_engine) with the venv's SDK,
+# numpy, PettingZoo and Gymnasium. The case that compares with a trial over LCM runs in a network namespace.
+if(TARGET troupe_engine)
+  foreach(case
+      SameTrial.test_each_study_arena_and_algorithm_ends_as_troupe_run_in_process_ends_it
+      SameTrial.test_an_experiments_reading_and_layout_are_the_trial_troupe_run_gives
+      SameTrial.test_world_events_of_an_events_file_act_in_process_as_troupe_run_acts_on_them
+      SameTrial.test_a_python_robot_in_process_ends_the_trial_as_the_same_robot_over_lcm
+      SameTrial.test_a_team_driven_by_arrays_ends_as_the_same_commands_given_one_by_one
+      Arrays Hooks BadInput)
+    add_test(NAME PythonEngine.${case}
+             COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh ${TROUPE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_engine.py
+                     ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
+    set_tests_properties(PythonEngine.${case} PROPERTIES TIMEOUT 600 LABELS "python;engine"
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  endforeach()
+  foreach(case PettingZoo Rewards Determinism Gymnasium BadActions)
+    add_test(NAME PythonEnvs.${case}
+             COMMAND ${TROUPE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_envs.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
+    set_tests_properties(PythonEnvs.${case} PROPERTIES TIMEOUT 600 LABELS "python;engine"
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  endforeach()
+endif()
+
 # troupe-tune (tools/tune): real in-process trials through troupe-run score workers, with the
 # system Python's python3-cmaes. A study stopped with kill -9 and run again ends as an unbroken one.
 foreach(case

@@ -29,11 +29,26 @@ def lcm_gen():
     raise SystemExit("troupe-client: lcm-gen not found (pip install lcm, or apt-get install liblcm-bin)")
 
 
+def study_worlds():
+    """The study's four arenas (worlds/env1-4.yaml), packaged for troupe.envs' default world."""
+    d = os.environ.get("TROUPE_WORLDS_DIR") or os.path.join(HERE, "..", "..", "worlds")
+    files = [os.path.join(d, f"env{i}.yaml") for i in range(1, 5)]
+    missing = [f for f in files if not os.path.isfile(f)]
+    if missing:
+        raise SystemExit(f"troupe-client: the study's worlds are missing: {missing} (build from the troupe source tree, "
+                         "or set TROUPE_WORLDS_DIR)")
+    return files
+
+
 class BuildWithTypes(build_py):
     def run(self):
         super().run()
         subprocess.check_call([lcm_gen(), "--python", "--ppath", self.build_lib] + proto_dir())
+        worlds = os.path.join(self.build_lib, "troupe", "worlds")
+        os.makedirs(worlds, exist_ok=True)
+        for f in study_worlds():
+            shutil.copy(f, worlds)
 
 
-setup(packages=["troupe", "troupe.examples"], package_dir={"troupe.examples": "examples"},
+setup(packages=["troupe", "troupe.envs", "troupe.examples"], package_dir={"troupe.examples": "examples"},
       cmdclass={"build_py": BuildWithTypes})

@@ -3,12 +3,52 @@
 #include "lcm_codec.hpp"
 #include "robot_link.hpp"
 
+#include <stdexcept>
+
 namespace troupe {
 
 InProcessTrial::InProcessTrial(const WorldDef& world, const std::string& algorithm, std::uint64_t seed,
                                const client::ControllerParams& params, TrialOptions options)
     : trial_(world, seed, std::move(options)), algorithm_(algorithm), params_(params), seed_(seed) {
-    for (const RobotDef& r : world.robots) controllers_.push_back(make_controller(r.name));
+    for (const RobotDef& r : world.robots) controllers_.push_back(algorithm_.empty() ? nullptr : make_controller(r.name));
+    driven_.assign(world.robots.size(), algorithm_.empty() ? 1 : 0);
+}
+
+void InProcessTrial::drive(int robot) {
+    if (robot < 0 || robot >= trial_.sim().robot_count()) throw std::out_of_range("no robot " + std::to_string(robot));
+    driven_[static_cast<std::size_t>(robot)] = 1;
+    controllers_[static_cast<std::size_t>(robot)].reset();
+}
+
+bool InProcessTrial::driven(int robot) const {
+    return robot >= 0 && static_cast<std::size_t>(robot) < driven_.size() && driven_[static_cast<std::size_t>(robot)] != 0;
+}
+
+const troupe_lcm::robot_data_t& InProcessTrial::wire_readings(int robot) {
+    const Simulation& sim = trial_.sim();
+    if (robot < 0 || robot >= sim.robot_count()) throw std::out_of_range("no robot " + std::to_string(robot));
+    trial_.start();  // the readings of step 0 are final once its pre_step hooks have run
+    act_on_events();
+    const auto i = static_cast<std::size_t>(robot);
+    if (wire_.size() < driven_.size()) {
+        wire_.resize(driven_.size());
+        wire_step_.resize(driven_.size(), -1);
+    }
+    if (wire_step_[i] != sim.step_index()) {
+        troupe_lcm::robot_data_t& d = wire_[i];
+        d.header = {recorder_ ? recorder_->trial_id() : 0, sim.step_index(), trial_.world().robots[i].name};
+        d.sim_time_s = sim.sim_time_s();
+        encode_readings(sim.readings(robot), d);
+        wire_step_[i] = sim.step_index();
+    }
+    return wire_[i];
+}
+
+bool InProcessTrial::set_wire_command(int robot, const troupe_lcm::robot_cmd_t& command) {
+    if (!driven(robot)) throw std::invalid_argument("robot " + std::to_string(robot) + " is not driven by the caller");
+    trial_.start();
+    act_on_events();
+    return trial_.set_command(robot, decode_command(command), command.behaviour);
 }
 
 std::unique_ptr<client::Controller> InProcessTrial::make_controller(const std::string& robot) const {
@@ -37,12 +77,13 @@ void InProcessTrial::act_on_events() {
         const auto i = static_cast<std::size_t>(a.robot);
         if (a.event.kind == EventKind::RobotJoin) {
             controllers_.resize(static_cast<std::size_t>(trial_.sim().robot_count()));
-            controllers_[i] = make_controller(a.event.robot);
+            driven_.resize(controllers_.size(), algorithm_.empty() ? 1 : 0);
+            if (!driven_[i]) controllers_[i] = make_controller(a.event.robot);
         } else if (a.event.kind == EventKind::RobotFail && a.event.mode == FailMode::Kill) {
             controllers_[i].reset();
             trial_.note_detach(a.robot, "robot_fail (kill) at step " + std::to_string(a.step));
         } else if (a.event.kind == EventKind::RobotRecover && a.event.mode == FailMode::Kill) {
-            controllers_[i] = make_controller(a.event.robot);
+            if (!driven_[i]) controllers_[i] = make_controller(a.event.robot);
         }
     }
 }

@@ -23,7 +23,8 @@ namespace troupe {
 
 class InProcessTrial {
 public:
-    // Throws std::invalid_argument for an unknown algorithm.
+    // Throws std::invalid_argument for an unknown algorithm. With algorithm "" no robot
+    // has a controller: the caller drives every one (drive()).
     InProcessTrial(const WorldDef& world, const std::string& algorithm, std::uint64_t seed,
                    const client::ControllerParams& params = {}, TrialOptions options = {});
 
@@ -38,6 +39,19 @@ public:
     void step(const DecisionObserver& observe = {});
     // Steps until the trial ends, or until max_steps steps have been taken in all (max_steps >= 0).
     void run(std::int64_t max_steps = -1, const DecisionObserver& observe = {});
+
+    // Robots driven by the caller (a Python controller, a learner): step() leaves
+    // their commands to set_wire_command(), which holds until the next call, as a
+    // robot process's would. A driven robot has no controller, also after a
+    // world event's restart; a robot that joins is driven when the algorithm is "".
+    void drive(int robot);
+    bool driven(int robot) const;
+    // The robot's readings at the current step exactly as a robot process gets
+    // them (the wire's types and rounding), encoded at most once a step.
+    const troupe_lcm::robot_data_t& wire_readings(int robot);
+    // A command as a robot process sends it (the wire's types), for a driven robot;
+    // true when it was clamped. Throws std::invalid_argument for a robot not driven.
+    bool set_wire_command(int robot, const troupe_lcm::robot_cmd_t& command);
 
     Trial& trial() { return trial_; }
     const Trial& trial() const { return trial_; }
@@ -54,6 +68,9 @@ private:
     std::uint64_t seed_;
     std::vector<std::unique_ptr<client::Controller>> controllers_;  // null while a robot's process is dead
     std::int64_t acted_step_ = -1;
+    std::vector<std::uint8_t> driven_;                     // per robot: 1 when the caller drives it
+    std::vector<troupe_lcm::robot_data_t> wire_;           // wire_readings(), per robot
+    std::vector<std::int64_t> wire_step_;                  // the step each of wire_ was encoded at; -1 none
     troupe_lcm::robot_data_t data_{};
     troupe_lcm::robot_cmd_t cmd_{};
     TrialRecorder* recorder_ = nullptr;

@@ -1,4 +1,9 @@
-"""The study's Standard forager (SPEC 5.1) in Python: python standard_forager.py --robot robot1 --lcm-url URL"""
+"""The study's Standard forager (SPEC 5.1) in Python.
+
+Over LCM, as a robot process:   python standard_forager.py --robot robot1 --lcm-url URL
+In process, in a trial of its own (the other robots troupe's C++ controllers, --others):
+                                python standard_forager.py --robot robot0 --world worlds/env1.yaml --seed 2
+"""
 import argparse
 import math
 import random
@@ -82,14 +87,24 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--secret-file")
     ap.add_argument("--wait", action="store_true", help="attach again when detached or the server restarts")
+    ap.add_argument("--world", help="run in process (troupe.engine) in a trial of this world, instead of over LCM")
+    ap.add_argument("--others", default="standard", help="in process: the C++ algorithm of the other robots")
     a = ap.parse_args()
     forager = StandardForager(f"{a.seed}:{a.robot}")
-    robot = Robot(a.robot, lcm_url=a.lcm_url, secret_file=a.secret_file, reattach=a.wait, log=print)
 
     def attached(attachment):
         forager.__init__(f"{a.seed}:{a.robot}")  # a new attachment starts afresh, as a rebooted robot would
         forager.home = attachment.home
 
+    if a.world:  # the same step function and on_attach, the other transport
+        from troupe.engine import Trial
+        trial = Trial(a.world, seed=a.seed, algorithm=a.others)
+        trial.attach(a.robot, forager.step, on_attach=attached)
+        status = trial.run()
+        robots = {r["name"]: r["deposits"] for r in trial.results()["robots"]}
+        print(f"{a.robot}: trial {status} at step {trial.step_index}, state hash {trial.state_hash_hex}, deposits {robots}")
+        return 0 if status == "done" else 1
+    robot = Robot(a.robot, lcm_url=a.lcm_url, secret_file=a.secret_file, reattach=a.wait, log=print)
     status = robot.run(forager.step, on_attach=attached)
     print(f"{a.robot}: {robot.error}")
     return status
