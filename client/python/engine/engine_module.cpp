@@ -464,6 +464,17 @@ PYBIND11_MODULE(troupe_engine, mod) {
                                     py::arg("colour") = std::string(name_of(d.colour)), py::arg("util_gain") = d.util_gain));
             return out;
         })
+        .def("deposits_since", [](const EngineTrial& t, std::size_t first) {
+            py::list out;
+            const std::vector<Deposit>& all = t.inner().sim().deposits();
+            for (std::size_t k = first; k < all.size(); ++k) {
+                const Deposit& d = all[k];
+                out.append(py::dict(py::arg("step") = d.step, py::arg("robot") = d.robot, py::arg("puck") = d.puck,
+                                    py::arg("colour") = std::string(name_of(d.colour)), py::arg("util_gain") = d.util_gain));
+            }
+            return out;
+        }, py::arg("first"), "The deposits from the first-th on (0: all), in step order")
+        .def_property_readonly("deposit_count", [](const EngineTrial& t) { return t.inner().sim().deposits().size(); })
         .def("behaviour", [](const EngineTrial& t, int robot) { return t.inner().trial().behaviour(t.index(robot)); }, py::arg("robot"))
         .def("robot_pose", [](const EngineTrial& t, int robot) {
             const Pose2 p = t.inner().sim().robot_pose(t.index(robot));

@@ -85,6 +85,6 @@ class ForagingBatch:
         self._observe(live)
         gained = np.zeros(b, np.int64)
         for k in live:
-            count = len(self.trials[k].deposits)
+            count = self.trials[k].native.deposit_count
             gained[k], self._deposits[k] = count - self._deposits[k], count
         return self.observations(), gained, self.done

@@ -87,6 +87,7 @@ class ForagingEnv(ParallelEnv):
         self.others = others if learners is not None else ""
         self._index = {a: names.index(a) for a in self.possible_agents}
         self.agents = []
+        self._live = set()
         self.trial = None
         self._new_trial(0)
         self._spaces()
@@ -101,6 +102,10 @@ class ForagingEnv(ParallelEnv):
         self._grip = np.zeros((n, 4), np.int32)
         t.fill_laser(self._laser)
         w, h = self.world.arena_m
+        self._vx, self._va, self._g = np.zeros(n), np.zeros(n), np.zeros(n, np.int8)
+        self._low, self._high = np.zeros((n, 2), np.float32), np.zeros((n, 2), np.float32)
+        self._homes = np.array([self.world.home] + list(self.world.extra_homes))
+        self._agent_of = {i: k for k, i in enumerate(self._index.values())}
         self._obs_spaces, self._act_spaces, self._limits = {}, {}, {}
         for a, i in self._index.items():
             reach = float(self._laser[i].max()) if self._beams else 0.0
@@ -118,6 +123,8 @@ class ForagingEnv(ParallelEnv):
             self._obs_spaces[a] = spaces.Dict(obs)
             v, r = t.robot_limits(i)
             self._limits[a] = (v, r)
+            self._low[i], self._high[i] = np.float32(-v), np.float32(v)
+            self._low[i, 1], self._high[i, 1] = np.float32(-r), np.float32(r)
             self._act_spaces[a] = spaces.Dict({
                 "wheels": spaces.Box(np.array([-v, -r], np.float32), np.array([v, r], np.float32), (2,), np.float32),
                 "gripper": spaces.Discrete(len(GripperAction)),
@@ -149,10 +156,10 @@ class ForagingEnv(ParallelEnv):
             self._seed += 1  # a fresh trial each reset without a seed, in a fixed sequence
         self._new_trial(self._seed)
         self.agents = list(self.possible_agents)
+        self._live = set(self.agents)
         self._cycles = 0
         self._deposits_seen = 0
-        self._home_before = 0
-        return self._observe(), {a: self._info(a) for a in self.agents}
+        return self._observe(), self._infos()
 
     def _observe(self) -> Dict[str, dict]:
         t = self.trial.native
@@ -161,40 +168,46 @@ class ForagingEnv(ParallelEnv):
         t.fill_gripper(self._grip)
         if self.blobs:
             t.fill_blobs(self._blob_buf, self.blobs)
-        homes = [self.world.home] + list(self.world.extra_homes)
+        x, y = self._gps[:, 0:1], self._gps[:, 1:2]
+        home = ((self._homes[:, 0] <= x) & (x <= self._homes[:, 1]) & (self._homes[:, 2] <= y) & (y <= self._homes[:, 3])).any(1)
+        gripper = self._grip.astype(np.float32)
+        gripper[:, 2] = self._grip[:, 2] & 1
+        gps, home = self._gps.astype(np.float32), home.astype(np.float32)
         out = {}
         for a in self.agents:
             i = self._index[a]
-            x, y = self._gps[i, 0], self._gps[i, 1]
-            g = self._grip[i]
-            out[a] = {
-                "laser": self._laser[i].copy(),
-                "blobs": self._blob_buf[i, :self.blobs].copy(),
-                "gripper": np.array([g[0], g[1], g[2] & 1, g[3]], np.float32),
-                "gps": self._gps[i].astype(np.float32),
-                "home": np.array([1.0 if any(x0 <= x <= x1 and y0 <= y <= y1 for x0, x1, y0, y1 in homes) else 0.0], np.float32),
-            }
+            out[a] = {"laser": self._laser[i].copy(), "blobs": self._blob_buf[i, :self.blobs].copy(), "gripper": gripper[i],
+                      "gps": gps[i], "home": home[i:i + 1]}
         return out
 
-    def _info(self, agent):
-        return {"step": self.trial.step_index, "state_hash": self.trial.state_hash_hex, "util_final": self.trial.util_final}
+    def _infos(self):
+        info = {"step": self.trial.step_index, "state_hash": self.trial.state_hash_hex, "util_final": self.trial.util_final}
+        return {a: dict(info) for a in self.agents}
 
     def step(self, actions):
         if not self.agents:
             raise RuntimeError("the episode is over: call reset()")
-        t = self.trial
+        t = self.trial.native
+        self._vx[:], self._va[:], self._g[:] = 0.0, 0.0, 0  # a live agent given no action stands still
+        rows, wheels, grips = [], [], []
         for a, act in actions.items():
-            if a not in self._index:
+            i = self._index.get(a)
+            if i is None:
                 raise ValueError(f"no agent {a!r} (agents: {self.agents})")
-            if a not in self.agents:
+            if a not in self._live:
                 continue  # an agent that is done: its action is ignored
-            vx, va, grip = self._action(a, act)
-            t.native.set_command(self._index[a], vx, va, grip, "")
-        for a in self.agents:
-            if a not in actions:  # no action this cycle: the robot stands still
-                t.native.set_command(self._index[a], 0.0, 0.0, 0, "")
+            try:
+                w, g = act["wheels"], act["gripper"]
+            except (KeyError, TypeError, IndexError) as e:
+                raise ValueError(f"action of {a}: expected {{'wheels': (vx m/s, va rad/s), 'gripper': 0..5}}, got {act!r}") from e
+            rows.append(i)
+            wheels.append(w)
+            grips.append(g)
+        if rows:
+            self._check(rows, wheels, grips, actions)
+        t.set_commands(self._vx, self._va, self._g)
         holding_before = self._holding()
-        t.native.step(self.steps_per_action)
+        t.step(self.steps_per_action)
         self._cycles += 1
         rewards = self._rewards()
         obs = self._observe()
@@ -203,34 +216,49 @@ class ForagingEnv(ParallelEnv):
             for a in self.agents:
                 rewards[a] += self.grasp_bonus * float(grasped[self._index[a]])
         done = t.finished and t.status == "done"
-        out_of_time = t.finished and not done
-        truncated = self._cycles >= self.max_cycles or out_of_time
+        truncated = self._cycles >= self.max_cycles or (t.finished and not done)
         terminations = {a: done for a in self.agents}
         truncations = {a: truncated and not done for a in self.agents}
-        infos = {a: self._info(a) for a in self.agents}
+        infos = self._infos()
         if done or truncated:
             self.agents = []
+            self._live = set()
         return obs, rewards, terminations, truncations, infos
+
+    def _check(self, rows, wheels, grips, actions):
+        """Every action within its space (all at once), into the command arrays; else a ValueError naming the agent."""
+        names = [self.possible_agents[self._agent_of[i]] for i in rows]
+        try:
+            w = np.asarray(wheels, dtype=np.float32).reshape(len(rows), 2)
+            g = np.asarray(grips)
+            if g.shape != (len(rows),) or not (np.issubdtype(g.dtype, np.integer) or (g == np.round(g)).all()):
+                raise ValueError("gripper")
+            g = g.astype(np.int64)
+        except (TypeError, ValueError) as e:
+            for a in names:  # find the one that is malformed
+                act = actions[a]
+                try:
+                    np.asarray(act["wheels"], dtype=np.float32).reshape(2)
+                    int(act["gripper"])
+                except (TypeError, ValueError) as why:
+                    raise ValueError(f"action of {a}: expected {{'wheels': (vx m/s, va rad/s), 'gripper': 0..5}}, got {act!r}") from why
+            raise ValueError(f"actions: {e}") from e
+        rows = np.asarray(rows)
+        lo, hi = self._low[rows], self._high[rows]
+        bad = ~((w >= lo) & (w <= hi)).all(1) | (g < 0) | (g >= len(GripperAction))
+        if bad.any():
+            k = int(np.flatnonzero(bad)[0])
+            v, r = self._limits[names[k]]
+            raise ValueError(f"action of {names[k]} outside its space: wheels {w[k].tolist()} (limits ±{v:g} m/s, ±{r:.4g} rad/s), "
+                             f"gripper {int(g[k])} (0..5)")
+        self._vx[rows], self._va[rows], self._g[rows] = w[:, 0], w[:, 1], g
 
     def _holding(self):
         return (self._grip[:, 0] == 2) & ((self._grip[:, 2] & 1) == 1)
 
-    def _action(self, agent, act):
-        space = self._act_spaces[agent]
-        try:
-            wheels = np.asarray(act["wheels"], dtype=np.float32).reshape(2)
-            grip = int(act["gripper"])
-        except (KeyError, TypeError, ValueError, IndexError) as e:
-            raise ValueError(f"action of {agent}: expected {{'wheels': (vx m/s, va rad/s), 'gripper': 0..5}}, got {act!r}") from e
-        if not (space["wheels"].contains(wheels) and space["gripper"].contains(grip)):
-            v, r = self._limits[agent]
-            raise ValueError(f"action of {agent} outside its space: wheels {wheels.tolist()} (limits ±{v:g} m/s, ±{r:.4g} rad/s), "
-                             f"gripper {grip} (0..5)")
-        return float(wheels[0]), float(wheels[1]), grip
-
     def _rewards(self):
         t = self.trial
-        deposits = t.deposits[self._deposits_seen:]
+        deposits = t.native.deposits_since(self._deposits_seen)
         self._deposits_seen += len(deposits)
         per_robot = np.zeros(t.native.robot_count)
         if self.reward_mode == "util":
