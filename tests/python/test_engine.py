@@ -243,6 +243,34 @@ class BadInput(Scratch):
         t.step()
         self.assertEqual(t.step_index, 1)
 
+    def test_mangled_world_files_load_or_raise_value_error_and_never_crash_the_interpreter(self):
+        import random
+        with open(world("env3.yaml"), "rb") as f:
+            original = f.read()
+        rng = random.Random(11)
+        loaded = refused = 0
+        for k in range(300):
+            text = bytearray(original)
+            for _ in range(rng.randint(1, 8)):
+                at = rng.randrange(len(text))
+                choice = rng.random()
+                if choice < 0.4:
+                    text[at] = rng.choice(b"-0123456789.:{}[],\n #e")
+                elif choice < 0.7:
+                    del text[at:at + rng.randint(1, 40)]
+                else:
+                    text[at:at] = rng.choice([b"nan", b"1e308", b"-1", b"{", b"]", b"\x00", b"robots: 7\n", b"  - {x_m: 1e9}\n"])
+            path = self.write(f"w{k}.yaml", text.decode("utf-8", "replace"))
+            try:
+                t = Trial(path, seed=k, algorithm="standard")
+                t.step(20)
+                loaded += 1
+            except ValueError:
+                refused += 1
+        self.assertEqual(loaded + refused, 300)
+        self.assertGreater(refused, 50)
+        self.assertGreater(loaded, 20, "some mangled worlds are still worlds")
+
 
 if __name__ == "__main__":
     unittest.main(argv=[sys.argv[0]] + sys.argv[3:], verbosity=2)

@@ -106,3 +106,9 @@ plan_dir=$(mktemp -d)
 /usr/bin/python3 "$root/tools/worlds/draw_building.py" --height-m 50 --out-dir "$plan_dir"
 "$bin/troupe-bench-floor-plan" --world "$plan_dir/building.yaml" --steps $(( quick ? 200 : 2000 )) --tag plan_1000px
 rm -rf "$plan_dir"
+
+# 11. Python in process (troupe.engine, troupe.envs): the SDK's example forager in process against over
+#    LCM, and the PettingZoo environment and a batch with a random policy at 4, 64 and 1,024 robots.
+#    (Side by side with VMAS on the CPU: tools/bench/vmas_compare.sh, which installs PyTorch.)
+"$root/tools/in_netns.sh" "$root/.venv/bin/python" "$root/tools/bench/python_engine_bench.py" "$build" \
+  --sizes 4,64,1024 --batch 8 --min-s $(( quick ? 1 : 3 ))
