@@ -239,6 +239,8 @@ class BadInput(Scratch):
             Trial(world("env1.yaml"), seed=1, algorithm="standard").set_command(0, Command())
         with self.assertRaisesRegex(TypeError, "troupe.Command"):
             t.set_command(0, (0.1, 0.0))
+        with self.assertRaisesRegex(ValueError, "the same trial twice"):
+            run_batch([t, t])
         t.set_command("robot0", Command(float("nan"), 1e9))  # clamped, as the server clamps it
         t.step()
         self.assertEqual(t.step_index, 1)

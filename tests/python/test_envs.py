@@ -65,6 +65,19 @@ class PettingZoo(unittest.TestCase):
                 self.assertTrue(env.observation_space(a).contains(o), a)
 
 
+    def test_a_robot_that_joins_during_the_trial_is_no_agent_and_the_agents_go_on(self):
+        world = engine.load_world(os.path.join(WORLDS, "env1.yaml"),
+                                  events="- {at_step: 20, event: robot_join, robot: robot4, to: start_line}\n")
+        env = foraging_v0.parallel_env(world=world, max_cycles=60)
+        obs, _ = env.reset(seed=1)
+        while env.agents:
+            obs, *_ = env.step({a: env.action_space(a).sample() for a in env.agents})
+        self.assertEqual(env.trial.native.robot_count, 5, "robot4 joined")
+        self.assertEqual(sorted(obs), ["robot0", "robot1", "robot2", "robot3"])
+        for a, o in obs.items():
+            self.assertTrue(env.observation_space(a).contains(o), a)
+
+
 class Rewards(unittest.TestCase):
     def test_the_team_return_of_a_finished_trial_is_its_util_final(self):
         # robot0 stands by; troupe's C++ Standard robots do the work; robot0's reward is the team's.

@@ -27,6 +27,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -177,6 +178,7 @@ public:
     bool set_command(int robot, double vx_mps, double va_radps, int gripper, const std::string& behaviour) {
         if (gripper < 0 || gripper > 5) throw py::value_error("gripper action " + std::to_string(gripper) + " is not one of 0..5 (GripperAction)");
         if (!trial_->driven(index(robot))) throw py::value_error("robot " + std::to_string(robot) + " is not driven from Python (drive() it first)");
+        not_stepping();
         started_ = true;
         cmd_.position2d.vx_mps = vx_mps;
         cmd_.position2d.va_radps = va_radps;
@@ -193,6 +195,7 @@ public:
         const std::int8_t* g = checked<std::int8_t>(gripper, "gripper", {n});
         for (int i = 0; i < n; ++i)
             if (g[i] < 0 || g[i] > 5) throw py::value_error("gripper[" + std::to_string(i) + "] = " + std::to_string(g[i]) + " is not one of 0..5");
+        not_stepping();
         started_ = true;
         cmd_.behaviour.clear();
         for (int i = 0; i < n; ++i) {
@@ -207,9 +210,11 @@ public:
     // k steps (fewer when the trial ends); the number taken.
     int step(int k) {
         if (k < 0) throw py::value_error("steps must be 0 or more");
+        not_stepping();
         started_ = true;
         const std::int64_t before = trial_->trial().step_index();
         if (hooks_.empty()) {
+            Stepping guard(*this);
             py::gil_scoped_release release;
             step_inside(k);
         } else {
@@ -221,6 +226,18 @@ public:
     void step_inside(int k) {
         for (int i = 0; i < k && !trial_->trial().finished(); ++i) trial_->step();
     }
+
+    // While a trial steps without the interpreter's lock, another Python thread may not touch it.
+    void not_stepping() const {
+        if (stepping_.load(std::memory_order_acquire)) throw std::runtime_error("the trial is being stepped by another thread");
+    }
+    struct Stepping {
+        explicit Stepping(EngineTrial& t) : trial(t) { trial.stepping_.store(true, std::memory_order_release); }
+        ~Stepping() { trial.stepping_.store(false, std::memory_order_release); }
+        Stepping(const Stepping&) = delete;
+        Stepping& operator=(const Stepping&) = delete;
+        EngineTrial& trial;
+    };
 
     // Arrays the caller owns, robot by robot in index order (the wire's values).
     void fill_laser(py::buffer out) {
@@ -302,7 +319,10 @@ public:
     void mark_started() { started_ = true; }
 
 private:
-    const troupe_lcm::robot_data_t& wire(int robot) { return trial_->wire_readings(index(robot)); }
+    const troupe_lcm::robot_data_t& wire(int robot) {
+        not_stepping();
+        return trial_->wire_readings(index(robot));
+    }
 
     std::shared_ptr<const WorldDef> world_;  // outlives the trial, which refers to it
     std::string algorithm_;
@@ -312,17 +332,24 @@ private:
     troupe_lcm::robot_cmd_t cmd_{};
     std::vector<std::uint8_t> encoded_;
     bool started_ = false;
+    std::atomic<bool> stepping_{false};
 };
 
 // Steps each trial of a batch k steps, the trials shared out over a pool of threads
 // (each trial is stepped by one thread at a time, so each ends as it would alone).
 void step_batch(std::vector<EngineTrial*> trials, int k, int threads) {
     if (k < 0) throw py::value_error("steps must be 0 or more");
+    std::vector<const EngineTrial*> seen(trials.begin(), trials.end());
+    std::sort(seen.begin(), seen.end());
+    if (std::adjacent_find(seen.begin(), seen.end()) != seen.end()) throw py::value_error("a batch holds the same trial twice");
     for (EngineTrial* t : trials) {
         if (t == nullptr) throw py::value_error("a batch holds trials, not None");
         if (t->has_hooks()) throw py::value_error("a trial with Python hooks cannot be stepped in a batch (step it alone)");
+        t->not_stepping();
         t->mark_started();
     }
+    std::vector<std::unique_ptr<EngineTrial::Stepping>> guards;
+    for (EngineTrial* t : trials) guards.push_back(std::make_unique<EngineTrial::Stepping>(*t));
     py::gil_scoped_release release;
     static thread_local std::unique_ptr<WorkerPool> pool;
     const int want = threads == 0 ? machine_threads() : std::max(1, threads);

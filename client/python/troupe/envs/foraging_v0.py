@@ -161,7 +161,17 @@ class ForagingEnv(ParallelEnv):
         self._deposits_seen = 0
         return self._observe(), self._infos()
 
+    def _fit(self):
+        """Arrays for every robot of the trial: a robot that joins (a world event) is no agent, but is in the arrays."""
+        n = self.trial.native.robot_count
+        if n != self._laser.shape[0]:
+            self._laser = np.zeros((n, self._beams), np.float32)
+            self._blob_buf = np.zeros((n, max(self.blobs, 1), 6), np.float32)
+            self._gps, self._grip = np.zeros((n, 3)), np.zeros((n, 4), np.int32)
+            self._vx, self._va, self._g = np.zeros(n), np.zeros(n), np.zeros(n, np.int8)
+
     def _observe(self) -> Dict[str, dict]:
+        self._fit()
         t = self.trial.native
         t.fill_laser(self._laser)
         t.fill_gps(self._gps)
@@ -188,6 +198,7 @@ class ForagingEnv(ParallelEnv):
         if not self.agents:
             raise RuntimeError("the episode is over: call reset()")
         t = self.trial.native
+        self._fit()
         self._vx[:], self._va[:], self._g[:] = 0.0, 0.0, 0  # a live agent given no action stands still
         rows, wheels, grips = [], [], []
         for a, act in actions.items():
@@ -208,11 +219,12 @@ class ForagingEnv(ParallelEnv):
         t.set_commands(self._vx, self._va, self._g)
         holding_before = self._holding()
         t.step(self.steps_per_action)
+        self._fit()
         self._cycles += 1
         rewards = self._rewards()
         obs = self._observe()
         if self.grasp_bonus:  # a puck between closed paddles that was not there before the cycle
-            grasped = self._holding() & ~holding_before
+            grasped = self._holding()[:holding_before.size] & ~holding_before
             for a in self.agents:
                 rewards[a] += self.grasp_bonus * float(grasped[self._index[a]])
         done = t.finished and t.status == "done"
