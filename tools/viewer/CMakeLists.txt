@@ -11,11 +11,20 @@ target_link_libraries(troupe_civetweb INTERFACE ${CIVETWEB_LIBRARY} ${CMAKE_DL_L
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Threads REQUIRED)
 
-add_library(troupe_viewer STATIC scene.cpp http_guard.cpp page_messages.cpp web_server.cpp live_source.cpp log_index.cpp replay_source.cpp render.cpp)
+# What a trial looks like, from its messages: the Scene and the frames drawn of it (Cairo).
+# Apart, so that a program drawing a trial of its own (tools/inprocess/trial_picture.hpp)
+# needs neither civetweb nor the log readers.
+add_library(troupe_viewer_frame STATIC scene.cpp frame_painter.cpp)
+add_library(troupe::viewer_frame ALIAS troupe_viewer_frame)
+target_include_directories(troupe_viewer_frame PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(troupe_viewer_frame PUBLIC troupe::proto troupe::common nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::CAIRO)
+
+add_library(troupe_viewer STATIC http_guard.cpp page_messages.cpp web_server.cpp live_source.cpp log_index.cpp replay_source.cpp render.cpp)
 add_library(troupe::viewer ALIAS troupe_viewer)
 target_include_directories(troupe_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(troupe_viewer PUBLIC troupe::proto troupe::common troupe::compact_log nlohmann_json::nlohmann_json
-                      PRIVATE troupe_civetweb PkgConfig::CAIRO Threads::Threads)
+target_link_libraries(troupe_viewer PUBLIC troupe::viewer_frame troupe::proto troupe::common troupe::compact_log nlohmann_json::nlohmann_json
+                      PRIVATE troupe_civetweb Threads::Threads)
 
 add_executable(troupe-view main.cpp)
 target_link_libraries(troupe-view PRIVATE troupe::viewer CLI11::CLI11)

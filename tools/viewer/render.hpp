@@ -5,8 +5,9 @@
 // and behaviour, a short trail, and a header with the step, the simulated
 // time, Util_Final and the pucks home.
 //
-// The world-to-image transform is fixed and documented (docs/VIEWER.md), so
-// that a test can find a body's pixel from its position: an image of width W
+// The frames are frame_painter.hpp's, the picture an in-process trial is drawn
+// with too; its world-to-image transform is fixed and documented (docs/VIEWER.md),
+// so that a test can find a body's pixel from its position: an image of width W
 // has a 24 px header, a 16 px margin, and s = (W - 32) / arena width pixels
 // per metre; world (x, y) is pixel (16 + s x, 24 + 16 + s (H_arena - y)).
 #pragma once
