@@ -80,7 +80,7 @@ if(TROUPE_WARNINGS_AS_ERRORS)
   list(APPEND TROUPE_WARNINGS -Werror)
 endif()
 foreach(target troupe_core troupe_trial troupe_server_io troupe-server troupe-import-stage troupe_client troupe_control troupe-robot
-               troupe_inprocess troupe_runner troupe-run troupe_viewer troupe-view
+               troupe_inprocess troupe_trial_picture troupe_runner troupe-run troupe_viewer_frame troupe_viewer troupe-view
                troupe-bench-core troupe-bench-controllers troupe-bench-soak troupe-bench-lcm-floor troupe-bench-round
                troupe-scripted-robot troupe_unit_tests troupe_scenario_tests)
   if(TARGET ${target})

@@ -47,8 +47,9 @@ target_link_libraries(troupe_unit_tests PRIVATE troupe::inprocess troupe::runner
 target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET troupe_viewer)
   target_sources(troupe_unit_tests PRIVATE unit/test_viewer_scene.cpp unit/test_viewer_guard.cpp
-                 unit/test_viewer_page_messages.cpp unit/test_viewer_log_index.cpp unit/test_compact_log.cpp)
-  target_link_libraries(troupe_unit_tests PRIVATE troupe_viewer)
+                 unit/test_viewer_page_messages.cpp unit/test_viewer_log_index.cpp unit/test_compact_log.cpp
+                 unit/test_trial_picture.cpp)
+  target_link_libraries(troupe_unit_tests PRIVATE troupe_viewer troupe::trial_picture)
 endif()
 gtest_discover_tests(troupe_unit_tests DISCOVERY_TIMEOUT 30)
 

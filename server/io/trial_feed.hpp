@@ -76,6 +76,9 @@ public:
     void publish_status(const Trial& trial, std::int8_t state_override = -1, const std::string& end_reason = "");
     // The final WORLD (published when snapshots go out, else recorded if not yet) and a FINISHED STATUS.
     void announce_end(const Trial& trial);
+    // WORLD now, whatever the schedule: for an observer that asks for the trial as it is
+    // (tools/inprocess/trial_picture.hpp), with a feed that is no hook and so sends nothing by itself.
+    void publish_snapshot(const Trial& trial);
 
     std::int64_t trial_id() const { return trial_id_; }
 
@@ -85,7 +88,6 @@ private:
     void step_begins(const Trial& trial);
     bool publishes_snapshots() const { return schedule_.snapshot_every > 0 || schedule_.snapshot_hz > 0.0; }
     void encode_snapshot(const Trial& trial);
-    void publish_snapshot(const Trial& trial);
     void record_snapshot(const Trial& trial);
 
     Outlet& outlet_;
