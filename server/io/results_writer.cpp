@@ -36,9 +36,11 @@ json robots_of(const Trial& trial) {
     const Simulation& sim = trial.sim();
     const double dt = trial.world().time_step_s;
     json robots = json::array();
+    const std::vector<RobotTally>& tallies = trial.stats().robots();
+    const RobotTally none;  // before the first step (or a robot that joined this step), nothing is counted yet
     for (int i = 0; i < sim.robot_count(); ++i) {
         const Pose2 pose = sim.robot_pose(i);
-        const RobotTally& t = trial.stats().robots()[static_cast<std::size_t>(i)];
+        const RobotTally& t = static_cast<std::size_t>(i) < tallies.size() ? tallies[static_cast<std::size_t>(i)] : none;
         json behaviours = json::object();
         for (const auto& [name, b] : t.behaviours)
             behaviours[name] = {{"steps", b.steps}, {"episodes", b.episodes},

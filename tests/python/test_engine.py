@@ -239,6 +239,8 @@ class BadInput(Scratch):
             Trial(world("env1.yaml"), seed=1, algorithm="standard").set_command(0, Command())
         with self.assertRaisesRegex(TypeError, "troupe.Command"):
             t.set_command(0, (0.1, 0.0))
+        fresh = Trial(world("env1.yaml"), seed=1).results()  # before the first step: nothing counted, nothing broken
+        self.assertEqual((fresh["steps"], len(fresh["robots"]), fresh["robots"][0]["deposits"]), (0, 4, 0))
         with self.assertRaisesRegex(ValueError, "the same trial twice"):
             run_batch([t, t])
         t.set_command("robot0", Command(float("nan"), 1e9))  # clamped, as the server clamps it

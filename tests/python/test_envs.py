@@ -78,6 +78,30 @@ class PettingZoo(unittest.TestCase):
             self.assertTrue(env.observation_space(a).contains(o), a)
 
 
+    def test_rgb_array_frames_are_the_viewers_picture_of_the_trial(self):
+        from pettingzoo.test.render_test import collect_render_results
+        frames = collect_render_results(foraging_v0.env(render_mode="rgb_array", render_width_px=400, max_cycles=50))
+        self.assertEqual(len(frames), 5)
+        for f in frames:
+            self.assertEqual((f.dtype, f.ndim, f.shape[2], f.shape[1]), (np.uint8, 3, 3, 400))
+        env = foraging_v0.parallel_env(render_mode="rgb_array", render_width_px=400)
+        env.reset(seed=2)
+        frame = env.render()
+        # docs/VIEWER.md: s = (W - 32) / arena width px per metre; world (x, y) is pixel (16 + s x, 40 + s (H - y)).
+        w, h = env.world.arena_m
+        s = (400 - 32) / w
+        puck_colours = {(255, 0, 0), (0, 255, 0), (0, 0, 255)}
+        pucks = [p for p in env.trial.results()["pucks"]]
+        hits = 0
+        for p in pucks:
+            x, y = p["x_m"], p["y_m"]
+            px, py = int(round(16 + s * x)), int(round(40 + s * (h - y)))
+            if tuple(int(c) for c in frame[py, px]) in puck_colours:
+                hits += 1
+        self.assertGreater(hits, len(pucks) // 2, "most pucks are drawn in their colour at their pixel")
+        self.assertIsNone(foraging_v0.parallel_env().render(), "no render_mode: no frame")
+
+
 class Rewards(unittest.TestCase):
     def test_the_team_return_of_a_finished_trial_is_its_util_final(self):
         # robot0 stands by; troupe's C++ Standard robots do the work; robot0's reward is the team's.
@@ -137,7 +161,7 @@ class Determinism(unittest.TestCase):
 
 class Gymnasium(unittest.TestCase):
     def test_the_single_robot_env_passes_gymnasiums_env_checker(self):
-        check_env(single_robot_v0.env(max_cycles=200), skip_render_check=True)
+        check_env(single_robot_v0.env(max_cycles=200, render_mode="rgb_array"))
 
     def test_the_single_robot_env_steps_one_robot_among_troupes_controllers(self):
         e = single_robot_v0.env(robot="robot2", max_cycles=50)

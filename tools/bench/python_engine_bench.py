@@ -120,7 +120,8 @@ def main():
     ap.add_argument("--batch", type=int, default=8)
     ap.add_argument("--threads", type=int, default=0, help="the batch's threads (0: the machine's cores)")
     ap.add_argument("--min-s", type=float, default=3.0, help="seconds of env.step timed per figure")
-    ap.add_argument("--skip-lcm", action="store_true")
+    ap.add_argument("--skip-lcm", action="store_true", help="no forager over LCM")
+    ap.add_argument("--skip-forager", action="store_true", help="no forager either way: the environments only")
     a = ap.parse_args()
     sys.path.insert(0, os.path.join(a.build, "python"))
     import numpy
@@ -128,10 +129,11 @@ def main():
     say("py_numpy_version", numpy.__version__)
     say("py_cpu_count", os.cpu_count())
 
-    steps, wall, hash_in = forager_in_process()
-    say("py_forager_inprocess_steps", steps)
-    say("py_forager_inprocess_robot_steps_per_s", 4 * steps / wall)
-    if not a.skip_lcm:
+    if not a.skip_forager:
+        steps, wall, hash_in = forager_in_process()
+        say("py_forager_inprocess_steps", steps)
+        say("py_forager_inprocess_robot_steps_per_s", 4 * steps / wall)
+    if not a.skip_lcm and not a.skip_forager:
         steps_lcm, wall_lcm, hash_lcm = forager_over_lcm(a.build)
         say("py_forager_lcm_steps", steps_lcm)
         say("py_forager_lcm_robot_steps_per_s", 4 * steps_lcm / wall_lcm)

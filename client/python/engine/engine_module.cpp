@@ -18,6 +18,7 @@
 #include "inprocess_trial.hpp"
 #include "params.hpp"
 #include "results_writer.hpp"
+#include "trial_picture.hpp"
 #include "trial_runner.hpp"
 #include "world_loader.hpp"
 #include "worker_pool.hpp"
@@ -335,6 +336,34 @@ private:
     std::atomic<bool> stepping_{false};
 };
 
+// The trial drawn as troupe-view draws it (tools/inprocess/trial_picture.hpp), for render_mode="rgb_array".
+class Picture {
+public:
+    Picture(EngineTrial& trial, int trail_frames) : trial_(trial) {
+        try {
+            picture_ = std::make_unique<TrialPicture>(trial.inner().trial(), trail_frames);
+        } catch (const std::invalid_argument& e) {
+            throw py::value_error(e.what());
+        }
+    }
+    // (RGB8 bytes, row-major from the top row, height, width).
+    py::tuple rgb(int width_px) {
+        trial_.not_stepping();
+        view::RgbFrame frame;
+        try {
+            frame = picture_->rgb(width_px);
+        } catch (const std::invalid_argument& e) {
+            throw py::value_error(e.what());
+        }
+        return py::make_tuple(py::bytes(reinterpret_cast<const char*>(frame.rgb.data()), frame.rgb.size()), frame.height_px,
+                              frame.width_px);
+    }
+
+private:
+    EngineTrial& trial_;
+    std::unique_ptr<TrialPicture> picture_;
+};
+
 // Steps each trial of a batch k steps, the trials shared out over a pool of threads
 // (each trial is stepped by one thread at a time, so each ends as it would alone).
 void step_batch(std::vector<EngineTrial*> trials, int k, int threads) {
@@ -420,6 +449,9 @@ PYBIND11_MODULE(troupe_engine, mod) {
     }, py::arg("path"), py::arg("robots") = 0, py::arg("time_limit_s") = 0.0,
        py::arg("settings") = std::vector<std::pair<std::string, double>>{}, py::arg("events_yaml") = "", py::arg("layout") = run::kOwnLayout);
     mod.def("load_world_of", [](const run::TrialSpec& spec) { return load_world(spec); }, py::arg("spec"));
+
+    py::class_<Picture>(mod, "Picture", "A trial drawn as troupe-view render draws it")
+        .def("rgb", &Picture::rgb, py::arg("width_px") = 400, "(RGB8 bytes, height, width) of the trial as it is now");
 
     py::class_<EngineTrial>(mod, "Trial", "One trial in process")
         .def(py::init([](const World& w, std::uint64_t seed, const std::string& algorithm, const std::string& params_file, int threads) {
@@ -511,7 +543,10 @@ PYBIND11_MODULE(troupe_engine, mod) {
             const RobotBodyDef& b = t.inner().sim().robot_model(t.index(robot)).body;
             return std::pair(b.max_speed_mps, deg_to_rad(b.max_turn_rate_dps));
         }, py::arg("robot"), "(forward speed limit m/s, turn-rate limit rad/s) of the robot's model")
-        .def("results_json", &EngineTrial::results_json);
+        .def("results_json", &EngineTrial::results_json)
+        .def("picture", [](EngineTrial& t, int trail_frames) { return std::make_unique<Picture>(t, trail_frames); },
+             py::arg("trail_frames") = TrialPicture::kDefaultTrailFrames, py::keep_alive<0, 1>(),
+             "A picture of the trial: each rgb() draws it as it is then (trails reach trail_frames frames back)");
 
     mod.def("step_batch", &step_batch, py::arg("trials"), py::arg("steps") = 1, py::arg("threads") = 0,
           "Steps every trial of the list, on a pool of threads (0: the machine's cores)");

@@ -197,12 +197,29 @@ class Trial:
         import json
         return json.loads(self.native.results_json())
 
+    def picture(self, trail_frames: int = 50) -> "Picture":
+        """The trial drawn as troupe-view render draws it: picture.rgb(width_px) is the frame now, (H, W, 3) uint8."""
+        return Picture(self.native.picture(int(trail_frames)))
+
     def behaviour(self, robot: RobotRef) -> str:
         return self.native.behaviour(self.index(robot))
 
     def robot_pose(self, robot: RobotRef) -> Tuple[float, float, float]:
         """(x m, y m, heading rad), world frame."""
         return self.native.robot_pose(self.index(robot))
+
+
+class Picture:
+    """Frames of one trial (docs/VIEWER.md gives the world-to-pixel transform); robots' trails reach back over
+    the frames asked for. Make a new one for a new trial."""
+
+    def __init__(self, native):
+        self._native = native
+
+    def rgb(self, width_px: int = 400):
+        import numpy as np
+        data, height, width = self._native.rgb(int(width_px))
+        return np.frombuffer(data, np.uint8).reshape(height, width, 3)
 
 
 def run_batch(trials: Sequence[Trial], steps: int = 1, threads: int = 0) -> None:

@@ -290,7 +290,7 @@ class ForagingEnv(ParallelEnv):
         if self.render_mode is None:
             return None
         if self._picture is None:
-            self._picture = self.trial.native.picture()
+            self._picture = self.trial.picture()
         return self._picture.rgb(self.render_width_px)
 
     def close(self):
