@@ -173,6 +173,13 @@ if(TARGET troupe_engine)
     set_tests_properties(PythonEnvs.${case} PROPERTIES TIMEOUT 600 LABELS "python;engine"
                          ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
   endforeach()
+  # The CMA-ES example (docs/LEARNING.md) in a short mode: end to end, its JSON, the same run for the same seed.
+  foreach(case Example Batch BadInput)
+    add_test(NAME PythonLearning.${case}
+             COMMAND ${TROUPE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_learning.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})
+    set_tests_properties(PythonLearning.${case} PROPERTIES TIMEOUT 600 LABELS "python;engine"
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  endforeach()
 endif()
 
 # troupe-tune (tools/tune): real in-process trials through troupe-run score workers, with the
