@@ -305,7 +305,8 @@ def main(argv=None):
     print(f"training {train_s:.1f} s, all {wall_s:.1f} s wall")
 
     here = os.path.relpath(world.path)
-    doc = {"world": world.path if here.startswith("..") else here, "robots": team.robots, "features": list(FEATURES), "outputs": list(OUTPUTS),
+    doc = {"world": world.path if here.startswith("..") else here, "robots": team.robots,
+           "features": list(FEATURES), "outputs": list(OUTPUTS),
            "population": a.population, "generations": a.generations, "sigma": a.sigma, "seed": a.seed,
            "train_seeds": a.train_seeds, "test_seeds": a.test_seeds, "horizon_steps": a.horizon_steps,
            "steps_per_action": a.steps_per_action, "fitness": "mean over training seeds of Util_Final + pucks home",
@@ -328,7 +329,8 @@ def main(argv=None):
             ax.axhline(m, color=colour, ls=line, lw=1.2, label=f"{n}, on the test seeds")
         ax.set_xlabel("generation")
         ax.set_ylabel("Util_Final + pucks home at %g s" % (a.horizon_steps * world.time_step_s))
-        ax.set_title(f"CMA-ES on {os.path.basename(world.path)}: {a.population} candidates x {len(a.train_seeds)} training seeds")
+        ax.set_title(f"CMA-ES on {os.path.basename(world.path)}: "
+                     f"{a.population} candidates x {len(a.train_seeds)} training seeds")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
         fig.tight_layout()
