@@ -94,6 +94,11 @@ def key(n, b):
     return "vmas_%s_%dr_%denv" % (SCENARIO, n, b)
 
 
+def figure(x):
+    """Whole numbers from 100 up, three significant digits below (1,024 robots: 0.00284)."""
+    return "%.0f" % x if x >= 100 else "%.3g" % x
+
+
 def world_kwargs(a, n):
     semidim = math.sqrt(n / 4.0)
     return dict(
@@ -140,8 +145,8 @@ def run_one(a, n, b):
     print("%s_timed_steps: %d" % (k, steps))
     print("%s_timed_s: %.2f" % (k, stepping_s))
     print("%s_ms_per_step: %.3f" % (k, 1000.0 * stepping_s / steps))
-    print("%s_env_steps_per_s: %.2f" % (k, env_steps_per_s))
-    print("%s_robot_steps_per_s: %.0f" % (k, env_steps_per_s * n * b))
+    print("%s_env_steps_per_s: %s" % (k, figure(env_steps_per_s)))
+    print("%s_robot_steps_per_s: %s" % (k, figure(env_steps_per_s * n * b)))
     print("%s_peak_rss_mib: %.0f" % (k, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0),
           flush=True)
 
