@@ -20,7 +20,7 @@ else
 fi
 
 have() { "$venv/bin/python" -c "import $1" >/dev/null 2>&1; }
-pip=("$venv/bin/pip" install --disable-pip-version-check)
+pip=("$venv/bin/python" -m pip install --disable-pip-version-check)
 
 if have torch; then
   say "torch $("$venv/bin/python" -c 'import torch; print(torch.__version__)') already installed"
@@ -32,7 +32,7 @@ else
 fi
 
 if have vmas; then
-  say "vmas $("$venv/bin/pip" show vmas 2>/dev/null | sed -n 's/^Version: //p') already installed"
+  say "vmas $("$venv/bin/python" -m pip show vmas 2>/dev/null | sed -n 's/^Version: //p') already installed"
 else
   say "installing vmas from PyPI"
   "${pip[@]}" vmas || { say "pip install vmas failed"; exit 2; }
