@@ -146,7 +146,7 @@ def main():
             per_s, robots = random_env(world, a.min_s)
             say(f"py_env_{robots}r_1env_env_steps_per_s", per_s)
             say(f"py_env_{robots}r_1env_robot_steps_per_s", per_s * robots)
-            b = a.batch if n < 1024 else max(2, a.batch // 4)
+            b = a.batch
             per_s, robots = random_batch(world, b, a.min_s, a.threads)
             say(f"py_batch_{robots}r_{b}env_env_steps_per_s", per_s)
             say(f"py_batch_{robots}r_{b}env_robot_steps_per_s", per_s * robots)
