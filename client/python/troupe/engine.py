@@ -21,7 +21,7 @@ Two ways to drive a robot from Python:
 The compiled part is the module ``troupe_engine`` (client/python/engine), built with the
 rest of troupe into build/python; docs/PYTHON.md, "In process", says how to reach it.
 """
-from typing import Callable, Dict, Iterable, List, Optional, Sequence, Tuple, Union
+from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 try:
     import troupe_engine as _engine
