@@ -161,7 +161,7 @@ if(TARGET troupe_engine)
       SameTrial.test_world_events_of_an_events_file_act_in_process_as_troupe_run_acts_on_them
       SameTrial.test_a_python_robot_in_process_ends_the_trial_as_the_same_robot_over_lcm
       SameTrial.test_a_team_driven_by_arrays_ends_as_the_same_commands_given_one_by_one
-      Arrays Hooks BadInput)
+      Arrays Hooks Transports Threads BadInput)
     add_test(NAME PythonEngine.${case}
              COMMAND ${PROJECT_SOURCE_DIR}/tools/in_netns.sh ${TROUPE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_engine.py
                      ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${case})

@@ -2,6 +2,7 @@
 
 #include "devices/sense_devices.hpp"
 #include "floor_plan.hpp"
+#include "plain_name.hpp"
 
 #include <cmath>
 #include <iterator>
@@ -148,6 +149,10 @@ void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out) {
             d.items[i] = {s.items[i].id, static_cast<std::int8_t>(s.items[i].kind), static_cast<float>(s.items[i].range_m),
                           static_cast<float>(s.items[i].bearing_rad), static_cast<float>(s.items[i].orientation_rad)};
     }
+}
+
+std::string_view behaviour_name(const std::string& name) {
+    return name.size() <= 32 && is_plain_name(name) ? std::string_view(name) : "(unnamed)";
 }
 
 RobotCommand decode_command(const troupe_lcm::robot_cmd_t& in) {

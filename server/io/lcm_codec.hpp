@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 namespace troupe {
 
@@ -22,6 +23,9 @@ void encode_readings(const RobotReadings& in, troupe_lcm::robot_data_t& out);
 
 // Converts without validation; Simulation::set_command clamps what is out of range.
 RobotCommand decode_command(const troupe_lcm::robot_cmd_t& in);
+// A command's behaviour name as the trial's record keeps it: a robot may send anything, but the
+// record holds short plain names (at most 32 of letters, digits, '_', '-'), else "(unnamed)".
+std::string_view behaviour_name(const std::string& name);
 
 void encode_geometry(const WorldDef& world, troupe_lcm::world_geometry_t& out);
 // Its obstacles, object kinds, objects' kinds and extra homes (the message's last block; encode_geometry calls it).

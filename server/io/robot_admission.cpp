@@ -3,7 +3,6 @@
 #include "robot_admission.hpp"
 
 #include "lcm_codec.hpp"
-#include "plain_name.hpp"
 
 #include <troupe_lcm/attach_reply_t.hpp>
 #include <troupe_lcm/attach_request_t.hpp>
@@ -14,14 +13,6 @@
 #include <string_view>
 
 namespace troupe {
-
-namespace {
-// A behaviour name as the record keeps it: a robot may send anything, but the
-// record holds short plain names (at most 32 of letters, digits, '_', '-').
-std::string_view behaviour_name(const std::string& name) {
-    return name.size() <= 32 && is_plain_name(name) ? std::string_view(name) : "(unnamed)";
-}
-}  // namespace
 
 void RobotAdmission::on_attach(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
     net_.record_received(rbuf, chan);

@@ -191,15 +191,106 @@ class Hooks(Scratch):
         with self.assertRaisesRegex(Exception, "before the first step"):
             t.add_hook(pre_step=print)
 
-    def test_an_exception_in_a_hook_reaches_the_caller_and_the_interpreter_lives(self):
-        t = Trial(world("env1.yaml"), seed=2, algorithm="standard")
+    def test_an_exception_in_a_hook_reaches_the_caller_and_the_trial_goes_on_as_if_it_had_returned(self):
+        events = "- {at_step: 6, event: robot_fail, robot: robot1, mode: stop}\n"
+        plain = Trial(load_world(world("env1.yaml"), events=events), seed=2, algorithm="standard")
+        plain.run()
+        t = Trial(load_world(world("env1.yaml"), events=events), seed=2, algorithm="standard")
 
-        def fail(step):
-            if step == 5:
-                raise RuntimeError("hook says no")
-        t.add_hook(pre_step=fail)
-        with self.assertRaisesRegex(RuntimeError, "hook says no"):
+        def fail(step, events):
+            if step in (5, 40):
+                raise RuntimeError(f"hook says no at {step}")
+        t.add_hook(post_step=fail)
+        with self.assertRaisesRegex(RuntimeError, "hook says no at 5"):
             t.step(10)
+        self.assertEqual(t.step_index, 6, "the step the hook raised in was finished, the next not taken")
+        with self.assertRaisesRegex(RuntimeError, "hook says no at 40"):
+            t.run()
+        t.run()
+        self.assertEqual(t.state_hash_hex, plain.state_hash_hex, "the world event of step 6 and all after it acted as without the hook")
+
+    def test_a_hook_may_read_the_trial_but_not_step_or_change_it(self):
+        t = Trial(world("env1.yaml"), seed=2, algorithm="standard")
+        seen = []
+
+        def meddle(step, events):
+            seen.append((t.util_final, t.native.state_hash))  # reading is fine
+            if step == 3:
+                t.step(1)
+        t.add_hook(post_step=meddle)
+        with self.assertRaisesRegex(RuntimeError, "middle of a step"):
+            t.step(5)
+        self.assertEqual(t.step_index, 4)
+        self.assertEqual(len(seen), 4)
+
+
+class Transports(Scratch):
+    def test_controller_keys_given_to_load_world_drive_the_cpp_robots_as_troupe_run_set_does(self):
+        fast = Trial(load_world(world("env1.yaml"), settings={"random_walk.forward_mps": 0.45}), seed=2, algorithm="standard")
+        fast.run()
+        r = troupe_run(self.tmp, world("env1.yaml"), "standard", 2, "--set", "random_walk.forward_mps=0.45")
+        self.assertEqual(fast.state_hash_hex, r["state_hash"])
+        self.assertNotEqual(fast.state_hash_hex, troupe_run(self.tmp, world("env1.yaml"), "standard", 2)["state_hash"])
+
+    def test_behaviour_names_are_recorded_as_the_server_records_them(self):
+        t = Trial(world("env1.yaml"), seed=1)
+        t.set_command("robot0", Command(0.1, 0.0, behaviour="Go home! " + "x" * 40))
+        t.set_command("robot1", Command(0.1, 0.0, behaviour="wall_follow"))
+        t.step()
+        self.assertEqual((t.behaviour("robot0"), t.behaviour("robot1")), ("(unnamed)", "wall_follow"))
+
+    def test_a_python_robot_killed_by_a_world_event_is_not_asked_until_it_recovers_and_then_attaches_afresh(self):
+        events = ("- {at_step: 300, event: robot_fail, robot: robot1, mode: kill}\n"
+                  "- {at_step: 900, event: robot_recover, robot: robot1}\n")
+        t = Trial(load_world(world("env1.yaml"), events=events), seed=2, algorithm="standard")
+        asked, attached = [], []
+        t.attach("robot1", lambda r: asked.append(r.step) or Command(0.2, 0.3), on_attach=lambda a: attached.append(a.first_step))
+        t.step(1200)
+        self.assertEqual(attached, [0, 900])
+        self.assertEqual(asked, list(range(0, 300)) + list(range(900, 1200)))
+
+
+class Threads(Scratch):
+    def test_a_trial_stepped_without_the_lock_refuses_other_threads_and_ends_whole(self):
+        import threading
+        t = Trial(world("env1.yaml"), seed=1)  # driven robots that stand still: the trial does not end by itself
+        worker = threading.Thread(target=t.native.step, args=(150000,))
+        worker.start()
+        import time
+        time.sleep(0.2)
+        refused = []
+        for call in (lambda: t.native.state_hash, lambda: t.end(), lambda: t.native.deposits, lambda: t.results()):
+            try:
+                call()
+            except RuntimeError as e:
+                refused.append(str(e))
+        worker.join()
+        if t.step_index < 150000:
+            self.fail("the step ended early")
+        self.assertEqual(len(refused), 4, refused)
+        self.assertTrue(all("being stepped by another thread" in e for e in refused))
+
+    def test_after_fork_a_batch_makes_its_pool_anew_and_a_multithreaded_trial_says_why_it_cannot_step(self):
+        run_batch([Trial(world("env1.yaml"), seed=s, algorithm="timer") for s in (1, 2)], steps=10, threads=2)  # the pool exists
+        many = Trial(world("env1.yaml"), seed=3, algorithm="timer", threads=2)
+        pid = os.fork()
+        if pid == 0:  # the child: exit 0 only if both behave
+            import signal
+            signal.alarm(60)
+            try:
+                batch = [Trial(world("env1.yaml"), seed=s, algorithm="timer") for s in (1, 2)]
+                run_batch(batch, steps=300, threads=2)
+                ok = all(b.step_index == 300 for b in batch)
+                try:
+                    many.step(1)
+                    ok = False
+                except RuntimeError as e:
+                    ok = ok and "forked" in str(e)
+            except BaseException:
+                ok = False
+            os._exit(0 if ok else 1)
+        _, status = os.waitpid(pid, 0)
+        self.assertEqual(os.waitstatus_to_exitcode(status), 0)
 
 
 class BadInput(Scratch):

@@ -12,6 +12,16 @@ InProcessTrial::InProcessTrial(const WorldDef& world, const std::string& algorit
     : trial_(world, seed, std::move(options)), algorithm_(algorithm), params_(params), seed_(seed) {
     for (const RobotDef& r : world.robots) controllers_.push_back(algorithm_.empty() ? nullptr : make_controller(r.name));
     driven_.assign(world.robots.size(), algorithm_.empty() ? 1 : 0);
+    killed_.assign(world.robots.size(), 0);
+    restarts_.assign(world.robots.size(), 0);
+}
+
+bool InProcessTrial::running(int robot) const {
+    return robot >= 0 && static_cast<std::size_t>(robot) < killed_.size() && killed_[static_cast<std::size_t>(robot)] == 0;
+}
+
+int InProcessTrial::restarts(int robot) const {
+    return robot >= 0 && static_cast<std::size_t>(robot) < restarts_.size() ? restarts_[static_cast<std::size_t>(robot)] : 0;
 }
 
 void InProcessTrial::drive(int robot) {
@@ -48,7 +58,7 @@ bool InProcessTrial::set_wire_command(int robot, const troupe_lcm::robot_cmd_t& 
     if (!driven(robot)) throw std::invalid_argument("robot " + std::to_string(robot) + " is not driven by the caller");
     trial_.start();
     act_on_events();
-    return trial_.set_command(robot, decode_command(command), command.behaviour);
+    return trial_.set_command(robot, decode_command(command), behaviour_name(command.behaviour));  // as the server records it
 }
 
 std::unique_ptr<client::Controller> InProcessTrial::make_controller(const std::string& robot) const {
@@ -78,11 +88,17 @@ void InProcessTrial::act_on_events() {
         if (a.event.kind == EventKind::RobotJoin) {
             controllers_.resize(static_cast<std::size_t>(trial_.sim().robot_count()));
             driven_.resize(controllers_.size(), algorithm_.empty() ? 1 : 0);
+            killed_.resize(controllers_.size(), 0);
+            restarts_.resize(controllers_.size(), 0);
+            ++restarts_[i];
             if (!driven_[i]) controllers_[i] = make_controller(a.event.robot);
         } else if (a.event.kind == EventKind::RobotFail && a.event.mode == FailMode::Kill) {
             controllers_[i].reset();
+            killed_[i] = 1;
             trial_.note_detach(a.robot, "robot_fail (kill) at step " + std::to_string(a.step));
         } else if (a.event.kind == EventKind::RobotRecover && a.event.mode == FailMode::Kill) {
+            killed_[i] = 0;
+            ++restarts_[i];
             if (!driven_[i]) controllers_[i] = make_controller(a.event.robot);
         }
     }

@@ -49,6 +49,11 @@ public:
     // The robot's readings at the current step exactly as a robot process gets
     // them (the wire's types and rounding), encoded at most once a step.
     const troupe_lcm::robot_data_t& wire_readings(int robot);
+    // Whether the robot's process runs (a world event's kill stops it until its recover), and how many
+    // times it has been started afresh (0 at the start; a recover or a join counts one more): a driven
+    // robot's controller starts afresh then, as a new process would.
+    bool running(int robot) const;
+    int restarts(int robot) const;
     // A command as a robot process sends it (the wire's types), for a driven robot;
     // true when it was clamped. Throws std::invalid_argument for a robot not driven.
     bool set_wire_command(int robot, const troupe_lcm::robot_cmd_t& command);
@@ -69,6 +74,8 @@ private:
     std::vector<std::unique_ptr<client::Controller>> controllers_;  // null while a robot's process is dead
     std::int64_t acted_step_ = -1;
     std::vector<std::uint8_t> driven_;                     // per robot: 1 when the caller drives it
+    std::vector<std::uint8_t> killed_;                     // per robot: 1 while a kill has stopped its process
+    std::vector<int> restarts_;                            // per robot: restarts() 
     std::vector<troupe_lcm::robot_data_t> wire_;           // wire_readings(), per robot
     std::vector<std::int64_t> wire_step_;                  // the step each of wire_ was encoded at; -1 none
     troupe_lcm::robot_data_t data_{};

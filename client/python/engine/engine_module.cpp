@@ -28,6 +28,8 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <exception>
+#include <utility>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -35,6 +37,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace py = pybind11;
 
@@ -81,12 +85,13 @@ run::TrialSpec spec_of(const std::string& path, int robots, double time_limit_s,
     return spec;
 }
 
-// A caller's array, checked: its element format, its shape and C order.
+// A caller's array, checked: its element format, its shape and C order. The view is the
+// caller's to keep while it uses the pointer (data() below); inputs need not be writable.
 template <class T>
-T* checked(py::buffer& b, const char* what, std::initializer_list<py::ssize_t> shape) {
-    py::buffer_info info = b.request(true);
+py::buffer_info checked(py::buffer& b, const char* what, std::initializer_list<py::ssize_t> shape, bool writable) {
+    py::buffer_info info = b.request(writable);
     if (info.format != py::format_descriptor<T>::format() || info.itemsize != static_cast<py::ssize_t>(sizeof(T)))
-        throw py::value_error(std::string(what) + ": expected a writable C-ordered array of " + py::format_descriptor<T>::format() +
+        throw py::value_error(std::string(what) + ": expected a C-ordered array of " + py::format_descriptor<T>::format() +
                               " (" + std::to_string(sizeof(T)) + "-byte) elements, got format '" + info.format + "'");
     bool ok = info.ndim == static_cast<py::ssize_t>(shape.size());
     py::ssize_t stride = static_cast<py::ssize_t>(sizeof(T));
@@ -102,18 +107,37 @@ T* checked(py::buffer& b, const char* what, std::initializer_list<py::ssize_t> s
         for (py::ssize_t s : info.shape) got += (got.empty() ? "" : ", ") + std::to_string(s);
         throw py::value_error(std::string(what) + ": expected a C-ordered array of shape (" + want + "), got (" + got + ")");
     }
-    return static_cast<T*>(info.ptr);
+    return info;
 }
+template <class T>
+T* data(py::buffer_info& info) { return static_cast<T*>(info.ptr); }
 
-// Python's pre- and post-step functions as a hook of the trial.
+// Python's pre- and post-step functions as a hook of the trial. An exception a
+// function raises is kept (the first of a step), the trial's step runs to its
+// end without calling Python again, and the caller raises it then: a step is
+// never left half done, so the trial goes on as if the hook had returned.
 class PythonHook final : public TrialHook {
 public:
-    PythonHook(py::object pre, py::object post) : pre_(std::move(pre)), post_(std::move(post)) {}
+    PythonHook(py::object pre, py::object post, std::exception_ptr& error) : pre_(std::move(pre)), post_(std::move(post)), error_(error) {}
     void pre_step(Trial& trial) override {
-        if (!pre_.is_none()) pre_(trial.step_index());
+        if (pre_.is_none() || error_) return;
+        try {
+            pre_(trial.step_index());
+        } catch (const py::error_already_set&) {
+            error_ = std::current_exception();
+        }
     }
     void post_step(Trial&, const StepEvents& e) override {
-        if (post_.is_none()) return;
+        if (post_.is_none() || error_) return;
+        try {
+            call_post(e);
+        } catch (const py::error_already_set&) {
+            error_ = std::current_exception();
+        }
+    }
+
+private:
+    void call_post(const StepEvents& e) {
         py::list deposits;
         for (const Deposit& d : e.deposits)
             deposits.append(py::dict(py::arg("robot") = d.robot, py::arg("puck") = d.puck, py::arg("colour") = std::string(name_of(d.colour)),
@@ -130,8 +154,8 @@ public:
                                py::arg("world_events") = events));
     }
 
-private:
     py::object pre_, post_;
+    std::exception_ptr& error_;  // the trial's: one slot for all its hooks
 };
 
 // One trial, in process. Robots with the algorithm's C++ controller decide
@@ -148,6 +172,7 @@ public:
         if (threads < 0) throw py::value_error("threads must be 1 or more, or 0 for the machine's cores");
         trial_ = std::make_unique<InProcessTrial>(*world_, algorithm, seed, params);
         trial_->trial().sim().set_threads(threads == 0 ? machine_threads() : threads);
+        pid_ = ::getpid();
     }
 
     int robot_count() const { return trial_->sim().robot_count(); }
@@ -158,15 +183,24 @@ public:
     }
 
     void add_hook(py::object pre, py::object post) {
+        may_change();
         if (started_) throw std::logic_error("hooks are added before the first step");
-        hooks_.push_back(std::make_unique<PythonHook>(std::move(pre), std::move(post)));
+        hooks_.push_back(std::make_unique<PythonHook>(std::move(pre), std::move(post), hook_error_));
         trial_->add_hook(*hooks_.back());
     }
     void drive(int robot) {
+        may_change();
         if (started_) throw std::logic_error("robots are driven from Python from the first step or not at all");
         trial_->drive(index(robot));
     }
-    bool driven(int robot) const { return trial_->driven(index(robot)); }
+    bool driven(int robot) const { return view().driven(index(robot)); }
+    bool running(int robot) const { return view().running(index(robot)); }
+    int restarts(int robot) const { return view().restarts(index(robot)); }
+    void end() {
+        may_change();
+        trial_->trial().end(TrialEnd::Supervisor);
+        raise_hook_error();
+    }
 
     py::bytes readings_bytes(int robot) {
         const troupe_lcm::robot_data_t& d = wire(robot);
@@ -178,25 +212,29 @@ public:
 
     bool set_command(int robot, double vx_mps, double va_radps, int gripper, const std::string& behaviour) {
         if (gripper < 0 || gripper > 5) throw py::value_error("gripper action " + std::to_string(gripper) + " is not one of 0..5 (GripperAction)");
+        may_change();
         if (!trial_->driven(index(robot))) throw py::value_error("robot " + std::to_string(robot) + " is not driven from Python (drive() it first)");
-        not_stepping();
         started_ = true;
         cmd_.position2d.vx_mps = vx_mps;
         cmd_.position2d.va_radps = va_radps;
         cmd_.gripper.action = static_cast<std::int8_t>(gripper);
         cmd_.behaviour = behaviour;
-        return trial_->set_wire_command(robot, cmd_);
+        const bool clamped = trial_->set_wire_command(robot, cmd_);
+        raise_hook_error();
+        return clamped;
     }
 
     // Every driven robot's command from arrays of robot_count(): vx (m/s), va (rad/s), gripper action.
     void set_commands(py::buffer vx, py::buffer va, py::buffer gripper) {
+        may_change();
         const py::ssize_t n = robot_count();
-        const double* v = checked<double>(vx, "vx_mps", {n});
-        const double* w = checked<double>(va, "va_radps", {n});
-        const std::int8_t* g = checked<std::int8_t>(gripper, "gripper", {n});
+        py::buffer_info vi = checked<double>(vx, "vx_mps", {n}, false), wi = checked<double>(va, "va_radps", {n}, false);
+        py::buffer_info gi = checked<std::int8_t>(gripper, "gripper", {n}, false);
+        const double* v = data<double>(vi);
+        const double* w = data<double>(wi);
+        const std::int8_t* g = data<std::int8_t>(gi);
         for (int i = 0; i < n; ++i)
             if (g[i] < 0 || g[i] > 5) throw py::value_error("gripper[" + std::to_string(i) + "] = " + std::to_string(g[i]) + " is not one of 0..5");
-        not_stepping();
         started_ = true;
         cmd_.behaviour.clear();
         for (int i = 0; i < n; ++i) {
@@ -206,21 +244,28 @@ public:
             cmd_.gripper.action = g[i];
             trial_->set_wire_command(i, cmd_);
         }
+        raise_hook_error();
     }
 
     // k steps (fewer when the trial ends); the number taken.
     int step(int k) {
         if (k < 0) throw py::value_error("steps must be 0 or more");
-        not_stepping();
+        may_change();
+        fork_check();
         started_ = true;
         const std::int64_t before = trial_->trial().step_index();
         if (hooks_.empty()) {
-            Stepping guard(*this);
+            Stepping guard(*this, true);
             py::gil_scoped_release release;
             step_inside(k);
         } else {
-            step_inside(k);
+            Stepping guard(*this, false);
+            for (int i = 0; i < k && !trial_->trial().finished(); ++i) {
+                trial_->step();
+                if (hook_error_) break;
+            }
         }
+        raise_hook_error();
         return static_cast<int>(trial_->trial().step_index() - before);
     }
     // A driven robot's speeds hold from step to step; its gripper action acts once (the Simulation's rule).
@@ -228,22 +273,41 @@ public:
         for (int i = 0; i < k && !trial_->trial().finished(); ++i) trial_->step();
     }
 
-    // While a trial steps without the interpreter's lock, another Python thread may not touch it.
+    // While a trial steps without the interpreter's lock, another Python thread may not touch it at all;
+    // while it steps with the lock (its Python hooks run), nothing may change it, from a hook or a thread.
     void not_stepping() const {
-        if (stepping_.load(std::memory_order_acquire)) throw std::runtime_error("the trial is being stepped by another thread");
+        if (unlocked_.load(std::memory_order_acquire)) throw std::runtime_error("the trial is being stepped by another thread");
+    }
+    void may_change() const {
+        not_stepping();
+        if (in_step_) throw std::runtime_error("the trial is in the middle of a step (a hook may read it, not change or step it)");
+    }
+    // Threads do not survive fork(): a trial sensing on several threads is stepped in the process that made it.
+    void fork_check() const {
+        if (::getpid() != pid_ && trial_->sim().threads() > 1)
+            throw std::runtime_error("this trial senses on " + std::to_string(trial_->sim().threads()) +
+                                     " threads, which a forked process does not have: make the trial in the process that steps it");
     }
     struct Stepping {
-        explicit Stepping(EngineTrial& t) : trial(t) { trial.stepping_.store(true, std::memory_order_release); }
-        ~Stepping() { trial.stepping_.store(false, std::memory_order_release); }
+        Stepping(EngineTrial& t, bool unlocked) : trial(t), unlocked_(unlocked) {
+            if (unlocked_) trial.unlocked_.store(true, std::memory_order_release);
+            else trial.in_step_ = true;
+        }
+        ~Stepping() {
+            if (unlocked_) trial.unlocked_.store(false, std::memory_order_release);
+            else trial.in_step_ = false;
+        }
         Stepping(const Stepping&) = delete;
         Stepping& operator=(const Stepping&) = delete;
         EngineTrial& trial;
+        bool unlocked_;
     };
 
     // Arrays the caller owns, robot by robot in index order (the wire's values).
     void fill_laser(py::buffer out) {
         const py::ssize_t n = robot_count(), beams = laser_beams();
-        float* p = checked<float>(out, "laser", {n, beams});
+        py::buffer_info view = checked<float>(out, "laser", {n, beams}, true);
+        float* p = data<float>(view);
         for (int i = 0; i < n; ++i) {
             const troupe_lcm::laser_data_t& l = wire(i).laser;
             const int count = std::min<int>(l.count, static_cast<int>(beams));
@@ -254,7 +318,9 @@ public:
     // Per robot, its nearest `blobs` blobs: present (1/0), red, green, blue (0..1), range (m), bearing (rad).
     void fill_blobs(py::buffer out, int blobs) {
         const py::ssize_t n = robot_count();
-        float* p = checked<float>(out, "blobs", {n, blobs, 6});
+        if (blobs < 0) throw py::value_error("blobs must be 0 or more");
+        py::buffer_info view = checked<float>(out, "blobs", {n, blobs, 6}, true);
+        float* p = data<float>(view);
         std::fill(p, p + n * blobs * 6, 0.0F);
         for (int i = 0; i < n; ++i) {
             const troupe_lcm::blobfinder_data_t& b = wire(i).blobfinder;
@@ -272,7 +338,8 @@ public:
     }
     void fill_gps(py::buffer out) {
         const py::ssize_t n = robot_count();
-        double* p = checked<double>(out, "gps", {n, 3});
+        py::buffer_info view = checked<double>(out, "gps", {n, 3}, true);
+        double* p = data<double>(view);
         for (int i = 0; i < n; ++i) {
             const troupe_lcm::gps_data_t& g = wire(i).gps;
             p[i * 3] = g.x_m, p[i * 3 + 1] = g.y_m, p[i * 3 + 2] = g.heading_rad;
@@ -281,7 +348,8 @@ public:
     // px, py, pa, vx, vy, va, stall (1/0).
     void fill_position2d(py::buffer out) {
         const py::ssize_t n = robot_count();
-        double* p = checked<double>(out, "position2d", {n, 7});
+        py::buffer_info view = checked<double>(out, "position2d", {n, 7}, true);
+        double* p = data<double>(view);
         for (int i = 0; i < n; ++i) {
             const troupe_lcm::position2d_data_t& q = wire(i).position2d;
             double* row = p + i * 7;
@@ -292,7 +360,8 @@ public:
     // paddles, lift (the wire's gripper_data_t states), beams, stored.
     void fill_gripper(py::buffer out) {
         const py::ssize_t n = robot_count();
-        std::int32_t* p = checked<std::int32_t>(out, "gripper", {n, 4});
+        py::buffer_info view = checked<std::int32_t>(out, "gripper", {n, 4}, true);
+        std::int32_t* p = data<std::int32_t>(view);
         for (int i = 0; i < n; ++i) {
             const troupe_lcm::gripper_data_t& g = wire(i).gripper;
             p[i * 4] = g.paddles, p[i * 4 + 1] = g.lift, p[i * 4 + 2] = g.beams, p[i * 4 + 3] = g.stored;
@@ -300,12 +369,14 @@ public:
     }
 
     int laser_beams() const {
+        not_stepping();
         int most = 0;
         for (int i = 0; i < robot_count(); ++i) most = std::max(most, static_cast<int>(trial_->sim().readings(i).laser.ranges_m.size()));
         return most;
     }
 
     std::string results_json() const {
+        not_stepping();
         TrialInfo info;
         info.world_file = world_path_;
         info.world_hash = world_file_hash(world_path_);
@@ -313,16 +384,31 @@ public:
         return troupe::results_json(trial_->trial(), info);
     }
 
+    // The trial, to read (the bindings' properties): refused while another thread steps it.
+    const InProcessTrial& view() const {
+        not_stepping();
+        return *trial_;
+    }
     InProcessTrial& inner() { return *trial_; }
-    const InProcessTrial& inner() const { return *trial_; }
-    const WorldDef& world() const { return *world_; }
     bool has_hooks() const { return !hooks_.empty(); }
     void mark_started() { started_ = true; }
 
 private:
+    // The readings of the current step; the first call starts the trial (its step-0 hooks run).
     const troupe_lcm::robot_data_t& wire(int robot) {
         not_stepping();
+        if (!started_ && !in_step_) {
+            started_ = true;
+            const troupe_lcm::robot_data_t& d = trial_->wire_readings(index(robot));
+            raise_hook_error();
+            return d;
+        }
         return trial_->wire_readings(index(robot));
+    }
+    void raise_hook_error() {
+        if (!hook_error_) return;
+        std::exception_ptr e = std::exchange(hook_error_, nullptr);
+        std::rethrow_exception(e);
     }
 
     std::shared_ptr<const WorldDef> world_;  // outlives the trial, which refers to it
@@ -333,7 +419,10 @@ private:
     troupe_lcm::robot_cmd_t cmd_{};
     std::vector<std::uint8_t> encoded_;
     bool started_ = false;
-    std::atomic<bool> stepping_{false};
+    std::atomic<bool> unlocked_{false};  // stepping without the interpreter's lock
+    bool in_step_ = false;               // stepping with it (Python hooks run)
+    std::exception_ptr hook_error_;      // what a hook raised during the step under way
+    ::pid_t pid_ = 0;                    // the process that made the trial
 };
 
 // The trial drawn as troupe-view draws it (tools/inprocess/trial_picture.hpp), for render_mode="rgb_array".
@@ -366,23 +455,37 @@ private:
 
 // Steps each trial of a batch k steps, the trials shared out over a pool of threads
 // (each trial is stepped by one thread at a time, so each ends as it would alone).
-void step_batch(std::vector<EngineTrial*> trials, int k, int threads) {
+// The batch holds its trials (Python references) while the lock is released.
+void step_batch(const py::sequence& items, int k, int threads) {
     if (k < 0) throw py::value_error("steps must be 0 or more");
-    std::vector<const EngineTrial*> seen(trials.begin(), trials.end());
-    std::sort(seen.begin(), seen.end());
-    if (std::adjacent_find(seen.begin(), seen.end()) != seen.end()) throw py::value_error("a batch holds the same trial twice");
-    for (EngineTrial* t : trials) {
-        if (t == nullptr) throw py::value_error("a batch holds trials, not None");
-        if (t->has_hooks()) throw py::value_error("a trial with Python hooks cannot be stepped in a batch (step it alone)");
-        t->not_stepping();
-        t->mark_started();
+    std::vector<py::object> held;
+    std::vector<EngineTrial*> trials;
+    for (const py::handle item : items) {
+        if (item.is_none()) throw py::value_error("a batch holds trials, not None");
+        held.push_back(py::reinterpret_borrow<py::object>(item));
+        trials.push_back(held.back().cast<EngineTrial*>());
     }
+    std::vector<const EngineTrial*> sorted(trials.begin(), trials.end());
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) throw py::value_error("a batch holds the same trial twice");
+    for (EngineTrial* t : trials) {
+        if (t->has_hooks()) throw py::value_error("a trial with Python hooks cannot be stepped in a batch (step it alone)");
+        t->may_change();
+        t->fork_check();
+    }
+    for (EngineTrial* t : trials) t->mark_started();
     std::vector<std::unique_ptr<EngineTrial::Stepping>> guards;
-    for (EngineTrial* t : trials) guards.push_back(std::make_unique<EngineTrial::Stepping>(*t));
-    py::gil_scoped_release release;
-    static thread_local std::unique_ptr<WorkerPool> pool;
+    for (EngineTrial* t : trials) guards.push_back(std::make_unique<EngineTrial::Stepping>(*t, true));
     const int want = threads == 0 ? machine_threads() : std::max(1, threads);
-    if (!pool || pool->threads() != want) pool = std::make_unique<WorkerPool>(want);
+    // One pool per calling thread; one made before a fork() has no threads in the child: it is left (not joined) and made anew.
+    static thread_local std::unique_ptr<WorkerPool> pool;
+    static thread_local ::pid_t pool_pid = 0;
+    if (pool && pool_pid != ::getpid()) (void)pool.release();
+    if (!pool || pool->threads() != want) {
+        pool = std::make_unique<WorkerPool>(want);
+        pool_pid = ::getpid();
+    }
+    py::gil_scoped_release release;
     pool->parallel_for(static_cast<int>(trials.size()), 1, [&](int begin, int end) {
         for (int i = begin; i < end; ++i) trials[static_cast<std::size_t>(i)]->step_inside(k);
     });
@@ -455,11 +558,14 @@ PYBIND11_MODULE(troupe_engine, mod) {
 
     py::class_<EngineTrial>(mod, "Trial", "One trial in process")
         .def(py::init([](const World& w, std::uint64_t seed, const std::string& algorithm, const std::string& params_file, int threads) {
+                 // The parameter file with the world's reading keys that are controller keys set, as troupe-run sets them.
+                 run::TrialSpec spec = w.spec;
+                 spec.params = params_file;
                  client::ControllerParams params;
                  try {
-                     if (!params_file.empty()) params = client::load_params_file(params_file);
+                     params = run::params_of(spec);
                  } catch (const std::exception& e) {
-                     throw py::value_error(params_file + ": " + e.what());
+                     throw py::value_error((params_file.empty() ? std::string("the controller parameters") : params_file) + ": " + e.what());
                  }
                  return std::make_unique<EngineTrial>(w, seed, algorithm, params, threads);
              }),
@@ -477,55 +583,57 @@ PYBIND11_MODULE(troupe_engine, mod) {
         .def_property_readonly("robot_count", &EngineTrial::robot_count)
         .def_property_readonly("robot_names", [](const EngineTrial& t) {
             std::vector<std::string> out;
-            for (const RobotDef& r : t.world().robots) out.push_back(r.name);
+            for (const RobotDef& r : t.view().trial().world().robots) out.push_back(r.name);  // with any that joined
             return out;
         })
         .def("robot_index", [](const EngineTrial& t, const std::string& name) {
-            const int i = t.inner().sim().robot_index(name);
+            const int i = t.view().sim().robot_index(name);
             if (i < 0) throw py::key_error("no robot named '" + name + "' in the trial");
             return i;
         })
         .def("drive", &EngineTrial::drive, py::arg("robot"))
         .def("driven", &EngineTrial::driven, py::arg("robot"))
+        .def("running", &EngineTrial::running, py::arg("robot"), "False while a world event's kill has stopped the robot's process")
+        .def("restarts", &EngineTrial::restarts, py::arg("robot"), "How many times the robot's process has started afresh (a recover, a join)")
         .def("add_hook", &EngineTrial::add_hook, py::arg("pre_step") = py::none(), py::arg("post_step") = py::none())
         .def("readings_bytes", &EngineTrial::readings_bytes, py::arg("robot"))
         .def("set_command", &EngineTrial::set_command, py::arg("robot"), py::arg("vx_mps"), py::arg("va_radps"), py::arg("gripper") = 0,
              py::arg("behaviour") = "")
         .def("set_commands", &EngineTrial::set_commands, py::arg("vx_mps"), py::arg("va_radps"), py::arg("gripper"))
         .def("step", &EngineTrial::step, py::arg("steps") = 1)
-        .def("end", [](EngineTrial& t) { t.inner().trial().end(TrialEnd::Supervisor); })
+        .def("end", &EngineTrial::end)
         .def("fill_laser", &EngineTrial::fill_laser, py::arg("out"))
         .def("fill_blobs", &EngineTrial::fill_blobs, py::arg("out"), py::arg("blobs"))
         .def("fill_gps", &EngineTrial::fill_gps, py::arg("out"))
         .def("fill_position2d", &EngineTrial::fill_position2d, py::arg("out"))
         .def("fill_gripper", &EngineTrial::fill_gripper, py::arg("out"))
         .def_property_readonly("laser_beams", &EngineTrial::laser_beams)
-        .def_property_readonly("step_index", [](const EngineTrial& t) { return t.inner().trial().step_index(); })
-        .def_property_readonly("sim_time_s", [](const EngineTrial& t) { return t.inner().sim().sim_time_s(); })
-        .def_property_readonly("finished", [](const EngineTrial& t) { return t.inner().trial().finished(); })
-        .def_property_readonly("end_reason", [](const EngineTrial& t) { return std::string(name_of(t.inner().trial().end_reason())); })
-        .def_property_readonly("status", [](const EngineTrial& t) { return std::string(status_of(t.inner().trial().end_reason())); })
-        .def_property_readonly("util", [](const EngineTrial& t) { return t.inner().sim().metric().util(); })
-        .def_property_readonly("util_final", [](const EngineTrial& t) { return t.inner().sim().metric().util_final(); })
+        .def_property_readonly("step_index", [](const EngineTrial& t) { return t.view().trial().step_index(); })
+        .def_property_readonly("sim_time_s", [](const EngineTrial& t) { return t.view().sim().sim_time_s(); })
+        .def_property_readonly("finished", [](const EngineTrial& t) { return t.view().trial().finished(); })
+        .def_property_readonly("end_reason", [](const EngineTrial& t) { return std::string(name_of(t.view().trial().end_reason())); })
+        .def_property_readonly("status", [](const EngineTrial& t) { return std::string(status_of(t.view().trial().end_reason())); })
+        .def_property_readonly("util", [](const EngineTrial& t) { return t.view().sim().metric().util(); })
+        .def_property_readonly("util_final", [](const EngineTrial& t) { return t.view().sim().metric().util_final(); })
         .def_property_readonly("pucks_home", [](const EngineTrial& t) {
-            const SequentialUtility& m = t.inner().sim().metric();
+            const SequentialUtility& m = t.view().sim().metric();
             return py::dict(py::arg("red") = m.home(Colour::Red), py::arg("green") = m.home(Colour::Green), py::arg("blue") = m.home(Colour::Blue));
         })
         .def_property_readonly("pucks_total", [](const EngineTrial& t) {
-            const SequentialUtility& m = t.inner().sim().metric();
+            const SequentialUtility& m = t.view().sim().metric();
             return py::dict(py::arg("red") = m.total(Colour::Red), py::arg("green") = m.total(Colour::Green), py::arg("blue") = m.total(Colour::Blue));
         })
-        .def_property_readonly("state_hash", [](const EngineTrial& t) { return t.inner().sim().state_hash(); })
+        .def_property_readonly("state_hash", [](const EngineTrial& t) { return t.view().sim().state_hash(); })
         .def_property_readonly("deposits", [](const EngineTrial& t) {
             py::list out;
-            for (const Deposit& d : t.inner().sim().deposits())
+            for (const Deposit& d : t.view().sim().deposits())
                 out.append(py::dict(py::arg("step") = d.step, py::arg("robot") = d.robot, py::arg("puck") = d.puck,
                                     py::arg("colour") = std::string(name_of(d.colour)), py::arg("util_gain") = d.util_gain));
             return out;
         })
         .def("deposits_since", [](const EngineTrial& t, std::size_t first) {
             py::list out;
-            const std::vector<Deposit>& all = t.inner().sim().deposits();
+            const std::vector<Deposit>& all = t.view().sim().deposits();
             for (std::size_t k = first; k < all.size(); ++k) {
                 const Deposit& d = all[k];
                 out.append(py::dict(py::arg("step") = d.step, py::arg("robot") = d.robot, py::arg("puck") = d.puck,
@@ -533,14 +641,14 @@ PYBIND11_MODULE(troupe_engine, mod) {
             }
             return out;
         }, py::arg("first"), "The deposits from the first-th on (0: all), in step order")
-        .def_property_readonly("deposit_count", [](const EngineTrial& t) { return t.inner().sim().deposits().size(); })
-        .def("behaviour", [](const EngineTrial& t, int robot) { return t.inner().trial().behaviour(t.index(robot)); }, py::arg("robot"))
+        .def_property_readonly("deposit_count", [](const EngineTrial& t) { return t.view().sim().deposits().size(); })
+        .def("behaviour", [](const EngineTrial& t, int robot) { return t.view().trial().behaviour(t.index(robot)); }, py::arg("robot"))
         .def("robot_pose", [](const EngineTrial& t, int robot) {
-            const Pose2 p = t.inner().sim().robot_pose(t.index(robot));
+            const Pose2 p = t.view().sim().robot_pose(t.index(robot));
             return std::tuple(p.x_m, p.y_m, p.yaw_rad);
         }, py::arg("robot"))
         .def("robot_limits", [](const EngineTrial& t, int robot) {
-            const RobotBodyDef& b = t.inner().sim().robot_model(t.index(robot)).body;
+            const RobotBodyDef& b = t.view().sim().robot_model(t.index(robot)).body;
             return std::pair(b.max_speed_mps, deg_to_rad(b.max_turn_rate_dps));
         }, py::arg("robot"), "(forward speed limit m/s, turn-rate limit rad/s) of the robot's model")
         .def("results_json", &EngineTrial::results_json)

@@ -143,12 +143,14 @@ class Trial:
     def _start(self):
         if not self._started:
             self._started = True
+            self._restarts = {i: self.native.restarts(i) for i, _ in self._steppers}
             for i, on_attach in self._on_attach:
                 on_attach(self.attachment(i))
 
     def step(self, steps: int = 1) -> int:
         """Steps the trial (fewer steps when it ends): the attached robots' step functions decide each step.
-        Returns the number of steps taken."""
+        Returns the number of steps taken. As over LCM, a robot whose process a world event kills is not asked
+        until it recovers, and then starts afresh: its on_attach is called again (a new process attaching)."""
         self._start()
         if not self._steppers:
             return self.native.step(int(steps))
@@ -158,6 +160,13 @@ class Trial:
             if native.finished:
                 break
             for i, step in self._steppers:
+                if not native.running(i):
+                    continue
+                if native.restarts(i) != self._restarts[i]:
+                    self._restarts[i] = native.restarts(i)
+                    for j, on_attach in self._on_attach:
+                        if j == i:
+                            on_attach(self.attachment(i))
                 command = step(Readings.from_wire(robot_data_t.decode(native.readings_bytes(i))))
                 self.set_command(i, command if command is not None else Command())
             taken += native.step(1)

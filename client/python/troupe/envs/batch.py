@@ -54,6 +54,9 @@ class ForagingBatch:
     def _observe(self, which):
         for k in which:
             t = self.trials[k].native
+            if t.robot_count != self.laser.shape[1]:
+                raise ValueError(f"a robot joined the trial of seed {self.seeds[k]}: a batch keeps the team it began with "
+                                 "(troupe.envs.foraging_v0 takes worlds whose robots join)")
             t.fill_laser(self.laser[k])
             t.fill_gps(self.gps[k])
             t.fill_gripper(self.gripper[k])
@@ -77,6 +80,8 @@ class ForagingBatch:
         grip = np.zeros((b, n), np.int8) if gripper is None else np.asarray(gripper)
         if grip.shape != (b, n):
             raise ValueError(f"gripper: expected shape ({b}, {n}), got {grip.shape}")
+        if grip.size and (grip.min() < 0 or grip.max() > 5):
+            raise ValueError(f"gripper: actions are 0..5 (troupe.GripperAction), got {int(grip.min())}..{int(grip.max())}")
         live = [k for k, t in enumerate(self.trials) if not t.finished]
         for k in live:
             self._vx[:], self._va[:], self._g[:] = wheels[k, :, 0], wheels[k, :, 1], grip[k]

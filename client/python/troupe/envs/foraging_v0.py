@@ -21,7 +21,8 @@ Rewards, written down because the study's metric leaves the choice open:
       finished trial is its Util_Final.
   reward="deposits": 1 per puck brought home, any colour (a shaped alternative).
   team=True gives every agent the team's reward of the cycle instead of its own.
-  grasp_bonus: added to a robot's reward for each puck its paddles close on (0: unshaped).
+  grasp_bonus: added to a robot's reward for each puck its paddles close on (0: unshaped); always the
+      robot's own, also with team=True.
 
 learners: the robots that are agents (default: every robot); the others are driven by troupe's C++ controllers
 of the algorithm `others` ("standard", "timer", "probabilistic", or "" to stand still).
