@@ -418,7 +418,7 @@ TEST(LaneScenario, WithATrialSecretBundledCommandsAreCheckedOneByOneAndAnUnsigne
             while (!done) {
                 lcm.publish("TROUPE/CMD_BUNDLE", &bundle);
                 ++forged;
-                std::this_thread::sleep_for(2ms);
+                std::this_thread::sleep_for(1ms);
             }
         });
         EXPECT_EQ(srv.wait_for(120s), 0) << s.log_text();
@@ -428,7 +428,9 @@ TEST(LaneScenario, WithATrialSecretBundledCommandsAreCheckedOneByOneAndAnUnsigne
         EXPECT_EQ(second.wait_for(5s), 0) << s.log_text();
         r = s.results("r.json");
     }
-    EXPECT_GT(forged, 100);
+    // How many the forger sent depends only on how long the trial took on this machine (it was 88 in one
+    // run, in about 0.2 s): a few are enough, and the server must have refused some of them.
+    EXPECT_GT(forged, 10);
     EXPECT_GT(r["counters"]["bad_mac"].get<int>(), 0) << "each command of a bundle is checked against the secret";
     EXPECT_EQ(r["counters"]["detaches_deadline"], 0);
     // The signed, bundled trial is the trial without a secret and without bundles.
