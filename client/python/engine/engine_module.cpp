@@ -35,6 +35,7 @@
 #include <cstring>
 #include <memory>
 #include <stdexcept>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -112,6 +113,15 @@ py::buffer_info checked(py::buffer& b, const char* what, std::initializer_list<p
 template <class T>
 T* data(py::buffer_info& info) { return static_cast<T*>(info.ptr); }
 
+// Deposits as Python sees them: one dict each, in the given order.
+py::list deposit_dicts(std::span<const Deposit> deposits) {
+    py::list out;
+    for (const Deposit& d : deposits)
+        out.append(py::dict(py::arg("step") = d.step, py::arg("robot") = d.robot, py::arg("puck") = d.puck,
+                            py::arg("colour") = std::string(name_of(d.colour)), py::arg("util_gain") = d.util_gain));
+    return out;
+}
+
 // Python's pre- and post-step functions as a hook of the trial. An exception a
 // function raises is kept (the first of a step), the trial's step runs to its
 // end without calling Python again, and the caller raises it then: a step is
@@ -138,10 +148,7 @@ public:
 
 private:
     void call_post(const StepEvents& e) {
-        py::list deposits;
-        for (const Deposit& d : e.deposits)
-            deposits.append(py::dict(py::arg("robot") = d.robot, py::arg("puck") = d.puck, py::arg("colour") = std::string(name_of(d.colour)),
-                                     py::arg("util_gain") = d.util_gain));
+        py::list deposits = deposit_dicts(e.deposits);
         py::list grasps;
         for (const GraspEvent& g : e.grasps) grasps.append(py::dict(py::arg("robot") = g.robot, py::arg("puck") = g.puck));
         py::list detaches;
@@ -624,22 +631,10 @@ PYBIND11_MODULE(troupe_engine, mod) {
             return py::dict(py::arg("red") = m.total(Colour::Red), py::arg("green") = m.total(Colour::Green), py::arg("blue") = m.total(Colour::Blue));
         })
         .def_property_readonly("state_hash", [](const EngineTrial& t) { return t.view().sim().state_hash(); })
-        .def_property_readonly("deposits", [](const EngineTrial& t) {
-            py::list out;
-            for (const Deposit& d : t.view().sim().deposits())
-                out.append(py::dict(py::arg("step") = d.step, py::arg("robot") = d.robot, py::arg("puck") = d.puck,
-                                    py::arg("colour") = std::string(name_of(d.colour)), py::arg("util_gain") = d.util_gain));
-            return out;
-        })
+        .def_property_readonly("deposits", [](const EngineTrial& t) { return deposit_dicts(t.view().sim().deposits()); })
         .def("deposits_since", [](const EngineTrial& t, std::size_t first) {
-            py::list out;
             const std::vector<Deposit>& all = t.view().sim().deposits();
-            for (std::size_t k = first; k < all.size(); ++k) {
-                const Deposit& d = all[k];
-                out.append(py::dict(py::arg("step") = d.step, py::arg("robot") = d.robot, py::arg("puck") = d.puck,
-                                    py::arg("colour") = std::string(name_of(d.colour)), py::arg("util_gain") = d.util_gain));
-            }
-            return out;
+            return deposit_dicts(std::span<const Deposit>(all).subspan(std::min(first, all.size())));
         }, py::arg("first"), "The deposits from the first-th on (0: all), in step order")
         .def_property_readonly("deposit_count", [](const EngineTrial& t) { return t.view().sim().deposits().size(); })
         .def("behaviour", [](const EngineTrial& t, int robot) { return t.view().trial().behaviour(t.index(robot)); }, py::arg("robot"))
