@@ -97,13 +97,9 @@ class ForagingEnv(ParallelEnv):
     def _spaces(self):
         t, n = self.trial.native, self.trial.native.robot_count
         self._beams = t.laser_beams
-        self._laser = np.zeros((n, self._beams), np.float32)
-        self._blob_buf = np.zeros((n, max(self.blobs, 1), 6), np.float32)
-        self._gps = np.zeros((n, 3))
-        self._grip = np.zeros((n, 4), np.int32)
+        self._arrays(n)
         t.fill_laser(self._laser)
         w, h = self.world.arena_m
-        self._vx, self._va, self._g = np.zeros(n), np.zeros(n), np.zeros(n, np.int8)
         self._low, self._high = np.zeros((n, 2), np.float32), np.zeros((n, 2), np.float32)
         self._homes = np.array([self.world.home] + list(self.world.extra_homes))
         self._agent_of = {i: k for k, i in enumerate(self._index.values())}
@@ -162,14 +158,18 @@ class ForagingEnv(ParallelEnv):
         self._deposits_seen = 0
         return self._observe(), self._infos()
 
+    def _arrays(self, n):
+        """The readings' and commands' arrays for a team of n robots."""
+        self._laser = np.zeros((n, self._beams), np.float32)
+        self._blob_buf = np.zeros((n, max(self.blobs, 1), 6), np.float32)
+        self._gps, self._grip = np.zeros((n, 3)), np.zeros((n, 4), np.int32)
+        self._vx, self._va, self._g = np.zeros(n), np.zeros(n), np.zeros(n, np.int8)
+
     def _fit(self):
         """Arrays for every robot of the trial: a robot that joins (a world event) is no agent, but is in the arrays."""
         n = self.trial.native.robot_count
         if n != self._laser.shape[0]:
-            self._laser = np.zeros((n, self._beams), np.float32)
-            self._blob_buf = np.zeros((n, max(self.blobs, 1), 6), np.float32)
-            self._gps, self._grip = np.zeros((n, 3)), np.zeros((n, 4), np.int32)
-            self._vx, self._va, self._g = np.zeros(n), np.zeros(n), np.zeros(n, np.int8)
+            self._arrays(n)
 
     def _observe(self) -> Dict[str, dict]:
         self._fit()
