@@ -46,4 +46,6 @@ lcm::LCM& ClientLanes::state(const std::string& url) { return publish_lane(state
 
 int ClientLanes::handle(int timeout_ms) { return handle_any({&base_}, {data_.get()}, timeout_ms); }
 
+int ClientLanes::handle(std::chrono::microseconds timeout) { return handle_any({&base_}, {data_.get()}, timeout); }
+
 }  // namespace troupe::client

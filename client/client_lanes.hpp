@@ -9,6 +9,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <chrono>
 #include <memory>
 #include <string>
 
@@ -38,6 +39,7 @@ public:
     // Waits up to timeout_ms for traffic on the base and the data lane and
     // handles what came; returns how many messages were handled.
     int handle(int timeout_ms);
+    int handle(std::chrono::microseconds timeout);
 
 private:
     lcm::LCM& base_;

@@ -23,7 +23,8 @@ constexpr int kMacRefusalsFor = 4;    // request periods of MAC refusals before 
 
 RobotLink::RobotLink(ClientLanes& lanes, LinkOptions options)
     : lanes_(lanes), lcm_(lanes.control()), command_lcm_(&lanes.control()), state_lcm_(&lanes.control()), opt_(std::move(options)),
-      client_nonce_(random_nonce()), cmd_channel_(opt_.channel_prefix + "/" + opt_.robot + "/CMD") {
+      client_nonce_(random_nonce()), cmd_channel_(opt_.channel_prefix + "/" + opt_.robot + "/CMD"),
+      resend_timer_(std::chrono::milliseconds(opt_.resend_ms), std::chrono::microseconds(opt_.resend_min_us)) {
     // Every robot of the trial attaches at about the same time, and each reply goes to every
     // process: a deeper queue than LCM's 30 messages, or a reply may be dropped (and asked for again).
     lcm_.subscribe(opt_.channel_prefix + "/ATTACH_REPLY", &RobotLink::on_reply, this)->setQueueCapacity(kReplyQueue);
@@ -43,6 +44,9 @@ void RobotLink::start_attach() {
     trial_id_ = 0;
     last_step_ = -1;
     answered_step_ = -1;
+    copies_ = 0;
+    // A new attachment may be to a server nearer or farther: its waits are measured afresh.
+    resend_timer_ = RetransmitTimer(std::chrono::milliseconds(opt_.resend_ms), std::chrono::microseconds(opt_.resend_min_us));
     error_.clear();
     mac_refusal_.clear();
     attach_started_ = Clock::now();
@@ -79,6 +83,24 @@ void RobotLink::tick() {
         state_ = LinkState::Detached;
         error_ = "no data from the server for " + std::to_string(opt_.silence_timeout_ms) + " ms";
     }
+    if (awaiting_next_step() && now >= resend_due_) {
+        // No next step in time: the command may have been lost (or the readings of another robot, or
+        // its command: then this copy is a harmless repeat, counted so by the server).
+        command_lcm_->publish(cmd_channel_, &cmd_);
+        ++commands_resent_;
+        ++copies_;
+        resend_due_ = now + resend_timer_.timeout(copies_);
+    }
+}
+
+bool RobotLink::awaiting_next_step() const {
+    return state_ == LinkState::Attached && lockstep_ && answered_step_ >= 0 && answered_step_ == last_step_;
+}
+
+std::chrono::microseconds RobotLink::wake_in() const {
+    if (!awaiting_next_step()) return std::chrono::hours(1);
+    return std::max(std::chrono::microseconds(0),
+                    std::chrono::duration_cast<std::chrono::microseconds>(resend_due_ - Clock::now()));
 }
 
 std::int64_t RobotLink::silent_ms() const {
@@ -128,13 +150,19 @@ void RobotLink::take_data(troupe_lcm::robot_data_t& msg) {
     if (state_ != LinkState::Attached || msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) return;
     // Any DATA of the trial for this robot is the server heard, a step sent again included: under a
     // flood of the command lane the server may send one step many times before the answer gets through.
-    last_heard_ = Clock::now();
+    const auto now = Clock::now();
+    last_heard_ = now;
     if (msg.header.step == answered_step_) {  // our command was lost: say it again
         command_lcm_->publish(cmd_channel_, &cmd_);
+        ++copies_;
+        resend_due_ = now + resend_timer_.timeout(copies_);
         return;
     }
     // Old, before the attachment, or a repeat of a step still being decided.
     if (msg.header.step <= last_step_ || msg.header.step < first_step_) return;
+    // The wait for the next step after a command sent once: a round trip (Karn's rule).
+    if (awaiting_next_step() && copies_ == 0)
+        resend_timer_.sample(std::chrono::duration_cast<std::chrono::microseconds>(now - sent_at_));
     std::swap(data_, msg);  // msg's vectors come back with data_'s capacity, for the next decode
     last_step_ = data_.header.step;
     fresh_ = true;
@@ -193,6 +221,9 @@ void RobotLink::send(const Command& command, const std::string& behaviour) {
     cmd_.gripper.action = wire_action(command.gripper);
     cmd_.behaviour = behaviour;
     answered_step_ = cmd_.header.step;
+    sent_at_ = Clock::now();
+    copies_ = 0;
+    resend_due_ = sent_at_ + resend_timer_.timeout();
     opt_.secret.sign(cmd_);
     // Bundled only on the command lane: a server that serves no lanes hears CMD alone.
     if (commands_ && command_lcm_ != &lcm_) commands_->add(*command_lcm_, cmd_);

@@ -12,6 +12,7 @@
 #include "command_bundle.hpp"
 #include "device_proxies.hpp"
 #include "message_auth.hpp"
+#include "retransmit_timer.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 #include <troupe_lcm/robot_cmd_t.hpp>
@@ -35,6 +36,11 @@ struct LinkOptions {
     // Ask for this robot's readings in bundles with the process's other robots (attach on
     // <prefix>/ATTACH_BUNDLED; docs/PROTOCOL.md, "Bundled readings"); only on a data lane, read by a BundleReader.
     bool bundled = false;
+    // Lock-step: the command again when the next step has not come within the retransmission timeout
+    // (retransmit_timer.hpp): from the measured waits for the next step, at least resend_min_us, at most
+    // resend_ms (also the timeout before the first measurement), doubled for each copy.
+    int resend_ms = 100;
+    int resend_min_us = 1000;
 };
 
 enum class LinkState {
@@ -78,6 +84,10 @@ public:
     void bundle_commands(CommandBundle& bundle) { commands_ = &bundle; }
     // Milliseconds since the last readings (or since attaching).
     std::int64_t silent_ms() const;
+    // How long until tick() has something to do for this link's command (a resend); a long time when nothing is pending.
+    std::chrono::microseconds wake_in() const;
+    // Lock-step: commands sent again because no next step came in time (not counting answers to a repeated DATA).
+    std::int64_t commands_resent() const { return commands_resent_; }
 
     // Sends the command answering the current readings; behaviour names what
     // produced it, for the trial's record ("" to say nothing).
@@ -94,6 +104,8 @@ private:
     void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void send_request();
+    // Lock-step, attached, the current step answered and the next not yet here.
+    bool awaiting_next_step() const;
 
     ClientLanes& lanes_;
     lcm::LCM& lcm_;  // the base URL's
@@ -120,6 +132,10 @@ private:
     std::string cmd_channel_;
     troupe_lcm::robot_cmd_t cmd_{};
     CommandBundle* commands_ = nullptr;
+    RetransmitTimer resend_timer_;
+    std::chrono::steady_clock::time_point sent_at_{}, resend_due_{};
+    int copies_ = 0;  // copies of the current command sent after the first (Karn: no sample then)
+    std::int64_t commands_resent_ = 0;
 };
 
 // The wire's gripper_cmd_t action for a proxy command.

@@ -14,8 +14,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -77,6 +79,14 @@ static int program_main(int argc, char** argv) {
     app.add_option("--attach-timeout-ms", attach_timeout_ms, "Give up when no server answers the attach within this")
         ->capture_default_str();
     app.add_option("--silence-ms", silence_ms, "Stop and leave when the server is silent this long")->capture_default_str();
+    int resend_ms = 100;
+    double resend_min_ms = 1.0;
+    app.add_option("--resend-ms", resend_ms,
+                   "Lock-step: the longest wait for the next step before the command goes again (lost datagrams), and the wait "
+                   "before the server's pace has been measured; in between, the wait adapts to it")
+        ->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--resend-min-ms", resend_min_ms, "Lock-step: the shortest wait for the next step before the command goes again")
+        ->capture_default_str()->check(CLI::Range(0.01, 60000.0));
     bool bundle = false;
     app.add_flag("--bundle", bundle,
                  "Ask for the readings of this process's robots bundled, a few datagrams a step for all of them, and send their "
@@ -95,6 +105,10 @@ static int program_main(int argc, char** argv) {
     bool print_params = false;
     app.add_flag("--print-params", print_params, "Print every numeric parameter as read (--params over the defaults) and exit");
     TROUPE_CLI_PARSE(app, argc, argv)
+    if (resend_min_ms > resend_ms) {
+        std::fprintf(stderr, "troupe-robot: --resend-min-ms (%g) is more than --resend-ms (%d)\n", resend_min_ms, resend_ms);
+        return troupe::kExitUsage;
+    }
     if (const std::string why = troupe::channel_prefix_error(prefix); !why.empty()) {
         std::fprintf(stderr, "troupe-robot: --channel-prefix: %s\n", why.c_str());
         return troupe::kExitUsage;
@@ -177,7 +191,10 @@ static int program_main(int argc, char** argv) {
     for (const std::string& n : names) {
         Robot r;
         r.name = n;
-        r.link = std::make_unique<RobotLink>(lanes, LinkOptions{prefix, n, silence_ms, secret, attach_timeout_ms, bundle});
+        LinkOptions link_options{prefix, n, silence_ms, secret, attach_timeout_ms, bundle};
+        link_options.resend_ms = resend_ms;
+        link_options.resend_min_us = static_cast<int>(std::lround(resend_min_ms * 1000.0));
+        r.link = std::make_unique<RobotLink>(lanes, std::move(link_options));
         if (bundle) {
             bundles.add(*r.link);
             r.link->bundle_commands(commands);
@@ -191,8 +208,12 @@ static int program_main(int argc, char** argv) {
     int exit_code = 0;
     std::size_t done = 0;
     while (!g_stop && done < robots.size()) {
-        // What has come, up to a step's DATA for each robot of the process, then decide.
-        int heard = lanes.handle(20);
+        // What has come, up to a step's DATA for each robot of the process, then decide; awake
+        // again at the latest when a command is due to go again.
+        auto wake = std::chrono::microseconds(20000);
+        for (const Robot& r : robots)
+            if (!r.done) wake = std::min(wake, r.link->wake_in());
+        int heard = lanes.handle(wake);
         while (heard > 0 && heard < static_cast<int>(robots.size())) {
             const int more = lanes.handle(0);
             if (more == 0) break;

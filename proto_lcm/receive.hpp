@@ -7,8 +7,10 @@
 
 #include <lcm/lcm-cpp.hpp>
 #include <poll.h>
+#include <time.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
@@ -30,11 +32,14 @@ bool decode_message(const lcm::ReceiveBuffer* rbuf, Msg& msg) {
     return decode_message(rbuf->data, rbuf->data_size, msg);
 }
 
-// Waits up to timeout_ms for traffic on any of the LCM instances and lanes given
+// Waits up to timeout for traffic on any of the LCM instances and lanes given
 // (null ones are skipped) and handles what came: one message from each LCM
 // instance that has some, every datagram waiting on each lane. Returns how many
-// were handled. A process on a trial's lanes hears several URLs.
-inline int handle_any(std::initializer_list<lcm::LCM*> instances, std::initializer_list<LaneReceiver*> lanes, int timeout_ms) {
+// were handled. A process on a trial's lanes hears several URLs. The wait is
+// to the microsecond (ppoll): lock-step resends are due a millisecond or less
+// after a round begins.
+inline int handle_any(std::initializer_list<lcm::LCM*> instances, std::initializer_list<LaneReceiver*> lanes,
+                      std::chrono::microseconds timeout) {
     constexpr nfds_t kMaxPolled = 8;
     pollfd fds[kMaxPolled];
     lcm::LCM* polled_lcm[kMaxPolled] = {};
@@ -50,8 +55,9 @@ inline int handle_any(std::initializer_list<lcm::LCM*> instances, std::initializ
             polled_lane[n] = l;
             fds[n++] = {l->getFileno(), POLLIN, 0};
         }
-    if (n == 1 && polled_lcm[0]) return polled_lcm[0]->handleTimeout(timeout_ms) > 0 ? 1 : 0;
-    if (n == 0 || ::poll(fds, n, timeout_ms) <= 0) return 0;
+    const std::int64_t us = std::max<std::int64_t>(0, timeout.count());
+    const timespec wait{static_cast<time_t>(us / 1000000), static_cast<long>((us % 1000000) * 1000)};
+    if (n == 0 || ::ppoll(fds, n, &wait, nullptr) <= 0) return 0;
     int handled = 0;
     for (nfds_t k = 0; k < n; ++k) {
         if (!(fds[k].revents & POLLIN)) continue;
@@ -59,6 +65,10 @@ inline int handle_any(std::initializer_list<lcm::LCM*> instances, std::initializ
         else handled += std::max(0, polled_lane[k]->handle());
     }
     return handled;
+}
+
+inline int handle_any(std::initializer_list<lcm::LCM*> instances, std::initializer_list<LaneReceiver*> lanes, int timeout_ms) {
+    return handle_any(instances, lanes, std::chrono::microseconds(std::int64_t{timeout_ms} * 1000));
 }
 
 // A positive 63-bit nonce from the kernel (trial ids, client nonces): never

@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 
@@ -51,8 +52,14 @@ static int program_main(int argc, char** argv) {
                    "Record every message the server sends and receives (the robots' STATE too) to this LCM event log");
     app.add_option("--deadline-ms", opt.deadline_ms, "Lock-step: time a robot has to answer one step before it is detached")
         ->capture_default_str()->check(CLI::PositiveNumber);
-    app.add_option("--resend-ms", opt.resend_ms, "Lock-step: re-publish readings to a robot that has not answered after this long (lost datagrams)")
+    app.add_option("--resend-ms", opt.resend_ms,
+                   "Lock-step: the longest a robot that has not answered waits for its readings again (lost datagrams), and the "
+                   "wait before its answers have been timed; in between, the wait adapts to its answer times")
         ->capture_default_str()->check(CLI::PositiveNumber);
+    double resend_min_ms = opt.resend_min_us / 1000.0;
+    app.add_option("--resend-min-ms", resend_min_ms,
+                   "Lock-step: the shortest wait before readings go again to a robot that has not answered (and the least margin over its answer time)")
+        ->capture_default_str()->check(CLI::Range(0.01, 60000.0));
     app.add_option("--start-wait-ms", opt.start_wait_ms, "Lock-step: wait this long for every robot to attach, then start anyway")
         ->capture_default_str()->check(CLI::NonNegativeNumber);
     app.add_option("--watchdog-ms", opt.watchdog_ms, "Real time: stop a robot whose latest command is older than this")
@@ -74,6 +81,11 @@ static int program_main(int argc, char** argv) {
     app.set_version_flag("--version", TROUPE_VERSION);
     TROUPE_CLI_PARSE(app, argc, argv)
     if (opt.threads == 0) opt.threads = troupe::machine_threads();
+    opt.resend_min_us = static_cast<int>(std::lround(resend_min_ms * 1000.0));
+    if (opt.resend_min_us > opt.resend_ms * 1000) {
+        std::fprintf(stderr, "troupe-server: --resend-min-ms (%g) is more than --resend-ms (%d)\n", resend_min_ms, opt.resend_ms);
+        return troupe::kExitUsage;
+    }
     if (const std::string why = troupe::channel_prefix_error(opt.channel_prefix); !why.empty()) {
         std::fprintf(stderr, "troupe-server: --channel-prefix: %s\n", why.c_str());
         return troupe::kExitUsage;

@@ -40,6 +40,7 @@ add_executable(troupe_unit_tests
   unit/test_obstacle_sections.cpp
   unit/test_world_events.cpp
   unit/test_lanes.cpp
+  unit/test_retransmit_timer.cpp
   unit/test_message_auth.cpp
   unit/test_main_guard.cpp)
 target_include_directories(troupe_unit_tests PRIVATE support)
@@ -62,6 +63,7 @@ add_executable(troupe_scenario_tests
   scenario/test_robot_scenarios.cpp
   scenario/test_runner_scenarios.cpp
   scenario/test_lane_scenarios.cpp
+  scenario/test_loss_scenarios.cpp
   scenario/test_protocol_scenarios.cpp
   scenario/test_program_tops.cpp
   scenario/test_flood_scenarios.cpp

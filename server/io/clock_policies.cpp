@@ -20,42 +20,94 @@ bool LockStepClock::prepare_round(const std::atomic<bool>& stop) {
     net_.drain();  // late attaches, supervisor commands
     if (!waits_.keep_team(stop, true)) return false;
     s_.links.begin_round();
+    round_begun_ = Clock::now();
+    const int team = static_cast<int>(s_.links.size());
+    for (int i = 0; i < team; ++i)
+        if (s_.links[i].attached) {
+            const RetransmitTimer& timer = timer_of(i);
+            Resends& r = resends_[static_cast<std::size_t>(i)];
+            r.copies = 0;
+            r.awaited = true;
+            r.due = round_begun_ + timer.timeout();
+        } else if (static_cast<std::size_t>(i) < resends_.size()) {
+            resends_[static_cast<std::size_t>(i)].awaited = false;
+        }
     return true;
 }
 
-bool LockStepClock::await_round(const std::atomic<bool>& stop) {
+RetransmitTimer& LockStepClock::timer_of(int i) {
+    if (resends_.size() < s_.links.size())
+        resends_.resize(s_.links.size(), Resends{RetransmitTimer(std::chrono::milliseconds(s_.opt.resend_ms),
+                                                                 std::chrono::microseconds(s_.opt.resend_min_us))});
+    Resends& r = resends_[static_cast<std::size_t>(i)];
+    if (r.nonce != s_.links[i].client_nonce) {
+        r.timer = RetransmitTimer(std::chrono::milliseconds(s_.opt.resend_ms), std::chrono::microseconds(s_.opt.resend_min_us));
+        r.nonce = s_.links[i].client_nonce;
+    }
+    return r.timer;
+}
+
+Clock::time_point LockStepClock::resend_due_readings(Clock::time_point now) {
+    // UDP may lose a datagram either way; a robot that has answered this step repeats its command on a repeat.
+    auto next = Clock::time_point::max();
     const int team = static_cast<int>(s_.links.size());
+    for (int i = 0; i < team; ++i) {
+        const RobotLinks::Link& link = s_.links[i];
+        // A robot that attached during the round owes nothing for it (it is counted as answered).
+        if (!link.attached || link.answered || static_cast<std::size_t>(i) >= resends_.size()) continue;
+        Resends& r = resends_[static_cast<std::size_t>(i)];
+        if (now >= r.due) {
+            ++s_.counters.resent;
+            loop_.publish_data(i);
+            ++r.copies;
+            r.due = now + r.timer.timeout(r.copies);
+        }
+        next = std::min(next, r.due);
+    }
+    return next;
+}
+
+void LockStepClock::sample_round_trips() {
+    const int team = static_cast<int>(s_.links.size());
+    for (int i = 0; i < team && static_cast<std::size_t>(i) < resends_.size(); ++i) {
+        const RobotLinks::Link& link = s_.links[i];
+        if (!link.attached || !link.answered) continue;
+        // Only an answer to readings sent once, from the attachment the round began with.
+        Resends& r = resends_[static_cast<std::size_t>(i)];
+        if (r.awaited && r.copies == 0 && r.nonce == link.client_nonce)
+            r.timer.sample(std::chrono::duration_cast<std::chrono::microseconds>(link.last_command - round_begun_));
+    }
+}
+
+bool LockStepClock::await_round(const std::atomic<bool>& stop) {
     auto deadline = Clock::now() + std::chrono::milliseconds(s_.opt.deadline_ms);
-    auto resend_at = Clock::now() + std::chrono::milliseconds(s_.opt.resend_ms);
     auto status_at = Clock::now() + kLongRound;
+    auto resend_at = Clock::time_point::max();
+    for (std::size_t i = 0; i < resends_.size() && i < s_.links.size(); ++i)
+        if (resends_[i].awaited) resend_at = std::min(resend_at, resends_[i].due);
     std::int64_t drops = net_.command_lane_drops();
     while (!stop && !s_.trial.finished() && s_.links.awaiting() > 0) {
-        if (ms_until(deadline) <= 0) {
+        auto now = Clock::now();
+        if (now >= deadline) {
             // The kernel dropped commands on the lane meanwhile (a flood): a missing answer may have
             // been among them, so the deadline runs again. Only a deadline without loss detaches, at
             // this very step, as it would have without the flood.
             if (net_.command_lane_drops() == drops) break;
             drops = net_.command_lane_drops();
-            deadline = Clock::now() + std::chrono::milliseconds(s_.opt.deadline_ms);
+            deadline = now + std::chrono::milliseconds(s_.opt.deadline_ms);
         }
-        if (Clock::now() >= status_at) {
+        if (now >= status_at) {
             // A long round (a slow robot, a flood): the robots that have answered hear the server still.
             feed_.publish_status(s_.trial);
-            status_at = Clock::now() + kLongRound;
+            status_at = now + kLongRound;
         }
-        if (Clock::now() >= resend_at) {
-            // UDP may lose a datagram either way; a robot that has
-            // answered this step repeats its command on a repeat.
-            for (int i = 0; i < team; ++i)
-                if (s_.links[i].attached && !s_.links[i].answered) {
-                    ++s_.counters.resent;
-                    loop_.publish_data(i);
-                }
-            resend_at = Clock::now() + std::chrono::milliseconds(s_.opt.resend_ms);
-        }
-        net_.handle(std::max(1, std::min({ms_until(deadline), ms_until(resend_at), ms_until(status_at)})));
+        if (now >= resend_at) resend_at = resend_due_readings(now);
+        const auto wake = std::min({deadline, resend_at, status_at});
+        net_.handle(std::max(std::chrono::microseconds(1),
+                             std::chrono::duration_cast<std::chrono::microseconds>(wake - Clock::now())));
     }
     if (stop || s_.trial.finished()) return false;
+    sample_round_trips();
     detach_the_silent();
     return true;
 }

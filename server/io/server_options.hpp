@@ -27,7 +27,11 @@ struct ServerOptions {
     std::string record_path;         // "" = no recording; else every message sent and received, as an LCM event log
     std::string world_file;          // for the results file
     int deadline_ms = 1000;          // lock-step: time a robot has to answer one step
-    int resend_ms = 100;             // lock-step: re-publish a step's readings to a robot that has not answered
+    // Lock-step: re-publish a step's readings to a robot that has not answered, after its retransmission timeout
+    // (proto_lcm/retransmit_timer.hpp): from its measured answer times, at least resend_min_us, at most resend_ms
+    // (also the timeout before the first measurement), doubled for each copy of the round.
+    int resend_ms = 100;
+    int resend_min_us = 1000;
     int start_wait_ms = 10000;       // lock-step: how long to wait for every robot before starting anyway
     int watchdog_ms = 500;           // real-time: a command older than this stops the robot
     int status_every = 10;           // publish STATUS every N steps

@@ -67,8 +67,10 @@ void ServerTransport::team_grew(std::size_t team_size) {
     for (lcm::Subscription* s : team_queues_) s->setQueueCapacity(team_queue_capacity(team_size));
 }
 
-int ServerTransport::handle(int timeout_ms) {
-    return handle_any({&lcm_, monitor_.get()}, {command_lane_.get(), state_lane_.get()}, timeout_ms);
+int ServerTransport::handle(int timeout_ms) { return handle(std::chrono::microseconds(std::int64_t{timeout_ms} * 1000)); }
+
+int ServerTransport::handle(std::chrono::microseconds timeout) {
+    return handle_any({&lcm_, monitor_.get()}, {command_lane_.get(), state_lane_.get()}, timeout);
 }
 
 void ServerTransport::drain() {

@@ -13,6 +13,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -83,6 +84,7 @@ public:
     // Waits up to timeout_ms for traffic on the trial's LCM, its lanes and the monitor's (those
     // there are) and handles what came; returns how many messages were handled.
     int handle(int timeout_ms);
+    int handle(std::chrono::microseconds timeout);
     // What is waiting now, for a bounded time: under a flood something is always waiting, and a
     // drain to the end would keep the server from its robots for as long as the flood lasts.
     void drain();

@@ -58,8 +58,10 @@ std::vector<std::string> robots(const Scene& s, const std::string& names, int la
 }
 
 // Runs env1 with its four robots in processes given as (names, lane); returns the results.
+// `copies`, when given, gets the counters of what was sent again (resent, repeated), which are left out of the results.
 json run(const Scene& s, const std::string& world, const std::string& results,
-         const std::vector<std::pair<std::string, int>>& processes, std::vector<std::string> server_extra = {}) {
+         const std::vector<std::pair<std::string, int>>& processes, std::vector<std::string> server_extra = {},
+         json* copies = nullptr) {
     Process srv(server(s, world, results, server_extra), s.log());
     std::vector<std::unique_ptr<Process>> procs;
     for (const auto& [names, lane] : processes) procs.push_back(std::make_unique<Process>(robots(s, names, lane), s.log()));
@@ -68,6 +70,7 @@ json run(const Scene& s, const std::string& world, const std::string& results,
     json r = s.results(results);
     r.erase("wall_time_s");
     r.erase("stepping_wall_time_s");
+    if (copies) *copies = {{"resent", r["counters"]["resent"]}, {"repeated", r["counters"]["repeated"]}};
     r["counters"].erase("resent");  // how often UDP lost (or delayed) a datagram is not part of the trial
     r["counters"].erase("repeated");
     return r;
@@ -272,7 +275,8 @@ TEST(LaneScenario, BundledAndUnbundledClientsInOneTrialMakeTheInProcessTrialBitF
     Listener commands(troupe::command_lane_url(s.url()));
     // Two robots bundled on lane 0, one on lane 1 that asks for no bundle, and one on the base URL
     // that knows nothing of lanes (its attach request as a client before bundles sends it).
-    const json mixed = run(s, world, "mixed.json", {{"robot0,robot1", kBundled + 0}, {"robot2", 1}, {"robot3", -1}});
+    json copies;
+    const json mixed = run(s, world, "mixed.json", {{"robot0,robot1", kBundled + 0}, {"robot2", 1}, {"robot3", -1}}, {}, &copies);
     lane0.stop();
     commands.stop();
     const json plain = run(s, world, "plain.json", {{"robot0,robot1", 0}, {"robot2", 1}, {"robot3", -1}});
@@ -281,14 +285,17 @@ TEST(LaneScenario, BundledAndUnbundledClientsInOneTrialMakeTheInProcessTrialBitF
     EXPECT_EQ(mixed["counters"]["detaches_deadline"], 0);
     EXPECT_GT(mixed["steps"].get<int>(), 1000);
     // Lane 0 carried bundles, a step's readings of both robots in one each, and no robot's own DATA
-    // but for the few the server sends again when a command is late.
+    // but those the server sent again when a command was late (resent counts every robot's).
     const int steps = mixed["steps"].get<int>();
+    const int resent = copies["resent"].get<int>(), repeated = copies["repeated"].get<int>();
     EXPECT_GE(lane0.heard["TROUPE/DATA_BUNDLE"], steps * 9 / 10);  // the listener may lose a few
     EXPECT_LE(lane0.heard["TROUPE/DATA_BUNDLE"], steps + 5);
-    EXPECT_LT(lane0.heard["TROUPE/robot0/DATA"] + lane0.heard["TROUPE/robot1/DATA"], steps / 20);
-    // Their commands came back bundled too, one datagram a step; robot2's alone, as ever.
+    EXPECT_LE(lane0.heard["TROUPE/robot0/DATA"] + lane0.heard["TROUPE/robot1/DATA"], resent);
+    // Their commands came back bundled too, one datagram a step; alone only as answers to readings sent
+    // again or as a robot's own copy when the next step was late (which the server counts as repeated,
+    // the first having arrived on a network that loses nothing); robot2's alone, as ever.
     EXPECT_GE(commands.heard["TROUPE/CMD_BUNDLE"], steps * 9 / 10);
-    EXPECT_LT(commands.heard["TROUPE/robot0/CMD"] + commands.heard["TROUPE/robot1/CMD"], steps / 20);
+    EXPECT_LE(commands.heard["TROUPE/robot0/CMD"] + commands.heard["TROUPE/robot1/CMD"], resent + repeated);
     EXPECT_GE(commands.heard["TROUPE/robot2/CMD"], steps * 9 / 10);
 
     // The same trial in process: the same state hash.
