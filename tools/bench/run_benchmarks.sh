@@ -45,6 +45,9 @@ done
 for a in standard timer probabilistic; do
   "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 3000 : 18000 )) $a
 done
+# Lost datagrams: the same Timer-based trial with 1, 5 and 20 % of the trial's datagrams dropped (nftables in a
+# private namespace), as ratios to the loss-free run of the same round (docs/PERFORMANCE.md, "Lost datagrams").
+"$root/tools/bench/loss_bench.sh" "$build" $(( quick ? 1000 : 3000 )) 1 5 20
 for p in 4 16; do
   for l in on off direct; do
     "$root/tools/in_netns.sh" "$bin/troupe-bench-lcm-floor" --processes $p --rounds $(( quick ? 2000 : 20000 )) --lanes $l | grep -v lost_rounds
@@ -55,12 +58,12 @@ done
 #    (tools/bench/scale_lcm_bench.sh), and the server's own work in one round (Google Benchmark).
 for rp in "16 16 5000" "64 8 3000" "256 16 1000" "1024 16 300"; do
   read -r n p s <<<"$rp"
-  "$root/tools/bench/scale_lcm_bench.sh" "$build" $n $p $(( quick ? s / 5 : s )) | grep -v '_resent:'
+  "$root/tools/bench/scale_lcm_bench.sh" "$build" $n $p $(( quick ? s / 5 : s )) | grep -v -e '_resent:' -e '_repeated:'
 done
 # The same with each process's readings bundled (docs/PROTOCOL.md, "Bundled readings").
 for rp in "64 1 3000" "64 8 3000" "256 4 1000" "256 16 1000" "1024 16 300"; do
   read -r n p s <<<"$rp"
-  "$root/tools/bench/scale_lcm_bench.sh" "$build" $n $p $(( quick ? s / 5 : s )) on on | grep -v '_resent:'
+  "$root/tools/bench/scale_lcm_bench.sh" "$build" $n $p $(( quick ? s / 5 : s )) on on | grep -v -e '_resent:' -e '_repeated:'
 done
 "$bin/troupe-bench-round" --benchmark_min_time=$([[ $quick == 1 ]] && echo 0.1 || echo 1) 2>/dev/null |
   awk '/^(LockStepRound|LinearLookup)\// { split($1, a, "/"); print "round_" tolower(a[1]) "_" a[2] "_us: " $2 }

@@ -50,4 +50,5 @@ print(f"{k}_robot_steps_per_s: {r['steps'] * r['team_size'] / wall:.0f}")
 print(f"{k}_server_peak_rss_mib: {int(sys.argv[5]) / 1024:.1f}")
 print(f"{k}_deadline_detaches: {r['counters']['detaches_deadline']}")
 print(f"{k}_resent: {r['counters']['resent']}")
+print(f"{k}_repeated: {r['counters']['repeated']}")
 PY
