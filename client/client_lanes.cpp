@@ -5,8 +5,8 @@
 
 namespace troupe::client {
 
-ClientLanes::ClientLanes(lcm::LCM& base, std::string base_url, std::string data_url)
-    : base_(base), base_url_(std::move(base_url)), data_url_(std::move(data_url)) {
+ClientLanes::ClientLanes(lcm::LCM& base, std::string base_url, std::string data_url, bool commands_on_data_lane)
+    : base_(base), base_url_(std::move(base_url)), data_url_(std::move(data_url)), commands_on_data_lane_(commands_on_data_lane) {
     if (!data_url_.empty()) data_ = std::make_unique<LaneReceiver>(with_receive_buffer(data_url_, kLaneReceiveBufferBytes));
 }
 
@@ -40,7 +40,13 @@ lcm::LCM& publish_lane(std::unique_ptr<lcm::LCM>& lane, const std::string& url, 
 
 }  // namespace
 
-lcm::LCM& ClientLanes::command(const std::string& url) { return publish_lane(command_, url, command_lane_url(base_url_), base_); }
+lcm::LCM& ClientLanes::command(const std::string& url) {
+    // The reply names the lane by the server's URL for it, whose options may differ from ours.
+    if (commands_on_data_lane() && !url.empty() && data_lane_of(base_url_, url) >= 0 &&
+        data_lane_of(base_url_, url) == data_lane_of(base_url_, data_url_))
+        return publish_lane(lane_command_, data_url_, data_url_, base_);
+    return publish_lane(command_, url, command_lane_url(base_url_), base_);
+}
 
 lcm::LCM& ClientLanes::state(const std::string& url) { return publish_lane(state_, url, state_lane_url(base_url_), base_); }
 

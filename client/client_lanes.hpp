@@ -18,7 +18,9 @@ namespace troupe::client {
 class ClientLanes {
 public:
     // base: the trial's URL as given ("" = LCM's default); data_url: "" for none.
-    ClientLanes(lcm::LCM& base, std::string base_url, std::string data_url = "");
+    // commands_on_data_lane: ask the server to hear the robots' CMD on the data lane
+    // (docs/PROTOCOL.md, "Commands on the data lane").
+    ClientLanes(lcm::LCM& base, std::string base_url, std::string data_url = "", bool commands_on_data_lane = false);
     ClientLanes(const ClientLanes&) = delete;
     ClientLanes& operator=(const ClientLanes&) = delete;
 
@@ -29,9 +31,11 @@ public:
     // The data lane, read in the handling thread (lane_receiver.hpp); null without one.
     LaneReceiver* data() { return data_.get(); }
     const std::string& data_url() const { return data_url_; }
+    bool commands_on_data_lane() const { return commands_on_data_lane_ && data_; }
 
     // Where to send commands, given the command URL of an attach reply: the
-    // command lane when it is this trial's (opened on first use), else the base.
+    // command lane when it is this trial's, or this process's own data lane when
+    // the reply names it (each opened on first use, publish-only), else the base.
     lcm::LCM& command(const std::string& url);
     // Where to send STATE, given the state URL of an attach reply (likewise).
     lcm::LCM& state(const std::string& url);
@@ -46,7 +50,9 @@ private:
     std::string base_url_;
     std::string data_url_;
     std::unique_ptr<LaneReceiver> data_;
+    bool commands_on_data_lane_ = false;
     std::unique_ptr<lcm::LCM> command_;
+    std::unique_ptr<lcm::LCM> lane_command_;
     std::unique_ptr<lcm::LCM> state_;
 };
 

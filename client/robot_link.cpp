@@ -59,7 +59,7 @@ void RobotLink::send_request() {
     req.client_nonce = client_nonce_;
     req.data_url = lanes_.data_url();
     opt_.secret.sign(req);
-    lcm_.publish(opt_.channel_prefix + (opt_.bundled && lanes_.data() ? "/ATTACH_BUNDLED" : "/ATTACH"), &req);
+    lcm_.publish(opt_.channel_prefix + (opt_.bundled && lanes_.data() ? "/ATTACH_BUNDLED" : lanes_.commands_on_data_lane() ? "/ATTACH_CMD_ON_LANE" : "/ATTACH"), &req);
     last_request_ = Clock::now();
 }
 

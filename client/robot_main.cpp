@@ -92,6 +92,11 @@ static int program_main(int argc, char** argv) {
                  "Ask for the readings of this process's robots bundled, a few datagrams a step for all of them, and send their "
                  "commands bundled likewise (needs --data-lane or --data-url and a server that knows bundles; "
                  "docs/PROTOCOL.md, \"Bundled readings\")");
+    bool commands_on_data_lane = false;
+    app.add_flag("--commands-on-data-lane", commands_on_data_lane,
+                 "Send the robots' commands on their data lane, which the server then hears too, not on the shared command lane: "
+                 "for an LCM binding that joins the group of every URL it publishes on (needs --data-lane or --data-url; "
+                 "not with --bundle; docs/PROTOCOL.md, \"Commands on the data lane\")");
     app.add_flag("--wait", wait, "Keep waiting for a server and re-attach when it goes silent or restarts");
     app.add_flag("--no-state", no_state,
                  "Do not publish <prefix>/<robot>/STATE (on lanes it goes out only when the server says someone hears it)");
@@ -177,7 +182,11 @@ static int program_main(int argc, char** argv) {
         std::fprintf(stderr, "troupe-robot: --bundle needs a data lane (--data-lane K or --data-url URL): bundles travel on data lanes only\n");
         return troupe::kExitUsage;
     }
-    ClientLanes lanes(lcm, url, data_url);
+    if (commands_on_data_lane && (data_url.empty() || bundle)) {
+        std::fprintf(stderr, "troupe-robot: --commands-on-data-lane needs a data lane (--data-lane K or --data-url URL) and no --bundle\n");
+        return troupe::kExitUsage;
+    }
+    ClientLanes lanes(lcm, url, data_url, commands_on_data_lane);
     if (std::string why; !lanes.good(why)) {
         std::fprintf(stderr, "troupe-robot: %s\n", why.c_str());
         return troupe::kExitUsage;

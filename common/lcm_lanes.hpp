@@ -104,15 +104,50 @@ inline std::string url_to_listen_on(const std::string& url) {
     return parse_udpm_url(effective) ? with_receive_buffer(effective, kLaneReceiveBufferBytes) : url;
 }
 
+// Which data lane of base a requested URL names, and if none, why not.
+//
+// A lane is a multicast group and a port: those decide which datagrams a socket
+// receives, so those must be the lane's. The options are compared as a set, and
+// only those that decide nothing about it may differ: `ttl` is how far the
+// sender's own datagrams travel (the server sends a lane's DATA with the trial's
+// ttl, whatever a robot asks: a request cannot widen the trial's reach), and
+// `recv_buf_size` is the kernel buffer of the asking process's own socket. Both
+// are per socket, as on any UDP host, so a robot may set them as its host needs.
+// Any other option is refused: the server cannot tell what it would mean.
+// docs/PROTOCOL.md, "Lanes".
+struct DataLaneMatch {
+    int lane = -1;    // 0 .. kMaxDataLanes-1, or -1
+    std::string why;  // when lane is -1: what is wrong with the URL, for the attach reply's reason
+};
+
+inline DataLaneMatch match_data_lane(const std::string& base, const std::string& url) {
+    const std::string effective = effective_lcm_url(base);
+    const auto b = parse_udpm_url(effective);
+    if (!b) return {-1, "the trial's URL '" + effective + "' is not udpm, so it has no data lanes"};
+    const auto u = parse_udpm_url(url);
+    const std::string lanes = "this trial's data lanes are udpm://" + b->group + ":" + std::to_string(b->port + 3) + " to :" +
+                              std::to_string(b->port + 2 + kMaxDataLanes);
+    if (!u) return {-1, "'" + url + "' is not a udpm://GROUP:PORT URL; " + lanes};
+    if (u->group != b->group) return {-1, "'" + url + "' names group " + u->group + ", not the trial's; " + lanes};
+    const int lane = u->port - b->port - 3;
+    if (lane < 0 || lane >= kMaxDataLanes || data_lane_url(base, lane).empty())
+        return {-1, "'" + url + "' names port " + std::to_string(u->port) + ", not a data lane's; " + lanes};
+    std::string_view options = u->options;
+    if (!options.empty()) options.remove_prefix(1);  // the '?'
+    while (!options.empty()) {
+        const std::size_t amp = options.find('&');
+        const std::string_view option = options.substr(0, amp);
+        const std::string_view key = option.substr(0, option.find('='));
+        if (!option.empty() && key != "ttl" && key != "recv_buf_size")
+            return {-1, "'" + url + "' has option '" + std::string(option) +
+                            "': a data lane takes only ttl and recv_buf_size, which do not change which lane it is"};
+        options = amp == std::string_view::npos ? std::string_view() : options.substr(amp + 1);
+    }
+    return {lane, ""};
+}
+
 // Which data lane of base the URL is (-1: none). A server accepts no other
 // data URL from an attach request: a message cannot make it open arbitrary sockets.
-inline int data_lane_of(const std::string& base, const std::string& url) {
-    const auto b = parse_udpm_url(effective_lcm_url(base));
-    const auto u = parse_udpm_url(url);
-    if (!b || !u) return -1;
-    const int lane = u->port - b->port - 3;
-    if (lane < 0 || lane >= kMaxDataLanes) return -1;
-    return data_lane_url(base, lane) == url ? lane : -1;
-}
+inline int data_lane_of(const std::string& base, const std::string& url) { return match_data_lane(base, url).lane; }
 
 }  // namespace troupe

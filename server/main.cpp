@@ -77,6 +77,9 @@ static int program_main(int argc, char** argv) {
                    "Threads that sense the robots, this one included (0: the machine's cores); any number gives the same "
                    "trial bit for bit. The default leaves the other cores to the robots' processes")
         ->capture_default_str()->check(CLI::Range(0, 1024));
+    double time_limit_s = 0;
+    app.add_option("--time-limit-s", time_limit_s,
+                   "Override the world's time limit, its safety net (simulated seconds, as the world's time_limit_s)");
     app.add_flag("--quiet", opt.quiet, "Print only errors");
     app.set_version_flag("--version", TROUPE_VERSION);
     TROUPE_CLI_PARSE(app, argc, argv)
@@ -129,6 +132,23 @@ static int program_main(int argc, char** argv) {
     } catch (const troupe::WorldFileError& e) {
         std::fprintf(stderr, "troupe-server: %s\n", e.what());
         return 2;
+    }
+    if (app.count("--time-limit-s") > 0) {
+        // The world key's own range and words, so the option and the file take the same values.
+        const troupe::WorldKey& key = *troupe::find_world_key("time_limit_s");
+        if (const std::string why = troupe::value_error(key, time_limit_s); !why.empty()) {
+            std::fprintf(stderr, "troupe-server: --time-limit-s %s\n", why.c_str());
+            return troupe::kExitUsage;
+        }
+        world.time_limit_s = time_limit_s;
+        // As the world file's own limit: no scripted event may lie at or past it (it would never happen).
+        for (const troupe::WorldEvent& e : world.events)
+            if (e.step >= world.time_limit_steps()) {
+                std::fprintf(stderr, "troupe-server: --time-limit-s %s: the world's %s event at step %lld lies at or past it (step %lld)\n",
+                             troupe::number_text(time_limit_s).c_str(), std::string(troupe::name_of(e.kind)).c_str(),
+                             static_cast<long long>(e.step), static_cast<long long>(world.time_limit_steps()));
+                return troupe::kExitUsage;
+            }
     }
     // Every robot the trial may have, at the start or by a join, must have channels LCM takes under this prefix.
     std::vector<std::string> names;

@@ -3,6 +3,7 @@
 #include "robot_admission.hpp"
 
 #include "lcm_codec.hpp"
+#include "lcm_lanes.hpp"
 
 #include <troupe_lcm/attach_reply_t.hpp>
 #include <troupe_lcm/attach_request_t.hpp>
@@ -64,26 +65,31 @@ void RobotAdmission::on_attach(const lcm::ReceiveBuffer* rbuf, const std::string
         reply.reason = "this nonce's attachment has ended (detached, or replaced by a newer one): each attachment takes a fresh nonce";
     } else {
         const bool was_attached = links[i].attached;
-        const int lane = net_.open_data_lane(req.data_url, s_.counters);
+        std::string refusal;
+        const int lane = net_.open_data_lane(req.data_url, s_.counters, refusal);
         // A robot attaching mid-step owes nothing for this step; it
         // takes part from the next published step on.
         if (links.attach(i, req.client_nonce, lane, ServerState::Clock::now())) {
             ++s_.counters.attaches;
-            s_.log("robot " + req.robot + (was_attached ? " re-attached" : " attached") + " at step " +
-                   std::to_string(sim.step_index()) + (lane >= 0 ? " on data lane " + std::to_string(lane) : ""));
             // The step of the first DATA this attachment gets; none of an earlier step follows.
             // A repeat of the request (its reply lost) is answered with the same step.
             links[i].first_step = sim.step_index() + (s_.round_open && links[i].answered ? 1 : 0);
-            // Bundles only on a data lane, and only as the attachment asked at its start: a repeat of
-            // the request on the other channel changes nothing.
+            s_.log("robot " + req.robot + (was_attached ? " re-attached" : " attached") + " at step " +
+                   std::to_string(links[i].first_step) + (lane >= 0 ? " on data lane " + std::to_string(lane) : ""));
+            // Bundles (and commands heard on the data lane) only on a data lane, and only as the
+            // attachment asked at its start: a repeat of the request on another channel changes nothing.
             links[i].bundled = lane >= 0 && chan == s_.channel("ATTACH_BUNDLED");
+            links[i].commands_on_lane = lane >= 0 && chan == s_.channel("ATTACH_CMD_ON_LANE") && net_.hear_commands_on(lane, refusal);
         }
+        if (lane < 0) links[i].commands_on_lane = false;
         if (lane >= 0) {
-            reply.data_url = req.data_url;
-            reply.command_url = net_.command_url();
+            reply.data_url = data_lane_url(s_.opt.lcm_url, lane);
+            reply.command_url = links[i].commands_on_lane ? reply.data_url : net_.command_url();
             reply.state_url = net_.state_url();
             reply.state_wanted = net_.state_lane() != nullptr;
         }
+        // Attached all the same (on the base URL): the reply says why its lane was not given.
+        reply.reason = refusal;
         reply.accepted = true;
         reply.step = links[i].first_step;
     }
@@ -156,7 +162,13 @@ void RobotAdmission::take_command(int i, const troupe_lcm::robot_cmd_t& cmd, con
         return;
     }
     const RobotLinks::Link& link = links[i];
-    if (!link.attached) { ++counters.not_attached; return; }
+    if (!link.attached) {
+        // A late answer of the attachment the server ended (a stall past the deadline, then the
+        // robot answers the readings resent to it): no intruder, and no error of the robot's.
+        if (cmd.header.step >= link.ended_first_step && cmd.header.step <= link.ended_last_step) ++counters.after_detach;
+        else ++counters.not_attached;
+        return;
+    }
     const std::int64_t step = s_.sim.step_index();
     if (s_.opt.mode == ClockMode::RealTime && !s_.opt.secret.empty() &&
         (cmd.header.step <= link.answered_step || cmd.header.step < link.first_step)) {
@@ -196,6 +208,10 @@ void RobotAdmission::on_detach(const lcm::ReceiveBuffer* rbuf, const std::string
 }
 
 void RobotAdmission::detach(int i, const std::string& reason, bool tell_robot) {
+    if (s_.links[i].attached) {
+        s_.links[i].ended_first_step = s_.links[i].first_step;
+        s_.links[i].ended_last_step = s_.sim.step_index();
+    }
     s_.links.detach(i);
     s_.trial.note_detach(i, reason);
     const std::string& name = s_.robot_name(i);

@@ -31,6 +31,7 @@ struct ServerCounters {
     std::int64_t resent = 0;              // lock-step: readings published again to a robot that had not answered
     std::int64_t repeated = 0;            // lock-step: a robot's command repeated for a step it had already answered (ignored, not an error)
     std::int64_t dropped = 0;             // datagrams the kernel dropped on the command lane, its receive buffer full (a flood, or a burst)
+    std::int64_t after_detach = 0;        // a command of an attachment the server ended, for a step it was sent (a late answer: ignored, not an error)
 
     std::int64_t rejected() const { return garbled + foreign_trial + unknown_robot + stale_step + not_attached + bad_mac + replayed; }
 
@@ -52,10 +53,11 @@ struct ServerCounters {
                 {"detaches_requested", detaches_requested},
                 {"resent", resent},
                 {"repeated", repeated},
-                {"dropped", dropped}};
+                {"dropped", dropped},
+                {"after_detach", after_detach}};
     }
 };
 // A field added above must be named in by_name() too.
-static_assert(sizeof(ServerCounters) == 18 * sizeof(std::int64_t), "name every counter in by_name()");
+static_assert(sizeof(ServerCounters) == 19 * sizeof(std::int64_t), "name every counter in by_name()");
 
 }  // namespace troupe

@@ -5,6 +5,9 @@
 #include "lcm_lanes.hpp"
 #include "receive.hpp"
 
+#include <poll.h>
+
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -34,27 +37,50 @@ ServerTransport::ServerTransport(const ServerOptions& opt)
             }
         }
         data_lanes_.resize(kMaxDataLanes);
+        lane_commands_.resize(kMaxDataLanes);
     }
 }
 
-int ServerTransport::open_data_lane(const std::string& url, ServerCounters& counters) {
-    if (url.empty() || !command_lane_) return -1;
-    const int lane = data_lane_of(lcm_url_, url);
-    if (lane < 0) {
-        ++counters.refused_lanes;
+int ServerTransport::open_data_lane(const std::string& url, ServerCounters& counters, std::string& refusal) {
+    if (url.empty()) return -1;
+    if (!command_lane_) {
+        refusal = "the data lane was not opened: this server serves every robot on its base URL (--no-lanes, or a URL that is not udpm)";
         return -1;
     }
-    auto& slot = data_lanes_[static_cast<std::size_t>(lane)];
+    const DataLaneMatch match = match_data_lane(lcm_url_, url);
+    if (match.lane < 0) {
+        ++counters.refused_lanes;
+        refusal = "the data lane was refused, DATA comes on the base URL: " + match.why;
+        return -1;
+    }
+    auto& slot = data_lanes_[static_cast<std::size_t>(match.lane)];
     if (!slot) {
-        // Publish-only: never subscribed, so the server does not hear its own DATA.
-        slot = std::make_unique<lcm::LCM>(url);
+        // Publish-only: never subscribed, so the server does not hear its own DATA. Opened at the
+        // trial's own URL for the lane, its ttl whatever the request said.
+        slot = std::make_unique<lcm::LCM>(data_lane_url(lcm_url_, match.lane));
         if (!slot->good()) {
             slot.reset();
             ++counters.refused_lanes;
+            refusal = "the data lane was refused, DATA comes on the base URL: the server could not open " + data_lane_url(lcm_url_, match.lane);
             return -1;
         }
     }
-    return lane;
+    return match.lane;
+}
+
+bool ServerTransport::hear_commands_on(int lane, std::string& refusal) {
+    auto& slot = lane_commands_[static_cast<std::size_t>(lane)];
+    if (slot) return true;
+    const std::string url = data_lane_url(lcm_url_, lane);
+    auto receiver = std::make_unique<LaneReceiver>(with_receive_buffer(url, kLaneReceiveBufferBytes));
+    if (!receiver->good()) {
+        refusal = "commands are heard on the command lane: the server could not listen on " + url + " (" + receiver->error() + ")";
+        return false;
+    }
+    if (subscribe_lane_commands_) subscribe_lane_commands_(*receiver);
+    slot = std::move(receiver);
+    lanes_heard_.push_back(slot.get());
+    return true;
 }
 
 void ServerTransport::deepen(lcm::Subscription* s, std::size_t team_size) {
@@ -70,7 +96,37 @@ void ServerTransport::team_grew(std::size_t team_size) {
 int ServerTransport::handle(int timeout_ms) { return handle(std::chrono::microseconds(std::int64_t{timeout_ms} * 1000)); }
 
 int ServerTransport::handle(std::chrono::microseconds timeout) {
-    return handle_any({&lcm_, monitor_.get()}, {command_lane_.get(), state_lane_.get()}, timeout);
+    if (lanes_heard_.empty())
+        return handle_any({&lcm_, monitor_.get()}, {command_lane_.get(), state_lane_.get()}, timeout);
+    // With data lanes heard for commands too (more sockets than handle_any polls): one wait over all.
+    std::vector<pollfd> fds;
+    std::vector<lcm::LCM*> instances;
+    std::vector<LaneReceiver*> lanes;
+    for (lcm::LCM* l : {&lcm_, monitor_.get()})
+        if (l) {
+            fds.push_back({l->getFileno(), POLLIN, 0});
+            instances.push_back(l);
+        }
+    for (LaneReceiver* l : {command_lane_.get(), state_lane_.get()})
+        if (l) lanes.push_back(l);
+    lanes.insert(lanes.end(), lanes_heard_.begin(), lanes_heard_.end());
+    for (LaneReceiver* l : lanes) fds.push_back({l->getFileno(), POLLIN, 0});
+    const std::int64_t us = std::max<std::int64_t>(0, timeout.count());
+    const timespec wait{static_cast<time_t>(us / 1000000), static_cast<long>((us % 1000000) * 1000)};
+    if (::ppoll(fds.data(), fds.size(), &wait, nullptr) <= 0) return 0;
+    int handled = 0;
+    for (std::size_t k = 0; k < fds.size(); ++k) {
+        if (!(fds[k].revents & POLLIN)) continue;
+        if (k < instances.size()) handled += instances[k]->handle() == 0;
+        else handled += std::max(0, lanes[k - instances.size()]->handle());
+    }
+    return handled;
+}
+
+std::int64_t ServerTransport::command_lane_drops() const {
+    std::int64_t dropped = command_lane_ ? command_lane_->counters().dropped : 0;
+    for (const LaneReceiver* lane : lanes_heard_) dropped += lane->counters().dropped;
+    return dropped;
 }
 
 void ServerTransport::drain() {
@@ -82,6 +138,8 @@ ServerCounters ServerTransport::reported(const ServerCounters& counters) const {
     ServerCounters c = counters;
     for (const LaneReceiver* lane : {command_lane_.get(), state_lane_.get()})
         if (lane) c.garbled += lane->counters().not_lcm + lane->counters().fragments;
+    // Not their fragments: those are the server's own DATA of a robot whose readings take more than a datagram.
+    for (const LaneReceiver* lane : lanes_heard_) c.garbled += lane->counters().not_lcm;
     c.dropped = command_lane_drops();
     return c;
 }

@@ -15,6 +15,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -70,9 +71,15 @@ public:
         mirror_received(rbuf, chan);
     }
 
-    // The data lane a robot asked for, opened on first use; -1 (the base URL) when the
-    // server has no lanes or the URL is not one of this trial's data lanes (counted refused).
-    int open_data_lane(const std::string& url, ServerCounters& counters);
+    // The data lane a robot asked for, opened on first use; -1 (the base URL) when it asked for
+    // none, the server has no lanes, or the URL is not one of this trial's data lanes (counted
+    // refused); then refusal says why (for the attach reply's reason), except for "" asked.
+    int open_data_lane(const std::string& url, ServerCounters& counters, std::string& refusal);
+    // Hear robots' CMD on data lane `lane` too (for clients whose LCM joins the group of every URL
+    // it publishes on: docs/PROTOCOL.md, "Commands on the data lane"); false and why when its
+    // socket cannot be opened. The lane's handlers are those given to on_lane_commands.
+    bool hear_commands_on(int lane, std::string& refusal);
+    void on_lane_commands(std::function<void(LaneReceiver&)> subscribe) { subscribe_lane_commands_ = std::move(subscribe); }
     // The LCM that carries DATA on lane (-1: the base URL).
     lcm::LCM& data_lcm(int lane) { return lane < 0 ? lcm_ : *data_lanes_[static_cast<std::size_t>(lane)]; }
 
@@ -92,7 +99,8 @@ public:
     // The counters as reported: datagrams on the lanes that are not whole LCM messages count as
     // garbled (LCM drops them unseen on the base URL), and the kernel's drops on the command lane.
     ServerCounters reported(const ServerCounters& counters) const;
-    std::int64_t command_lane_drops() const { return command_lane_ ? command_lane_->counters().dropped : 0; }
+    // The kernel's drops on the sockets robots' commands come in on: the command lane and the data lanes heard.
+    std::int64_t command_lane_drops() const;
 
 private:
     const std::string lcm_url_;
@@ -107,6 +115,9 @@ private:
     std::unique_ptr<LaneReceiver> command_lane_;
     std::unique_ptr<LaneReceiver> state_lane_;
     std::vector<std::unique_ptr<lcm::LCM>> data_lanes_;  // publish-only, opened when a robot first asks
+    std::vector<std::unique_ptr<LaneReceiver>> lane_commands_;  // by data lane: heard for commands once a robot asks
+    std::vector<LaneReceiver*> lanes_heard_;                    // those opened, in the order they were
+    std::function<void(LaneReceiver&)> subscribe_lane_commands_;
     std::vector<lcm::Subscription*> team_queues_;
 };
 

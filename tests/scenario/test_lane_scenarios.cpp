@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <set>
@@ -266,6 +267,120 @@ TEST(LaneScenario, AnAttachAskingForAUrlThatIsNotADataLaneIsServedOnTheBaseAndCo
     srv.kill(SIGTERM);
     srv.wait_for(10s);
     EXPECT_GE(s.results("r.json")["counters"]["refused_lanes"].get<int>(), 1);
+}
+
+// A lane asked for with other socket options (no ttl, a receive buffer, another order) is the lane;
+// one that is not a lane is refused with a reason in the reply, the robot attached on the base URL.
+TEST(LaneScenario, ALaneIsTakenByGroupAndPortAndARefusedOneIsExplainedInTheReplyAndCounted) {
+    Scene s;
+    std::string text = Scene::text_of_file(kEnv1);
+    text.erase(text.find("pucks:"), text.find("robots:") - text.find("pucks:"));
+    const std::string world = s.write_world("w.yaml", text);
+    Process srv(server(s, world, "r.json", {"--start-wait-ms", "3000"}), s.log());
+    lcm::LCM lcm(s.url());
+    ASSERT_TRUE(lcm.good());
+    struct Replies {
+        std::map<std::int64_t, troupe_lcm::attach_reply_t> by_nonce;
+        void on(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::attach_reply_t* r) { by_nonce[r->client_nonce] = *r; }
+    } replies;
+    lcm.subscribe("TROUPE/ATTACH_REPLY", &Replies::on, &replies);
+    const auto port = troupe::parse_udpm_url(s.url())->port;
+    const std::string group = "udpm://239.255.76.67:";
+    const auto lane_url = [&](int lane, const std::string& options) { return group + std::to_string(port + 3 + lane) + options; };
+    struct Ask {
+        std::string robot, url;
+    };
+    const std::vector<Ask> asks{{"robot0", lane_url(0, "")},                                     // ttl=0 left out
+                                {"robot1", lane_url(1, "?recv_buf_size=2097152&ttl=0")},         // a buffer, options reordered
+                                {"robot2", lane_url(2, "?ttl=0&reuse_addr=1")},                  // an option the server cannot weigh
+                                {"robot3", group + std::to_string(port + 1) + "?ttl=0"}};        // the command lane
+    const auto attach = [&](std::int64_t nonce, const Ask& a) {
+        troupe_lcm::attach_request_t req{};
+        req.robot = a.robot;
+        req.client_nonce = nonce;
+        req.data_url = a.url;
+        const auto give_up = std::chrono::steady_clock::now() + 5s;
+        while (!replies.by_nonce.count(nonce) && std::chrono::steady_clock::now() < give_up) {
+            lcm.publish("TROUPE/ATTACH", &req);
+            lcm.handleTimeout(100);
+        }
+        EXPECT_TRUE(replies.by_nonce.count(nonce)) << a.robot << "\n" << s.log_text();
+        return replies.by_nonce[nonce];
+    };
+    for (std::size_t k = 0; k < asks.size(); ++k) attach(100 + static_cast<std::int64_t>(k), asks[k]);
+    ASSERT_EQ(replies.by_nonce.size(), 4u);
+    for (int k : {0, 1}) {
+        const auto& r = replies.by_nonce[100 + k];
+        EXPECT_TRUE(r.accepted);
+        EXPECT_EQ(r.reason, "") << asks[k].url;
+        EXPECT_EQ(r.data_url, troupe::data_lane_url(s.url(), k)) << "the lane, as the server publishes on it";
+        EXPECT_EQ(r.command_url, troupe::command_lane_url(s.url()));
+    }
+    for (int k : {2, 3}) {
+        const auto& r = replies.by_nonce[100 + k];
+        EXPECT_TRUE(r.accepted) << "attached on the base URL";
+        EXPECT_EQ(r.data_url, "");
+        EXPECT_EQ(r.command_url, "");
+        EXPECT_NE(r.reason.find("the data lane was refused"), std::string::npos) << r.reason;
+    }
+    EXPECT_NE(replies.by_nonce[102].reason.find("'reuse_addr=1'"), std::string::npos) << replies.by_nonce[102].reason;
+    EXPECT_NE(replies.by_nonce[103].reason.find("port " + std::to_string(port + 1)), std::string::npos) << replies.by_nonce[103].reason;
+    // robot0's DATA comes on its lane, heard there with a socket opened without a ttl.
+    Listener lane0(lane_url(0, ""));
+    const auto until = std::chrono::steady_clock::now() + 5s;
+    while (std::chrono::steady_clock::now() < until && lane0.heard["TROUPE/robot0/DATA"] == 0) std::this_thread::sleep_for(20ms);
+    lane0.stop();
+    EXPECT_GT(lane0.heard["TROUPE/robot0/DATA"], 0);
+    srv.kill(SIGTERM);
+    srv.wait_for(10s);
+    EXPECT_EQ(s.results("r.json")["counters"]["refused_lanes"].get<int>(), 2);
+}
+
+// A robot whose LCM joins the group of every URL it publishes on (Java's LCM 1.3.1) hears the whole
+// team's commands when it sends on the command lane. Sent on its own data lane instead, its commands
+// reach the server there, it hears none but its own, and the trial is the same bit for bit.
+TEST(LaneScenario, CommandsSentOnTheRobotsDataLaneMakeTheSameTrialAndSpareItTheTeamsCommands) {
+    Scene s;
+    const std::string world = env1_with_limit(s, 200);
+    // What such a robot's socket on the command lane hears: every robot's CMD.
+    Listener joined_command_lane(troupe::command_lane_url(s.url()));
+    const json usual = run(s, world, "usual.json", {{"robot0,robot1,robot2", 0}, {"robot3", 1}});
+    joined_command_lane.stop();
+    // Its socket on its own data lane, when it sends its commands there.
+    Listener own_lane(troupe::data_lane_url(s.url(), 1));
+    Process srv(server(s, world, "on_lane.json"), s.log());
+    Process team(robots(s, "robot0,robot1,robot2", 0), s.log());
+    auto lone = robots(s, "robot3", 1);
+    lone.push_back("--commands-on-data-lane");
+    Process robot3(lone, s.log());
+    EXPECT_EQ(srv.wait_for(120s), 0) << s.log_text();
+    EXPECT_EQ(team.wait_for(5s), 0);
+    EXPECT_EQ(robot3.wait_for(5s), 0);
+    own_lane.stop();
+    json on_lane = s.results("on_lane.json");
+    for (const char* key : {"wall_time_s", "stepping_wall_time_s"}) on_lane.erase(key);
+    for (const char* key : {"resent", "repeated"}) on_lane["counters"].erase(key);
+    EXPECT_EQ(usual.dump(), on_lane.dump());
+
+    int others_heard = 0;
+    for (const auto& [channel, n] : joined_command_lane.heard)
+        if (channel != "TROUPE/robot3/CMD") others_heard += n;
+    int others_on_lane = 0;
+    std::string lane_channels;
+    for (const auto& [channel, n] : own_lane.heard) {
+        lane_channels += channel + " ";
+        if (channel.find("/CMD") != std::string::npos && channel != "TROUPE/robot3/CMD") others_on_lane += n;
+    }
+    const int steps = usual["steps"].get<int>();
+    EXPECT_GE(others_heard, 3 * steps) << "on the command lane it hears the three others' commands every step";
+    EXPECT_EQ(others_on_lane, 0) << lane_channels;
+    EXPECT_GE(own_lane.heard["TROUPE/robot3/CMD"], steps) << "its commands went out on its lane";
+    ::testing::Test::RecordProperty("others_commands_heard_on_the_command_lane", others_heard);
+    ::testing::Test::RecordProperty("datagrams_heard_on_its_own_data_lane",
+                                    own_lane.heard["TROUPE/robot3/DATA"] + own_lane.heard["TROUPE/robot3/CMD"]);
+    std::printf("steps %d: a socket joined to the command lane heard %d commands of other robots; its own data lane carried "
+                "%d DATA and %d CMD of robot3 and %d of others\n",
+                steps, others_heard, own_lane.heard["TROUPE/robot3/DATA"], own_lane.heard["TROUPE/robot3/CMD"], others_on_lane);
 }
 
 TEST(LaneScenario, BundledAndUnbundledClientsInOneTrialMakeTheInProcessTrialBitForBit) {

@@ -13,10 +13,12 @@
 #include <troupe_lcm/robot_data_t.hpp>
 #include <troupe_lcm/supervisor_cmd_t.hpp>
 #include <troupe_lcm/trial_status_t.hpp>
+#include <troupe_lcm/world_geometry_t.hpp>
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <functional>
@@ -148,6 +150,170 @@ TEST(ProtocolScenario, FirstDataIsTheReplysStepRepeatsAreNotErrorsAndADetachSays
     EXPECT_EQ(r["counters"]["stale_step"], 1);
     EXPECT_EQ(r["counters"]["detaches_deadline"], 1);
     EXPECT_EQ(r["robots"][1]["detaches"], 1);
+}
+
+// The server's log names the step the attach reply names: a robot attaching while a round is open
+// owes nothing for it, and both the reply and the log give the next step.
+TEST(ProtocolScenario, TheServerLogsAnAttachAtTheStepItsReplyNames) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", kTwoRobots);
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path("r.json"), "--start-wait-ms", "300"},
+                   s.log());
+    // Slow to answer: the server waits for it most of the time, so a round is open when robot1 attaches.
+    Process robot0({kBin + "/troupe-scripted-robot", "--robot", "robot0", "--lcm-url", s.url(), "--slow-ms", "40"}, s.log());
+    RawRobot raw(s.url());
+    ASSERT_TRUE(raw.lcm.good());
+    ASSERT_TRUE(raw.handle_until([&] { return raw.trial_id != 0; }, 5s)) << s.log_text();
+    std::this_thread::sleep_for(500ms);
+    for (std::int64_t nonce : {0x1001, 0x1002}) {
+        const troupe_lcm::attach_reply_t reply = raw.attach(nonce);
+        ASSERT_TRUE(reply.accepted) << reply.reason;
+        ASSERT_TRUE(raw.handle_until([&] { return !raw.data.empty(); }, 3s));
+        EXPECT_EQ(raw.data.front().header.step, reply.step);
+        const std::string said = std::string(nonce == 0x1001 ? "robot robot1 attached" : "robot robot1 re-attached") +
+                                 " at step " + std::to_string(reply.step) + "\n";
+        EXPECT_TRUE(s.wait_for_log(said, 3s)) << "no '" << said << "' in\n" << s.log_text();
+        const std::string off_by_one = " at step " + std::to_string(reply.step - 1) + "\n";
+        EXPECT_EQ(s.log_text().find("robot robot1 attached" + off_by_one), std::string::npos);
+        raw.answer(raw.data.front(), raw.data.front().header.step);
+    }
+    server.kill(SIGTERM);
+    server.wait_for(10s);
+}
+
+// A robot that stalls past its deadline and then answers the readings resent to it meanwhile is
+// late, not an intruder: those answers count as after_detach; a command for a step its attachment
+// was never sent is still not_attached.
+TEST(ProtocolScenario, LateAnswersOfADetachedAttachmentCountAsAfterDetachNotAsNotAttached) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", kTwoRobots);
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path("r.json"), "--seed", "3",
+                    "--deadline-ms", "400", "--resend-ms", "50", "--start-wait-ms", "300", "--pace", "20"},
+                   s.log());
+    Process robot0({kBin + "/troupe-scripted-robot", "--robot", "robot0", "--lcm-url", s.url(), "--mode", "wander"}, s.log());
+    RawRobot raw(s.url());
+    ASSERT_TRUE(raw.lcm.good());
+    ASSERT_TRUE(raw.handle_until([&] { return raw.trial_id != 0; }, 5s)) << s.log_text();
+    const troupe_lcm::attach_reply_t reply = raw.attach(0x5a11);
+    ASSERT_TRUE(reply.accepted) << reply.reason;
+    ASSERT_TRUE(raw.handle_until([&] { return !raw.data.empty(); }, 3s));
+    for (int k = 0; k < 5; ++k) {
+        const auto d = raw.data.back();
+        raw.answer(d, d.header.step);
+        ASSERT_TRUE(raw.handle_until([&] { return raw.data.back().header.step > d.header.step; }, 3s));
+    }
+    // The stall: the readings of this step are resent every 50 ms, and queue up unread.
+    const std::int64_t stalled_at = raw.data.back().header.step;
+    std::this_thread::sleep_for(1200ms);
+    raw.data.clear();
+    ASSERT_TRUE(raw.handle_until([&] { return !raw.detaches.empty(); }, 3s)) << s.log_text();
+    raw.handle_until([] { return false; }, 200ms);
+    int answered = 0;
+    for (const auto& d : raw.data)
+        if (d.header.step == stalled_at) {
+            raw.answer(d, d.header.step);
+            ++answered;
+        }
+    ASSERT_GE(answered, 3) << "the readings of the stalled step were resent while it slept";
+    raw.answer(raw.data.front(), stalled_at + 50);  // a step this attachment was never sent
+    raw.handle_until([] { return false; }, 300ms);
+
+    troupe_lcm::supervisor_cmd_t end{};
+    end.trial_id = raw.trial_id;
+    end.action = troupe_lcm::supervisor_cmd_t::END_TRIAL;
+    raw.lcm.publish("TROUPE/SUPERVISOR", &end);
+    ASSERT_EQ(server.wait_for(20s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["counters"]["detaches_deadline"], 1);
+    EXPECT_EQ(r["counters"]["after_detach"].get<int>(), answered) << r["counters"].dump();
+    EXPECT_EQ(r["counters"]["not_attached"], 1) << r["counters"].dump();
+}
+
+// --time-limit-s replaces the world's safety net; what the world file would refuse, the option refuses.
+TEST(ProtocolScenario, TheTimeLimitOnTheCommandLineReplacesTheWorldsAndABadOneIsRefused) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", kTwoRobots);
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path("r.json"), "--start-wait-ms", "3000",
+                    "--time-limit-s", "4.5"},
+                   s.log());
+    Process robot0({kBin + "/troupe-scripted-robot", "--robot", "robot0", "--lcm-url", s.url()}, s.log());
+    Process robot1({kBin + "/troupe-scripted-robot", "--robot", "robot1", "--lcm-url", s.url()}, s.log());
+    ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["status"], "truncated");
+    EXPECT_EQ(r["end_reason"], "time_limit");
+    EXPECT_DOUBLE_EQ(r["time_limit_s"].get<double>(), 4.5);
+    EXPECT_NEAR(r["sim_time_s"].get<double>(), 4.5, 0.1 + 1e-9);
+    for (const char* bad : {"0", "-3", "2e7", "nan", "inf", "soon"}) {
+        Process p({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--time-limit-s", bad}, s.path("bad.txt"));
+        EXPECT_EQ(p.wait_for(10s), troupe::kExitUsage) << bad;
+        const std::string said = s.text_of("bad.txt");
+        EXPECT_NE(said.find("--time-limit-s"), std::string::npos) << bad << ": " << said;
+        std::filesystem::remove(s.path("bad.txt"));
+    }
+}
+
+// What a robot finds at attach: its gripper in the first DATA (open and down at the trial's start),
+// and every device's pose on its body in GEOMETRY, which it may ask for at once without the secret.
+TEST(ProtocolScenario, ARobotReadsItsGrippersStateInItsFirstDataAndItsDevicesPosesInGeometry) {
+    Scene s;
+    const std::string world = s.write_world(
+        "w.yaml",
+        "name: poses\ntime_limit_s: 3000\narena: {width_m: 6, height_m: 6}\n"
+        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
+        "pucks: {list: [{x_m: 4, y_m: 4, colour: red}]}\n"
+        "robot_models:\n  - name: scout\n    radius_m: 0.2\n    devices:\n"
+        "      - {type: laser, pose: [0.1, 0.05, 10], samples: 91, fov_deg: 180, max_range_m: 6}\n"
+        "      - {type: blobfinder, pose: [0.12, -0.03, -5], fov_deg: 50, max_range_m: 1.5}\n"
+        "      - {type: gripper}\n"
+        "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 180}\n"
+        "  - {name: robot1, model: scout, x_m: 4, y_m: 1.5, heading_deg: 0}\n");
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path("r.json"), "--start-wait-ms", "5000"},
+                   s.log());
+    RawRobot raw(s.url());
+    struct Geometry {
+        std::vector<troupe_lcm::world_geometry_t> got;
+        void on(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::world_geometry_t* g) { got.push_back(*g); }
+    } geometry;
+    raw.lcm.subscribe("TROUPE/GEOMETRY", &Geometry::on, &geometry);
+    ASSERT_TRUE(raw.handle_until([&] { return raw.trial_id != 0; }, 5s)) << s.log_text();
+    const troupe_lcm::attach_reply_t reply = raw.attach(0x9e0);
+    ASSERT_TRUE(reply.accepted);
+    ASSERT_TRUE(raw.handle_until([&] { return !raw.data.empty(); }, 8s)) << s.log_text();
+    const troupe_lcm::gripper_data_t& g = raw.data.front().gripper;
+    EXPECT_EQ(g.paddles, troupe_lcm::gripper_data_t::PADDLES_OPEN);
+    EXPECT_EQ(g.lift, troupe_lcm::gripper_data_t::LIFT_DOWN);
+    EXPECT_EQ(g.beams, 0);
+    EXPECT_EQ(raw.data.front().laser.count, 91);
+
+    geometry.got.clear();
+    troupe_lcm::supervisor_cmd_t ask{};
+    ask.trial_id = 0;  // SEND_GEOMETRY needs neither the trial's id nor a MAC
+    ask.action = troupe_lcm::supervisor_cmd_t::SEND_GEOMETRY;
+    raw.lcm.publish("TROUPE/SUPERVISOR", &ask);
+    ASSERT_TRUE(raw.handle_until([&] { return !geometry.got.empty(); }, 3s)) << s.log_text();
+    const troupe_lcm::world_geometry_t& w = geometry.got.front();
+    ASSERT_EQ(w.robot_names.at(1), "robot1");
+    const troupe_lcm::robot_model_geometry_t& model = w.models.at(static_cast<std::size_t>(w.robot_models.at(1)));
+    EXPECT_EQ(model.name, "scout");
+    const auto cone_of = [&](const std::string& type) {
+        for (const auto& d : model.devices)
+            if (d.type == type && d.cones_count == 1) return d;
+        ADD_FAILURE() << "no " << type << " in the model";
+        return troupe_lcm::device_geometry_t{};
+    };
+    const double deg = M_PI / 180;
+    const auto laser = cone_of("laser");
+    EXPECT_NEAR(laser.cone_x_m.at(0), 0.1, 1e-6);
+    EXPECT_NEAR(laser.cone_y_m.at(0), 0.05, 1e-6);
+    EXPECT_NEAR(laser.cone_yaw_rad.at(0), 10 * deg, 1e-6);
+    EXPECT_NEAR(laser.cone_max_range_m.at(0), 6, 1e-6);
+    const auto camera = cone_of("blobfinder");
+    EXPECT_NEAR(camera.cone_x_m.at(0), 0.12, 1e-6);
+    EXPECT_NEAR(camera.cone_y_m.at(0), -0.03, 1e-6);
+    EXPECT_NEAR(camera.cone_yaw_rad.at(0), -5 * deg, 1e-6);
+    server.kill(SIGTERM);
+    server.wait_for(10s);
 }
 
 // In real time the server, too, waits for its robots before it steps.

@@ -69,9 +69,30 @@ TEST(Lanes, OnlyTheTrialsOwnDataLanesAreRecognised) {
     EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7452?ttl=0"), -1) << "the state lane";
     EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7450?ttl=0"), -1) << "the base";
     EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.68:7453?ttl=0"), -1) << "another group";
-    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7453?ttl=5"), -1) << "other options";
     EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:9000?ttl=0"), -1) << "past the last lane";
     EXPECT_EQ(troupe::data_lane_of(base, "file:///etc/passwd"), -1);
+}
+
+// A lane is its group and port; ttl and recv_buf_size are each socket's own and may differ, in any order.
+TEST(Lanes, ALaneIsMatchedByGroupAndPortWithTheOptionsThatDoNotNameItAsASet) {
+    const std::string base = "udpm://239.255.76.67:7450?ttl=0";
+    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7453"), 0) << "ttl=0 left out";
+    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7453?ttl=1"), 0) << "another ttl";
+    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7454?ttl=0&recv_buf_size=4194304"), 1) << "a receive buffer added";
+    EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7454?recv_buf_size=4194304&ttl=0"), 1) << "the options in another order";
+    EXPECT_EQ(troupe::data_lane_of("udpm://239.255.76.67:7450", "udpm://239.255.76.67:7455?ttl=0"), 2) << "a base without options";
+
+    const troupe::DataLaneMatch other = troupe::match_data_lane(base, "udpm://239.255.76.67:7453?ttl=0&reuse=1");
+    EXPECT_EQ(other.lane, -1) << "an option the server cannot weigh";
+    EXPECT_NE(other.why.find("'reuse=1'"), std::string::npos) << other.why;
+    const troupe::DataLaneMatch group = troupe::match_data_lane(base, "udpm://239.255.76.68:7453?ttl=0");
+    EXPECT_NE(group.why.find("group 239.255.76.68"), std::string::npos) << group.why;
+    EXPECT_NE(group.why.find(":7453 to :7708"), std::string::npos) << "names the trial's lanes: " << group.why;
+    const troupe::DataLaneMatch port = troupe::match_data_lane(base, "udpm://239.255.76.67:7451?ttl=0");
+    EXPECT_NE(port.why.find("port 7451"), std::string::npos) << port.why;
+    EXPECT_NE(troupe::match_data_lane(base, "tcpq://127.0.0.1:7700").why.find("not a udpm"), std::string::npos);
+    EXPECT_NE(troupe::match_data_lane("memq://", "udpm://239.255.76.67:7453").why.find("no data lanes"), std::string::npos);
+    EXPECT_EQ(troupe::match_data_lane(base, "udpm://239.255.76.67:7453?ttl=0").why, "");
 }
 
 TEST(Lanes, AReceiveBufferIsAddedOnce) {
