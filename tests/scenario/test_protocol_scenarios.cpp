@@ -170,11 +170,10 @@ TEST(ProtocolScenario, TheServerLogsAnAttachAtTheStepItsReplyNames) {
         ASSERT_TRUE(reply.accepted) << reply.reason;
         ASSERT_TRUE(raw.handle_until([&] { return !raw.data.empty(); }, 3s));
         EXPECT_EQ(raw.data.front().header.step, reply.step);
-        const std::string said = std::string(nonce == 0x1001 ? "robot robot1 attached" : "robot robot1 re-attached") +
-                                 " at step " + std::to_string(reply.step) + "\n";
+        const std::string verb = nonce == 0x1001 ? "robot robot1 attached" : "robot robot1 re-attached";
+        const std::string said = verb + " at step " + std::to_string(reply.step) + "\n";
         EXPECT_TRUE(s.wait_for_log(said, 3s)) << "no '" << said << "' in\n" << s.log_text();
-        const std::string off_by_one = " at step " + std::to_string(reply.step - 1) + "\n";
-        EXPECT_EQ(s.log_text().find("robot robot1 attached" + off_by_one), std::string::npos);
+        EXPECT_EQ(s.log_text().find(verb + " at step " + std::to_string(reply.step - 1) + "\n"), std::string::npos);
         raw.answer(raw.data.front(), raw.data.front().header.step);
     }
     server.kill(SIGTERM);
@@ -251,6 +250,12 @@ TEST(ProtocolScenario, TheTimeLimitOnTheCommandLineReplacesTheWorldsAndABadOneIs
         EXPECT_NE(said.find("--time-limit-s"), std::string::npos) << bad << ": " << said;
         std::filesystem::remove(s.path("bad.txt"));
     }
+    // A limit before one of the world's scripted events would leave it unapplied, as the world file's would.
+    const std::string with_event =
+        s.write_world("e.yaml", kTwoRobots + "events:\n  - {at_s: 50, event: robot_fail, robot: robot0}\n");
+    Process early({kBin + "/troupe-server", with_event, "--lcm-url", s.url(), "--time-limit-s", "20"}, s.path("early.txt"));
+    EXPECT_EQ(early.wait_for(10s), troupe::kExitUsage);
+    EXPECT_NE(s.text_of("early.txt").find("robot_fail event at step 500"), std::string::npos) << s.text_of("early.txt");
 }
 
 // What a robot finds at attach: its gripper in the first DATA (open and down at the trial's start),
