@@ -74,12 +74,13 @@ void RobotAdmission::on_attach(const lcm::ReceiveBuffer* rbuf, const std::string
             // The step of the first DATA this attachment gets; none of an earlier step follows.
             // A repeat of the request (its reply lost) is answered with the same step.
             links[i].first_step = sim.step_index() + (s_.round_open && links[i].answered ? 1 : 0);
-            s_.log("robot " + req.robot + (was_attached ? " re-attached" : " attached") + " at step " +
-                   std::to_string(links[i].first_step) + (lane >= 0 ? " on data lane " + std::to_string(lane) : ""));
             // Bundles (and commands heard on the data lane) only on a data lane, and only as the
             // attachment asked at its start: a repeat of the request on another channel changes nothing.
             links[i].bundled = lane >= 0 && chan == s_.channel("ATTACH_BUNDLED");
             links[i].commands_on_lane = lane >= 0 && chan == s_.channel("ATTACH_CMD_ON_LANE") && net_.hear_commands_on(lane, refusal);
+            s_.log("robot " + req.robot + (was_attached ? " re-attached" : " attached") + " at step " +
+                   std::to_string(links[i].first_step) + (lane >= 0 ? " on data lane " + std::to_string(lane) : "") +
+                   (refusal.empty() ? "" : " (" + refusal + ")"));
         }
         if (lane < 0) links[i].commands_on_lane = false;
         if (lane >= 0) {
@@ -88,7 +89,7 @@ void RobotAdmission::on_attach(const lcm::ReceiveBuffer* rbuf, const std::string
             reply.state_url = net_.state_url();
             reply.state_wanted = net_.state_lane() != nullptr;
         }
-        // Attached all the same (on the base URL): the reply says why its lane was not given.
+        // Attached all the same: the reason says what was not given as asked (a lane, commands heard on it).
         reply.reason = refusal;
         reply.accepted = true;
         reply.step = links[i].first_step;
