@@ -39,8 +39,8 @@ public:
         int lane = -1;             // data lane its DATA goes out on (-1: the base URL)
         bool bundled = false;      // its DATA goes out in readings_bundle_t on its lane (it attached on ATTACH_BUNDLED)
         bool commands_on_lane = false;  // the server hears its CMD on its data lane (it attached on ATTACH_CMD_ON_LANE)
-        // The steps whose DATA its last attachment that the server ended was sent (first, last; none
-        // before one ended): a command for one of them, after the end, is that attachment's late answer.
+        // The steps whose DATA its last detached attachment was sent (first, last; none before a
+        // detach): a command for one of them, after the detach, is that attachment's late answer.
         std::int64_t ended_first_step = 0, ended_last_step = -1;
         std::string data_channel;  // <prefix>/<robot>/DATA, built once
     };

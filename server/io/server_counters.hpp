@@ -31,7 +31,7 @@ struct ServerCounters {
     std::int64_t resent = 0;              // lock-step: readings published again to a robot that had not answered
     std::int64_t repeated = 0;            // lock-step: a robot's command repeated for a step it had already answered (ignored, not an error)
     std::int64_t dropped = 0;             // datagrams the kernel dropped on the command lane, its receive buffer full (a flood, or a burst)
-    std::int64_t after_detach = 0;        // a command of an attachment the server ended, for a step it was sent (a late answer: ignored, not an error)
+    std::int64_t after_detach = 0;        // a command of an ended attachment, for a step whose readings it was sent (a late answer: ignored, not an error)
 
     std::int64_t rejected() const { return garbled + foreign_trial + unknown_robot + stale_step + not_attached + bad_mac + replayed; }
 
