@@ -3,12 +3,20 @@
 Each worker is one `troupe-run score` process answering one JSON request
 per line (docs/TUNING.md, "The worker"); a thread per worker feeds it from
 one queue, so J workers keep J cores busy with no trial waiting on another.
+Through a launcher (a shell command template around `{command}`, e.g. srun
+on a Slurm allocation) the workers run wherever it starts them; requests and
+answers still travel through its stdin and stdout.
 """
 
 import json
+import os
 import queue
+import shlex
+import signal
 import subprocess
 import threading
+
+SLURM_LAUNCHER = "srun --nodes=1 --ntasks=1 --exclusive --quiet {command}"
 
 
 class WorkerError(RuntimeError):
@@ -16,10 +24,17 @@ class WorkerError(RuntimeError):
 
 
 class ScorePool:
-    def __init__(self, troupe_run, jobs):
+    def __init__(self, troupe_run, jobs, launcher=None):
+        if launcher:
+            # In a session of its own, so that a stop can signal the launcher and what it started (srun
+            # passes the signal on to its step); a worker's stdin closing is its end either way.
+            command = ["/bin/sh", "-c", launcher.replace("{command}", shlex.join([troupe_run, "score"]))]
+        else:
+            command = [troupe_run, "score"]
+        self._launched = bool(launcher)
         self._workers = [
-            subprocess.Popen([troupe_run, "score"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                             text=True, bufsize=1)
+            subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1,
+                             start_new_session=self._launched)
             for _ in range(jobs)
         ]
 
@@ -30,12 +45,21 @@ class ScorePool:
                 try:
                     w.wait(timeout=5)
                 except subprocess.TimeoutExpired:
-                    w.kill()
+                    self._stop(w)
 
     def kill(self):
         for w in self._workers:
             if w.poll() is None:
-                w.kill()
+                self._stop(w)
+
+    def _stop(self, worker):
+        if not self._launched:
+            worker.kill()
+            return
+        try:
+            os.killpg(worker.pid, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
 
     def __enter__(self):
         return self

@@ -4,7 +4,9 @@
     tools/troupe tune --algorithm timer [--world worlds/env1.yaml ...] [--budget 2000] [--jobs 2]
 
 Each candidate parameter set runs K trials (seeds) on each world, in process
-and in parallel (`troupe-run score` workers); its value is the mean, or a low
+and in parallel (`troupe-run score` workers; with --slurm or --launcher they
+run as job steps of a Slurm allocation, or wherever a launcher starts them);
+its value is the mean, or a low
 quantile, of their Util_Final (or of Util at a horizon). CMA-ES (the `cmaes`
 library, Debian's python3-cmaes) proposes the candidates a generation at a
 time; candidate 0 is the study's own parameters, so every study measures them
@@ -30,7 +32,7 @@ import time
 import cmaes
 import numpy as np
 
-from score_pool import ScorePool, WorkerError
+from score_pool import SLURM_LAUNCHER, ScorePool, WorkerError
 import tune_report
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -83,13 +85,31 @@ def parse_args(argv):
                    help="the trials' time limit (0: the world's own; a trial still running then is truncated)")
     p.add_argument("--robots", type=int, default=0, help="team size (0: the world's own robots)")
     p.add_argument("--eval-seeds", type=int, default=20, help="fresh trials per world for the final comparison (default 20)")
-    p.add_argument("--jobs", "-j", type=int, default=os.cpu_count() or 1, help="trials side by side (default: the core count)")
+    p.add_argument("--jobs", "-j", type=int, help="trials side by side (default: the core count; with --slurm, the allocation's tasks)")
+    p.add_argument("--launcher", metavar="TEMPLATE",
+                   help="start each troupe-run score worker through this shell command template, {command} being its "
+                        "command line (e.g. on other hosts: the same paths there)")
+    p.add_argument("--slurm", action="store_true",
+                   help="run the workers as job steps of the Slurm allocation this runs in (salloc or sbatch): "
+                        f"--launcher '{SLURM_LAUNCHER}'")
     p.add_argument("--seed", type=int, default=2007, help="the study's seed: trial seeds and the sampler's draws")
     p.add_argument("--out", help="the study's folder (default results/tune/<algorithm>-<worlds>)")
     p.add_argument("--bin", default=os.path.join(root, "build", "bin"), help="where troupe-run is")
     p.add_argument("--no-plot", action="store_true", help="do not draw convergence.png")
     a = p.parse_args(argv)
     a.world = [os.path.abspath(w) for w in (a.world or [os.path.join(root, "worlds", "env1.yaml")])]
+    if a.slurm:
+        if a.launcher:
+            fail("--slurm and --launcher: give one (--slurm is a launcher through srun)")
+        if not os.environ.get("SLURM_JOB_ID"):
+            fail("--slurm: not inside a Slurm allocation (no SLURM_JOB_ID); run it under salloc or in an sbatch script")
+        a.launcher = SLURM_LAUNCHER
+        if a.jobs is None:
+            a.jobs = _whole(os.environ.get("SLURM_NTASKS", "")) or 1
+    if a.launcher is not None and "{command}" not in a.launcher:
+        fail(f"--launcher must contain {{command}} (got {a.launcher!r})")
+    if a.jobs is None:
+        a.jobs = os.cpu_count() or 1
     for w in a.world:
         if not os.path.isfile(w):
             fail(f"--world: no such world file: {w}")
@@ -110,6 +130,11 @@ def parse_args(argv):
     if not os.access(a.troupe_run, os.X_OK):
         fail(f"no troupe-run in {a.bin} (build first: tools/troupe build, or give --bin)")
     return a
+
+
+def _whole(text):
+    """The whole number text spells, or None."""
+    return int(text) if text.isdigit() else None
 
 
 def _number(text):
@@ -350,7 +375,7 @@ def main(argv):
     started = time.monotonic()
     ran = 0
     refused = {}  # candidate number -> why its trials were refused
-    with ScorePool(args.troupe_run, args.jobs) as pool, open(log_path, "a") as log:
+    with ScorePool(args.troupe_run, args.jobs, args.launcher) as pool, open(log_path, "a") as log:
 
         def run(requests, on_answer):
             """Runs the requests the log does not answer already; on_answer(request, answer) for all."""

@@ -1,0 +1,171 @@
+#!/usr/bin/env bash
+# troupe on a real Slurm cluster: Debian's slurm-wlm and munge, a cluster of
+# this machine (tests/scenario/slurm_cluster.sh) started for the case and
+# stopped at its end, whatever happens.
+#   slurm.sh BIN_DIR SOURCE_DIR CASE
+# CASE:
+#   shards    one node with the machine's cores; tools/slurm/paper.sbatch, the
+#             study's job array, submitted as it ships on a short experiment of
+#             the study's shape (tests/scenario/paper_short.yaml: every
+#             environment and algorithm, one trial each, 300 s) as 3 shards;
+#             merged, the table and every trial's state equal one run of the
+#             same file on one machine, bit for bit.
+#   tune      one node; the tuner with --slurm under salloc (its workers job
+#             steps through srun), killed with SIGKILL part way and run again:
+#             it ends exactly as the same study run locally without Slurm.
+#   launcher  two nodes (two namespaces joined by a veth pair); one lock-step
+#             trial with its robot processes on both nodes through
+#             `srun -w {host}` as troupe-run's launcher equals the same trial
+#             on one host, bit for bit.
+set -euo pipefail
+bin=$(cd "$1" && pwd) root=$(cd "$2" && pwd) case=$3
+source "$root/tests/scenario/slurm_cluster.sh"
+dir=$(mktemp -d /tmp/troupe-slurm-XXXXXX)
+cleanup() { cluster_stop; rm -rf "$dir"; }
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+fail() {
+  echo "slurm $case: FAIL: $*" >&2
+  for f in "$dir"/slurm-*.out "$dir"/cluster/log/*; do [[ -s $f ]] && { echo "== $f"; tail -15 "$f"; } >&2; done
+  exit 1
+}
+started=$SECONDS
+
+# Processes named $1 that run as job steps of the cluster (their environment names a Slurm step),
+# counted per node namespace: prints "node1count node2count".
+steps_per_node() {
+  local want=$1 counts=() n pid env net
+  for ((n = 1; n <= cluster_nodes; n++)); do counts+=(0); done
+  local nets=()
+  for pid in "${cluster_holders[@]}"; do nets+=("$(readlink "/proc/$pid/ns/net")"); done
+  for comm in /proc/[0-9]*/comm; do
+    [[ $(cat "$comm" 2>/dev/null) == "$want" ]] || continue
+    pid=${comm%/comm}
+    env=$(tr '\0' '\n' <"$pid/environ" 2>/dev/null) || continue
+    grep -q '^SLURM_STEP_ID=' <<<"$env" || continue
+    net=$(readlink "$pid/ns/net" 2>/dev/null) || continue
+    for ((n = 0; n < cluster_nodes; n++)); do [[ $net == "${nets[$n]}" ]] && counts[n]=$((counts[n] + 1)); done
+  done
+  echo "${counts[*]}"
+}
+
+case $case in
+shards)
+  cluster_start "$dir/cluster" 1 "$(nproc)" || fail "the cluster did not start"
+  experiment=$root/tests/scenario/paper_short.yaml
+  # The script as users submit it; only its settings and the array's size are given here.
+  TROUPE_ROOT=$root TROUPE_BIN=$bin TROUPE_EXPERIMENT=$experiment TROUPE_RESULTS=$dir/paper \
+    on_node 1 timeout 600 sbatch --wait --quiet --array=1-3 --cpus-per-task=1 --chdir="$dir" \
+    --output="$dir/slurm-%A_%a.out" "$root/tools/slurm/paper.sbatch" || fail "the job array failed"
+  for k in 1 2 3; do
+    grep -q "shard $k/3 of $experiment on node1" "$dir"/slurm-*_"$k".out || fail "array task $k did not run shard $k/3 on node1"
+  done
+  "$bin/troupe-run" --no-plots merge "$dir"/paper-shard-{1,2,3} --out "$dir/merged" >"$dir/merge.out" 2>&1 ||
+    fail "merge failed: $(cat "$dir/merge.out")"
+  # The same file on one machine, without Slurm.
+  "$root/tools/in_netns.sh" "$bin/troupe-run" --no-plots experiment "$experiment" --jobs 2 --out "$dir/one" >"$dir/one.out" 2>&1 ||
+    fail "the one-machine run failed: $(tail -5 "$dir/one.out")"
+  /usr/bin/python3 - "$dir" <<'PY' || fail "the merged shards differ from the one-machine run"
+import csv, json, os, sys
+d = sys.argv[1]
+shards = [sorted(os.listdir(f"{d}/paper-shard-{k}/trials")) for k in (1, 2, 3)]
+assert all(shards), f"a shard ran no trial: {[len(s) for s in shards]}"
+assert sum(map(len, shards)) == len(set(sum(shards, []))) == 12, f"the shards hold {[len(s) for s in shards]} trials, not 12 apart"
+one_summary, merged_summary = (open(f"{d}/{r}/summary.csv", "rb").read() for r in ("one", "merged"))
+assert one_summary == merged_summary, "summary.csv differs"
+def table(run):  # trials.csv without the wall-clock column, the one a run on another machine changes
+    rows = list(csv.reader(open(f"{d}/{run}/trials.csv")))
+    wall = rows[0].index("wall_time_s")
+    return [r[:wall] + r[wall + 1:] for r in rows]
+one, merged = table("one"), table("merged")
+assert len(one) == 13, f"{len(one) - 1} trials in the one-machine table"
+assert one == merged, "trials.csv differs:\n" + "\n".join(f"{a}\n{b}" for a, b in zip(one, merged) if a != b)
+keys = sorted(os.listdir(f"{d}/one/trials"))
+assert keys == sorted(os.listdir(f"{d}/merged/trials")), "other trial keys"
+for key in keys:
+    a, b = (json.load(open(f"{d}/{r}/trials/{key}/results.json")) for r in ("one", "merged"))
+    assert a["state_hash"] == b["state_hash"], f"{key}: state {a['state_hash']} vs {b['state_hash']}"
+    assert a["util_final"] == b["util_final"] and a["steps"] == b["steps"], key
+print(f"slurm shards: 3 array tasks, {len(keys)} trials merged, summary.csv, trials.csv and every state hash equal one machine's")
+PY
+  ;;
+
+tune)
+  cluster_start "$dir/cluster" 1 "$(nproc)" || fail "the cluster did not start"
+  tune=(/usr/bin/python3 "$root/tools/tune/troupe_tune.py" --bin "$bin" --algorithm timer --budget 60 --seeds 3
+        --eval-seeds 3 --no-plot)
+  timeout 600 "${tune[@]}" --jobs 2 --out "$dir/local" 2>"$dir/local.err" || fail "the local study failed: $(tail -5 "$dir/local.err")"
+  whole=$(wc -l <"$dir/local/evaluations.jsonl")
+  # On the allocation: the tuner runs where salloc runs it, its two workers as job steps.
+  on_node 1 salloc --quiet --ntasks=2 bash -c 'echo $$ >"$1/tuner.pid"; shift; exec "$@"' tuner "$dir" \
+    "${tune[@]}" --slurm --out "$dir/slurm" 2>"$dir/slurm-first.err" &
+  first=$!
+  log=$dir/slurm/evaluations.jsonl most=0
+  deadline=$((SECONDS + 300))
+  while (( $(cat "$log" 2>/dev/null | wc -l) < 30 )); do
+    kill -0 $first 2>/dev/null || fail "the tuner on Slurm ended early: $(tail -5 "$dir/slurm-first.err")"
+    ((SECONDS < deadline)) || fail "the tuner on Slurm ran fewer than 30 trials in 300 s"
+    n=$(steps_per_node troupe-run)
+    ((n > most)) && most=$n
+    sleep 0.1
+  done
+  kill -9 "$(cat "$dir/tuner.pid")"  # no chance to tidy up
+  wait $first 2>/dev/null || true
+  done_before=$(wc -l <"$log")
+  ((most == 2)) || fail "expected 2 troupe-run score workers as job steps of the allocation, saw at most $most"
+  ((done_before < whole)) || fail "the tuner was not killed part way ($done_before of $whole trials)"
+  on_node 1 timeout 600 salloc --quiet --ntasks=2 "${tune[@]}" --slurm --out "$dir/slurm" 2>"$dir/slurm-second.err" ||
+    fail "the resumed tuner on Slurm failed: $(tail -5 "$dir/slurm-second.err")"
+  (( $(wc -l <"$log") == whole )) || fail "the resumed study ran $(wc -l <"$log") trials in all, the local one $whole"
+  /usr/bin/python3 - "$dir/local/tune.json" "$dir/slurm/tune.json" <<'PY' || fail "the study on Slurm differs from the local one"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for k in ("values", "tuned", "fresh", "best_value", "best_candidate"):
+    assert a[k] == b[k], f"{k}: {a[k]!r:.200} vs {b[k]!r:.200}"
+print(f"slurm tune: killed and resumed on the allocation, {len(a['values'])} candidates, best {a['best_value']:.2f}, as the local study")
+PY
+  echo "slurm tune: the first run was killed after $done_before of $whole trials"
+  ;;
+
+launcher)
+  cluster_start "$dir/cluster" 2 2 || fail "the cluster did not start"
+  url="udpm://239.255.76.67:7800?ttl=1"
+  trial=(trial "$root/worlds/env1.yaml" --algorithm timer --seed 5 --time-limit-s 600 --lcm-url "$url" --timeout-s 120)
+  # troupe-run and the server on node1, where salloc runs; robot process k on node k mod 2 + 1, each a job step.
+  on_node 1 timeout 300 salloc --quiet --nodes=2 --ntasks-per-node=2 "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/two" \
+    --launcher 'srun --nodes=1 --ntasks=1 --exclusive --quiet -w {host} {command}' --hosts node1,node2 >"$dir/two.out" 2>&1 &
+  runner=$!
+  most="0 0"
+  while kill -0 $runner 2>/dev/null; do
+    read -r a b <<<"$(steps_per_node troupe-robot)"
+    read -r ma mb <<<"$most"
+    most="$((a > ma ? a : ma)) $((b > mb ? b : mb))"
+    sleep 0.05
+  done
+  wait $runner || fail "the trial with robots on two Slurm nodes failed: $(tail -20 "$dir/two.out")"
+  [[ $most == "2 2" ]] || fail "expected 2 troupe-robot job steps on each node, saw at most $most (node1 node2)"
+  grep -q '"status": "ok"' "$dir/two/trial.json" || fail "trial.json does not say ok"
+  # The same trial with every process on node1, no Slurm.
+  on_node 1 "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/one" >"$dir/one.out" 2>&1 ||
+    fail "the one-host trial failed: $(tail -20 "$dir/one.out")"
+  /usr/bin/python3 - "$dir/one/results.json" "$dir/two/results.json" <<'PY' || fail "the results differ"
+import json, sys
+one, two = (json.load(open(p)) for p in sys.argv[1:3])
+for r in (one, two):
+    for k in ("wall_time_s", "stepping_wall_time_s", "world_file"):  # the world file is a copy in each trial folder
+        r.pop(k)
+    r["counters"].pop("resent")  # how often UDP lost (or delayed) a datagram is not part of the trial
+    r["counters"].pop("repeated")
+if one != two:
+    for k in one:
+        if one[k] != two.get(k):
+            print(f"differs: {k}: {one[k]!r:.200} vs {two.get(k)!r:.200}")
+    sys.exit(1)
+assert one["steps"] > 500, one["steps"]
+print(f"slurm launcher: robots on two Slurm nodes and on one host: {one['steps']} steps, Util_Final {one['util_final']:.1f}, state {one['state_hash']}")
+PY
+  ;;
+
+*) echo "slurm.sh: unknown case '$case' (shards, tune or launcher)" >&2; exit 2 ;;
+esac
+echo "slurm $case: passed in $((SECONDS - started)) s"
