@@ -94,6 +94,17 @@ add_test(NAME Scenario.RobotsOnAnotherHostThroughALauncherGiveTheSameTrial
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenario/two_hosts.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Scenario.RobotsOnAnotherHostThroughALauncherGiveTheSameTrial PROPERTIES TIMEOUT 180 LABELS scenario)
 
+# On a real Slurm cluster (slurm-wlm and munge, which tools/troupe installs): a throwaway cluster
+# of this machine per case, its nodes network namespaces (needs root, as CI has).
+function(troupe_slurm_case name case)
+  add_test(NAME Slurm.${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenario/slurm.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(Slurm.${name} PROPERTIES TIMEOUT 600 LABELS "scenario;slurm")
+endfunction()
+troupe_slurm_case(AJobArrayOfShardsMergesIntoTheOneMachineTable shards)
+troupe_slurm_case(TheTunerOnAnAllocationKilledAndResumedEndsAsALocalStudy tune)
+troupe_slurm_case(RobotsOfOneTrialOnTwoNodesThroughSrunGiveTheSameTrial launcher)
+
 if(TROUPE_BUILD_JAVA AND TARGET troupe_lcm_jar)
   add_test(NAME lcm_spy_finds_every_troupe_type
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenario/spy_finds_types.sh ${PROJECT_SOURCE_DIR}/tools/troupe ${CMAKE_BINARY_DIR})

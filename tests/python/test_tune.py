@@ -103,10 +103,16 @@ class Study(unittest.TestCase):
                              (["--objective", "speed"], "--objective must be util_final or util_at:H"),
                              (["--statistic", "q200"], "--statistic must be mean or qNN"),
                              (["--world", "/no/such.yaml"], "no such world file"),
-                             (["--objective", "util_at:900", "--time-limit-s", "600"], "before the horizon")):
+                             (["--objective", "util_at:900", "--time-limit-s", "600"], "before the horizon"),
+                             (["--launcher", "ssh somewhere"], "--launcher must contain {command}")):
             p = tune(os.path.join(self.dir, "bad"), *extra, check=False)
             self.assertEqual(p.returncode, 2, (extra, p.stderr))
             self.assertIn(words, p.stderr, extra)
+        outside = {k: v for k, v in os.environ.items() if not k.startswith("SLURM_")}
+        slurm = subprocess.run(TUNE + SMALL + ["--slurm", "--out", os.path.join(self.dir, "bad")], env=outside,
+                               capture_output=True, text=True, timeout=60)
+        self.assertEqual(slurm.returncode, 2)
+        self.assertIn("--slurm: not inside a Slurm allocation", slurm.stderr)
         standard = subprocess.run(TUNE + ["--algorithm", "standard", "--out", os.path.join(self.dir, "s")],
                                   capture_output=True, text=True, timeout=60)
         self.assertEqual(standard.returncode, 2)

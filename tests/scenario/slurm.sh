@@ -41,7 +41,7 @@ steps_per_node() {
   for comm in /proc/[0-9]*/comm; do
     [[ $(cat "$comm" 2>/dev/null) == "$want" ]] || continue
     pid=${comm%/comm}
-    env=$(tr '\0' '\n' <"$pid/environ" 2>/dev/null) || continue
+    env=$( { tr '\0' '\n' <"$pid/environ"; } 2>/dev/null) || continue
     grep -q '^SLURM_STEP_ID=' <<<"$env" || continue
     net=$(readlink "$pid/ns/net" 2>/dev/null) || continue
     for ((n = 0; n < cluster_nodes; n++)); do [[ $net == "${nets[$n]}" ]] && counts[n]=$((counts[n] + 1)); done

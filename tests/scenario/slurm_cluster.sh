@@ -14,7 +14,10 @@
 #   cluster_start DIR NODES CPUS   NODES 1 or 2 (node1, node2); CPUS per node
 #   on_node N CMD...               run CMD in node N's namespaces
 #   cluster_stop                   cancel every job, stop the daemons, kill what is left in the nodes
-# The cluster is stopped by cluster_stop, which the caller's EXIT trap must call.
+# The cluster is stopped by cluster_stop, which the caller's EXIT trap must call. Should the
+# caller be killed outright (SIGKILL), the daemons and the nodes' holders die with it (a
+# parent-death signal); job steps running then end on their own (a shard when its trials
+# are done, a tuner's worker when its stdin closes, a robot when its server falls silent).
 
 cluster_dir= cluster_nodes=0
 cluster_holders=() cluster_daemons=()
@@ -26,7 +29,7 @@ on_node() { local n=$1; shift; nsenter -t "${cluster_holders[$((n - 1))]}" -n -u
 cluster_start() {
   cluster_dir=$1 cluster_nodes=$2
   local cpus=$3 d=$1 n
-  for tool in munged slurmctld slurmd srun sbatch sinfo scancel squeue nsenter unshare ip; do
+  for tool in munged slurmctld slurmd srun sbatch sinfo scancel squeue nsenter unshare setpriv ip; do
     command -v "$tool" >/dev/null || { cluster_say "no $tool (tools/troupe setup installs slurm-wlm and munge)"; return 1; }
   done
   mkdir -p "$d"/{munge,state,spool,log}
@@ -36,7 +39,7 @@ cluster_start() {
 
   # A node is a network and UTS namespace held open by a sleeping process.
   for ((n = 1; n <= cluster_nodes; n++)); do
-    unshare -n -u sleep 3600 &
+    setpriv --pdeathsig KILL unshare -n -u sleep 3600 &
     cluster_holders+=($!)
   done
   sleep 0.2
@@ -93,7 +96,7 @@ PartitionName=troupe Nodes=$names Default=YES MaxTime=INFINITE State=UP
 EOF
   export SLURM_CONF=$d/slurm.conf
 
-  munged -F -f --socket="$d/munge/munge.socket" --key-file="$d/munge/munge.key" --pid-file="$d/munge/munged.pid" \
+  setpriv --pdeathsig KILL munged -F -f --socket="$d/munge/munge.socket" --key-file="$d/munge/munge.key" --pid-file="$d/munge/munged.pid" \
     --log-file="$d/log/munged.log" --seed-file="$d/munge/munged.seed" 2>>"$d/log/munged.err" &
   cluster_daemons+=($!)
   local deadline=$((SECONDS + 60))
@@ -101,10 +104,10 @@ EOF
     ((SECONDS < deadline)) || { cluster_say "munged did not start: $(tail -5 "$d/log/munged.log" "$d/log/munged.err" 2>&1)"; return 1; }
     sleep 0.1
   done
-  on_node 1 slurmctld -D -c -f "$d/slurm.conf" 2>>"$d/log/slurmctld.err" &
+  setpriv --pdeathsig KILL nsenter -t "${cluster_holders[0]}" -n -u slurmctld -D -c -f "$d/slurm.conf" 2>>"$d/log/slurmctld.err" &
   cluster_daemons+=($!)
   for ((n = 1; n <= cluster_nodes; n++)); do
-    on_node $n slurmd -D -f "$d/slurm.conf" 2>>"$d/log/slurmd-node$n.err" &
+    setpriv --pdeathsig KILL nsenter -t "${cluster_holders[$((n - 1))]}" -n -u slurmd -D -f "$d/slurm.conf" 2>>"$d/log/slurmd-node$n.err" &
     cluster_daemons+=($!)
   done
   # Up when every node is idle.
