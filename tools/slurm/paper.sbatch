@@ -25,7 +25,7 @@
 #SBATCH --array=1-12
 #SBATCH --ntasks=1
 #SBATCH --cpus-per-task=2
-#SBATCH --time=02:00:00
+#SBATCH --time=00:30:00
 set -euo pipefail
 
 root=${TROUPE_ROOT:-${SLURM_SUBMIT_DIR:-$PWD}}
