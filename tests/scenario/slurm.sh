@@ -10,9 +10,10 @@
 #             environment and algorithm, one trial each, 300 s) as 3 shards;
 #             merged, the table and every trial's state equal one run of the
 #             same file on one machine, bit for bit.
-#   tune      one node; the tuner with --slurm under salloc (its workers job
-#             steps through srun), killed with SIGKILL part way and run again:
-#             it ends exactly as the same study run locally without Slurm.
+#   tune      one node; a study begun without Slurm and killed, resumed with
+#             --slurm under salloc (its workers job steps through srun), killed
+#             again and resumed to its end: it ends exactly as the same study
+#             run unbroken without Slurm.
 #   launcher  two nodes (two namespaces joined by a veth pair); one lock-step
 #             trial with its robot processes on both nodes through
 #             `srun -w {host}` as troupe-run's launcher equals the same trial
@@ -96,35 +97,43 @@ tune)
         --eval-seeds 3 --no-plot)
   timeout 600 "${tune[@]}" --jobs 2 --out "$dir/local" 2>"$dir/local.err" || fail "the local study failed: $(tail -5 "$dir/local.err")"
   whole=$(wc -l <"$dir/local/evaluations.jsonl")
-  # On the allocation: the tuner runs where salloc runs it, its two workers as job steps.
-  on_node 1 salloc --quiet --ntasks=2 bash -c 'echo $$ >"$1/tuner.pid"; shift; exec "$@"' tuner "$dir" \
-    "${tune[@]}" --slurm --out "$dir/slurm" 2>"$dir/slurm-first.err" &
-  first=$!
   log=$dir/slurm/evaluations.jsonl most=0
-  deadline=$((SECONDS + 300))
-  while (( $(cat "$log" 2>/dev/null | wc -l) < 30 )); do
-    kill -0 $first 2>/dev/null || fail "the tuner on Slurm ended early: $(tail -5 "$dir/slurm-first.err")"
-    ((SECONDS < deadline)) || fail "the tuner on Slurm ran fewer than 30 trials in 300 s"
-    n=$(steps_per_node troupe-run)
-    ((n > most)) && most=$n
-    sleep 0.1
-  done
-  kill -9 "$(cat "$dir/tuner.pid")"  # no chance to tidy up
-  wait $first 2>/dev/null || true
+  # Runs the tuner (through the command before it, if any) until its log holds $1 trials, then kills it
+  # with SIGKILL, no chance to tidy up; meanwhile counts its workers that run as job steps (most).
+  until_killed() {
+    local lines=$1 label=$2; shift 2
+    "$@" bash -c 'echo $$ >"$1/tuner.pid"; shift; exec "$@"' tuner "$dir" "${tune[@]}" --out "$dir/slurm" \
+      ${label:+--slurm} 2>"$dir/tuner-$lines.err" &
+    local pid=$! deadline=$((SECONDS + 300)) n
+    while (( $(cat "$log" 2>/dev/null | wc -l) < lines )); do
+      kill -0 $pid 2>/dev/null || fail "the tuner ended before $lines trials: $(tail -5 "$dir/tuner-$lines.err")"
+      ((SECONDS < deadline)) || fail "the tuner ran fewer than $lines trials in 300 s"
+      n=$(steps_per_node troupe-run)
+      ((n > most)) && most=$n
+      sleep 0.1
+    done
+    kill -9 "$(cat "$dir/tuner.pid")"
+    wait $pid 2>/dev/null || true
+  }
+  # Begun on this machine without Slurm, killed; resumed on the allocation (the tuner where salloc runs
+  # it, its two workers job steps), killed again; resumed on a new allocation to the end.
+  until_killed 15 "" on_node 1
+  ((most == 0)) || fail "a worker of the tuner without --slurm ran as a job step"
+  until_killed 40 slurm on_node 1 salloc --quiet --ntasks=2
   done_before=$(wc -l <"$log")
   ((most == 2)) || fail "expected 2 troupe-run score workers as job steps of the allocation, saw at most $most"
   ((done_before < whole)) || fail "the tuner was not killed part way ($done_before of $whole trials)"
-  on_node 1 timeout 600 salloc --quiet --ntasks=2 "${tune[@]}" --slurm --out "$dir/slurm" 2>"$dir/slurm-second.err" ||
-    fail "the resumed tuner on Slurm failed: $(tail -5 "$dir/slurm-second.err")"
+  on_node 1 timeout 600 salloc --quiet --ntasks=2 "${tune[@]}" --slurm --out "$dir/slurm" 2>"$dir/slurm-last.err" ||
+    fail "the resumed tuner on Slurm failed: $(tail -5 "$dir/slurm-last.err")"
   (( $(wc -l <"$log") == whole )) || fail "the resumed study ran $(wc -l <"$log") trials in all, the local one $whole"
   /usr/bin/python3 - "$dir/local/tune.json" "$dir/slurm/tune.json" <<'PY' || fail "the study on Slurm differs from the local one"
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
 for k in ("values", "tuned", "fresh", "best_value", "best_candidate"):
     assert a[k] == b[k], f"{k}: {a[k]!r:.200} vs {b[k]!r:.200}"
-print(f"slurm tune: killed and resumed on the allocation, {len(a['values'])} candidates, best {a['best_value']:.2f}, as the local study")
+print(f"slurm tune: begun locally, resumed on allocations, {len(a['values'])} candidates, best {a['best_value']:.2f}, as the unbroken local study")
 PY
-  echo "slurm tune: the first run was killed after $done_before of $whole trials"
+  echo "slurm tune: killed after 15 or more trials (locally) and $done_before of $whole (on Slurm)"
   ;;
 
 launcher)
