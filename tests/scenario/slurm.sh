@@ -22,7 +22,33 @@ set -euo pipefail
 bin=$(cd "$1" && pwd) root=$(cd "$2" && pwd) case=$3
 source "$root/tests/scenario/slurm_cluster.sh"
 dir=$(mktemp -d /tmp/troupe-slurm-XXXXXX)
-cleanup() { cluster_stop; rm -rf "$dir"; }
+# Long commands run as background jobs the script waits for (run_waited), so that a signal
+# to the script is acted on at once, and the job is ended before the cluster is stopped.
+# "on_node N CMD" is run as nsenter's command line, so that the job's pid is CMD's own; each
+# job dies with the script, should the script be killed outright.
+waited=
+as_command() {
+  if [[ $1 == on_node ]]; then set -- nsenter -t "${cluster_holders[$(($2 - 1))]}" -n -u "${@:3}"; fi
+  command=(setpriv --pdeathsig KILL "$@")
+}
+run_waited() {
+  as_command "$@"
+  "${command[@]}" &
+  waited=$!
+  local status=0
+  wait $waited || status=$?
+  waited=
+  return $status
+}
+cleanup() {
+  set +e
+  if [[ -n $waited ]]; then
+    kill "$waited" 2>/dev/null
+    wait "$waited" 2>/dev/null
+  fi
+  cluster_stop
+  rm -rf "$dir"
+}
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 fail() {
@@ -55,16 +81,16 @@ shards)
   cluster_start "$dir/cluster" 1 "$(nproc)" || fail "the cluster did not start"
   experiment=$root/tests/scenario/paper_short.yaml
   # The script as users submit it; only its settings and the array's size are given here.
-  TROUPE_ROOT=$root TROUPE_BIN=$bin TROUPE_EXPERIMENT=$experiment TROUPE_RESULTS=$dir/paper \
-    on_node 1 timeout 600 sbatch --wait --quiet --array=1-3 --cpus-per-task=1 --chdir="$dir" \
+  export TROUPE_ROOT=$root TROUPE_BIN=$bin TROUPE_EXPERIMENT=$experiment TROUPE_RESULTS=$dir/paper
+  run_waited on_node 1 timeout 600 sbatch --wait --quiet --array=1-3 --cpus-per-task=1 --chdir="$dir" \
     --output="$dir/slurm-%A_%a.out" "$root/tools/slurm/paper.sbatch" || fail "the job array failed"
   for k in 1 2 3; do
     grep -q "shard $k/3 of $experiment on node1" "$dir"/slurm-*_"$k".out || fail "array task $k did not run shard $k/3 on node1"
   done
-  "$bin/troupe-run" --no-plots merge "$dir"/paper-shard-{1,2,3} --out "$dir/merged" >"$dir/merge.out" 2>&1 ||
+  run_waited "$bin/troupe-run" --no-plots merge "$dir"/paper-shard-{1,2,3} --out "$dir/merged" >"$dir/merge.out" 2>&1 ||
     fail "merge failed: $(cat "$dir/merge.out")"
   # The same file on one machine, without Slurm.
-  "$root/tools/in_netns.sh" "$bin/troupe-run" --no-plots experiment "$experiment" --jobs 2 --out "$dir/one" >"$dir/one.out" 2>&1 ||
+  run_waited "$root/tools/in_netns.sh" "$bin/troupe-run" --no-plots experiment "$experiment" --jobs 2 --out "$dir/one" >"$dir/one.out" 2>&1 ||
     fail "the one-machine run failed: $(tail -5 "$dir/one.out")"
   /usr/bin/python3 - "$dir" <<'PY' || fail "the merged shards differ from the one-machine run"
 import csv, json, os, sys
@@ -95,16 +121,18 @@ tune)
   cluster_start "$dir/cluster" 1 "$(nproc)" || fail "the cluster did not start"
   tune=(/usr/bin/python3 "$root/tools/tune/troupe_tune.py" --bin "$bin" --algorithm timer --budget 60 --seeds 3
         --eval-seeds 3 --no-plot)
-  timeout 600 "${tune[@]}" --jobs 2 --out "$dir/local" 2>"$dir/local.err" || fail "the local study failed: $(tail -5 "$dir/local.err")"
+  run_waited timeout 600 "${tune[@]}" --jobs 2 --out "$dir/local" 2>"$dir/local.err" || fail "the local study failed: $(tail -5 "$dir/local.err")"
   whole=$(wc -l <"$dir/local/evaluations.jsonl")
   log=$dir/slurm/evaluations.jsonl most=0
   # Runs the tuner (through the command before it, if any) until its log holds $1 trials, then kills it
   # with SIGKILL, no chance to tidy up; meanwhile counts its workers that run as job steps (most).
   until_killed() {
     local lines=$1 label=$2; shift 2
-    "$@" bash -c 'echo $$ >"$1/tuner.pid"; shift; exec "$@"' tuner "$dir" "${tune[@]}" --out "$dir/slurm" \
+    as_command "$@"
+    "${command[@]}" bash -c 'echo $$ >"$1/tuner.pid"; shift; exec "$@"' tuner "$dir" "${tune[@]}" --out "$dir/slurm" \
       ${label:+--slurm} 2>"$dir/tuner-$lines.err" &
     local pid=$! deadline=$((SECONDS + 300)) n
+    waited=$pid
     while (( $(cat "$log" 2>/dev/null | wc -l) < lines )); do
       kill -0 $pid 2>/dev/null || fail "the tuner ended before $lines trials: $(tail -5 "$dir/tuner-$lines.err")"
       ((SECONDS < deadline)) || fail "the tuner ran fewer than $lines trials in 300 s"
@@ -114,6 +142,7 @@ tune)
     done
     kill -9 "$(cat "$dir/tuner.pid")"
     wait $pid 2>/dev/null || true
+    waited=
   }
   # Begun on this machine without Slurm, killed; resumed on the allocation (the tuner where salloc runs
   # it, its two workers job steps), killed again; resumed on a new allocation to the end.
@@ -123,7 +152,7 @@ tune)
   done_before=$(wc -l <"$log")
   ((most == 2)) || fail "expected 2 troupe-run score workers as job steps of the allocation, saw at most $most"
   ((done_before < whole)) || fail "the tuner was not killed part way ($done_before of $whole trials)"
-  on_node 1 timeout 600 salloc --quiet --ntasks=2 "${tune[@]}" --slurm --out "$dir/slurm" 2>"$dir/slurm-last.err" ||
+  run_waited on_node 1 timeout 600 salloc --quiet --ntasks=2 "${tune[@]}" --slurm --out "$dir/slurm" 2>"$dir/slurm-last.err" ||
     fail "the resumed tuner on Slurm failed: $(tail -5 "$dir/slurm-last.err")"
   (( $(wc -l <"$log") == whole )) || fail "the resumed study ran $(wc -l <"$log") trials in all, the local one $whole"
   /usr/bin/python3 - "$dir/local/tune.json" "$dir/slurm/tune.json" <<'PY' || fail "the study on Slurm differs from the local one"
@@ -141,9 +170,9 @@ launcher)
   url="udpm://239.255.76.67:7800?ttl=1"
   trial=(trial "$root/worlds/env1.yaml" --algorithm timer --seed 5 --time-limit-s 600 --lcm-url "$url" --timeout-s 120)
   # troupe-run and the server on node1, where salloc runs; robot process k on node k mod 2 + 1, each a job step.
-  on_node 1 timeout 300 salloc --quiet --nodes=2 --ntasks-per-node=2 "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/two" \
+  setpriv --pdeathsig KILL nsenter -t "${cluster_holders[0]}" -n -u timeout 300 salloc --quiet --nodes=2 --ntasks-per-node=2 "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/two" \
     --launcher 'srun --nodes=1 --ntasks=1 --exclusive --quiet -w {host} {command}' --hosts node1,node2 >"$dir/two.out" 2>&1 &
-  runner=$!
+  runner=$! waited=$!
   most="0 0"
   while kill -0 $runner 2>/dev/null; do
     read -r a b <<<"$(steps_per_node troupe-robot)"
@@ -152,10 +181,11 @@ launcher)
     sleep 0.05
   done
   wait $runner || fail "the trial with robots on two Slurm nodes failed: $(tail -20 "$dir/two.out")"
+  waited=
   [[ $most == "2 2" ]] || fail "expected 2 troupe-robot job steps on each node, saw at most $most (node1 node2)"
   grep -q '"status": "ok"' "$dir/two/trial.json" || fail "trial.json does not say ok"
   # The same trial with every process on node1, no Slurm.
-  on_node 1 "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/one" >"$dir/one.out" 2>&1 ||
+  run_waited on_node 1 "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/one" >"$dir/one.out" 2>&1 ||
     fail "the one-host trial failed: $(tail -20 "$dir/one.out")"
   /usr/bin/python3 - "$dir/one/results.json" "$dir/two/results.json" <<'PY' || fail "the results differ"
 import json, sys

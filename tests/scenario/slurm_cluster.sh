@@ -16,11 +16,10 @@
 #   cluster_stop                   cancel every job, stop the daemons, kill what is left in the nodes
 # The cluster is stopped by cluster_stop, which the caller's EXIT trap must call. Should the
 # caller be killed outright (SIGKILL), the daemons and the nodes' holders die with it (a
-# parent-death signal); job steps running then end on their own (a shard when its trials
-# are done, a tuner's worker when its stdin closes, a robot when its server falls silent).
+# parent-death signal), and a watchdog kills whatever is left in the nodes' namespaces.
 
 cluster_dir= cluster_nodes=0
-cluster_holders=() cluster_daemons=()
+cluster_holders=() cluster_daemons=() cluster_watchdog=
 
 cluster_say() { printf 'slurm_cluster: %s\n' "$*" >&2; }
 
@@ -44,6 +43,18 @@ cluster_start() {
   done
   sleep 0.2
   for ((n = 1; n <= cluster_nodes; n++)); do on_node $n hostname "node$n"; done
+  # Should the caller be killed outright, this watchdog (a session of its own, no child of the
+  # caller's) kills what is left in the nodes once the caller is gone: a job's slurmstepd outlives
+  # its slurmd, and its steps would go on.
+  local nets=()
+  for pid in "${cluster_holders[@]}"; do nets+=("$(readlink "/proc/$pid/ns/net")"); done
+  setsid bash -c 'caller=$1; shift
+    while kill -0 "$caller" 2>/dev/null; do sleep 1; done
+    for dir in /proc/[0-9]*; do
+      ns=$(readlink "$dir/ns/net" 2>/dev/null) || continue
+      for net in "$@"; do [[ $ns == "$net" ]] && kill -9 "${dir#/proc/}" 2>/dev/null; done
+    done' cluster-watchdog $$ "${nets[@]}" </dev/null >/dev/null 2>&1 &
+  cluster_watchdog=$!
   # glibc resolves no IPv4 address in a namespace with loopback alone, so even one node gets a veth pair.
   if ((cluster_nodes == 1)); then
     on_node 1 ip link add veth1 type veth peer name veth1b
@@ -144,8 +155,9 @@ cluster_stop() {
   for pid in "${cluster_daemons[@]}"; do wait "$pid" 2>/dev/null || true; done
   local left
   left=$(cluster_processes | grep -vxF -f <(printf '%s\n' "${cluster_holders[@]}") || true)
-  [[ -n $left ]] && kill -9 $left 2>/dev/null
+  if [[ -n $left ]]; then kill -9 $left 2>/dev/null || true; fi
   kill "${cluster_holders[@]}" 2>/dev/null || true
   wait "${cluster_holders[@]}" 2>/dev/null || true
-  cluster_holders=() cluster_daemons=()
+  if [[ -n $cluster_watchdog ]]; then kill "$cluster_watchdog" 2>/dev/null || true; fi
+  cluster_holders=() cluster_daemons=() cluster_watchdog=
 }
