@@ -80,16 +80,20 @@ case $case in
 shards)
   cluster_start "$dir/cluster" 1 "$(nproc)" || fail "the cluster did not start"
   experiment=$root/tests/scenario/paper_short.yaml
-  # The script as users submit it; only its settings and the array's size are given here.
-  export TROUPE_ROOT=$root TROUPE_BIN=$bin TROUPE_EXPERIMENT=$experiment TROUPE_RESULTS=$dir/paper
+  # The script as users submit it; only its settings and the array's size are given here. Its trials
+  # run on the node's network, as for a user who may not make network namespaces (not root): the
+  # tasks side by side on the node are kept apart by the ports the script gives each.
+  export TROUPE_ROOT=$root TROUPE_BIN=$bin TROUPE_EXPERIMENT=$experiment TROUPE_RESULTS=$dir/paper TROUPE_NO_NETNS=1
   run_waited on_node 1 timeout 600 sbatch --wait --quiet --array=1-3 --cpus-per-task=1 --chdir="$dir" \
     --output="$dir/slurm-%A_%a.out" "$root/tools/slurm/paper.sbatch" || fail "the job array failed"
   for k in 1 2 3; do
-    grep -q "shard $k/3 of $experiment on node1" "$dir"/slurm-*_"$k".out || fail "array task $k did not run shard $k/3 on node1"
+    grep -q "shard $k/3 of $experiment on node1 with 1 CPUs, LCM ports from $((7700 + 259 * (k - 1)))," "$dir"/slurm-*_"$k".out ||
+      fail "array task $k did not run shard $k/3 on node1 on ports of its own: $(cat "$dir"/slurm-*_"$k".out)"
   done
   run_waited "$bin/troupe-run" --no-plots merge "$dir"/paper-shard-{1,2,3} --out "$dir/merged" >"$dir/merge.out" 2>&1 ||
     fail "merge failed: $(cat "$dir/merge.out")"
   # The same file on one machine, without Slurm.
+  unset TROUPE_NO_NETNS
   run_waited "$root/tools/in_netns.sh" "$bin/troupe-run" --no-plots experiment "$experiment" --jobs 2 --out "$dir/one" >"$dir/one.out" 2>&1 ||
     fail "the one-machine run failed: $(tail -5 "$dir/one.out")"
   /usr/bin/python3 - "$dir" <<'PY' || fail "the merged shards differ from the one-machine run"

@@ -20,7 +20,12 @@
 #   TROUPE_RESULTS     the shards go to TROUPE_RESULTS-shard-K (default: TROUPE_ROOT/results/paper)
 #   TROUPE_ENGINE      lcm (server and robot processes, as deployed; the default) or inprocess
 #   TROUPE_RUN_ARGS    more options for troupe-run experiment, e.g. "--timeout-s 7200"
-# Each task runs as many trials side by side as it has CPUs (--cpus-per-task).
+#   TROUPE_PORT_BASE   the task's first LCM port (default: one of its own, below)
+# Each task runs as many trials side by side as it has CPUs (--cpus-per-task). Where
+# troupe-run may not give each trial a network namespace of its own (not root), tasks that
+# share a node must not share ports: task K's trial slots take the 259 ports each from
+# 7700 + 259 (K-1) J on (J slots a task), wrapping below the kernel's ephemeral ports (32768),
+# so up to 96 trial slots of a node's tasks are kept apart.
 #SBATCH --job-name=troupe-paper
 #SBATCH --array=1-12
 #SBATCH --ntasks=1
@@ -47,7 +52,11 @@ fi
 [[ -f $experiment ]] || { say "no experiment file $experiment (set TROUPE_EXPERIMENT)"; exit 2; }
 
 shard=$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT
-say "shard $shard of $experiment on $(hostname) with ${SLURM_CPUS_PER_TASK:-1} CPUs, into $results-shard-$SLURM_ARRAY_TASK_ID"
+jobs=${SLURM_CPUS_PER_TASK:-1}
+slots=$(((32768 - 7700) / 259))
+((jobs <= slots)) || { say "--cpus-per-task $jobs: at most $slots trials side by side"; exit 2; }
+port_base=${TROUPE_PORT_BASE:-$((7700 + 259 * (((SLURM_ARRAY_TASK_ID - 1) * jobs) % (slots - jobs + 1))))}
+say "shard $shard of $experiment on $(hostname) with $jobs CPUs, LCM ports from $port_base, into $results-shard-$SLURM_ARRAY_TASK_ID"
 # shellcheck disable=SC2086  # TROUPE_RUN_ARGS is a list of options
-exec "$bin/troupe-run" --no-plots experiment "$experiment" --engine "$engine" --jobs "${SLURM_CPUS_PER_TASK:-1}" \
+exec "$bin/troupe-run" --no-plots experiment "$experiment" --engine "$engine" --jobs "$jobs" --port-base "$port_base" \
   --shard "$shard" --out "$results-shard-$SLURM_ARRAY_TASK_ID" ${TROUPE_RUN_ARGS:-}
