@@ -4,10 +4,10 @@
     tools/troupe tune --algorithm timer [--world worlds/env1.yaml ...] [--budget 2000] [--jobs 2]
 
 Each candidate parameter set runs K trials (seeds) on each world, in process
-and in parallel (`troupe-run score` workers; with --slurm or --launcher they
-run as job steps of a Slurm allocation, or wherever a launcher starts them);
-its value is the mean, or a low
-quantile, of their Util_Final (or of Util at a horizon). CMA-ES (the `cmaes`
+and in parallel (`troupe-run score` workers; with --slurm they are job steps
+of the Slurm allocation the tuner runs in, with --launcher they run wherever
+it starts them); its value is the mean, or a low quantile, of their
+Util_Final (or of Util at a horizon). CMA-ES (the `cmaes`
 library, Debian's python3-cmaes) proposes the candidates a generation at a
 time; candidate 0 is the study's own parameters, so every study measures them
 on the same seeds. The study lives in OUT (state.pkl after every step,
