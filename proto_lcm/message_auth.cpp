@@ -74,16 +74,16 @@ SupervisorSigner::SupervisorSigner(TrialSecret secret) : secret_(std::move(secre
     randombytes_buf(&sender_, sizeof sender_);
 }
 
-void TrialSecret::mac_of(const std::vector<std::uint8_t>& bytes, std::uint8_t* out) const {
+void TrialSecret::mac_of(const std::uint8_t* bytes, std::size_t size, std::uint8_t* out) const {
     crypto_auth_hmacsha256_state state;
     crypto_auth_hmacsha256_init(&state, key_.data(), key_.size());
-    crypto_auth_hmacsha256_update(&state, bytes.data(), bytes.size());
+    crypto_auth_hmacsha256_update(&state, bytes, size);
     crypto_auth_hmacsha256_final(&state, out);
 }
 
-bool TrialSecret::matches(const std::vector<std::uint8_t>& bytes, const std::uint8_t* mac) const {
+bool TrialSecret::matches(const std::uint8_t* bytes, std::size_t size, const std::uint8_t* mac) const {
     std::uint8_t expected[kMacBytes];
-    mac_of(bytes, expected);
+    mac_of(bytes, size, expected);
     return crypto_verify_32(expected, mac) == 0;
 }
 

@@ -4,6 +4,13 @@
 // an empty mac. The message's own fields bind the MAC to one trial, step and
 // robot (robot_cmd_t, detach_t), one request (attach_request_t) or one
 // sender's numbered message (supervisor_cmd_t).
+//
+// What the server sends robots (robot_data_t, readings_bundle_t,
+// trial_status_t, attach_reply_t) has no MAC field, and one would change the
+// types' fingerprints: with a secret the server sends the message's LCM bytes
+// (fingerprint included) followed by their 32-byte MAC (with_mac), which LCM's
+// decoders pass over; a robot with the secret takes such a message only when
+// exactly those 32 bytes follow it and verify (take_signed).
 #pragma once
 
 #include <cstdint>
@@ -50,6 +57,44 @@ public:
         return matches(encoded(bare), msg.mac.data());
     }
 
+    // The message's LCM bytes into bytes, followed by their MAC when there is a secret (the datagram's payload).
+    template <class Msg>
+    void with_mac(const Msg& msg, std::vector<std::uint8_t>& bytes) const {
+        const auto size = static_cast<std::size_t>(msg.getEncodedSize());
+        bytes.resize(size + (empty() ? 0 : kMacBytes));
+        msg.encode(bytes.data(), 0, static_cast<int>(size));
+        if (!empty()) mac_of(bytes.data(), size, bytes.data() + size);
+    }
+
+    // What a receiver makes of a payload that should carry a MAC after the message (with_mac).
+    enum class Heard {
+        Taken,      // decoded, and (with a secret) exactly 32 bytes followed that verify
+        Unsigned,   // with a secret: a whole message and nothing after it
+        BadMac,     // with a secret: other bytes after it, or a MAC that does not verify
+        Garbled,    // not a message of the type
+    };
+    // Decodes msg from the payload; without a secret, whatever follows the message is passed over.
+    template <class Msg>
+    Heard take_signed(const void* data, std::size_t size, Msg& msg) const {
+        int used = -1;
+        try {
+            used = msg.decode(data, 0, static_cast<int>(size));
+        } catch (...) {
+            used = -1;
+        }
+        if (used < 0) return Heard::Garbled;
+        if (empty()) return Heard::Taken;
+        const auto n = static_cast<std::size_t>(used);
+        if (n == size) return Heard::Unsigned;
+        const auto* bytes = static_cast<const std::uint8_t*>(data);
+        if (size - n != static_cast<std::size_t>(kMacBytes) || !matches(bytes, n, bytes + n)) return Heard::BadMac;
+        return Heard::Taken;
+    }
+
+    // HMAC-SHA256 of bytes with the secret (kMacBytes into out); the secret must not be empty.
+    void mac_of(const std::uint8_t* bytes, std::size_t size, std::uint8_t* out) const;
+    bool matches(const std::uint8_t* bytes, std::size_t size, const std::uint8_t* mac) const;
+
 private:
     template <class Msg>
     static std::vector<std::uint8_t> encoded(const Msg& msg) {
@@ -57,8 +102,10 @@ private:
         msg.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
         return bytes;
     }
-    void mac_of(const std::vector<std::uint8_t>& bytes, std::uint8_t* out) const;
-    bool matches(const std::vector<std::uint8_t>& bytes, const std::uint8_t* mac) const;
+    void mac_of(const std::vector<std::uint8_t>& bytes, std::uint8_t* out) const { mac_of(bytes.data(), bytes.size(), out); }
+    bool matches(const std::vector<std::uint8_t>& bytes, const std::uint8_t* mac) const {
+        return matches(bytes.data(), bytes.size(), mac);
+    }
 
     std::vector<std::uint8_t> key_;
 };

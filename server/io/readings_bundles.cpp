@@ -24,13 +24,14 @@ troupe_lcm::robot_data_t& ReadingsBundles::next(int lane) {
 void ReadingsBundles::add(int lane, const std::string& data_channel) {
     Lane& l = lanes_[static_cast<std::size_t>(lane)];
     const std::int64_t size = spare_._getEncodedSizeNoHash();
-    const std::int64_t limit = kBundleDatagramBytes - static_cast<std::int64_t>(channel_.size()) - 1;
+    // With a secret the bundle's MAC follows it in the same datagram.
+    const std::int64_t limit = kBundleDatagramBytes - static_cast<std::int64_t>(channel_.size()) - 1 - net_.mac_trailer_bytes();
     net_.record_only(data_channel, spare_);
     net_.mirror_sent(data_channel, spare_);
     if (kBundleHeadBytes + size > limit) {
         // Too large for any bundle: this robot's readings go out alone, as without bundles
         // (on the lane only: the recording has them already).
-        net_.data_lcm(lane).publish(data_channel, &spare_);
+        net_.send(net_.data_lcm(lane), data_channel, spare_);
         return;
     }
     if (l.open && l.bytes + size > limit) send(lane);
@@ -53,7 +54,7 @@ void ReadingsBundles::add(int lane, const std::string& data_channel) {
 void ReadingsBundles::send(int lane) {
     Lane& l = lanes_[static_cast<std::size_t>(lane)];
     // Sent on the lane only: the recording holds each robot's readings as its own robot_data_t.
-    net_.data_lcm(lane).publish(channel_, &l.msg);
+    net_.send(net_.data_lcm(lane), channel_, l.msg);
     l.open = false;
 }
 

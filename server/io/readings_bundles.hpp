@@ -19,7 +19,8 @@
 namespace troupe {
 
 // The largest encoded bundle (its fingerprint included) that LCM sends as one datagram,
-// less the channel's name: LCM's short-message limit is 65,499 bytes of channel, NUL and payload.
+// less the channel's name (and, with a secret, the MAC after it): LCM's short-message
+// limit is 65,499 bytes of channel, NUL and payload.
 inline constexpr std::int64_t kBundleDatagramBytes = 65499;
 
 class ReadingsBundles {

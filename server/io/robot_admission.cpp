@@ -223,6 +223,8 @@ void RobotAdmission::detach(int i, const std::string& reason, bool tell_robot) {
     msg.from_server = true;
     msg.reason = reason;
     msg.client_nonce = s_.links[i].client_nonce;
+    // Signed (with a secret) in its own MAC field: the nonce binds it to the attachment it ends.
+    s_.opt.secret.sign(msg);
     net_.publish(s_.channel("DETACH"), msg);
 }
 

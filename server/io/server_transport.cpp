@@ -19,7 +19,7 @@ int team_queue_capacity(std::size_t team_size) { return 4 * static_cast<int>(tea
 }  // namespace
 
 ServerTransport::ServerTransport(const ServerOptions& opt)
-    : lcm_url_(opt.lcm_url), monitor_lanes_(opt.monitor_lanes), lcm_(url_to_listen_on(opt.lcm_url)) {
+    : lcm_url_(opt.lcm_url), monitor_lanes_(opt.monitor_lanes), secret_(opt.secret), lcm_(url_to_listen_on(opt.lcm_url)) {
     if (!opt.record_path.empty()) recording_ = std::make_unique<EventLogWriter>(opt.record_path);
     if (!opt.monitor_url.empty()) {
         monitor_ = std::make_unique<lcm::LCM>(opt.monitor_url);

@@ -3,7 +3,10 @@
 // process's DATA on, the monitor URL for observers, and the event log that
 // takes every message sent and received. Everything the server sends goes out
 // through publish(); what arrives is handled by handle(). It vets nothing:
-// that is robot_admission's and supervisor_service's.
+// that is robot_admission's and supervisor_service's. With a trial secret it
+// signs what robots act on (DATA, bundles, STATUS, ATTACH_REPLY) on the trial's
+// URL and lanes: the message, then its MAC (message_auth.hpp). The recording and
+// the monitor get the message alone, as without a secret.
 #pragma once
 
 #include "event_log.hpp"
@@ -11,16 +14,30 @@
 #include "server_counters.hpp"
 #include "server_options.hpp"
 
+#include "message_auth.hpp"
+
 #include <lcm/lcm-cpp.hpp>
+#include <troupe_lcm/attach_reply_t.hpp>
+#include <troupe_lcm/readings_bundle_t.hpp>
+#include <troupe_lcm/robot_data_t.hpp>
+#include <troupe_lcm/trial_status_t.hpp>
 
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace troupe {
+
+// The server's messages that robots act on: with a secret each carries its MAC after it
+// (docs/PROTOCOL.md, "Signed server messages"). DETACH has a MAC field of its own.
+template <class Msg>
+inline constexpr bool kSignedForRobots =
+    std::is_same_v<Msg, troupe_lcm::robot_data_t> || std::is_same_v<Msg, troupe_lcm::readings_bundle_t> ||
+    std::is_same_v<Msg, troupe_lcm::trial_status_t> || std::is_same_v<Msg, troupe_lcm::attach_reply_t>;
 
 class ServerTransport {
 public:
@@ -39,9 +56,23 @@ public:
     // Every message the server sends goes out here (on the trial's URL, or via a lane), and into the recording when there is one.
     template <class Msg>
     void publish(const std::string& chan, const Msg& msg, lcm::LCM* via = nullptr) {
-        (via ? *via : lcm_).publish(chan, &msg);
+        send(via ? *via : lcm_, chan, msg);
         if (recording_) recording_->write(chan, msg, EventLogWriter::now_us());
     }
+    // Sent on via, not recorded; signed when robots act on it and there is a secret.
+    template <class Msg>
+    void send(lcm::LCM& via, const std::string& chan, const Msg& msg) {
+        if constexpr (kSignedForRobots<Msg>) {
+            if (!secret_.empty()) {
+                secret_.with_mac(msg, wire_);
+                via.publish(chan, wire_.data(), static_cast<unsigned>(wire_.size()));
+                return;
+            }
+        }
+        via.publish(chan, &msg);
+    }
+    // The bytes a signed message takes after it on the wire (0 without a secret).
+    int mac_trailer_bytes() const { return secret_.empty() ? 0 : TrialSecret::kMacBytes; }
     // What observers need (geometry, snapshots, status, events) goes to the monitor too.
     template <class Msg>
     void publish_for_observers(const std::string& chan, const Msg& msg) {
@@ -105,6 +136,8 @@ public:
 private:
     const std::string lcm_url_;
     const bool monitor_lanes_;
+    const TrialSecret secret_;
+    std::vector<std::uint8_t> wire_;  // a signed message's payload, kept for its capacity
     lcm::LCM lcm_;
     std::unique_ptr<EventLogWriter> recording_;
     std::unique_ptr<lcm::LCM> monitor_;  // --monitor-url: observers' own LCM, out of the trial's traffic
