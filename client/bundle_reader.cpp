@@ -4,16 +4,23 @@
 
 #include "receive.hpp"
 
+#include <utility>
+
 namespace troupe::client {
 
-BundleReader::BundleReader(ClientLanes& lanes, const std::string& channel_prefix) {
+BundleReader::BundleReader(ClientLanes& lanes, const std::string& channel_prefix, TrialSecret secret) : secret_(std::move(secret)) {
     if (LaneReceiver* lane = lanes.data()) lane->subscribe(channel_prefix + "/DATA_BUNDLE", &BundleReader::on_bundle, this);
 }
 
 void BundleReader::add(RobotLink& link) { links_[link.robot()] = &link; }
 
 void BundleReader::on_bundle(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    if (!decode_message(rbuf, bundle_)) return;
+    switch (secret_.take_signed(rbuf->data, rbuf->data_size, bundle_)) {
+        case TrialSecret::Heard::Taken: break;
+        case TrialSecret::Heard::Unsigned: ++drops_.unsigned_messages; return;
+        case TrialSecret::Heard::BadMac: ++drops_.bad_mac; return;
+        case TrialSecret::Heard::Garbled: return;
+    }
     const auto count = static_cast<std::size_t>(bundle_.robots_count);
     for (std::size_t k = 0; k < count && k < bundle_.robots.size(); ++k) {
         troupe_lcm::robot_data_t& data = bundle_.robots[k];

@@ -49,6 +49,7 @@ void RobotLink::start_attach() {
     resend_timer_ = RetransmitTimer(std::chrono::milliseconds(opt_.resend_ms), std::chrono::microseconds(opt_.resend_min_us));
     error_.clear();
     mac_refusal_.clear();
+    unsigned_replies_ = 0;
     attach_started_ = Clock::now();
     send_request();
 }
@@ -76,6 +77,15 @@ void RobotLink::tick() {
         // Nothing but refusals of the MAC for so long: not someone else's unsigned request, but this robot's own.
         state_ = LinkState::Refused;
         error_ = "every attach request was refused for its MAC (" + mac_refusal_ + "); is --secret-file the trial's secret?";
+        return;
+    }
+    if (state_ == LinkState::Attaching && unsigned_replies_ > 0 && now - attach_started_ > refused_for_long &&
+        now - first_unsigned_reply_ > refused_since) {
+        // Answered, but never with a MAC: a server without a secret (or only a forger) is there.
+        state_ = LinkState::Refused;
+        error_ = "the server's " + std::to_string(unsigned_replies_) +
+                 " attach replies carried no MAC, so none was taken: it runs without a trial secret; is --secret-file "
+                 "meant for this server?";
         return;
     }
     if (state_ == LinkState::Attaching && now - last_request_ > std::chrono::milliseconds(kRequestEveryMs)) send_request();
@@ -107,9 +117,26 @@ std::int64_t RobotLink::silent_ms() const {
     return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - last_heard_).count();
 }
 
+bool RobotLink::taken(TrialSecret::Heard heard) {
+    switch (heard) {
+        case TrialSecret::Heard::Taken: return true;
+        case TrialSecret::Heard::Unsigned: ++drops_.unsigned_messages; return false;
+        case TrialSecret::Heard::BadMac: ++drops_.bad_mac; return false;
+        case TrialSecret::Heard::Garbled: return false;
+    }
+    return false;
+}
+
 void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     troupe_lcm::attach_reply_t reply{};
-    if (!decode_message(rbuf, reply) || reply.robot != opt_.robot || reply.client_nonce != client_nonce_) return;
+    const auto heard = opt_.secret.take_signed(rbuf->data, rbuf->data_size, reply);
+    // Every process hears every robot's replies: only this attachment's own are counted.
+    if (heard == TrialSecret::Heard::Garbled || reply.robot != opt_.robot || reply.client_nonce != client_nonce_) return;
+    if (!taken(heard)) {
+        if (heard == TrialSecret::Heard::Unsigned && state_ == LinkState::Attaching && unsigned_replies_++ == 0)
+            first_unsigned_reply_ = Clock::now();
+        return;
+    }
     if (state_ != LinkState::Attaching) return;
     if (!reply.accepted && reply.trial_id == 0 && !opt_.secret.empty()) {
         // A refusal naming no trial answers a request whose MAC did not verify. This link signs its
@@ -128,6 +155,7 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     lockstep_ = reply.mode == troupe_lcm::attach_reply_t::MODE_LOCKSTEP;
     time_step_s_ = reply.time_step_s;
     first_step_ = reply.step;
+    status_step_ = reply.step - 1;  // a STATUS may come of the step before the first DATA
     command_lcm_ = &lanes_.command(reply.command_url);
     state_lcm_ = &lanes_.state(reply.state_url);
     state_wanted_ = reply.state_wanted;
@@ -142,12 +170,17 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 
 void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     if (state_ != LinkState::Attached) return;
-    if (!decode_message(rbuf, incoming_)) return;
+    if (!taken(opt_.secret.take_signed(rbuf->data, rbuf->data_size, incoming_))) return;
     take_data(incoming_);
 }
 
 void RobotLink::take_data(troupe_lcm::robot_data_t& msg) {
-    if (state_ != LinkState::Attached || msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) return;
+    if (state_ != LinkState::Attached) return;
+    if (msg.header.trial_id != trial_id_ || msg.header.robot != opt_.robot) {
+        // Signed by a server with this secret, but for another trial or robot: sent again by someone else.
+        if (!opt_.secret.empty()) ++drops_.replayed;
+        return;
+    }
     // Any DATA of the trial for this robot is the server heard, a step sent again included: under a
     // flood of the command lane the server may send one step many times before the answer gets through.
     const auto now = Clock::now();
@@ -159,7 +192,12 @@ void RobotLink::take_data(troupe_lcm::robot_data_t& msg) {
         return;
     }
     // Old, before the attachment, or a repeat of a step still being decided.
-    if (msg.header.step <= last_step_ || msg.header.step < first_step_) return;
+    if (msg.header.step <= last_step_ || msg.header.step < first_step_) {
+        // Older than readings taken, or of an earlier attachment: with a secret, counted as a replay
+        // (or a resend that a newer step overtook).
+        if (!opt_.secret.empty() && (msg.header.step < last_step_ || msg.header.step < first_step_)) ++drops_.replayed;
+        return;
+    }
     // The wait for the next step after a command sent once: a round trip (Karn's rule).
     if (awaiting_next_step() && copies_ == 0)
         resend_timer_.sample(std::chrono::duration_cast<std::chrono::microseconds>(now - sent_at_));
@@ -170,7 +208,17 @@ void RobotLink::take_data(troupe_lcm::robot_data_t& msg) {
 
 void RobotLink::on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     troupe_lcm::detach_t msg{};
-    if (!decode_message(rbuf, msg) || !msg.from_server || msg.header.robot != opt_.robot || msg.header.trial_id != trial_id_) return;
+    if (!decode_message(rbuf, msg) || !msg.from_server || msg.header.robot != opt_.robot) return;
+    if (!opt_.secret.empty()) {
+        // Signed in its own MAC field, and bound to the attachment by its nonce.
+        if (msg.mac_size == 0 && msg.mac.empty()) { ++drops_.unsigned_messages; return; }
+        if (!opt_.secret.verify(msg)) { ++drops_.bad_mac; return; }
+        if (state_ == LinkState::Attached && (msg.header.trial_id != trial_id_ || msg.client_nonce != client_nonce_)) {
+            ++drops_.replayed;
+            return;
+        }
+    }
+    if (msg.header.trial_id != trial_id_) return;
     if (state_ == LinkState::Attached) {
         state_ = LinkState::Detached;
         error_ = "detached by the server: " + msg.reason;
@@ -179,7 +227,16 @@ void RobotLink::on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 
 void RobotLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     troupe_lcm::trial_status_t s{};
-    if (!decode_message(rbuf, s)) return;
+    if (!taken(opt_.secret.take_signed(rbuf->data, rbuf->data_size, s))) return;
+    if (!opt_.secret.empty() && state_ == LinkState::Attached) {
+        // Signed, but of another trial (one secret, several trials) or older than one taken: sent again
+        // by someone else. So with a secret a restarted server is noticed by its silence, not its STATUS.
+        if (s.header.trial_id != trial_id_ || s.header.step < status_step_) {
+            ++drops_.replayed;
+            return;
+        }
+        status_step_ = s.header.step;
+    }
     if (state_ == LinkState::Attached && s.header.trial_id != trial_id_) {
         state_ = LinkState::Detached;  // a new trial: the server restarted
         error_ = "the server started a new trial";

@@ -43,6 +43,13 @@ struct LinkOptions {
     int resend_min_us = 1000;
 };
 
+// With a secret: the server's messages a link dropped (docs/PROTOCOL.md, "Signed server messages").
+struct ServerMessageDrops {
+    std::int64_t unsigned_messages = 0;  // no MAC: a server without the secret, or a forger
+    std::int64_t bad_mac = 0;            // a MAC that does not verify (or not exactly 32 bytes of one)
+    std::int64_t replayed = 0;           // signed, but of another trial, robot or attachment, or older than one taken
+};
+
 enum class LinkState {
     Detached,   // not attached (yet, or any more)
     Attaching,  // request sent, no reply yet
@@ -82,6 +89,8 @@ public:
     void take_data(troupe_lcm::robot_data_t& msg);
     // Commands sent on the command lane go into this bundle (flushed by its owner) instead of a datagram each.
     void bundle_commands(CommandBundle& bundle) { commands_ = &bundle; }
+    // What this link dropped of the server's messages (with a secret; all 0 without).
+    const ServerMessageDrops& drops() const { return drops_; }
     // Milliseconds since the last readings (or since attaching).
     std::int64_t silent_ms() const;
     // How long until tick() has something to do for this link's command (a resend); a long time when nothing is pending.
@@ -106,6 +115,8 @@ private:
     void send_request();
     // Lock-step, attached, the current step answered and the next not yet here.
     bool awaiting_next_step() const;
+    // Whether a message of the server, as take_signed heard it, is taken; what is not is counted.
+    bool taken(TrialSecret::Heard heard);
 
     ClientLanes& lanes_;
     lcm::LCM& lcm_;  // the base URL's
@@ -117,6 +128,9 @@ private:
     std::string error_;
     std::int64_t client_nonce_;  // the attachment's: drawn afresh for each (docs/PROTOCOL.md, "Attach")
     std::string mac_refusal_;    // with a secret: the reason of a refusal of the request's MAC, heard while attaching
+    std::int64_t unsigned_replies_ = 0;  // with a secret: replies to this attachment's requests that carried no MAC
+    std::int64_t status_step_ = -1;      // with a secret: the step of the newest STATUS taken (older ones are replays)
+    ServerMessageDrops drops_;
     std::int64_t trial_id_ = 0;
     bool lockstep_ = true;
     double time_step_s_ = 0.1;
@@ -128,7 +142,8 @@ private:
     std::int64_t first_step_ = 0;      // the reply's step: the first DATA of the attachment
     std::int64_t answered_step_ = -1;  // step of the last command sent
     bool fresh_ = false;
-    std::chrono::steady_clock::time_point last_heard_{}, last_request_{}, attach_started_{}, first_mac_refusal_{};
+    std::chrono::steady_clock::time_point last_heard_{}, last_request_{}, attach_started_{}, first_mac_refusal_{},
+        first_unsigned_reply_{};
     std::string cmd_channel_;
     troupe_lcm::robot_cmd_t cmd_{};
     CommandBundle* commands_ = nullptr;

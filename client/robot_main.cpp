@@ -102,7 +102,8 @@ static int program_main(int argc, char** argv) {
                  "Do not publish <prefix>/<robot>/STATE (on lanes it goes out only when the server says someone hears it)");
     std::string secret_file;
     app.add_option("--secret-file", secret_file,
-                   "Sign attach requests, commands and detaches with this trial secret (docs/PROTOCOL.md, \"Authentication\")");
+                   "Sign attach requests, commands and detaches with this trial secret, and take only server messages signed with it "
+                   "(docs/PROTOCOL.md, \"Authentication\")");
     bool print_keys = false;
     app.add_flag("--param-keys", print_keys, "Print the table of the parameter file's numeric keys (docs/CONTROLLERS.md) and exit");
     bool print_algorithms = false;
@@ -194,7 +195,7 @@ static int program_main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
 
-    BundleReader bundles(lanes, prefix);
+    BundleReader bundles(lanes, prefix, secret);
     CommandBundle commands(prefix);
     std::vector<Robot> robots;
     for (const std::string& n : names) {
@@ -270,6 +271,16 @@ static int program_main(int argc, char** argv) {
         commands.flush();  // the pass's commands, bundled (none unless --bundle)
     }
     for (Robot& r : robots) r.link->detach(g_stop ? "stopped by a signal" : "leaving");
+    if (!secret.empty()) {
+        // What was dropped of the server's messages (docs/PROTOCOL.md, "Signed server messages").
+        const auto say = [](const std::string& who, const ServerMessageDrops& d) {
+            std::fprintf(stderr, "troupe-robot: %s: server messages dropped: %lld unsigned, %lld bad MAC, %lld replayed\n", who.c_str(),
+                         static_cast<long long>(d.unsigned_messages), static_cast<long long>(d.bad_mac),
+                         static_cast<long long>(d.replayed));
+        };
+        for (const Robot& r : robots) say(r.name, r.link->drops());
+        if (bundle) say("bundles", bundles.drops());
+    }
     return exit_code;
 }
 
