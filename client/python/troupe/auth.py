@@ -1,14 +1,21 @@
 """The trial's secret: a MAC on every message a robot or a supervisor sends (docs/PROTOCOL.md, "Authentication").
 
-The MAC is HMAC-SHA256, keyed with the secret file's text (trailing whitespace
-removed), over the message encoded with mac_size = 0 and an empty mac; the
+The MAC is HMAC-SHA256, keyed with the secret file's bytes (trailing spaces, tabs,
+CRs and LFs removed), over the message encoded with mac_size = 0 and an empty mac; the
 message's own fields (trial id, step, robot, and for supervisor messages a
 sender and a sequence number) are what bind it to one trial, step and robot.
+
+What the server sends robots (DATA, STATUS, ATTACH_REPLY) has no mac field: with a
+secret its 32-byte MAC follows the message's bytes in the datagram (take_signed;
+docs/PROTOCOL.md, "Signed server messages"). The server's DETACH is signed in its
+own mac field, as a robot's is (verify).
 """
 import hashlib
 import hmac
 import os
 import stat
+
+from .wire import decode_or_none
 
 MAC_BYTES = 32
 MIN_SECRET_BYTES = 16
@@ -58,3 +65,48 @@ def sign(msg, key: bytes):
         msg.mac = hmac.new(key, msg.encode(), hashlib.sha256).digest()
         msg.mac_size = MAC_BYTES
     return msg
+
+
+def verify(msg, key: bytes) -> bool:
+    """Whether msg's own mac (mac_size and mac fields) is the key's; True without a key."""
+    if not key:
+        return True
+    if msg.mac_size != MAC_BYTES or len(msg.mac) != MAC_BYTES:
+        return False
+    mac = bytes(msg.mac)
+    msg.mac_size, msg.mac = 0, b""
+    try:
+        expected = hmac.new(key, msg.encode(), hashlib.sha256).digest()
+    finally:
+        msg.mac_size, msg.mac = MAC_BYTES, mac
+    return hmac.compare_digest(expected, mac)
+
+
+# What take_signed made of a server message.
+TAKEN, UNSIGNED, BAD_MAC, GARBLED = "taken", "unsigned", "bad_mac", "garbled"
+
+
+def with_mac(msg, key: bytes) -> bytes:
+    """msg's LCM bytes followed by their MAC (as the server sends DATA, STATUS and ATTACH_REPLY); no key: the bytes alone."""
+    raw = msg.encode()
+    return raw + hmac.new(key, raw, hashlib.sha256).digest() if key else raw
+
+
+def take_signed(kind, raw: bytes, key: bytes):
+    """(message, verdict) for a server message that, with a key, carries its MAC after it.
+
+    TAKEN: decoded, and with a key exactly MAC_BYTES followed it and verified; UNSIGNED: a whole
+    message and nothing after it; BAD_MAC: other bytes after it; GARBLED: not a message of kind.
+    Without a key whatever follows the message is passed over (LCM's decoders do so)."""
+    if key and len(raw) > MAC_BYTES:
+        body, mac = raw[:-MAC_BYTES], raw[-MAC_BYTES:]
+        if hmac.compare_digest(hmac.new(key, body, hashlib.sha256).digest(), mac):
+            msg = decode_or_none(kind, body)
+            if msg is not None:
+                return msg, TAKEN
+    msg = decode_or_none(kind, raw)
+    if msg is None:
+        return None, GARBLED
+    if not key:
+        return msg, TAKEN
+    return msg, UNSIGNED if len(msg.encode()) == len(raw) else BAD_MAC

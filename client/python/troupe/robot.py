@@ -16,6 +16,10 @@ attach was refused, 4 when no server answered, the server fell silent,
 detached the robot or began a new trial (with reattach=True it attaches again
 instead). Lock-step and real time alike: in real time the newest readings are
 answered and older ones dropped.
+
+With secret_file, the server's DATA, STATUS, ATTACH_REPLY and DETACH are taken
+only signed with the secret (docs/PROTOCOL.md, "Signed server messages"); what
+is not, or is a replay, is dropped and counted in Robot.dropped.
 """
 import secrets
 import select
@@ -27,7 +31,7 @@ import lcm
 
 from troupe_lcm import (attach_reply_t, attach_request_t, detach_t, robot_cmd_t, robot_data_t, trial_status_t)
 
-from .auth import read_secret, sign
+from .auth import BAD_MAC, TAKEN, UNSIGNED, read_secret, sign, take_signed, verify
 from .devices import Attachment, Command, Home, Readings
 from .wire import decode_or_none
 
@@ -67,6 +71,11 @@ class Robot:
         # for every attachment (docs/PROTOCOL.md, "Attach").
         self.nonce = _fresh_nonce()
         self._mac_refusal = ""  # with a secret: a refusal of the request's MAC heard while attaching
+        self._unsigned_replies = 0  # with a secret: replies to this attachment's requests that carried no MAC
+        self._status_step = -1  # with a secret: the step of the newest STATUS taken (older ones are replays)
+        # With a secret: the server's messages dropped, unsigned, with a MAC that does not verify, or replayed
+        # (signed, but of another trial, robot or attachment, or older than one taken).
+        self.dropped = {"unsigned": 0, "bad_mac": 0, "replayed": 0}
         self.attachment: Optional[Attachment] = None
         self.error = ""
         self._replies = []
@@ -104,7 +113,7 @@ class Robot:
     def attach(self) -> int:
         self.attachment, self._over, self._replies = None, None, []
         # With a secret the server takes an ended attachment's nonce never again: each attachment its own.
-        self.nonce, self._mac_refusal = _fresh_nonce(), ""
+        self.nonce, self._mac_refusal, self._unsigned_replies = _fresh_nonce(), "", 0
         self._last_step = self._answered_step = -1
         self._newest, self._last_cmd = None, None  # nothing of an earlier attachment carries over
         give_up = time.monotonic() + self.attach_timeout_s
@@ -115,6 +124,10 @@ class Robot:
                 # Nothing but refusals of the MAC for so long: not someone else's unsigned request, but ours.
                 self.error = (f"every attach request was refused for its MAC ({self._mac_refusal}); "
                               "is secret_file the trial's secret?")
+                return EXIT_REFUSED
+            if now > give_up and self._unsigned_replies:
+                self.error = (f"the server's {self._unsigned_replies} attach replies carried no MAC, so none was taken: "
+                              "it runs without a trial secret; is secret_file meant for this server?")
                 return EXIT_REFUSED
             if now > give_up:
                 self.error = "no server answered the attach request"
@@ -132,6 +145,7 @@ class Robot:
         self.attachment = Attachment(reply.trial_id, reply.step, reply.mode == attach_reply_t.MODE_LOCKSTEP, reply.time_step_s,
                                      Home(reply.home_x_min_m, reply.home_x_max_m, reply.home_y_min_m, reply.home_y_max_m))
         self.command_lcm = lcm.LCM(reply.command_url) if reply.command_url else self.lcm
+        self._status_step = reply.step - 1  # a STATUS may come of the step before the first DATA
         self._heard_at = time.monotonic()
         self.log(f"{self.name}: attached to trial {reply.trial_id} from step {reply.step}")
         return EXIT_OK
@@ -189,9 +203,22 @@ class Robot:
             instance.handle_timeout(0)
         return bool(ready)
 
+    def _taken(self, verdict) -> bool:
+        """Whether a server message, as take_signed heard it, is taken; what is not is counted."""
+        if verdict == UNSIGNED or verdict == BAD_MAC:
+            self.dropped[verdict] += 1
+        return verdict == TAKEN
+
     def _on_reply(self, channel, raw):
-        r = decode_or_none(attach_reply_t, raw)
-        if r is None or r.robot != self.name or r.client_nonce != self.nonce or self.attachment is not None:
+        r, verdict = take_signed(attach_reply_t, raw, self.key)
+        # Every process hears every robot's replies: only this attachment's own are counted.
+        if r is None or r.robot != self.name or r.client_nonce != self.nonce:
+            return
+        if not self._taken(verdict):
+            if verdict == UNSIGNED and self.attachment is None:
+                self._unsigned_replies += 1
+            return
+        if self.attachment is not None:
             return
         if self.key and not r.accepted and r.trial_id == 0:
             # A refusal naming no trial answers a request whose MAC did not verify: ours are signed, so it may
@@ -201,10 +228,15 @@ class Robot:
         self._replies.append(r)
 
     def _on_data(self, channel, raw):
-        a, d = self.attachment, decode_or_none(robot_data_t, raw)
-        if a is None or d is None:
+        a = self.attachment
+        if a is None:
+            return
+        d, verdict = take_signed(robot_data_t, raw, self.key)
+        if not self._taken(verdict):
             return
         if d.header.trial_id != a.trial_id or d.header.robot != self.name or d.header.step < a.first_step:
+            if self.key:  # signed by the trial's server, but not for this attachment: sent again by someone else
+                self.dropped["replayed"] += 1
             return
         self._heard_at = time.monotonic()
         if d.header.step == self._answered_step and self._last_cmd is not None:
@@ -213,11 +245,23 @@ class Robot:
         if d.header.step > self._last_step:
             self._last_step = d.header.step
             self._newest = d
+        elif self.key and d.header.step < self._last_step:  # older than readings taken: a replay (or an overtaken resend)
+            self.dropped["replayed"] += 1
 
     def _on_status(self, channel, raw):
-        a, s = self.attachment, decode_or_none(trial_status_t, raw)
-        if a is None or s is None:
+        s, verdict = take_signed(trial_status_t, raw, self.key)
+        if not self._taken(verdict):
             return
+        a = self.attachment
+        if a is None:
+            return
+        if self.key:
+            # Signed, but of another trial (one secret, several trials) or older than one taken: a replay.
+            # So with a secret a restarted server is noticed by its silence, not by its STATUS.
+            if s.header.trial_id != a.trial_id or s.header.step < self._status_step:
+                self.dropped["replayed"] += 1
+                return
+            self._status_step = s.header.step
         if s.header.trial_id != a.trial_id:
             self.error, self._over = "the server started a new trial", EXIT_SERVER_GONE
             return
@@ -227,5 +271,18 @@ class Robot:
 
     def _on_detach(self, channel, raw):
         a, m = self.attachment, decode_or_none(detach_t, raw)
-        if a is not None and m is not None and m.from_server and m.header.robot == self.name and m.header.trial_id == a.trial_id:
+        if m is None or not m.from_server or m.header.robot != self.name:
+            return
+        if self.key:
+            # Signed in its own mac field, and bound to the attachment by its nonce.
+            if m.mac_size == 0 and not m.mac:
+                self.dropped["unsigned"] += 1
+                return
+            if not verify(m, self.key):
+                self.dropped["bad_mac"] += 1
+                return
+            if a is not None and (m.header.trial_id != a.trial_id or m.client_nonce != self.nonce):
+                self.dropped["replayed"] += 1
+                return
+        if a is not None and m.header.trial_id == a.trial_id:
             self.error, self._over = f"detached by the server: {m.reason}", EXIT_SERVER_GONE
