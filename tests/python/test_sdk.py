@@ -476,6 +476,86 @@ class Api(unittest.TestCase):
             troupe.read_secret(path)
         shutil.rmtree(d)
 
+    # The worked example of docs/PROTOCOL.md ("Signed server messages, byte for byte"), as the SDK computes it.
+    EXAMPLE_SECRET = b"troupe worked example secret\n"
+    EXAMPLE_COMMAND_HEX = ("3616be6b66e9b0f1" "0000000000000001" "0000000000000002" "00000003" "723100"
+                           "3fd0000000000000" "0000000000000000" "00" "00000003" "676f00" "0000")
+    EXAMPLE_COMMAND_MAC = "3d8fdca98f77886fae3cf28a129890c80836d8192d6e623bb452af892a24a6bf"
+    EXAMPLE_DATA_HEX = ("50692a26943e2181" "0000000000000001" "0000000000000002" "00000003" "723100"
+                        "3fc999999999999a" + "00" * 127)  # 166 bytes
+    EXAMPLE_DATA_MAC = "6fe2b3ddb90221865c6f20a6bb11480008ae445bd4c20a2f2dbdae76148f8ecd"
+
+    def example_key(self):
+        d = tempfile.mkdtemp()
+        write_secret(os.path.join(d, "s"), self.EXAMPLE_SECRET.decode())
+        key = troupe.read_secret(os.path.join(d, "s"))
+        shutil.rmtree(d)
+        return key
+
+    def test_the_worked_examples_bytes_and_macs_are_the_documents(self):
+        from troupe_lcm import robot_cmd_t, robot_data_t
+        from troupe.auth import with_mac
+        key = self.example_key()
+        self.assertEqual(key, b"troupe worked example secret")
+        cmd = robot_cmd_t()
+        cmd.header.trial_id, cmd.header.step, cmd.header.robot = 1, 2, "r1"
+        cmd.position2d.vx_mps, cmd.behaviour = 0.25, "go"
+        cmd.mac = b""
+        self.assertEqual(cmd.encode().hex(), self.EXAMPLE_COMMAND_HEX)
+        self.assertEqual(troupe.sign(cmd, key).mac.hex(), self.EXAMPLE_COMMAND_MAC)
+        data = robot_data_t()
+        data.header.trial_id, data.header.step, data.header.robot = 1, 2, "r1"
+        data.sim_time_s = 0.2
+        self.assertEqual(with_mac(data, key).hex(), self.EXAMPLE_DATA_HEX + self.EXAMPLE_DATA_MAC)
+        # lcm-gen's Python decoder passes over the MAC after the message, as the C++ and Java ones do.
+        self.assertEqual(robot_data_t.decode(with_mac(data, key)).header.robot, "r1")
+
+    def test_a_robot_with_a_secret_drops_and_counts_unsigned_forged_and_replayed_server_messages(self):
+        from troupe_lcm import detach_t, robot_data_t
+        from troupe.auth import with_mac
+        key = self.example_key()
+        robot = troupe.Robot("r1", lcm_url="udpm://239.255.76.67:7667?ttl=0")
+        robot.key = key
+        robot.attachment = troupe.Attachment(7, 10, True, 0.1, troupe.Home(0, 1, 0, 1))
+        robot._status_step = 9
+
+        def data(step, name="r1", trial=7):
+            d = robot_data_t()
+            d.header.trial_id, d.header.step, d.header.robot = trial, step, name
+            return d
+
+        def status(step, state=trial_status_t.RUNNING, trial=7):
+            s = trial_status_t()
+            s.header.trial_id, s.header.step, s.state, s.end_reason = trial, step, state, ""
+            return s
+
+        robot._on_data("", data(10).encode())                      # unsigned
+        robot._on_data("", with_mac(data(10), b"x" * 16))          # another secret's
+        robot._on_data("", with_mac(data(10), key)[:-1])           # a MAC cut short
+        robot._on_data("", with_mac(data(10, "r2"), key))          # another robot's, sent again
+        robot._on_data("", with_mac(data(10, trial=8), key))       # another trial's
+        self.assertIsNone(robot._newest)
+        robot._on_data("", with_mac(data(11), key))
+        self.assertEqual(robot._newest.header.step, 11)
+        robot._on_data("", with_mac(data(10), key))                # older than one taken
+        robot._on_status("", status(20, trial_status_t.FINISHED).encode())
+        robot._on_status("", with_mac(status(12), key))
+        robot._on_status("", with_mac(status(11, trial_status_t.FINISHED), key))  # older than one taken
+        robot._on_status("", with_mac(status(30, trial=8), key))   # another trial's: not a restart
+        self.assertIsNone(robot._over)
+        m = detach_t()
+        m.header.trial_id, m.header.step, m.header.robot = 7, 12, "r1"
+        m.from_server, m.reason, m.client_nonce = True, "forged", robot.nonce
+        robot._on_detach("", troupe.sign(m, b"").encode())
+        robot._on_detach("", troupe.sign(m, b"y" * 16).encode())
+        m.client_nonce = robot.nonce + 1
+        robot._on_detach("", troupe.sign(m, key).encode())         # another attachment's
+        self.assertIsNone(robot._over)
+        self.assertEqual(robot.dropped, {"unsigned": 3, "bad_mac": 3, "replayed": 6})
+        m.client_nonce = robot.nonce
+        robot._on_detach("", troupe.sign(m, key).encode())
+        self.assertEqual(robot._over, troupe.EXIT_SERVER_GONE)
+
 
 if __name__ == "__main__":
     unittest.main(argv=[sys.argv[0]] + sys.argv[3:], verbosity=2)

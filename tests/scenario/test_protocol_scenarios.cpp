@@ -17,10 +17,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -716,4 +718,133 @@ TEST(ProtocolScenario, WithASecretAnUnsignedRequestWithARobotsNonceSentFirstDoes
 // hears, the forged request's, came long after it began to ask, and must not count as its own.
 TEST(ProtocolScenario, WithASecretARobotWaitingLongForItsServerIsNotTurnedAwayByAForgedRequestsRefusal) {
     expect_a_forged_unsigned_request_does_not_turn_the_robot_away({"--wait", "--attach-timeout-ms", "400"}, 900ms);
+}
+
+namespace {
+
+// The line troupe-robot prints at exit with a secret, for robot: {unsigned, bad MAC, replayed}, the last one in text.
+std::optional<std::array<long long, 3>> drops_of(const std::string& text, const std::string& robot) {
+    const std::string head = "troupe-robot: " + robot + ": server messages dropped: ";
+    const auto at = text.rfind(head);
+    if (at == std::string::npos) return std::nullopt;
+    std::array<long long, 3> d{};
+    if (std::sscanf(text.c_str() + at + head.size(), "%lld unsigned, %lld bad MAC, %lld replayed", &d[0], &d[1], &d[2]) != 3)
+        return std::nullopt;
+    return d;
+}
+
+std::vector<std::uint8_t> bytes_of(const lcm::ReceiveBuffer* rbuf) {
+    const auto* b = static_cast<const std::uint8_t*>(rbuf->data);
+    return {b, b + rbuf->data_size};
+}
+
+}  // namespace
+
+// With a trial secret the server signs what robots act on. A process without the secret sends
+// robot1 false readings and the trial's end (a FINISHED STATUS of a later step), unsigned and
+// signed with another secret, tells robot2 it is detached, and sends again the trial's own signed
+// messages (robot2's DATA on robot1's channel, an early STATUS): the robots drop and count it all,
+// none leaves, and the trial is the one it would have been.
+TEST(ProtocolScenario, WithASecretForgedReadingsStatusAndDetachChangeNothingForTheRobots) {
+    Scene s;
+    const SecretTrial clean = run_secret_trial(s, "clean.json", [](lcm::LCM&) {});
+    const std::string clean_log = s.log_text();
+
+    troupe::TrialSecret::write_fresh(s.path("wrong-secret"));
+    const troupe::TrialSecret wrong = troupe::TrialSecret::from_file(s.path("wrong-secret"));
+    constexpr int kTimes = 3;
+    struct Heard {
+        std::int64_t trial_id = 0, step = 0;
+        std::vector<std::uint8_t> early_status, robot2_data;  // the trial's own signed messages, as sent
+        void status(const lcm::ReceiveBuffer* rbuf, const std::string&, const troupe_lcm::trial_status_t* m) {
+            trial_id = m->header.trial_id;
+            step = m->header.step;
+            if (early_status.empty()) early_status = bytes_of(rbuf);
+        }
+        void data(const lcm::ReceiveBuffer* rbuf, const std::string&, const troupe_lcm::robot_data_t*) { robot2_data = bytes_of(rbuf); }
+    } heard;
+    const SecretTrial attacked = run_secret_trial(s, "attacked.json", [&](lcm::LCM& lcm) {
+        lcm.subscribe("TROUPE/STATUS", &Heard::status, &heard);
+        lcm.subscribe("TROUPE/robot2/DATA", &Heard::data, &heard);
+        const auto until = [&](auto done) {
+            for (int k = 0; k < 400 && !done(); ++k) lcm.handleTimeout(10);
+            return done();
+        };
+        ASSERT_TRUE(until([&] { return heard.step >= 50 && !heard.robot2_data.empty(); })) << s.log_text();
+        // robot1's readings of the next step: its gripper full of a puck, its laser blind.
+        troupe_lcm::robot_data_t data{};
+        data.header = {heard.trial_id, heard.step + 1, "robot1"};
+        data.gripper.beams = 3;
+        data.gripper.stored = 1;
+        data.laser.count = 3;
+        data.laser.ranges_m = {0.01f, 0.01f, 0.01f};
+        // The trial's end, at a later step.
+        troupe_lcm::trial_status_t end{};
+        end.header = {heard.trial_id, heard.step + 5, ""};
+        end.state = troupe_lcm::trial_status_t::FINISHED;
+        end.end_reason = "all_pucks_home";
+        // robot2 told it is detached.
+        troupe_lcm::detach_t detach{};
+        detach.header = {heard.trial_id, heard.step, "robot2"};
+        detach.from_server = true;
+        detach.reason = "forged";
+        std::vector<std::uint8_t> data_wrong, end_wrong;
+        wrong.with_mac(data, data_wrong);
+        wrong.with_mac(end, end_wrong);
+        for (int k = 0; k < kTimes; ++k) {
+            lcm.publish("TROUPE/robot1/DATA", &data);
+            lcm.publish("TROUPE/robot1/DATA", data_wrong.data(), static_cast<unsigned>(data_wrong.size()));
+            lcm.publish("TROUPE/STATUS", &end);
+            lcm.publish("TROUPE/STATUS", end_wrong.data(), static_cast<unsigned>(end_wrong.size()));
+            lcm.publish("TROUPE/DETACH", &detach);
+            lcm.publish("TROUPE/robot1/DATA", heard.robot2_data.data(), static_cast<unsigned>(heard.robot2_data.size()));
+            lcm.publish("TROUPE/STATUS", heard.early_status.data(), static_cast<unsigned>(heard.early_status.size()));
+            lcm.handleTimeout(30);
+        }
+    });
+    const json& a = clean.results;
+    const json& b = attacked.results;
+    EXPECT_EQ(a["status"], b["status"]);
+    EXPECT_EQ(a["steps"], b["steps"]);
+    EXPECT_EQ(a["state_hash"], b["state_hash"]) << "the forged readings changed the trial's course";
+    EXPECT_EQ(a["deposits"], b["deposits"]);
+    EXPECT_EQ(b["end_reason"], "time_limit") << "a robot took the forged end for the trial's";
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(b["robots"][i]["detaches"], 0) << "robot" << i << " left the trial";
+    EXPECT_EQ(clean.robots_exit, 0);
+    EXPECT_EQ(attacked.robots_exit, 0);
+
+    const std::string log = s.log_text();
+    for (int i = 0; i < 4; ++i) {
+        const std::string robot = "robot" + std::to_string(i);
+        const auto before = drops_of(clean_log, robot);
+        ASSERT_TRUE(before) << "no drops line for " << robot << " in\n" << clean_log;
+        EXPECT_EQ(*before, (std::array<long long, 3>{0, 0, 0})) << robot << " dropped messages of the trial's own server";
+        const auto after = drops_of(log, robot);
+        ASSERT_TRUE(after) << log;
+        // Every robot hears every STATUS; robot1 its DATA channel too, robot2 the DETACH.
+        const long long data = robot == "robot1" ? kTimes : 0, detach = robot == "robot2" ? kTimes : 0;
+        EXPECT_EQ((*after)[0], kTimes + data + detach) << robot << ": unsigned";
+        EXPECT_EQ((*after)[1], kTimes + data) << robot << ": bad MAC";
+        EXPECT_GE((*after)[2], kTimes + data) << robot << ": the early STATUS sent again (and robot2's DATA to robot1)";
+    }
+}
+
+// A robot with a secret whose server has none hears only unsigned replies, takes none, and says so.
+TEST(ProtocolScenario, ARobotWithASecretSaysSoWhenTheServerSignsNothing) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", kTwoRobots);
+    troupe::TrialSecret::write_fresh(s.path("secret"));
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--start-wait-ms", "20000"}, s.log());
+    Process robot({kBin + "/troupe-robot", "--robot", "robot1", "--algorithm", "standard", "--lcm-url", s.url(), "--secret-file",
+                   s.path("secret"), "--attach-timeout-ms", "1500"},
+                  s.log());
+    EXPECT_EQ(robot.wait_for(10s), troupe::kExitUsage) << s.log_text();
+    EXPECT_NE(s.log_text().find("attach replies carried no MAC, so none was taken: it runs without a trial secret"),
+              std::string::npos)
+        << s.log_text();
+    const auto drops = drops_of(s.log_text(), "robot1");
+    ASSERT_TRUE(drops) << s.log_text();
+    EXPECT_GE((*drops)[0], 2) << "the unsigned replies";
+    server.kill(SIGTERM);
+    EXPECT_EQ(server.wait_for(10s), troupe::kExitServerStopped);
 }
