@@ -133,8 +133,14 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     // Every process hears every robot's replies: only this attachment's own are counted.
     if (heard == TrialSecret::Heard::Garbled || reply.robot != opt_.robot || reply.client_nonce != client_nonce_) return;
     if (!taken(heard)) {
-        if (heard == TrialSecret::Heard::Unsigned && state_ == LinkState::Attaching && unsigned_replies_++ == 0)
-            first_unsigned_reply_ = Clock::now();
+        if (state_ != LinkState::Attaching) return;
+        if (heard == TrialSecret::Heard::Unsigned && unsigned_replies_++ == 0) first_unsigned_reply_ = Clock::now();
+        // A server with another secret refuses the request for its MAC, and its refusal fails this
+        // link's check in turn: not acted on, only what tick() tells when nothing else came.
+        if (heard == TrialSecret::Heard::BadMac && !reply.accepted && reply.trial_id == 0) {
+            if (mac_refusal_.empty()) first_mac_refusal_ = Clock::now();
+            mac_refusal_ = reply.reason;
+        }
         return;
     }
     if (state_ != LinkState::Attaching) return;

@@ -215,8 +215,12 @@ class Robot:
         if r is None or r.robot != self.name or r.client_nonce != self.nonce:
             return
         if not self._taken(verdict):
-            if verdict == UNSIGNED and self.attachment is None:
+            if self.attachment is None and verdict == UNSIGNED:
                 self._unsigned_replies += 1
+            # A server with another secret refuses our request for its MAC, and its refusal fails our check in
+            # turn: not acted on, only what attach() tells when nothing else came.
+            if self.attachment is None and verdict == BAD_MAC and not r.accepted and r.trial_id == 0:
+                self._mac_refusal = r.reason
             return
         if self.attachment is not None:
             return
