@@ -34,6 +34,7 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+pkg_check_modules(LIBCRYPTO REQUIRED IMPORTED_TARGET libcrypto)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)       # floor-plan images: PNG
 pkg_check_modules(NETPBM REQUIRED IMPORTED_TARGET netpbm)    # floor-plan images: PBM/PGM/PPM/PAM
 find_program(LCM_GEN lcm-gen REQUIRED)

@@ -32,10 +32,11 @@ add_library(troupe::proto ALIAS troupe_proto)
 add_dependencies(troupe_proto troupe_lcm_gen)
 target_include_directories(troupe_proto SYSTEM INTERFACE ${gen}/cpp)
 target_include_directories(troupe_proto INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-# The trial secret's MACs (message_auth.hpp): libsodium's HMAC-SHA256.
+# The trial secret's MACs (message_auth.hpp): OpenSSL's HMAC-SHA256 (the CPU's SHA instructions: a
+# signed DATA costs about a fifth of libsodium's portable SHA-256), libsodium's random bytes and comparison.
 add_library(troupe_auth STATIC message_auth.cpp)
 target_include_directories(troupe_auth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(troupe_auth PUBLIC PkgConfig::SODIUM PRIVATE troupe::common)
+target_link_libraries(troupe_auth PUBLIC PkgConfig::SODIUM PRIVATE PkgConfig::LIBCRYPTO troupe::common)
 # Lanes read without LCM's receive thread (lane_receiver.hpp).
 add_library(troupe_lane_receiver STATIC lane_receiver.cpp)
 target_include_directories(troupe_lane_receiver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

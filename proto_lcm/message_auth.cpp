@@ -2,18 +2,60 @@
 
 #include "input_file.hpp"
 
+#include <openssl/core_names.h>
+#include <openssl/evp.h>
+#include <openssl/params.h>
 #include <sodium.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <mutex>
 #include <stdexcept>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <utility>
 
 namespace troupe {
+
+// The key's HMAC set up once (its inner and outer pads hashed), and set up again
+// for each message from that state, which costs no more than the message's own bytes.
+// A secret's copies share it (robot links, the server's rooms), so a lock keeps them apart.
+struct KeyedMac {
+    std::mutex lock;
+    EVP_MAC* mac = nullptr;
+    EVP_MAC_CTX* ctx = nullptr;
+
+    explicit KeyedMac(const std::vector<std::uint8_t>& key) {
+        mac = EVP_MAC_fetch(nullptr, "HMAC", nullptr);
+        ctx = mac ? EVP_MAC_CTX_new(mac) : nullptr;
+        char digest[] = "SHA256";
+        const OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_DIGEST, digest, 0), OSSL_PARAM_construct_end()};
+        if (!ctx || EVP_MAC_init(ctx, key.data(), key.size(), params) != 1) {
+            release();
+            throw std::runtime_error("OpenSSL's HMAC-SHA256 could not be set up");
+        }
+    }
+    ~KeyedMac() { release(); }
+    KeyedMac(const KeyedMac&) = delete;
+    KeyedMac& operator=(const KeyedMac&) = delete;
+
+    void release() {
+        EVP_MAC_CTX_free(ctx);
+        EVP_MAC_free(mac);
+        ctx = nullptr;
+        mac = nullptr;
+    }
+    void of(const std::uint8_t* bytes, std::size_t size, std::uint8_t* out) {
+        const std::lock_guard<std::mutex> hold(lock);
+        std::size_t written = 0;
+        // A null key: the key set up at construction, again.
+        if (EVP_MAC_init(ctx, nullptr, 0, nullptr) != 1 || EVP_MAC_update(ctx, bytes, size) != 1 ||
+            EVP_MAC_final(ctx, out, &written, TrialSecret::kMacBytes) != 1 || written != TrialSecret::kMacBytes)
+            throw std::runtime_error("OpenSSL's HMAC-SHA256 failed");
+    }
+};
 
 namespace {
 
@@ -47,6 +89,7 @@ TrialSecret TrialSecret::from_text(std::string text, const std::string& where) {
                                  " are needed");
     TrialSecret s;
     s.key_.assign(text.begin(), text.end());
+    s.keyed_ = std::make_shared<KeyedMac>(s.key_);
     return s;
 }
 
@@ -74,12 +117,7 @@ SupervisorSigner::SupervisorSigner(TrialSecret secret) : secret_(std::move(secre
     randombytes_buf(&sender_, sizeof sender_);
 }
 
-void TrialSecret::mac_of(const std::uint8_t* bytes, std::size_t size, std::uint8_t* out) const {
-    crypto_auth_hmacsha256_state state;
-    crypto_auth_hmacsha256_init(&state, key_.data(), key_.size());
-    crypto_auth_hmacsha256_update(&state, bytes, size);
-    crypto_auth_hmacsha256_final(&state, out);
-}
+void TrialSecret::mac_of(const std::uint8_t* bytes, std::size_t size, std::uint8_t* out) const { keyed_->of(bytes, size, out); }
 
 bool TrialSecret::matches(const std::uint8_t* bytes, std::size_t size, const std::uint8_t* mac) const {
     std::uint8_t expected[kMacBytes];

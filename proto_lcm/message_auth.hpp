@@ -1,5 +1,6 @@
 // The trial's secret, and the MAC it puts on what robots and supervisors send
-// (docs/PROTOCOL.md, "Authentication"): HMAC-SHA256 (libsodium) keyed with the
+// (docs/PROTOCOL.md, "Authentication"): HMAC-SHA256 (OpenSSL's, which uses the
+// CPU's SHA instructions where there are some; libsodium for the rest) keyed with the
 // secret file's text, over the message as LCM encodes it with mac_size = 0 and
 // an empty mac. The message's own fields bind the MAC to one trial, step and
 // robot (robot_cmd_t, detach_t), one request (attach_request_t) or one
@@ -14,10 +15,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace troupe {
+
+struct KeyedMac;  // the HMAC keyed once, shared by a secret's copies (message_auth.cpp)
 
 class TrialSecret {
 public:
@@ -108,6 +112,7 @@ private:
     }
 
     std::vector<std::uint8_t> key_;
+    std::shared_ptr<KeyedMac> keyed_;  // set with key_
 };
 
 // Who sends supervisor_cmd_t: a random sender id, numbers that rise with every

@@ -6,7 +6,9 @@
 // with a channel name built per command, a scan of every robot after each):
 // its cost per robot grows with the team, the table's does not.
 // CommandMac is what a trial secret adds per command: the robot's signature and
-// the server's check (docs/PROTOCOL.md, "Authentication").
+// the server's check (docs/PROTOCOL.md, "Authentication"); DataMac what it adds
+// per robot's readings: the server's MAC after the message and the robot's check
+// (docs/PROTOCOL.md, "Signed server messages").
 #include "bench_worlds.hpp"
 #include "lcm_codec.hpp"
 #include "main_guard.hpp"
@@ -120,7 +122,24 @@ void CommandMac(benchmark::State& state) {
     }
 }
 
+// Arg 0: the same encode and decode without a secret, what the MAC is added to.
+void DataMac(benchmark::State& state) {
+    const troupe::TrialSecret secret = state.range(0) == 0 ? troupe::TrialSecret{}
+        : troupe::TrialSecret::from_text("0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef");
+    Round r(4);
+    r.encode_data(0);
+    std::vector<std::uint8_t> payload;
+    troupe_lcm::robot_data_t heard{};
+    for (auto _ : state) {
+        secret.with_mac(r.data, payload);
+        benchmark::DoNotOptimize(secret.take_signed(payload.data(), payload.size(), heard));
+        ++r.data.header.step;
+    }
+    state.counters["bytes"] = static_cast<double>(payload.size());
+}
+
 BENCHMARK(CommandMac)->Unit(benchmark::kMicrosecond);
+BENCHMARK(DataMac)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LockStepRound)->Arg(4)->Arg(64)->Arg(1024)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LinearLookup)->Arg(4)->Arg(64)->Arg(1024)->Unit(benchmark::kMicrosecond);
 // BENCHMARK_MAIN's work, inside run_main: an exception ends it with a message.
