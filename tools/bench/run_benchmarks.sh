@@ -67,7 +67,9 @@ for rp in "64 1 3000" "64 8 3000" "256 4 1000" "256 16 1000" "1024 16 300"; do
 done
 "$bin/troupe-bench-round" --benchmark_min_time=$([[ $quick == 1 ]] && echo 0.1 || echo 1) 2>/dev/null |
   awk '/^(LockStepRound|LinearLookup)\// { split($1, a, "/"); print "round_" tolower(a[1]) "_" a[2] "_us: " $2 }
-       /^CommandMac / { print "round_command_mac_sign_and_verify_us: " $2 }'
+       /^CommandMac / { print "round_command_mac_sign_and_verify_us: " $2 }
+       /^DataMac\/0 / { plain = $2 }
+       /^DataMac\/1 / { print "round_data_mac_sign_and_verify_us: " $2 - plain }'
 
 # 6. The study's whole experiment (60 trials, each to its end) through the
 #    in-process engine, two trials side by side: what a sweep of seeds costs.
