@@ -146,6 +146,7 @@ foreach(case
     Supervise.test_a_supervisor_with_the_secret_pauses_steps_and_ends_the_trial_and_one_without_is_ignored
     Attach.test_an_unsigned_request_with_the_robots_nonce_sent_first_does_not_turn_it_away
     Attach.test_a_robot_detached_at_its_deadline_attaches_again_with_a_fresh_nonce
+    Attach.test_a_robot_with_a_secret_takes_no_unsigned_reply_and_says_the_server_has_no_secret
     MixedTeam.test_a_python_controller_drives_a_small_robot_of_the_mixed_team_by_its_infrared_ring_and_bumper
     Api)
   add_test(NAME PythonSdk.${case}

@@ -363,6 +363,16 @@ class Attach(SdkCase):
         self.assertEqual(r["counters"]["attaches"], 1)
         self.assertEqual(robot_of(r, "robot0")["steps_reported"], r["steps"])
 
+    def test_a_robot_with_a_secret_takes_no_unsigned_reply_and_says_the_server_has_no_secret(self):
+        s = self.s
+        world = s.world(open_world(20, "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 0}\n"))
+        s.server(world, "--start-wait-ms", "20000")  # no secret: it signs nothing
+        robot = troupe.Robot("robot0", lcm_url=s.url, secret_file=self.secret(), attach_timeout_s=1.5)
+        self.assertEqual(robot.attach(), troupe.EXIT_REFUSED, robot.error)
+        self.assertIn("attach replies carried no MAC, so none was taken: it runs without a trial secret", robot.error)
+        self.assertGreaterEqual(robot.dropped["unsigned"], 2)
+        self.assertIsNone(robot.attachment)
+
     def test_a_robot_detached_at_its_deadline_attaches_again_with_a_fresh_nonce(self):
         s = self.s
         secret = self.secret()
