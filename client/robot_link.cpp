@@ -18,6 +18,10 @@ using Clock = std::chrono::steady_clock;
 constexpr int kReplyQueue = 4096;
 constexpr int kRequestEveryMs = 250;  // an attach request again, until answered
 constexpr int kMacRefusalsFor = 4;    // request periods of MAC refusals before a signing robot takes them for its own
+// A robot's own copies of one command at most: past them the server's copies of the readings (which it
+// answers) cover a loss, and a server that holds a step on purpose (paused, waiting for a robot, a slow one)
+// is not sent a copy every --resend-ms for as long as it holds it.
+constexpr int kOwnCopies = 3;
 
 }  // namespace
 
@@ -45,6 +49,7 @@ void RobotLink::start_attach() {
     last_step_ = -1;
     answered_step_ = -1;
     copies_ = 0;
+    own_copies_ = 0;
     // A new attachment may be to a server nearer or farther: its waits are measured afresh.
     resend_timer_ = RetransmitTimer(std::chrono::milliseconds(opt_.resend_ms), std::chrono::microseconds(opt_.resend_min_us));
     error_.clear();
@@ -93,22 +98,24 @@ void RobotLink::tick() {
         state_ = LinkState::Detached;
         error_ = "no data from the server for " + std::to_string(opt_.silence_timeout_ms) + " ms";
     }
-    if (awaiting_next_step() && now >= resend_due_) {
+    if (awaiting_next_step() && own_copies_ < kOwnCopies && now >= resend_due_) {
         // No next step in time: the command may have been lost (or the readings of another robot, or
         // its command: then this copy is a harmless repeat, counted so by the server).
         command_lcm_->publish(cmd_channel_, &cmd_);
         ++commands_resent_;
         ++copies_;
+        ++own_copies_;
         resend_due_ = now + resend_timer_.timeout(copies_);
     }
 }
+
 
 bool RobotLink::awaiting_next_step() const {
     return state_ == LinkState::Attached && lockstep_ && answered_step_ >= 0 && answered_step_ == last_step_;
 }
 
 std::chrono::microseconds RobotLink::wake_in() const {
-    if (!awaiting_next_step()) return std::chrono::hours(1);
+    if (!awaiting_next_step() || own_copies_ >= kOwnCopies) return std::chrono::hours(1);
     return std::max(std::chrono::microseconds(0),
                     std::chrono::duration_cast<std::chrono::microseconds>(resend_due_ - Clock::now()));
 }
@@ -205,8 +212,8 @@ void RobotLink::take_data(troupe_lcm::robot_data_t& msg) {
         return;
     }
     // The wait for the next step after a command sent once: a round trip (Karn's rule).
-    if (awaiting_next_step() && copies_ == 0)
-        resend_timer_.sample(std::chrono::duration_cast<std::chrono::microseconds>(now - sent_at_));
+    // The wait for the next step after the command: a round trip (Karn's rule, retransmit_timer.hpp).
+    if (awaiting_next_step()) resend_timer_.round_done(std::chrono::duration_cast<std::chrono::microseconds>(now - sent_at_), copies_);
     std::swap(data_, msg);  // msg's vectors come back with data_'s capacity, for the next decode
     last_step_ = data_.header.step;
     fresh_ = true;
@@ -286,6 +293,7 @@ void RobotLink::send(const Command& command, const std::string& behaviour) {
     answered_step_ = cmd_.header.step;
     sent_at_ = Clock::now();
     copies_ = 0;
+    own_copies_ = 0;
     resend_due_ = sent_at_ + resend_timer_.timeout();
     opt_.secret.sign(cmd_);
     // Bundled only on the command lane: a server that serves no lanes hears CMD alone.

@@ -40,7 +40,7 @@ struct LinkOptions {
     // (retransmit_timer.hpp): from the measured waits for the next step, at least resend_min_us, at most
     // resend_ms (also the timeout before the first measurement), doubled for each copy.
     int resend_ms = 100;
-    int resend_min_us = 1000;
+    int resend_min_us = 250;
 };
 
 // With a secret: the server's messages a link dropped (docs/PROTOCOL.md, "Signed server messages").
@@ -149,7 +149,8 @@ private:
     CommandBundle* commands_ = nullptr;
     RetransmitTimer resend_timer_;
     std::chrono::steady_clock::time_point sent_at_{}, resend_due_{};
-    int copies_ = 0;  // copies of the current command sent after the first (Karn: no sample then)
+    int copies_ = 0;      // copies of the current command sent after the first (Karn: no sample then)
+    int own_copies_ = 0;  // of them, those its own timer sent (at most kOwnCopies a step)
     std::int64_t commands_resent_ = 0;
 };
 

@@ -7,9 +7,13 @@
 // times a robot's answer to its DATA, a robot the next step after its command.
 //
 // Samples come only from rounds that needed no resend (Karn's rule: an answer
-// to a resent message cannot say which copy it answers). The doubling is for
-// one round only: each step is a new message, and a team that loses datagrams
-// at random would otherwise stay backed off.
+// to a resent message cannot say which copy it answers). As TCP keeps that
+// rule, a round after one that needed copies starts backed off, but by two
+// doublings at most (a team that loses datagrams at random must not stay
+// backed off), until a round needs none; and after kLossyRounds rounds in a
+// row that needed copies, the time from the first copy to the answer is taken
+// as a sample all the same (too long, if anything): a robot that became slower
+// for good is then measured, not resent to every round.
 //
 // Plain arithmetic on microseconds; no clock of its own, so it is tested
 // without one.
@@ -42,8 +46,28 @@ public:
         ++samples_;
     }
 
-    // How long to wait for an answer to a message sent `resends` times already (0: the first copy).
+    static constexpr int kMaxBackoff = 2;   // doublings carried into the next round, at most
+    static constexpr int kLossyRounds = 8;  // rounds in a row with copies, then one is measured all the same
+
+    // A round's end: its answer came `since_first` after the first copy was sent, `copies` copies after it.
+    void round_done(Micros since_first, int copies) {
+        if (copies == 0) {
+            sample(since_first);
+            backoff_ = 0;
+            lossy_rounds_ = 0;
+            return;
+        }
+        backoff_ = std::min(kMaxBackoff, backoff_ + copies);
+        if (++lossy_rounds_ >= kLossyRounds) {
+            sample(since_first);
+            lossy_rounds_ = 0;
+        }
+    }
+
+    // How long to wait for an answer to a message sent `resends` times already in this round (0: the
+    // first copy), the backoff carried from the rounds before included.
     Micros timeout(int resends = 0) const {
+        resends += backoff_;
         const double g = static_cast<double>(min_.count());
         // Never less than twice the smoothed round trip either: where a round trip is long (a process of many robots
         // on a busy machine) its spread is wide too, and a copy sent early costs both ends what it cost to send once.
@@ -55,6 +79,7 @@ public:
     }
 
     std::int64_t samples() const { return samples_; }
+    int backoff() const { return backoff_; }
     double smoothed_us() const { return srtt_us_; }
     double deviation_us() const { return rttvar_us_; }
     Micros lowest() const { return min_; }
@@ -64,6 +89,8 @@ private:
     Micros max_, min_;
     double srtt_us_ = 0.0, rttvar_us_ = 0.0;
     std::int64_t samples_ = 0;
+    int backoff_ = 0;
+    int lossy_rounds_ = 0;
 };
 
 }  // namespace troupe

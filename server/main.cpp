@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 
 namespace {
@@ -85,7 +86,7 @@ static int program_main(int argc, char** argv) {
     TROUPE_CLI_PARSE(app, argc, argv)
     if (opt.threads == 0) opt.threads = troupe::machine_threads();
     opt.resend_min_us = static_cast<int>(std::lround(resend_min_ms * 1000.0));
-    if (opt.resend_min_us > opt.resend_ms * 1000) {
+    if (opt.resend_min_us > std::int64_t{opt.resend_ms} * 1000) {
         std::fprintf(stderr, "troupe-server: --resend-min-ms (%g) is more than --resend-ms (%d)\n", resend_min_ms, opt.resend_ms);
         return troupe::kExitUsage;
     }

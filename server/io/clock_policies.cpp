@@ -74,8 +74,8 @@ void LockStepClock::sample_round_trips() {
         if (!link.attached || !link.answered) continue;
         // Only an answer to readings sent once, from the attachment the round began with.
         Resends& r = resends_[static_cast<std::size_t>(i)];
-        if (r.awaited && r.copies == 0 && r.nonce == link.client_nonce)
-            r.timer.sample(std::chrono::duration_cast<std::chrono::microseconds>(link.last_command - round_begun_));
+        if (!r.awaited || r.nonce != link.client_nonce) continue;
+        r.timer.round_done(std::chrono::duration_cast<std::chrono::microseconds>(link.last_command - round_begun_), r.copies);
     }
 }
 

@@ -31,7 +31,7 @@ struct ServerOptions {
     // (proto_lcm/retransmit_timer.hpp): from its measured answer times, at least resend_min_us, at most resend_ms
     // (also the timeout before the first measurement), doubled for each copy of the round.
     int resend_ms = 100;
-    int resend_min_us = 1000;
+    int resend_min_us = 250;
     int start_wait_ms = 10000;       // lock-step: how long to wait for every robot before starting anyway
     int watchdog_ms = 500;           // real-time: a command older than this stops the robot
     int status_every = 10;           // publish STATUS every N steps

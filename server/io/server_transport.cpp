@@ -98,27 +98,32 @@ int ServerTransport::handle(int timeout_ms) { return handle(std::chrono::microse
 int ServerTransport::handle(std::chrono::microseconds timeout) {
     if (lanes_heard_.empty())
         return handle_any({&lcm_, monitor_.get()}, {command_lane_.get(), state_lane_.get()}, timeout);
-    // With data lanes heard for commands too (more sockets than handle_any polls): one wait over all.
-    std::vector<pollfd> fds;
-    std::vector<lcm::LCM*> instances;
-    std::vector<LaneReceiver*> lanes;
-    for (lcm::LCM* l : {&lcm_, monitor_.get()})
-        if (l) {
-            fds.push_back({l->getFileno(), POLLIN, 0});
-            instances.push_back(l);
-        }
-    for (LaneReceiver* l : {command_lane_.get(), state_lane_.get()})
-        if (l) lanes.push_back(l);
-    lanes.insert(lanes.end(), lanes_heard_.begin(), lanes_heard_.end());
-    for (LaneReceiver* l : lanes) fds.push_back({l->getFileno(), POLLIN, 0});
+    // With data lanes heard for commands too (more sockets than handle_any polls): one wait over all, the
+    // list of sockets made again only when a lane was added (not on every wait of a round).
+    if (polled_lanes_ != lanes_heard_.size()) {
+        poll_fds_.clear();
+        poll_instances_.clear();
+        poll_lanes_.clear();
+        for (lcm::LCM* l : {&lcm_, monitor_.get()})
+            if (l) {
+                poll_fds_.push_back({l->getFileno(), POLLIN, 0});
+                poll_instances_.push_back(l);
+            }
+        for (LaneReceiver* l : {command_lane_.get(), state_lane_.get()})
+            if (l) poll_lanes_.push_back(l);
+        poll_lanes_.insert(poll_lanes_.end(), lanes_heard_.begin(), lanes_heard_.end());
+        for (LaneReceiver* l : poll_lanes_) poll_fds_.push_back({l->getFileno(), POLLIN, 0});
+        polled_lanes_ = lanes_heard_.size();
+    }
     const std::int64_t us = std::max<std::int64_t>(0, timeout.count());
     const timespec wait{static_cast<time_t>(us / 1000000), static_cast<long>((us % 1000000) * 1000)};
-    if (::ppoll(fds.data(), fds.size(), &wait, nullptr) <= 0) return 0;
+    for (pollfd& f : poll_fds_) f.revents = 0;
+    if (::ppoll(poll_fds_.data(), poll_fds_.size(), &wait, nullptr) <= 0) return 0;
     int handled = 0;
-    for (std::size_t k = 0; k < fds.size(); ++k) {
-        if (!(fds[k].revents & POLLIN)) continue;
-        if (k < instances.size()) handled += instances[k]->handle() == 0;
-        else handled += std::max(0, lanes[k - instances.size()]->handle());
+    for (std::size_t k = 0; k < poll_fds_.size(); ++k) {
+        if (!(poll_fds_[k].revents & POLLIN)) continue;
+        if (k < poll_instances_.size()) handled += poll_instances_[k]->handle() == 0;
+        else handled += std::max(0, poll_lanes_[k - poll_instances_.size()]->handle());
     }
     return handled;
 }

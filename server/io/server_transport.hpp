@@ -17,6 +17,7 @@
 #include "message_auth.hpp"
 
 #include <lcm/lcm-cpp.hpp>
+#include <poll.h>
 #include <troupe_lcm/attach_reply_t.hpp>
 #include <troupe_lcm/readings_bundle_t.hpp>
 #include <troupe_lcm/robot_data_t.hpp>
@@ -151,6 +152,11 @@ private:
     std::vector<std::unique_ptr<LaneReceiver>> lane_commands_;  // by data lane: heard for commands once a robot asks
     std::vector<LaneReceiver*> lanes_heard_;                    // those opened, in the order they were
     std::function<void(LaneReceiver&)> subscribe_lane_commands_;
+    // handle()'s poll list when lanes are heard for commands: made again when lanes_heard_ grows.
+    std::vector<pollfd> poll_fds_;
+    std::vector<lcm::LCM*> poll_instances_;
+    std::vector<LaneReceiver*> poll_lanes_;
+    std::size_t polled_lanes_ = 0;
     std::vector<lcm::Subscription*> team_queues_;
 };
 

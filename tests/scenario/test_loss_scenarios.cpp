@@ -50,7 +50,8 @@ bool in_private_namespace() {
 }
 
 // An nftables table of the test's that drops UDP datagrams to ports [from, to] as they arrive:
-// per_mille of them at random (1000: all), counting what it dropped. Removed when destroyed.
+// per_mille of them at random (1000: all), counting what it dropped. Removed when destroyed. Its one
+// name is safe: each test runs in a network namespace of its own, with tables of its own.
 class DropRule {
 public:
     DropRule(const Scene& s, int from, int to, int per_mille) : file_(s.path("drop.nft")) {
@@ -105,10 +106,12 @@ struct Trial {
     }
 };
 
-// The trial as a user compares it: everything but how often datagrams were sent again.
+// The trial as a user compares it: everything but how often datagrams were sent again (and how many the
+// kernel dropped on a full receive buffer, which says how busy the machine was, not what the trial did).
 json course_of(json r) {
     r["counters"].erase("resent");
     r["counters"].erase("repeated");
+    r["counters"].erase("dropped");
     return r;
 }
 

@@ -75,3 +75,35 @@ TEST(RetransmitTimer, ALongSteadyRoundTripWaitsAtLeastTwiceItsLength) {
     EXPECT_EQ(t.timeout(), ms(60)) << "2 SRTT, more than SRTT + the lower bound";
     EXPECT_EQ(t.timeout(1), ms(120));
 }
+
+TEST(RetransmitTimer, ARoundThatNeededCopiesBacksTheNextOffByTwoDoublingsAtMostUntilOneNeedsNone) {
+    RetransmitTimer t(ms(100), us(1000));
+    for (int k = 0; k < 200; ++k) t.round_done(us(500), 0);
+    const auto rto = t.timeout();
+    EXPECT_EQ(rto, us(1500));
+    const auto samples = t.samples();
+    t.round_done(us(2000), 1);
+    EXPECT_EQ(t.samples(), samples) << "Karn: no sample from a round with copies";
+    EXPECT_EQ(t.timeout(), 2 * rto);
+    t.round_done(us(9000), 3);
+    EXPECT_EQ(t.timeout(), 4 * rto) << "two doublings at most";
+    EXPECT_EQ(t.timeout(1), 8 * rto);
+    t.round_done(us(500), 0);
+    EXPECT_EQ(t.backoff(), 0);
+    EXPECT_EQ(t.timeout(), rto);
+}
+
+TEST(RetransmitTimer, ARobotThatBecameSlowerForGoodIsMeasuredAfterEightRoundsThatNeededCopies) {
+    RetransmitTimer t(ms(100), us(250));
+    for (int k = 0; k < 200; ++k) t.round_done(us(300), 0);
+    const auto before = t.timeout();
+    // From now on every answer takes 20 ms: each round's first wait is too short, so each needs copies.
+    int rounds = 0;
+    while (t.timeout() <= ms(20) && rounds < 200) {
+        t.round_done(ms(20), 4);
+        ++rounds;
+    }
+    EXPECT_GT(t.timeout(), ms(20)) << "the slower answers were learnt";
+    EXPECT_LE(rounds, 8 * 12) << "within a few runs of eight rounds";
+    EXPECT_GT(t.timeout(), before);
+}
