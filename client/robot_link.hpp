@@ -40,7 +40,7 @@ struct LinkOptions {
     // (retransmit_timer.hpp): from the measured waits for the next step, at least resend_min_us, at most
     // resend_ms (also the timeout before the first measurement), doubled for each copy.
     int resend_ms = 100;
-    int resend_min_us = 250;
+    int resend_min_us = 20000;  // a backstop: the server's copies come first (docs/PROTOCOL.md, "Lost datagrams")
 };
 
 // With a secret: the server's messages a link dropped (docs/PROTOCOL.md, "Signed server messages").

@@ -80,7 +80,7 @@ static int program_main(int argc, char** argv) {
         ->capture_default_str();
     app.add_option("--silence-ms", silence_ms, "Stop and leave when the server is silent this long")->capture_default_str();
     int resend_ms = 100;
-    double resend_min_ms = 0.25;
+    double resend_min_ms = 20.0;
     app.add_option("--resend-ms", resend_ms,
                    "Lock-step: the longest wait for the next step before the command goes again (lost datagrams), and the wait "
                    "before the server's pace has been measured; in between, the wait adapts to it")
