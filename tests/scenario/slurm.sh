@@ -191,22 +191,8 @@ launcher)
   # The same trial with every process on node1, no Slurm.
   run_waited on_node 1 "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/one" >"$dir/one.out" 2>&1 ||
     fail "the one-host trial failed: $(tail -20 "$dir/one.out")"
-  /usr/bin/python3 - "$dir/one/results.json" "$dir/two/results.json" <<'PY' || fail "the results differ"
-import json, sys
-one, two = (json.load(open(p)) for p in sys.argv[1:3])
-for r in (one, two):
-    for k in ("wall_time_s", "stepping_wall_time_s", "world_file"):  # the world file is a copy in each trial folder
-        r.pop(k)
-    r["counters"].pop("resent")  # how often UDP lost (or delayed) a datagram is not part of the trial
-    r["counters"].pop("repeated")
-if one != two:
-    for k in one:
-        if one[k] != two.get(k):
-            print(f"differs: {k}: {one[k]!r:.200} vs {two.get(k)!r:.200}")
-    sys.exit(1)
-assert one["steps"] > 500, one["steps"]
-print(f"slurm launcher: robots on two Slurm nodes and on one host: {one['steps']} steps, Util_Final {one['util_final']:.1f}, state {one['state_hash']}")
-PY
+  /usr/bin/python3 "$root/tests/scenario/same_trial.py" "$dir/one/results.json" "$dir/two/results.json" \
+    "slurm launcher: robots on two Slurm nodes and on one host" || fail "the results differ"
   ;;
 
 *) echo "slurm.sh: unknown case '$case' (shards, tune or launcher)" >&2; exit 2 ;;

@@ -52,19 +52,5 @@ grep -q '"status": "ok"' "$dir/two/trial.json" || fail "trial.json does not say 
 in_ns $a "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/one" >"$dir/one.out" 2>&1 ||
   fail "the single-host trial failed: $(cat "$dir/one.out")"
 
-/usr/bin/python3 - "$dir/one/results.json" "$dir/two/results.json" <<'PY' || fail "the results differ"
-import json, sys
-one, two = (json.load(open(p)) for p in sys.argv[1:3])
-for r in (one, two):
-    for k in ("wall_time_s", "stepping_wall_time_s", "world_file"):  # the world file is a copy in each trial folder
-        r.pop(k)
-    r["counters"].pop("resent")  # how often UDP lost (or delayed) a datagram is not part of the trial
-    r["counters"].pop("repeated")
-if one != two:
-    for k in one:
-        if one[k] != two.get(k):
-            print(f"differs: {k}: {one[k]!r:.200} vs {two.get(k)!r:.200}")
-    sys.exit(1)
-assert one["steps"] > 500, one["steps"]
-print(f"two_hosts: same trial on two hosts and on one: {one['steps']} steps, Util_Final {one['util_final']:.1f}, state {one['state_hash']}")
-PY
+/usr/bin/python3 "$root/tests/scenario/same_trial.py" "$dir/one/results.json" "$dir/two/results.json" \
+  "two_hosts: same trial on two hosts and on one" || fail "the results differ"
