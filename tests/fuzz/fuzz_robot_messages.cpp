@@ -1,9 +1,11 @@
 // libFuzzer: every message troupe-robot accepts, decoded and handled as the
 // robot handles it: an attach reply's home region, a readings message turned
 // into the controller's readings and decided on by each algorithm, a detach,
-// a status. The first byte picks the type.
+// a status; a status and a readings message as a robot with a secret takes
+// them (the MAC after the message). The first byte picks the type.
 #include "controller.hpp"
 #include "lcm_lanes.hpp"
+#include "message_auth.hpp"
 #include "receive.hpp"
 
 #include <troupe_lcm/attach_reply_t.hpp>
@@ -49,6 +51,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 3: {
             troupe_lcm::trial_status_t m{};
             (void)troupe::decode_message(body, n, m);
+            // As a robot with a secret takes it: the message, then exactly a MAC's bytes after it.
+            static const troupe::TrialSecret secret = troupe::TrialSecret::from_text("a secret for fuzzing, 32 bytes..");
+            troupe_lcm::trial_status_t signed_status{};
+            (void)secret.take_signed(body, n, signed_status);
+            troupe_lcm::robot_data_t signed_data{};
+            (void)secret.take_signed(body, n, signed_data);
             break;
         }
     }
