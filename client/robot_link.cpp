@@ -109,7 +109,6 @@ void RobotLink::tick() {
     }
 }
 
-
 bool RobotLink::awaiting_next_step() const {
     return state_ == LinkState::Attached && lockstep_ && answered_step_ >= 0 && answered_step_ == last_step_;
 }
@@ -211,7 +210,6 @@ void RobotLink::take_data(troupe_lcm::robot_data_t& msg) {
         if (!opt_.secret.empty() && (msg.header.step < last_step_ || msg.header.step < first_step_)) ++drops_.replayed;
         return;
     }
-    // The wait for the next step after a command sent once: a round trip (Karn's rule).
     // The wait for the next step after the command: a round trip (Karn's rule, retransmit_timer.hpp).
     if (awaiting_next_step()) resend_timer_.round_done(std::chrono::duration_cast<std::chrono::microseconds>(now - sent_at_), copies_);
     std::swap(data_, msg);  // msg's vectors come back with data_'s capacity, for the next decode
