@@ -15,12 +15,7 @@ BundleReader::BundleReader(ClientLanes& lanes, const std::string& channel_prefix
 void BundleReader::add(RobotLink& link) { links_[link.robot()] = &link; }
 
 void BundleReader::on_bundle(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    switch (secret_.take_signed(rbuf->data, rbuf->data_size, bundle_)) {
-        case TrialSecret::Heard::Taken: break;
-        case TrialSecret::Heard::Unsigned: ++drops_.unsigned_messages; return;
-        case TrialSecret::Heard::BadMac: ++drops_.bad_mac; return;
-        case TrialSecret::Heard::Garbled: return;
-    }
+    if (!drops_.taken(secret_.take_signed(rbuf->data, rbuf->data_size, bundle_))) return;
     const auto count = static_cast<std::size_t>(bundle_.robots_count);
     for (std::size_t k = 0; k < count && k < bundle_.robots.size(); ++k) {
         troupe_lcm::robot_data_t& data = bundle_.robots[k];

@@ -28,7 +28,7 @@ constexpr int kOwnCopies = 3;
 RobotLink::RobotLink(ClientLanes& lanes, LinkOptions options)
     : lanes_(lanes), lcm_(lanes.control()), command_lcm_(&lanes.control()), state_lcm_(&lanes.control()), opt_(std::move(options)),
       client_nonce_(random_nonce()), cmd_channel_(opt_.channel_prefix + "/" + opt_.robot + "/CMD"),
-      resend_timer_(std::chrono::milliseconds(opt_.resend_ms), std::chrono::microseconds(opt_.resend_min_us)) {
+      resend_timer_(fresh_timer()) {
     // Every robot of the trial attaches at about the same time, and each reply goes to every
     // process: a deeper queue than LCM's 30 messages, or a reply may be dropped (and asked for again).
     lcm_.subscribe(opt_.channel_prefix + "/ATTACH_REPLY", &RobotLink::on_reply, this)->setQueueCapacity(kReplyQueue);
@@ -51,7 +51,7 @@ void RobotLink::start_attach() {
     copies_ = 0;
     own_copies_ = 0;
     // A new attachment may be to a server nearer or farther: its waits are measured afresh.
-    resend_timer_ = RetransmitTimer(std::chrono::milliseconds(opt_.resend_ms), std::chrono::microseconds(opt_.resend_min_us));
+    resend_timer_ = fresh_timer();
     error_.clear();
     mac_refusal_.clear();
     unsigned_replies_ = 0;
@@ -109,6 +109,10 @@ void RobotLink::tick() {
     }
 }
 
+RetransmitTimer RobotLink::fresh_timer() const {
+    return RetransmitTimer(std::chrono::milliseconds(opt_.resend_ms), std::chrono::microseconds(opt_.resend_min_us));
+}
+
 bool RobotLink::awaiting_next_step() const {
     return state_ == LinkState::Attached && lockstep_ && answered_step_ >= 0 && answered_step_ == last_step_;
 }
@@ -123,22 +127,12 @@ std::int64_t RobotLink::silent_ms() const {
     return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - last_heard_).count();
 }
 
-bool RobotLink::taken(TrialSecret::Heard heard) {
-    switch (heard) {
-        case TrialSecret::Heard::Taken: return true;
-        case TrialSecret::Heard::Unsigned: ++drops_.unsigned_messages; return false;
-        case TrialSecret::Heard::BadMac: ++drops_.bad_mac; return false;
-        case TrialSecret::Heard::Garbled: return false;
-    }
-    return false;
-}
-
 void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     troupe_lcm::attach_reply_t reply{};
     const auto heard = opt_.secret.take_signed(rbuf->data, rbuf->data_size, reply);
     // Every process hears every robot's replies: only this attachment's own are counted.
     if (heard == TrialSecret::Heard::Garbled || reply.robot != opt_.robot || reply.client_nonce != client_nonce_) return;
-    if (!taken(heard)) {
+    if (!drops_.taken(heard)) {
         if (state_ != LinkState::Attaching) return;
         if (heard == TrialSecret::Heard::Unsigned && unsigned_replies_++ == 0) first_unsigned_reply_ = Clock::now();
         // A server with another secret refuses the request for its MAC, and its refusal fails this
@@ -182,7 +176,7 @@ void RobotLink::on_reply(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 
 void RobotLink::on_data(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     if (state_ != LinkState::Attached) return;
-    if (!taken(opt_.secret.take_signed(rbuf->data, rbuf->data_size, incoming_))) return;
+    if (!drops_.taken(opt_.secret.take_signed(rbuf->data, rbuf->data_size, incoming_))) return;
     take_data(incoming_);
 }
 
@@ -238,7 +232,7 @@ void RobotLink::on_detach(const lcm::ReceiveBuffer* rbuf, const std::string&) {
 
 void RobotLink::on_status(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     troupe_lcm::trial_status_t s{};
-    if (!taken(opt_.secret.take_signed(rbuf->data, rbuf->data_size, s))) return;
+    if (!drops_.taken(opt_.secret.take_signed(rbuf->data, rbuf->data_size, s))) return;
     if (!opt_.secret.empty() && state_ == LinkState::Attached) {
         // Signed, but of another trial (one secret, several trials) or older than one taken: sent again
         // by someone else. So with a secret a restarted server is noticed by its silence, not its STATUS.

@@ -48,6 +48,17 @@ struct ServerMessageDrops {
     std::int64_t unsigned_messages = 0;  // no MAC: a server without the secret, or a forger
     std::int64_t bad_mac = 0;            // a MAC that does not verify (or not exactly 32 bytes of one)
     std::int64_t replayed = 0;           // signed, but of another trial, robot or attachment, or older than one taken
+
+    // Whether a message of the server, as take_signed heard it, is taken; what is not is counted.
+    bool taken(TrialSecret::Heard heard) {
+        switch (heard) {
+            case TrialSecret::Heard::Taken: return true;
+            case TrialSecret::Heard::Unsigned: ++unsigned_messages; return false;
+            case TrialSecret::Heard::BadMac: ++bad_mac; return false;
+            case TrialSecret::Heard::Garbled: return false;
+        }
+        return false;
+    }
 };
 
 enum class LinkState {
@@ -113,10 +124,10 @@ private:
     void on_detach(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
     void send_request();
+    // A timer with no round trip measured yet, within the options' bounds.
+    RetransmitTimer fresh_timer() const;
     // Lock-step, attached, the current step answered and the next not yet here.
     bool awaiting_next_step() const;
-    // Whether a message of the server, as take_signed heard it, is taken; what is not is counted.
-    bool taken(TrialSecret::Heard heard);
 
     ClientLanes& lanes_;
     lcm::LCM& lcm_;  // the base URL's

@@ -36,12 +36,11 @@ bool LockStepClock::prepare_round(const std::atomic<bool>& stop) {
 }
 
 RetransmitTimer& LockStepClock::timer_of(int i) {
-    if (resends_.size() < s_.links.size())
-        resends_.resize(s_.links.size(), Resends{RetransmitTimer(std::chrono::milliseconds(s_.opt.resend_ms),
-                                                                 std::chrono::microseconds(s_.opt.resend_min_us))});
+    const RetransmitTimer fresh(std::chrono::milliseconds(s_.opt.resend_ms), std::chrono::microseconds(s_.opt.resend_min_us));
+    if (resends_.size() < s_.links.size()) resends_.resize(s_.links.size(), Resends{fresh});
     Resends& r = resends_[static_cast<std::size_t>(i)];
     if (r.nonce != s_.links[i].client_nonce) {
-        r.timer = RetransmitTimer(std::chrono::milliseconds(s_.opt.resend_ms), std::chrono::microseconds(s_.opt.resend_min_us));
+        r.timer = fresh;
         r.nonce = s_.links[i].client_nonce;
     }
     return r.timer;
