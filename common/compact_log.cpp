@@ -91,13 +91,33 @@ int nearest_beam(const float* r, int count, float max_range_m) {
 
 std::int64_t predicted(const std::int64_t* q, int i) { return i == 0 ? 0 : i == 1 ? q[0] : 2 * q[i - 1] - q[i - 2]; }
 
-std::vector<std::uint8_t> deflate_all(const std::vector<std::uint8_t>& in) {
-    uLongf n = compressBound(static_cast<uLong>(in.size()));
-    std::vector<std::uint8_t> out(n);
-    if (compress2(out.data(), &n, in.data(), static_cast<uLong>(in.size()), kLevel) != Z_OK) throw std::runtime_error("zlib could not compress a block");
-    out.resize(n);
-    return out;
-}
+// zlib at kLevel with one stream kept for every block: the same bytes as compress2, without
+// allocating and freeing its quarter-megabyte state twice a block (freed, glibc hands it back with
+// madvise, and the TLB shootdown that takes interrupts every thread of the process).
+class Deflater {
+public:
+    Deflater() {
+        if (deflateInit(&z_, kLevel) != Z_OK) throw std::runtime_error("zlib could not start");
+    }
+    ~Deflater() { deflateEnd(&z_); }
+    Deflater(const Deflater&) = delete;
+    Deflater& operator=(const Deflater&) = delete;
+
+    std::vector<std::uint8_t> all(const std::vector<std::uint8_t>& in) {
+        std::vector<std::uint8_t> out(deflateBound(&z_, static_cast<uLong>(in.size())));
+        if (deflateReset(&z_) != Z_OK) throw std::runtime_error("zlib could not compress a block");
+        z_.next_in = const_cast<Bytef*>(in.data());
+        z_.avail_in = static_cast<uInt>(in.size());
+        z_.next_out = out.data();
+        z_.avail_out = static_cast<uInt>(out.size());
+        if (deflate(&z_, Z_FINISH) != Z_STREAM_END) throw std::runtime_error("zlib could not compress a block");
+        out.resize(out.size() - z_.avail_out);
+        return out;
+    }
+
+private:
+    z_stream z_{};
+};
 
 // Reads varints and bytes out of a block's raw events, every read bounded.
 class Cursor {
@@ -170,6 +190,7 @@ struct Writer::Impl {
     bool busy = false, closing = false;
     std::string error;  // the writing thread's, "" while all is well
     std::thread thread;
+    Deflater deflater;  // the writing thread's
 
     void check() {
         std::lock_guard<std::mutex> lock(mutex);
@@ -207,7 +228,7 @@ struct Writer::Impl {
     }
 
     void write_block(const Pending& p) {
-        const std::vector<std::uint8_t> t = deflate_all(p.table), e = deflate_all(p.events);
+        const std::vector<std::uint8_t> t = deflater.all(p.table), e = deflater.all(p.events);
         std::vector<std::uint8_t> head;
         put_u32(head, kBlockMagic);
         put_u32(head, static_cast<std::uint32_t>(p.snapshots));
