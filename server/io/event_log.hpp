@@ -25,13 +25,17 @@ namespace troupe {
 // Whether a recording at path is written in the compact format (its name ends in .tlog).
 bool compact_recording_path(const std::string& path);
 
-class EventLogWriter {
+// Where a recording's events go: a file (EventLogWriter), or memory (a
+// re-simulation's events, tools/inprocess/resim_playback.hpp).
+class EventSink {
 public:
-    // Throws std::runtime_error naming the path when it cannot be written.
-    explicit EventLogWriter(const std::string& path);
+    virtual ~EventSink() = default;
+    virtual void write_raw(const std::string& channel, const void* data, std::size_t size, std::int64_t timestamp_us,
+                           const compact_log::EventHint& hint = {}) = 0;
+    // false while nothing written would be kept (a re-simulation on its way to a step): a writer
+    // that asks need not encode anything.
+    virtual bool wanted() const { return true; }
 
-    void write_raw(const std::string& channel, const void* data, std::size_t size, std::int64_t timestamp_us,
-                   const compact_log::EventHint& hint = {});
     template <class Msg>
     void write(const std::string& channel, const Msg& msg, std::int64_t timestamp_us) {
         buffer_.resize(static_cast<std::size_t>(msg.getEncodedSize()));
@@ -50,13 +54,24 @@ public:
         write_raw(channel, buffer_.data(), buffer_.size(), timestamp_us, hint);
     }
 
+private:
+    std::vector<std::uint8_t> buffer_;
+};
+
+class EventLogWriter final : public EventSink {
+public:
+    // Throws std::runtime_error naming the path when it cannot be written.
+    explicit EventLogWriter(const std::string& path);
+
+    void write_raw(const std::string& channel, const void* data, std::size_t size, std::int64_t timestamp_us,
+                   const compact_log::EventHint& hint = {}) override;
+
     // Microseconds since the Unix epoch, as lcm-logger stamps events.
     static std::int64_t now_us();
 
 private:
     std::unique_ptr<lcm::LogFile> log_;               // an LCM log, or
     std::unique_ptr<compact_log::Writer> compact_;    // the compact format
-    std::vector<std::uint8_t> buffer_;
 };
 
 }  // namespace troupe

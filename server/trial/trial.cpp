@@ -33,7 +33,10 @@ Trial::Trial(const WorldDef& world, std::uint64_t seed, TrialOptions options)
     hooks_.push_back(&events_);
 }
 
-void Trial::schedule(WorldEvent event) { events_.schedule(std::move(event), started_ ? step_index() + 1 : 0); }
+void Trial::schedule(WorldEvent event) {
+    for (TrialInputObserver* o : input_observers_) o->scheduled(event);
+    events_.schedule(std::move(event), started_ ? step_index() + 1 : 0);
+}
 
 const std::string& Trial::behaviour(int robot) const {
     static const std::string failed = "failed", none;
@@ -50,6 +53,7 @@ void Trial::start() {
 }
 
 bool Trial::set_command(int robot, const RobotCommand& command, std::string_view behaviour) {
+    for (TrialInputObserver* o : input_observers_) o->command(robot, command, behaviour);
     if (behaviours_.size() < static_cast<std::size_t>(sim_.robot_count())) behaviours_.resize(static_cast<std::size_t>(sim_.robot_count()));
     std::string& name = behaviours_[static_cast<std::size_t>(robot)];
     if (name != behaviour) name.assign(behaviour);
@@ -57,6 +61,7 @@ bool Trial::set_command(int robot, const RobotCommand& command, std::string_view
 }
 
 void Trial::note_detach(int robot, std::string_view reason) {
+    for (TrialInputObserver* o : input_observers_) o->detach(robot, reason);
     if (behaviours_.size() < static_cast<std::size_t>(sim_.robot_count())) behaviours_.resize(static_cast<std::size_t>(sim_.robot_count()));
     sim_.set_command(robot, RobotCommand{});
     behaviours_[static_cast<std::size_t>(robot)].clear();
@@ -86,6 +91,7 @@ void Trial::step() {
 
 void Trial::end(TrialEnd reason) {
     if (finished() || reason == TrialEnd::Running) return;
+    for (TrialInputObserver* o : input_observers_) o->ended(reason);
     end_ = reason;
     run_finished_hooks();
 }

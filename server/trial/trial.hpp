@@ -61,6 +61,8 @@ public:
     // Hooks are called in the order they were added, after the built-in
     // TrialStats; the trial does not own them. Add them before start().
     void add_hook(TrialHook& hook);
+    // Sees every set_command, note_detach, schedule and end from now on (not owned).
+    void observe_inputs(TrialInputObserver& observer) { input_observers_.push_back(&observer); }
     void start();
 
     // The command holds until the next call; behaviour names the behaviour
@@ -102,6 +104,7 @@ private:
     TrialStats stats_;
     WorldEvents events_;
     std::vector<TrialHook*> hooks_;
+    std::vector<TrialInputObserver*> input_observers_;
     std::vector<std::string> behaviours_;
     StepEvents step_events_;
     TrialEnd end_ = TrialEnd::Running;

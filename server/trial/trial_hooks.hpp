@@ -10,12 +10,15 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace troupe {
 
 class Trial;
 struct AppliedEvent;
+struct WorldEvent;
+enum class TrialEnd : std::uint8_t;
 
 // A robot that stopped answering during the step (detached by the server, or
 // failed), in the order they were noted.
@@ -33,6 +36,19 @@ struct StepEvents {
     std::span<const Deposit> deposits;    // this step's deposits, with their Util gains
     std::vector<DetachEvent> detaches;
     std::span<const AppliedEvent> world_events;  // world events applied at the start of this step
+};
+
+// Every input a driver gives the trial, as it is given, in order: what a
+// recording must keep for the trial to be re-simulated from its world and seed
+// (tools/inprocess/resim_recording.hpp), and what a re-simulation checks
+// against. Commands are as given, before clamping.
+class TrialInputObserver {
+public:
+    virtual ~TrialInputObserver() = default;
+    virtual void command(int robot, const RobotCommand& command, std::string_view behaviour) = 0;
+    virtual void detach(int robot, std::string_view reason) = 0;
+    virtual void scheduled(const WorldEvent& event) = 0;
+    virtual void ended(TrialEnd reason) = 0;
 };
 
 class TrialHook {

@@ -7,7 +7,11 @@
 namespace troupe {
 
 TrialRecorder::TrialRecorder(const std::string& path, std::string channel_prefix, std::int64_t trial_id, FeedSchedule schedule)
-    : log_(path), prefix_(std::move(channel_prefix)), feed_(*this, prefix_, trial_id, schedule, true) {}
+    : file_(std::make_unique<EventLogWriter>(path)), sink_(*file_), prefix_(std::move(channel_prefix)),
+      feed_(*this, prefix_, trial_id, schedule, true) {}
+
+TrialRecorder::TrialRecorder(EventSink& sink, std::string channel_prefix, std::int64_t trial_id, FeedSchedule schedule)
+    : sink_(sink), prefix_(std::move(channel_prefix)), feed_(*this, prefix_, trial_id, schedule, true) {}
 
 void TrialRecorder::watch(Trial& trial) {
     trial_ = &trial;
@@ -22,6 +26,7 @@ TrialFeed::DriverFacts TrialRecorder::facts() const {
 
 void TrialRecorder::robot_step(const Trial& trial, int robot, const troupe_lcm::robot_data_t& data,
                                const troupe_lcm::robot_cmd_t& cmd, const client::Controller& controller) {
+    if (!sink_.wanted()) return;
     const std::string base = prefix_ + "/" + trial.world().robots[static_cast<std::size_t>(robot)].name;
     write(base + "/DATA", data);
     write(base + "/CMD", cmd);

@@ -4,7 +4,9 @@
 // lcm-logplayer (at simulated pace) take it as they take the other.
 // GEOMETRY, STATUS and WORLD come from the server's own feed (server/io/trial_feed.hpp)
 // on the schedule given, the one troupe-run gives troupe-server; each robot's
-// DATA, CMD and STATE of every step from robot_step().
+// DATA, CMD and STATE of every step from robot_step(). The events go to a
+// file, or to any EventSink (a re-simulation keeps them in memory,
+// resim_playback.hpp); while the sink wants none, no message is encoded to bytes.
 #pragma once
 
 #include "controller.hpp"
@@ -15,6 +17,7 @@
 #include <troupe_lcm/robot_cmd_t.hpp>
 #include <troupe_lcm/robot_data_t.hpp>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +27,8 @@ class TrialRecorder final : public TrialFeed::Outlet {
 public:
     // Throws std::runtime_error when path cannot be written.
     TrialRecorder(const std::string& path, std::string channel_prefix, std::int64_t trial_id, FeedSchedule schedule);
+    // Into sink, which outlives the recorder.
+    TrialRecorder(EventSink& sink, std::string channel_prefix, std::int64_t trial_id, FeedSchedule schedule);
 
     // Records trial from its start on: its feed is added as a hook (before the first step; InProcessTrial::record does).
     void watch(Trial& trial);
@@ -37,6 +42,8 @@ public:
     void publish(const std::string& c, const troupe_lcm::world_geometry_t& m) override { write(c, m); }
     void publish(const std::string& c, const troupe_lcm::trial_status_t& m) override { write(c, m); }
     void publish(const std::string& c, const troupe_lcm::world_snapshot_t& m) override { write(c, m); }
+    // Always: the feed's snapshots are made (and its encoder's table of behaviour names kept) even
+    // while the sink wants none, so that what it writes afterwards is what it would have written.
     bool records() const override { return true; }
     void record(const std::string& c, const troupe_lcm::world_snapshot_t& m) override { write(c, m); }
     // No robot of a trial in one process is ever detached, none of its messages refused.
@@ -46,10 +53,12 @@ public:
 private:
     template <class Msg>
     void write(const std::string& channel, const Msg& msg) {
-        log_.write(channel, msg, static_cast<std::int64_t>(trial_->sim().sim_time_s() * 1e6 + 0.5));
+        if (!sink_.wanted()) return;
+        sink_.write(channel, msg, static_cast<std::int64_t>(trial_->sim().sim_time_s() * 1e6 + 0.5));
     }
 
-    EventLogWriter log_;
+    std::unique_ptr<EventLogWriter> file_;  // the sink, when the recorder writes a file
+    EventSink& sink_;
     std::string prefix_;
     TrialFeed feed_;
     const Trial* trial_ = nullptr;  // the trial being recorded (watch())
