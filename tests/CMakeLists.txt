@@ -49,6 +49,7 @@ target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJEC
 if(TARGET troupe_viewer)
   target_sources(troupe_unit_tests PRIVATE unit/test_viewer_scene.cpp unit/test_viewer_guard.cpp
                  unit/test_viewer_page_messages.cpp unit/test_viewer_log_index.cpp unit/test_compact_log.cpp
+                 unit/test_resim_recording.cpp
                  unit/test_trial_picture.cpp)
   target_link_libraries(troupe_unit_tests PRIVATE troupe_viewer troupe::trial_picture)
 endif()

@@ -5,8 +5,8 @@
 // names where, never a crash.
 #include "compact_log.hpp"
 #include "log_index.hpp"
+#include "recorded_trial.hpp"
 #include "scene.hpp"
-#include "trial_runner.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -22,39 +22,11 @@ namespace view = troupe::view;
 
 namespace {
 
-const std::string kWorlds = TROUPE_SOURCE_DIR "/worlds";
+using troupe::test::recorded_env1_trial;
 
-// An env1 trial of four Timer robots recorded in process in format ("lcmlog" or "compact"); its folder.
-fs::path recorded(const std::string& format, double time_limit_s = 0) {
-    const fs::path dir = fs::temp_directory_path() / ("troupe-compact-" + std::to_string(::getpid()) + "-" + format);
-    fs::remove_all(dir);
-    TrialSpec spec;
-    spec.world = kWorlds + "/env1.yaml";
-    spec.world_name = "env1";
-    spec.algorithm = "timer";
-    spec.seed = 7;
-    spec.time_limit_s = time_limit_s;
-    spec.key = "k";
-    RunOptions opt{"inprocess"};
-    opt.record = true;
-    opt.record_format = format;
-    EXPECT_TRUE(run_trial(spec, dir.string(), opt, std::atomic<bool>{false}).ok);
-    return dir;
-}
-
-nlohmann::json results(const fs::path& dir) {
-    std::ifstream in(dir / "results.json");
-    return nlohmann::json::parse(in);
-}
-
-// What a page sees at snapshot i: the frame with every laser drawn, and each robot clicked.
-nlohmann::json seen(view::LogIndex& log, std::size_t i, int robots) {
-    view::Scene scene("TROUPE");
-    log.load(i, scene);
-    nlohmann::json out = {{"frame", scene.frame_json({-1, true}, true)}};
-    for (int r = 0; r < robots; ++r) out["robot" + std::to_string(r)] = scene.frame_json({r, false}, true);
-    return out;
-}
+fs::path recorded(const std::string& format, double time_limit_s = 0) { return recorded_env1_trial(format, time_limit_s); }
+nlohmann::json results(const fs::path& dir) { return troupe::test::results_of(dir); }
+nlohmann::json seen(view::LogIndex& log, std::size_t i, int robots) { return troupe::test::seen_at(log, i, robots); }
 
 std::string refusal(const std::string& path) {
     try {

@@ -450,8 +450,9 @@ static int program_main(int argc, char** argv) {
     trial->add_flag("--record", record, "Also write the trial's traffic to OUT/trial.lcmlog (an LCM event log; troupe-view --replay)");
     std::string record_format = "lcmlog";
     trial->add_option("--record-format", record_format,
-                      "With --record: lcmlog (OUT/trial.lcmlog) or compact (OUT/trial.tlog, about a tenth the size; docs/VIEWER.md)")
-        ->capture_default_str()->check(CLI::IsMember({"lcmlog", "compact"}));
+                      "With --record: lcmlog (OUT/trial.lcmlog), compact (OUT/trial.tlog, about a tenth the size) or, in process, "
+                      "resim (OUT/trial.trec: the trial's inputs, replayed by re-simulating; docs/VIEWER.md)")
+        ->capture_default_str()->check(CLI::IsMember({"lcmlog", "compact", "resim"}));
 
     auto* experiment = app.add_subcommand("experiment", "Run every trial of an experiment file, resuming what is done");
     std::string file, shard_text, exp_out;
@@ -466,8 +467,9 @@ static int program_main(int argc, char** argv) {
     experiment->add_option("--timeout-s", timeout_s, "Wall-clock limit per trial")->capture_default_str();
     experiment->add_option("--port-base", port_base, "First LCM port; trial slot i uses port-base + 259 i and the 258 ports above it (its lanes)")->capture_default_str();
     experiment->add_flag("--record", record, "Write each trial's traffic to its folder's trial.lcmlog");
-    experiment->add_option("--record-format", record_format, "With --record: lcmlog (trial.lcmlog) or compact (trial.tlog; docs/VIEWER.md)")
-        ->capture_default_str()->check(CLI::IsMember({"lcmlog", "compact"}));
+    experiment->add_option("--record-format", record_format,
+                           "With --record: lcmlog (trial.lcmlog), compact (trial.tlog) or, in process, resim (trial.trec; docs/VIEWER.md)")
+        ->capture_default_str()->check(CLI::IsMember({"lcmlog", "compact", "resim"}));
     experiment->add_option("--threads", threads, "Threads per trial (as for 'trial'). 0: 1 when --jobs > 1 (the trials "
                                                  "side by side take the cores), else as for 'trial'")
         ->capture_default_str()->check(CLI::Range(0, 1024));
@@ -496,6 +498,12 @@ static int program_main(int argc, char** argv) {
     if (const std::string why = check_launcher(launcher, hosts); !why.empty()) {
         std::fprintf(stderr, "troupe-run: %s\n", why.c_str());
         return troupe::kExitUsage;
+    }
+    if ((*trial || *experiment) && record) {
+        if (const std::string why = check_record_format(engine, record_format); !why.empty()) {
+            std::fprintf(stderr, "troupe-run: %s\n", why.c_str());
+            return troupe::kExitUsage;
+        }
     }
     try {
         if (*trial) {

@@ -10,6 +10,7 @@
 #include "number_keys.hpp"
 #include "params.hpp"
 #include "receive.hpp"
+#include "resim_recording.hpp"
 #include "results_writer.hpp"
 #include "strict_yaml.hpp"
 #include "stage_world.hpp"
@@ -454,9 +455,28 @@ EngineResult run_in_process(const TrialSpec& spec, const std::string& world_path
         trial.trial().sim().set_threads(opt.threads > 0 ? opt.threads : machine_threads());
         // In process there is no server to choose a nonce: the recording's trial id follows from the seed.
         std::unique_ptr<TrialRecorder> recorder;
-        if (opt.record) {
-            const auto id = static_cast<std::int64_t>(fnv1a64("trial-id/" + std::to_string(spec.seed)) >> 1) | 1;
-            recorder = std::make_unique<TrialRecorder>((fs::path(dir) / trial_log_file(opt)).string(), "TROUPE", id, kObserverFeed);
+        std::unique_ptr<ResimRecorder> resim;
+        const auto id = static_cast<std::int64_t>(fnv1a64("trial-id/" + std::to_string(spec.seed)) >> 1) | 1;
+        const std::string log_path = (fs::path(dir) / trial_log_file(opt)).string();
+        if (opt.record && opt.record_format == "resim") {
+            ResimHeader h;
+            h.build = resim_build_name();
+            h.trial_id = id;
+            h.world_file = world_path;
+            if (!is_stage_world_path(world_path)) h.world_text = read_config_file<WorldFileError>(world_path, "world file");
+            h.world_hash = world_file_hash(world_path);
+            h.seed = spec.seed;
+            h.algorithm = spec.algorithm;
+            if (!spec.params.empty()) {
+                h.params_name = spec.params;
+                h.params_text = read_config_file<client::ParamsFileError>(spec.params, "parameter file");
+            }
+            h.feed = kObserverFeed;
+            h.robots = static_cast<int>(world.robots.size());
+            resim = std::make_unique<ResimRecorder>(log_path, std::move(h));
+            resim->watch(trial.trial());
+        } else if (opt.record) {
+            recorder = std::make_unique<TrialRecorder>(log_path, "TROUPE", id, kObserverFeed);
             trial.record(*recorder);
         }
         const auto started = std::chrono::steady_clock::now();
@@ -550,6 +570,13 @@ double read_trial_progress_s(const std::string& dir) {
 
 void record_failed_trial(const TrialSpec& spec, const std::string& dir, const std::string& engine, const std::string& reason) {
     write_record(spec, dir, engine, static_cast<std::size_t>(spec.team_size), {false, reason}, nlohmann::json::object());
+}
+
+std::string check_record_format(const std::string& engine, const std::string& record_format) {
+    if (record_format == "resim" && engine != "inprocess")
+        return "--record-format resim is for --engine inprocess: over LCM the robots' controllers run in their own processes, "
+               "and a re-simulation would need every command they sent (use compact there)";
+    return "";
 }
 
 TrialOutcome run_trial(const TrialSpec& spec, const std::string& dir, const RunOptions& opt, const std::atomic<bool>& stop) {

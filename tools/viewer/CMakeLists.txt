@@ -1,6 +1,9 @@
 # troupe-view: the browser viewer (civetweb for HTTP and WebSocket), replay of
-# LCM logs, and headless rendering (Cairo; ffmpeg for clips). It speaks the
-# wire types only: it links neither the server nor the controllers.
+# LCM logs, and headless rendering (Cairo; ffmpeg for clips). Its library speaks
+# the wire types only and links neither the server nor the controllers; the
+# program links the in-process engine (tools/inprocess) for one thing alone: to
+# play re-simulation recordings (common/resim_format.hpp), whose messages are
+# made again by running the trial.
 # Debian's civetweb CMake config also names the civetweb server program (another
 # package), so the library is found by hand.
 find_path(CIVETWEB_INCLUDE_DIR civetweb.h REQUIRED)
@@ -27,7 +30,7 @@ target_link_libraries(troupe_viewer PUBLIC troupe::viewer_frame troupe::proto tr
                       PRIVATE troupe_civetweb Threads::Threads)
 
 add_executable(troupe-view main.cpp)
-target_link_libraries(troupe-view PRIVATE troupe::viewer CLI11::CLI11)
+target_link_libraries(troupe-view PRIVATE troupe::viewer troupe::inprocess CLI11::CLI11)
 
 # The page, beside the programs as in an installed tree (bin/../share/troupe/viewer).
 foreach(file index.html viewer.js viewer.css)

@@ -25,12 +25,14 @@ const std::string& checked(const std::string& path) {
 
 }  // namespace
 
-LogIndex::LogIndex(const std::string& path, const std::string& channel_prefix, const std::atomic<bool>* stop)
+LogIndex::LogIndex(const std::string& path, const std::string& channel_prefix, const std::atomic<bool>* stop,
+                   const resim::Resimulator& resimulator)
     : prefix_(channel_prefix), log_(checked(path), "r") {
     if (!log_.good()) throw std::runtime_error(path + ": cannot read the log");
     FILE* f = log_.getFilePtr();
     if (compact_log::is_compact(f)) {
         index_compact(path, stop);
+        if (inputs_) open_resim(path, resimulator);
         return;
     }
     // LCM's reader skips what is not an event, byte by byte, to the end: a file that does not begin
@@ -63,6 +65,8 @@ LogIndex::LogIndex(const std::string& path, const std::string& channel_prefix, c
     if (snapshots_.empty()) throw std::runtime_error(path + ": no " + world + " snapshot in the log (was the trial recorded with snapshots on?)");
     if (geometry_.empty()) throw std::runtime_error(path + ": no " + geometry + " in the log");
 }
+
+LogIndex::~LogIndex() = default;
 
 std::size_t LogIndex::at_or_before(std::int64_t step) const {
     const auto it = std::upper_bound(snapshots_.begin(), snapshots_.end(), step,
@@ -98,6 +102,18 @@ void LogIndex::index_compact(const std::string& path, const std::atomic<bool>* s
         }
     }
     const std::string world = prefix_ + "/WORLD", geometry = prefix_ + "/GEOMETRY";
+    // A re-simulation recording begins with its header; its GEOMETRY is made again (open_resim).
+    if (!blocks_.empty() && !block(0).empty() && block(0).front().channel == prefix_ + "/" + resim::kHeaderChannel) {
+        if (snapshots_.empty()) throw std::runtime_error(path + ": no step in the re-simulation recording");
+        inputs_ = std::make_unique<Inputs>(*this);
+        const std::string end = prefix_ + "/" + resim::kEndChannel;
+        for (const compact_log::Event& e : block(blocks_.size() - 1))
+            if (e.channel == end) {
+                inputs_->has_end_ = true;
+                inputs_->end_ = e.data;
+            }
+        return;
+    }
     for (std::size_t b = 0; b < blocks_.size() && geometry_.empty(); ++b)
         for (const compact_log::Event& e : block(b))
             if (e.channel == geometry) {
@@ -109,6 +125,31 @@ void LogIndex::index_compact(const std::string& path, const std::atomic<bool>* s
             }
     if (snapshots_.empty()) throw std::runtime_error(path + ": no " + world + " snapshot in the recording");
     if (geometry_.empty()) throw std::runtime_error(path + ": no " + geometry + " in the recording");
+}
+
+void LogIndex::open_resim(const std::string& path, const resim::Resimulator& resimulator) {
+    if (!resimulator)
+        throw std::runtime_error(path + ": a re-simulation recording (--record-format resim), which troupe-view plays; this reader cannot");
+    const std::vector<std::uint8_t> header = block(0).front().data;
+    resim_ = resimulator(header, *inputs_, path);
+    const std::string geometry = prefix_ + "/GEOMETRY";
+    for (const compact_log::Event& e : resim_->events_at(first_step()))
+        if (e.channel == geometry) {
+            troupe_lcm::world_geometry_t g{};
+            if (!decode_message(e.data.data(), e.data.size(), g)) continue;
+            trial_id_ = g.header.trial_id;
+            geometry_ = e.data;
+            break;
+        }
+    if (geometry_.empty()) throw std::runtime_error(path + ": its re-simulation has no " + geometry);
+}
+
+const std::vector<std::uint8_t>* LogIndex::Inputs::at_step(std::int64_t step) {
+    const std::vector<Snapshot>& s = log_.snapshots_;
+    const auto it = std::lower_bound(s.begin(), s.end(), step, [](const Snapshot& x, std::int64_t k) { return x.step < k; });
+    if (it == s.end() || it->step != step) return nullptr;
+    const std::vector<compact_log::Event>& events = log_.block(static_cast<std::size_t>(it->offset));
+    return it->event < events.size() ? &events[it->event].data : nullptr;
 }
 
 const std::vector<compact_log::Event>& LogIndex::block(std::size_t b) {
@@ -132,7 +173,9 @@ void LogIndex::export_lcmlog(const std::string& out) {
         e.data = const_cast<void*>(data);
         to.writeEvent(&e);
     };
-    if (compact_) {
+    if (resim_) {
+        resim_->replay_all([&](const compact_log::Event& e) { put(e.channel, e.data.data(), e.data.size(), e.timestamp_us); });
+    } else if (compact_) {
         for (std::size_t b = 0; b < blocks_.size(); ++b)
             for (const compact_log::Event& e : block(b)) put(e.channel, e.data.data(), e.data.size(), e.timestamp_us);
     } else {
@@ -145,6 +188,12 @@ void LogIndex::export_lcmlog(const std::string& out) {
 void LogIndex::load(std::size_t i, Scene& scene) {
     scene.clear();
     scene.take(prefix_ + "/GEOMETRY", geometry_.data(), geometry_.size(), 0.0);
+    if (resim_) {
+        const std::string geometry = prefix_ + "/GEOMETRY";
+        for (const compact_log::Event& e : resim_->events_at(snapshots_.at(i).step))
+            if (e.channel != geometry) scene.take(e.channel, e.data.data(), e.data.size(), 0.0);
+        return;
+    }
     if (compact_) {
         const Snapshot& s = snapshots_.at(i);
         const std::vector<compact_log::Event>& events = block(static_cast<std::size_t>(s.offset));

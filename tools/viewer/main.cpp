@@ -17,6 +17,7 @@
 #include "log_index.hpp"
 #include "render.hpp"
 #include "replay_source.hpp"
+#include "resim_playback.hpp"
 #include "web_server.hpp"
 
 #include <CLI/CLI.hpp>
@@ -123,12 +124,12 @@ int main(int argc, char** argv) {
 
     try {
         if (*export_cmd) {
-            LogIndex log(export_in, prefix);
+            LogIndex log(export_in, prefix, nullptr, troupe::resimulator());
             log.export_lcmlog(export_out);
             return troupe::kExitOk;
         }
         if (*render_cmd) {
-            LogIndex log(log_path, prefix);
+            LogIndex log(log_path, prefix, nullptr, troupe::resimulator());
             return render(log, prefix, ro);
         }
         // civetweb reads a WebSocket frame whole into one block before the viewer can refuse it. Blocks
@@ -146,7 +147,7 @@ int main(int argc, char** argv) {
         std::mutex scene_mutex;
         web.token = make_token();
         if (!replay.empty()) {
-            LogIndex log(replay, prefix, &g_stop);
+            LogIndex log(replay, prefix, &g_stop, troupe::resimulator());
             ReplaySource source(log, scene, scene_mutex, speed);
             WebServer server(web, scene, scene_mutex, source, true);
             std::printf("troupe-view: replaying %s (steps %lld to %lld); open %s\n", replay.c_str(),

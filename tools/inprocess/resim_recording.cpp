@@ -1,0 +1,280 @@
+#include "resim_recording.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstring>
+#include <sstream>
+
+namespace troupe {
+
+namespace {
+
+void put_varint(std::vector<std::uint8_t>& out, std::uint64_t v) {
+    while (v >= 0x80) {
+        out.push_back(static_cast<std::uint8_t>(v | 0x80));
+        v >>= 7;
+    }
+    out.push_back(static_cast<std::uint8_t>(v));
+}
+
+void put_le(std::vector<std::uint8_t>& out, std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
+
+void put_double(std::vector<std::uint8_t>& out, double d) {
+    std::uint64_t v = 0;
+    std::memcpy(&v, &d, sizeof v);
+    put_le(out, v);
+}
+
+void put_text(std::vector<std::uint8_t>& out, std::string_view s) {
+    put_varint(out, s.size());
+    out.insert(out.end(), s.begin(), s.end());
+}
+
+enum Kind : std::uint8_t { kCommand = 1, kDetach = 2, kScheduled = 3, kEnded = 4, kHash = 5 };
+
+// Reads the byte form back, for describe() and ended_with(); false at the end or at bytes it does not know.
+struct InputReader {
+    const std::vector<std::uint8_t>& b;
+    std::size_t at = 0;
+
+    bool varint(std::uint64_t& v) {
+        v = 0;
+        for (int shift = 0; shift < 64 && at < b.size(); shift += 7) {
+            const std::uint8_t byte = b[at++];
+            v |= static_cast<std::uint64_t>(byte & 0x7F) << shift;
+            if ((byte & 0x80) == 0) return true;
+        }
+        return false;
+    }
+    bool le(std::uint64_t& v) {
+        if (b.size() - at < 8) return false;
+        v = 0;
+        for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(b[at + static_cast<std::size_t>(i)]) << (8 * i);
+        at += 8;
+        return true;
+    }
+    bool real(double& d) {
+        std::uint64_t v = 0;
+        if (!le(v)) return false;
+        std::memcpy(&d, &v, sizeof d);
+        return true;
+    }
+    bool text(std::string& s) {
+        std::uint64_t n = 0;
+        if (!varint(n) || n > b.size() - at) return false;
+        s.assign(reinterpret_cast<const char*>(b.data() + at), static_cast<std::size_t>(n));
+        at += static_cast<std::size_t>(n);
+        return true;
+    }
+    bool byte(std::uint8_t& v) {
+        if (at >= b.size()) return false;
+        v = b[at++];
+        return true;
+    }
+};
+
+}  // namespace
+
+std::string resim_build_name() {
+#ifdef TROUPE_VERSION
+    const std::string version = TROUPE_VERSION;
+#else
+    const std::string version = "unknown";
+#endif
+    return "troupe " + version + ", " + std::string(__VERSION__);
+}
+
+std::string ResimHeader::to_json() const {
+    const nlohmann::json j = {{"format", "troupe-resim/1"},
+                              {"build", build},
+                              {"channel_prefix", channel_prefix},
+                              {"trial_id", trial_id},
+                              {"world_file", world_file},
+                              {"world_text", world_text},
+                              {"world_hash", world_hash},
+                              {"seed", seed},
+                              {"algorithm", algorithm},
+                              {"params_name", params_name},
+                              {"params_text", params_text},
+                              {"horizons_s", options.horizons_s},
+                              {"stall_flag_s", options.stall_flag_s},
+                              {"status_every", feed.status_every},
+                              {"snapshot_every", feed.snapshot_every},
+                              {"robots", robots}};
+    return j.dump();
+}
+
+ResimHeader ResimHeader::from_json(const std::vector<std::uint8_t>& bytes, const std::string& where) {
+    ResimHeader h;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end());
+        if (j.at("format") != "troupe-resim/1")
+            throw resim::ReplayError(where + ": a re-simulation recording of format " + j.at("format").dump() + ", which this build does not read");
+        h.build = j.at("build").get<std::string>();
+        h.channel_prefix = j.at("channel_prefix").get<std::string>();
+        h.trial_id = j.at("trial_id").get<std::int64_t>();
+        h.world_file = j.at("world_file").get<std::string>();
+        h.world_text = j.at("world_text").get<std::string>();
+        h.world_hash = j.at("world_hash").get<std::string>();
+        h.seed = j.at("seed").get<std::uint64_t>();
+        h.algorithm = j.at("algorithm").get<std::string>();
+        h.params_name = j.at("params_name").get<std::string>();
+        h.params_text = j.at("params_text").get<std::string>();
+        h.options.horizons_s = j.at("horizons_s").get<std::vector<double>>();
+        h.options.stall_flag_s = j.at("stall_flag_s").get<double>();
+        h.feed.status_every = j.at("status_every").get<int>();
+        h.feed.snapshot_every = j.at("snapshot_every").get<int>();
+        h.robots = j.at("robots").get<int>();
+    } catch (const nlohmann::json::exception& e) {
+        throw resim::ReplayError(where + ": the re-simulation header is damaged (" + e.what() + ")");
+    }
+    return h;
+}
+
+void InputBytes::command(std::vector<std::uint8_t>& out, int robot, const RobotCommand& c, std::string_view behaviour) {
+    out.push_back(kCommand);
+    put_varint(out, static_cast<std::uint64_t>(robot));
+    put_double(out, c.forward_mps);
+    put_double(out, c.turn_radps);
+    out.push_back(static_cast<std::uint8_t>(c.gripper));
+    put_text(out, behaviour);
+}
+
+void InputBytes::detach(std::vector<std::uint8_t>& out, int robot, std::string_view reason) {
+    out.push_back(kDetach);
+    put_varint(out, static_cast<std::uint64_t>(robot));
+    put_text(out, reason);
+}
+
+void InputBytes::scheduled(std::vector<std::uint8_t>& out, std::string_view kind) {
+    out.push_back(kScheduled);
+    put_text(out, kind);
+}
+
+void InputBytes::ended(std::vector<std::uint8_t>& out, TrialEnd reason) {
+    out.push_back(kEnded);
+    out.push_back(static_cast<std::uint8_t>(reason));
+}
+
+void InputBytes::hash(std::vector<std::uint8_t>& out, std::uint64_t state_hash) {
+    out.push_back(kHash);
+    put_le(out, state_hash);
+}
+
+namespace {
+
+// The input at r's position, said in words; r moves past it. false at the end or at bytes it does not know.
+bool describe_one(InputReader& r, std::string& out) {
+    std::ostringstream text;
+    text.precision(17);
+    std::uint8_t kind = 0, g = 0;
+    std::uint64_t robot = 0, v = 0;
+    std::string s;
+    double a = 0, b = 0;
+    if (!r.byte(kind)) return false;
+    if (kind == kCommand && r.varint(robot) && r.real(a) && r.real(b) && r.byte(g) && r.text(s))
+        text << "robot " << robot << " command forward " << a << " m/s, turn " << b << " rad/s, gripper " << int{g} << ", "
+             << (s.empty() ? "no behaviour" : s);
+    else if (kind == kDetach && r.varint(robot) && r.text(s)) text << "robot " << robot << " detached (" << s << ")";
+    else if (kind == kScheduled && r.text(s)) text << "a " << s << " world event from outside";
+    else if (kind == kEnded && r.byte(g)) text << "ended (" << name_of(static_cast<TrialEnd>(g)) << ")";
+    else if (kind == kHash && r.le(v)) text << "state hash " << std::hex << v;
+    else {
+        out = "bytes this build does not know";
+        r.at = r.b.size();
+        return true;
+    }
+    out = text.str();
+    return true;
+}
+
+}  // namespace
+
+std::pair<std::string, std::string> InputBytes::first_difference(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+    InputReader ra{a}, rb{b};
+    while (true) {
+        const std::size_t from_a = ra.at, from_b = rb.at;
+        std::string da = "no input", db = "no input";
+        const bool more_a = describe_one(ra, da), more_b = describe_one(rb, db);
+        if (!more_a && !more_b) return {da, db};
+        const bool same = more_a && more_b && ra.at - from_a == rb.at - from_b &&
+                          std::equal(a.begin() + static_cast<std::ptrdiff_t>(from_a), a.begin() + static_cast<std::ptrdiff_t>(ra.at),
+                                     b.begin() + static_cast<std::ptrdiff_t>(from_b));
+        if (!same) return {da, db};
+    }
+}
+
+bool InputBytes::ended_with(const std::vector<std::uint8_t>& bytes, TrialEnd& reason) {
+    InputReader r{bytes};
+    std::uint8_t kind = 0, g = 0;
+    std::uint64_t u = 0;
+    std::string s;
+    double d = 0;
+    while (r.byte(kind)) {
+        const bool ok = kind == kCommand    ? r.varint(u) && r.real(d) && r.real(d) && r.byte(g) && r.text(s)
+                        : kind == kDetach    ? r.varint(u) && r.text(s)
+                        : kind == kScheduled ? r.text(s)
+                        : kind == kEnded     ? r.byte(g)
+                        : kind == kHash      ? r.le(u)
+                                             : false;
+        if (!ok) return false;
+        if (kind == kEnded && g <= static_cast<std::uint8_t>(TrialEnd::NoRobots)) {
+            reason = static_cast<TrialEnd>(g);
+            return true;
+        }
+    }
+    return false;
+}
+
+void InputJournal::watch(Trial& trial) {
+    trial.observe_inputs(*this);
+    trial.add_hook(*this);
+}
+
+void InputJournal::scheduled(const WorldEvent& event) { InputBytes::scheduled(pending_, name_of(event.kind)); }
+
+void InputJournal::pre_step(Trial& trial) {
+    const std::int64_t k = trial.step_index();
+    if (k == last_step_) return;
+    if (k % resim::kHashEverySteps == 0) InputBytes::hash(pending_, trial.sim().state_hash());
+    sink_.step_inputs(trial, k, pending_);
+    pending_.clear();
+    last_step_ = k;
+}
+
+void InputJournal::finished(Trial& trial) {
+    const bool own = trial.step_index() != last_step_;
+    InputBytes::hash(pending_, trial.sim().state_hash());
+    sink_.end_inputs(trial, own, pending_);
+    pending_.clear();
+    last_step_ = trial.step_index();
+}
+
+ResimRecorder::ResimRecorder(const std::string& path, ResimHeader header)
+    : step_channel_(header.channel_prefix + "/" + resim::kStepChannel), end_channel_(header.channel_prefix + "/" + resim::kEndChannel),
+      writer_(path), journal_(*this) {
+    const std::string text = header.to_json();
+    writer_.write(header.channel_prefix + "/" + resim::kHeaderChannel, text.data(), text.size(), 0, {});
+}
+
+void ResimRecorder::step_inputs(const Trial& trial, std::int64_t step, const std::vector<std::uint8_t>& inputs) {
+    compact_log::EventHint hint;
+    hint.snapshot = true;
+    hint.step = step;
+    hint.sim_time_s = trial.sim().sim_time_s();
+    hint.util_final = trial.sim().metric().util_final();
+    writer_.write(step_channel_, inputs.data(), inputs.size(), static_cast<std::int64_t>(hint.sim_time_s * 1e6 + 0.5), hint);
+}
+
+void ResimRecorder::end_inputs(const Trial& trial, bool step_of_its_own, const std::vector<std::uint8_t>& inputs) {
+    if (step_of_its_own) {
+        step_inputs(trial, trial.step_index(), inputs);
+        return;
+    }
+    writer_.write(end_channel_, inputs.data(), inputs.size(), static_cast<std::int64_t>(trial.sim().sim_time_s() * 1e6 + 0.5), {});
+}
+
+}  // namespace troupe
