@@ -133,6 +133,7 @@ if(TARGET troupe-view)
       Live.test_on_the_monitor_url_the_page_watches_pauses_and_inspects_without_joining_the_trial
       Recorded.test_a_recorded_log_ends_in_the_state_results_json_records_and_drives_a_live_viewer
       Recorded.test_an_in_process_recording_is_the_same_trial
+      Recorded.test_a_resimulation_recording_replays_in_the_page_and_exports_as_its_lcm_log
       Recorded.test_replay_seek_shows_the_recorded_frame_of_that_step
       Recorded.test_render_writes_a_clip_ffprobe_confirms_and_a_still_of_a_known_world_state)
   # Its HTTP port under attack and misuse.

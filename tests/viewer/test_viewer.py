@@ -241,13 +241,15 @@ class Live(ViewerTest):
 class Recorded(ViewerTest):
     port = 7813
 
-    def record(self, engine, seed=5, limit_s=40):
-        out = self.s.path(f"trial-{engine}")
+    def record(self, engine, seed=5, limit_s=40, record_format="lcmlog"):
+        out = self.s.path(f"trial-{engine}-{record_format}")
         p = self.s.start(f"{BIN}/troupe-run", "trial", ENV1, "--engine", engine, "--algorithm", "standard", "--seed",
-                         str(seed), "--time-limit-s", str(limit_s), "--record", "--out", out, "--lcm-url", self.s.url)
+                         str(seed), "--time-limit-s", str(limit_s), "--record", "--record-format", record_format, "--out", out,
+                         "--lcm-url", self.s.url)
         self.assertEqual(p.wait(timeout=120), 0, self.s.log_text())
         with open(os.path.join(out, "results.json")) as f:
-            return os.path.join(out, "trial.lcmlog"), json.load(f)
+            name = {"lcmlog": "trial.lcmlog", "compact": "trial.tlog", "resim": "trial.trec"}[record_format]
+            return os.path.join(out, name), json.load(f)
 
     def test_a_recorded_log_ends_in_the_state_results_json_records_and_drives_a_live_viewer(self):
         log, r = self.record("lcm")
@@ -313,6 +315,32 @@ class Recorded(ViewerTest):
         pucks = [(snap.puck_x_m[i], snap.puck_y_m[i], g.puck_colors[i]) for i in range(snap.pucks_count) if snap.puck_status[i] == 0]
         self.assert_bodies_drawn(image, to_pixel, robots, pucks, g.robot_radius_m)
         self.assertEqual(self.browser.evaluate("document.getElementById('step').textContent"), str(target))
+
+    def test_a_resimulation_recording_replays_in_the_page_and_exports_as_its_lcm_log(self):
+        log, r = self.record("inprocess", seed=11, limit_s=60)
+        trec, r_trec = self.record("inprocess", seed=11, limit_s=60, record_format="resim")
+        self.assertEqual(r["state_hash"], r_trec["state_hash"])
+        self.assertLess(os.path.getsize(trec) * 100, os.path.getsize(log), "a hundredth of the LCM log")
+        page = self.s.viewer(8815, "--replay", trec)
+        self.browser = cdp.Browser(page, debug_port=9315)
+        self.browser.wait_for("troupe.frame && troupe.frame.replay && troupe.frame.clock")
+        self.browser.click_element("rpause")
+        hashes = {s.header.step: s.state_hash & (2**64 - 1) for s in lcmlog.snapshots(log)}
+        for target in (432, 100, 599):  # forward, back (a re-simulation from the start), forward
+            self.browser.evaluate(f"(() => {{ const s = document.getElementById('slider'); s.value = {target};"
+                                  " s.dispatchEvent(new Event('input')); })()")
+            self.browser.wait_for(f"troupe.frame.step === {target}", timeout_s=10)
+            self.assertEqual(int(self.browser.evaluate("troupe.frame.state_hash")), hashes[target])
+        exported = self.s.path("exported.lcmlog")
+        p = subprocess.run([f"{BIN}/troupe-view", "export", trec, "--out", exported], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(exported, "rb") as a, open(log, "rb") as b:
+            self.assertEqual(a.read(), b.read(), "the LCM log, byte for byte")
+        # Over LCM there is no re-simulation recording: a clear refusal, before anything runs.
+        p = subprocess.run([f"{BIN}/troupe-run", "trial", ENV1, "--engine", "lcm", "--algorithm", "standard", "--seed", "1",
+                            "--record", "--record-format", "resim", "--out", self.s.path("refused")], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--record-format resim is for --engine inprocess", p.stderr)
 
     def test_render_writes_a_clip_ffprobe_confirms_and_a_still_of_a_known_world_state(self):
         log, r = self.record("inprocess", seed=13, limit_s=30)

@@ -41,6 +41,18 @@ std::string ReplaySource::command(const nlohmann::json& msg) {
     using K = ReplayCommand::Kind;
     const ReplayCommand c = parse_replay_command(msg);
     std::lock_guard<std::mutex> lock(clock_mutex_);
+    // A step that cannot be shown (a re-simulation that diverges from its recording) is the page's
+    // error here; the clock, showing it next, ends the replay with it.
+    try {
+        return apply(c);
+    } catch (const std::exception& e) {
+        playing_ = false;
+        return e.what();
+    }
+}
+
+std::string ReplaySource::apply(const ReplayCommand& c) {
+    using K = ReplayCommand::Kind;
     switch (c.kind) {
         case K::Play:
             if (time_s_ >= log_.snapshots().back().sim_time_s) time_s_ = log_.snapshots().front().sim_time_s;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "log_index.hpp"
+#include "page_messages.hpp"
 #include "web_server.hpp"
 
 #include <atomic>
@@ -22,7 +23,8 @@ public:
     nlohmann::json frame_extra() const override;
 
 private:
-    void show(std::size_t index);  // under clock_mutex_
+    void show(std::size_t index);               // under clock_mutex_
+    std::string apply(const ReplayCommand& c);  // under clock_mutex_
 
     LogIndex& log_;
     Scene& scene_;
