@@ -98,7 +98,8 @@ void RobotAdmission::on_attach(const lcm::ReceiveBuffer* rbuf, const std::string
 }
 
 void RobotAdmission::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
-    net_.record_received(rbuf, chan);
+    const bool bare = net_.records_verified_commands_bare();  // then recorded once its MAC is checked
+    if (!bare) net_.record_received(rbuf, chan);
     RobotLinks& links = s_.links;
     ServerCounters& counters = s_.counters;
     // The channel names the robot; what is refused on it is noted there, so that a robot
@@ -106,6 +107,7 @@ void RobotAdmission::on_command(const lcm::ReceiveBuffer* rbuf, const std::strin
     const int i = links.index_of_command_channel(chan);
     troupe_lcm::robot_cmd_t cmd{};
     if (!decode_message(rbuf, cmd)) {
+        if (bare) net_.record_received(rbuf, chan);
         ++counters.garbled;
         links.refuse(i, "it did not decode as robot_cmd_t");
         return;
@@ -144,7 +146,12 @@ void RobotAdmission::on_command_bundle(const lcm::ReceiveBuffer* rbuf, const std
 void RobotAdmission::take_command(int i, const troupe_lcm::robot_cmd_t& cmd, const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
     RobotLinks& links = s_.links;
     ServerCounters& counters = s_.counters;
-    if (!s_.opt.secret.verify(cmd)) {
+    const bool verified = s_.opt.secret.verify(cmd);
+    if (rbuf != nullptr && net_.records_verified_commands_bare()) {
+        if (verified) net_.record_bare_command(rbuf, chan, cmd);
+        else net_.record_received(rbuf, chan);
+    }
+    if (!verified) {
         ++counters.bad_mac;
         links.refuse(i, "its MAC did not verify with the trial's secret");
         return;

@@ -20,7 +20,10 @@ int team_queue_capacity(std::size_t team_size) { return 4 * static_cast<int>(tea
 
 ServerTransport::ServerTransport(const ServerOptions& opt)
     : lcm_url_(opt.lcm_url), monitor_lanes_(opt.monitor_lanes), secret_(opt.secret), lcm_(url_to_listen_on(opt.lcm_url)) {
-    if (!opt.record_path.empty()) recording_ = std::make_unique<EventLogWriter>(opt.record_path);
+    if (!opt.record_path.empty()) {
+        recording_ = std::make_unique<EventLogWriter>(opt.record_path);
+        compact_recording_ = compact_recording_path(opt.record_path);
+    }
     if (!opt.monitor_url.empty()) {
         monitor_ = std::make_unique<lcm::LCM>(opt.monitor_url);
         if (!monitor_->good()) throw std::runtime_error("cannot open the monitor LCM at '" + opt.monitor_url + "'");

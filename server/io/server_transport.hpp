@@ -20,6 +20,7 @@
 #include <poll.h>
 #include <troupe_lcm/attach_reply_t.hpp>
 #include <troupe_lcm/readings_bundle_t.hpp>
+#include <troupe_lcm/robot_cmd_t.hpp>
 #include <troupe_lcm/robot_data_t.hpp>
 #include <troupe_lcm/trial_status_t.hpp>
 
@@ -87,6 +88,16 @@ public:
     void record_received(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
         if (recording_) recording_->write_raw(chan, rbuf->data, rbuf->data_size, rbuf->recv_utime);
     }
+    // A compact recording of a trial with a secret keeps a command whose MAC verified without it:
+    // 32 random bytes a command that only the trial's secret could check, which the server has
+    // checked (a fifth of such a recording). One that did not verify is kept as it came.
+    bool records_verified_commands_bare() const { return compact_recording_ && !secret_.empty(); }
+    void record_bare_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan, const troupe_lcm::robot_cmd_t& verified) {
+        bare_command_ = verified;
+        bare_command_.mac_size = 0;
+        bare_command_.mac.clear();
+        recording_->write(chan, bare_command_, rbuf->recv_utime);
+    }
     // --monitor-lanes: the robots' own traffic (DATA, CMD, STATE) is copied to the monitor, so that
     // lcm-spy or lcm-logger there sees the whole trial, whatever lane each part travelled on.
     bool mirror() const { return monitor_ && monitor_lanes_; }
@@ -138,6 +149,8 @@ private:
     const std::string lcm_url_;
     const bool monitor_lanes_;
     const TrialSecret secret_;
+    bool compact_recording_ = false;
+    troupe_lcm::robot_cmd_t bare_command_{};
     std::vector<std::uint8_t> wire_;  // a signed message's payload, kept for its capacity
     lcm::LCM lcm_;
     std::unique_ptr<EventLogWriter> recording_;

@@ -354,12 +354,15 @@ struct SecretTrial {
 };
 
 // An env1 trial of four troupe-robot processes with a trial secret; `attack` runs beside it.
-SecretTrial run_secret_trial(const Scene& s, const std::string& results, const std::function<void(lcm::LCM&)>& attack) {
+// record: the server's recording ("" none).
+SecretTrial run_secret_trial(const Scene& s, const std::string& results, const std::function<void(lcm::LCM&)>& attack,
+                             const std::string& record = "") {
     const std::string world = troupe::test::env1_with_limit(s, 60);
     troupe::TrialSecret::write_fresh(s.path("secret"));
-    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path(results), "--seed", "4",
-                    "--secret-file", s.path("secret"), "--pace", "30"},
-                   s.log());
+    std::vector<std::string> args{kBin + "/troupe-server", world, "--lcm-url", s.url(), "--results", s.path(results), "--seed", "4",
+                                  "--secret-file", s.path("secret"), "--pace", "30"};
+    if (!record.empty()) args.insert(args.end(), {"--record", s.path(record)});
+    Process server(args, s.log());
     std::vector<std::unique_ptr<Process>> robots;
     for (int i = 0; i < 4; ++i)
         robots.push_back(std::make_unique<Process>(
@@ -444,7 +447,7 @@ TEST(ProtocolScenario, WithASecretForgedAndReplayedMessagesAreIgnoredAndTheTrial
         lcm.publish("TROUPE/SUPERVISOR", &resume);
         lcm.handleTimeout(100);
         lcm.publish("TROUPE/SUPERVISOR", &pause);
-    });
+    }, "attacked.tlog");
     EXPECT_GT(heard.robot1_command_step, 0);
     const json& a = clean.results;
     const json& b = attacked.results;
@@ -462,6 +465,28 @@ TEST(ProtocolScenario, WithASecretForgedAndReplayedMessagesAreIgnoredAndTheTrial
     EXPECT_EQ(b["robots"][3]["detaches"], 0);
     EXPECT_EQ(clean.robots_exit, 0);
     EXPECT_EQ(attacked.robots_exit, 0);
+
+    // Its compact recording keeps each command whose MAC verified without it, and the forged one as it came.
+    Process exporter({kBin + "/troupe-view", "export", s.path("attacked.tlog"), "--out", s.path("attacked.lcmlog")}, s.log());
+    ASSERT_EQ(exporter.wait_for(30s), 0) << s.log_text();
+    lcm::LogFile log(s.path("attacked.lcmlog"), "r");
+    ASSERT_TRUE(log.good());
+    int bare = 0, with_mac = 0, forged = 0, replayed = 0;
+    while (const lcm::LogEvent* e = log.readNextEvent()) {
+        if (e->channel.size() < 4 || e->channel.compare(e->channel.size() - 4, 4, "/CMD") != 0) continue;
+        troupe_lcm::robot_cmd_t cmd{};
+        ASSERT_GT(cmd.decode(e->data, 0, e->datalen), 0);
+        (cmd.mac_size == 0 ? bare : with_mac) += 1;
+        if (e->channel == "TROUPE/robot2/CMD" && cmd.position2d.vx_mps == 1.0) {
+            ++forged;
+            EXPECT_EQ(cmd.mac_size, 32) << "the forged command, as it came";
+        }
+        if (e->channel == "TROUPE/robot1/CMD" && cmd.header.step == heard.robot1_command_step) ++replayed;
+    }
+    EXPECT_EQ(forged, 1);
+    EXPECT_EQ(with_mac, 1) << "only the forged command keeps a MAC";
+    EXPECT_GE(bare, 4 * b["steps"].get<int>()) << "every command the robots sent, verified";
+    EXPECT_GE(replayed, 2) << "robot1's command, and the same command sent again (its MAC verifies; its step is old)";
 }
 
 // A robot without the trial's secret is refused at attach, and told why.
