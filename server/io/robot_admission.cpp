@@ -138,8 +138,7 @@ void RobotAdmission::on_command_bundle(const lcm::ReceiveBuffer* rbuf, const std
             continue;
         }
         const std::string own = copied ? s_.opt.channel_prefix + "/" + cmd.header.robot + "/CMD" : std::string();
-        if (copied) net_.record_only(own, cmd);
-        take_command(i, cmd, nullptr, own);
+        take_command(i, cmd, nullptr, own);  // recorded there, once its MAC is checked
     }
 }
 
@@ -147,10 +146,7 @@ void RobotAdmission::take_command(int i, const troupe_lcm::robot_cmd_t& cmd, con
     RobotLinks& links = s_.links;
     ServerCounters& counters = s_.counters;
     const bool verified = s_.opt.secret.verify(cmd);
-    if (rbuf != nullptr && net_.records_verified_commands_bare()) {
-        if (verified) net_.record_bare_command(rbuf, chan, cmd);
-        else net_.record_received(rbuf, chan);
-    }
+    net_.record_command(rbuf, chan, cmd, verified);
     if (!verified) {
         ++counters.bad_mac;
         links.refuse(i, "its MAC did not verify with the trial's secret");

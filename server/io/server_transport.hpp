@@ -92,11 +92,21 @@ public:
     // 32 random bytes a command that only the trial's secret could check, which the server has
     // checked (a fifth of such a recording). One that did not verify is kept as it came.
     bool records_verified_commands_bare() const { return compact_recording_ && !secret_.empty(); }
-    void record_bare_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan, const troupe_lcm::robot_cmd_t& verified) {
-        bare_command_ = verified;
-        bare_command_.mac_size = 0;
-        bare_command_.mac.clear();
-        recording_->write(chan, bare_command_, rbuf->recv_utime);
+    // A command taken from a datagram (rbuf: recorded as it came unless bare) or from a bundle (null:
+    // recorded as its robot's own CMD), once the server knows whether its MAC verified.
+    void record_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan, const troupe_lcm::robot_cmd_t& cmd, bool verified) {
+        if (!recording_ || chan.empty()) return;
+        const std::int64_t stamp = rbuf != nullptr ? rbuf->recv_utime : EventLogWriter::now_us();
+        if (verified && records_verified_commands_bare()) {
+            bare_command_ = cmd;
+            bare_command_.mac_size = 0;
+            bare_command_.mac.clear();
+            recording_->write(chan, bare_command_, stamp);
+        } else if (rbuf != nullptr) {
+            if (records_verified_commands_bare()) record_received(rbuf, chan);  // else recorded on arrival
+        } else {
+            recording_->write(chan, cmd, stamp);
+        }
     }
     // --monitor-lanes: the robots' own traffic (DATA, CMD, STATE) is copied to the monitor, so that
     // lcm-spy or lcm-logger there sees the whole trial, whatever lane each part travelled on.
