@@ -201,6 +201,12 @@ TEST(ResimRecording, ChangedInputsOrADamagedHeaderAreAClearErrorNamingWhere) {
     });
     EXPECT_NE(replay_error(damaged, 0).find("re-simulation header is damaged"), std::string::npos) << replay_error(damaged, 0);
     EXPECT_NE(replay_error(unknown, 0).find("no_such_algorithm"), std::string::npos) << replay_error(unknown, 0);
+    // Numbers out of range are named, not cast.
+    const std::string huge = (dir / "huge.trec").string(), negative = (dir / "negative.trec").string();
+    rewrite(events, huge, [](troupe::compact_log::Event& e, std::int64_t) { edit_header(e, [](nlohmann::json& h) { h["robots"] = 1e30; }); });
+    rewrite(events, negative, [](troupe::compact_log::Event& e, std::int64_t) { edit_header(e, [](nlohmann::json& h) { h["seed"] = -1; }); });
+    EXPECT_NE(replay_error(huge, 0).find("header's robots is not an integer from 0"), std::string::npos) << replay_error(huge, 0);
+    EXPECT_NE(replay_error(negative, 0).find("header's seed is not an unsigned"), std::string::npos) << replay_error(negative, 0);
     fs::remove_all(dir);
 }
 

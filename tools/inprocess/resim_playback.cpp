@@ -60,8 +60,8 @@ private:
     void compare(std::int64_t step, const std::vector<std::uint8_t>* recorded, const std::vector<std::uint8_t>& got) const {
         if (recorded == nullptr) {
             if (step <= inputs_.last_step())
-                throw resim::ReplayError(where_ + ": the re-simulation diverged from the recording at step " + std::to_string(step) +
-                                         ": the recording has no such end (recorded by " + recorded_by_ + "; this is " + resim_build_name() + ")");
+                throw resim::ReplayError(where_ + ": the recording has no inputs for step " + std::to_string(step) +
+                                         ", which the re-simulation reached (a damaged recording, or one of another trial)");
             return;  // past the end of a recording cut short: nothing to compare
         }
         if (*recorded == got) return;
@@ -130,8 +130,8 @@ void ResimPlayback::restart() {
     run_.reset();
     try {
         run_ = std::make_unique<Run>(header_, world_, params_, inputs_, where_);
-    } catch (const std::invalid_argument& e) {
-        throw resim::ReplayError(where_ + ": " + e.what());
+    } catch (const std::exception& e) {  // an algorithm this build has not, parameters it refuses
+        throw resim::ReplayError(where_ + ": the recorded trial cannot be started again: " + e.what());
     }
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 namespace troupe {
@@ -76,6 +77,21 @@ struct InputReader {
     }
 };
 
+// An integer of the header within [lo, hi] (hi >= 0): nlohmann's get<int> of a number out of range
+// would be undefined behaviour.
+std::int64_t integer_field(const nlohmann::json& j, const char* key, std::int64_t lo, std::int64_t hi, const std::string& where) {
+    const nlohmann::json& v = j.at(key);
+    if (v.is_number_unsigned()) {
+        const auto u = v.get<std::uint64_t>();
+        if (u <= static_cast<std::uint64_t>(hi) && static_cast<std::int64_t>(u) >= lo) return static_cast<std::int64_t>(u);
+    } else if (v.is_number_integer()) {
+        const auto i = v.get<std::int64_t>();
+        if (i >= lo && i <= hi) return i;
+    }
+    throw resim::ReplayError(where + ": the re-simulation header's " + key + " is not an integer from " + std::to_string(lo) + " to " +
+                             std::to_string(hi));
+}
+
 }  // namespace
 
 std::string resim_build_name() {
@@ -115,19 +131,21 @@ ResimHeader ResimHeader::from_json(const std::vector<std::uint8_t>& bytes, const
             throw resim::ReplayError(where + ": a re-simulation recording of format " + j.at("format").dump() + ", which this build does not read");
         h.build = j.at("build").get<std::string>();
         h.channel_prefix = j.at("channel_prefix").get<std::string>();
-        h.trial_id = j.at("trial_id").get<std::int64_t>();
+        h.trial_id = integer_field(j, "trial_id", std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max(), where);
         h.world_file = j.at("world_file").get<std::string>();
         h.world_text = j.at("world_text").get<std::string>();
         h.world_hash = j.at("world_hash").get<std::string>();
-        h.seed = j.at("seed").get<std::uint64_t>();
+        const nlohmann::json& seed = j.at("seed");
+        if (!seed.is_number_unsigned()) throw resim::ReplayError(where + ": the re-simulation header's seed is not an unsigned 64-bit integer");
+        h.seed = seed.get<std::uint64_t>();
         h.algorithm = j.at("algorithm").get<std::string>();
         h.params_name = j.at("params_name").get<std::string>();
         h.params_text = j.at("params_text").get<std::string>();
         h.options.horizons_s = j.at("horizons_s").get<std::vector<double>>();
         h.options.stall_flag_s = j.at("stall_flag_s").get<double>();
-        h.feed.status_every = j.at("status_every").get<int>();
-        h.feed.snapshot_every = j.at("snapshot_every").get<int>();
-        h.robots = j.at("robots").get<int>();
+        h.feed.status_every = static_cast<int>(integer_field(j, "status_every", 0, 1 << 30, where));
+        h.feed.snapshot_every = static_cast<int>(integer_field(j, "snapshot_every", 0, 1 << 30, where));
+        h.robots = static_cast<int>(integer_field(j, "robots", 0, 1 << 20, where));
     } catch (const nlohmann::json::exception& e) {
         throw resim::ReplayError(where + ": the re-simulation header is damaged (" + e.what() + ")");
     }
