@@ -123,6 +123,7 @@ struct Synthetic {
     std::string group, world, kind;
     double length_s;  // simulated
     double speed;     // simulated s per wall s in its slot
+    double area_per_robot_m2 = 0;  // told to the estimator before the run (0: not)
 };
 
 struct Checkpoint {
@@ -134,6 +135,7 @@ struct Checkpoint {
 // every tick; returns the checkpoints and the schedule's real end.
 std::vector<Checkpoint> play(const std::vector<Synthetic>& trials, int slots, double tick_s, double& end_s) {
     EtaEstimator eta(slots);
+    for (const Synthetic& t : trials) eta.set_area_per_robot(t.group, t.area_per_robot_m2);
     struct Slot {
         std::size_t trial;
         double done_s, started_s;
@@ -194,7 +196,44 @@ std::vector<Synthetic> long_tail_experiment() {
     return trials;
 }
 
+// The study's experiment on a first run: docs/RESULTS.md's mean finish times, each cell's five
+// spread -30 % .. +30 %, all at one speed; env4's arena is four times env1-3's. with_areas:
+// whether the estimator is told each world's arena per robot.
+std::vector<Synthetic> first_run_of_the_study(bool with_areas) {
+    const double finish_s[4][3] = {{655, 860, 5035}, {640, 860, 2905}, {554, 835, 6582}, {1767, 1585, 20381}};
+    std::vector<Synthetic> trials;
+    for (int world = 0; world < 4; ++world)
+        for (int algorithm = 0; algorithm < 3; ++algorithm)
+            for (int trial = 0; trial < 5; ++trial) {
+                const double spread = 0.7 + 0.6 * ((trial * 3 + world + algorithm) % 5) / 4.0;
+                const std::string w = "env" + std::to_string(world + 1), a = "|" + std::to_string(algorithm);
+                const double area = (world == 3 ? 17.5 * 17.5 : 8.75 * 8.75) / 4;
+                trials.push_back({w + a, w, a, finish_s[world][algorithm] * spread, 800, with_areas ? area : 0});
+            }
+    return trials;
+}
+
 }  // namespace
+
+TEST(EtaEstimator, OnAFirstRunOfTheStudyTheArenaEachRobotSearchesKeepsTheEtaWithinAFactorOfTwo) {
+    for (const bool with_areas : {true, false}) {
+        double end_s = 0;
+        const std::vector<Checkpoint> points = play(first_run_of_the_study(with_areas), 2, 0.05, end_s);
+        for (double fraction : {0.25, 0.5, 0.75}) {
+            const Checkpoint& c = at_fraction(points, end_s, fraction);
+            const double ratio = c.estimate_s / (end_s - c.at_s);
+            SCOPED_TRACE(std::string(with_areas ? "with" : "without") + " areas, at " + std::to_string(fraction) + " of the run: " +
+                         std::to_string(ratio) + " of the time left");
+            if (with_areas) {
+                EXPECT_GE(ratio, 0.5);
+                EXPECT_LE(ratio, 2.0);
+            } else if (fraction == 0.25) {
+                // Before env4's first trials end nothing else tells that its trials are long.
+                EXPECT_LT(ratio, 0.5) << "the test tells the two apart";
+            }
+        }
+    }
+}
 
 TEST(EtaEstimator, ALongTailExperimentsEtaIsWithinAFactorOfTwoAtHalfWay) {
     double end_s = 0;
@@ -234,4 +273,24 @@ TEST(EtaEstimator, AResumedExperimentKnowsItsLongTrials) {
     for (int i = 0; i < 4; ++i) running.push_back({"long", "wlong", "", 43200, 250.0 * 10, 10});
     const double actual_s = (36000.0 - 2500) / 250;
     EXPECT_NEAR(eta.estimate(running, {}).remaining_wall_s, actual_s, 0.1 * actual_s);
+}
+
+// A world none of whose trials has ended: its cells are the same kinds' in the other worlds,
+// scaled by the arena each robot searches (here four times as much), until one of its own ends.
+TEST(EtaEstimator, AWorldNotSeenYetIsScaledByTheAreaEachRobotSearches) {
+    EtaEstimator eta(1);
+    eta.set_area_per_robot("small|a", 19.1);
+    eta.set_area_per_robot("big|a", 76.6);
+    eta.add_finished("small|a", "small", "|a", 1000, 10, true);
+    EXPECT_NEAR(eta.estimate({}, {{"big|a", "big", "|a", 43200, 0, 0}}).work_left_s, 1000 * 76.6 / 19.1, 1e-6);
+    // Without the areas, nothing tells the worlds apart: the other world's length as it is.
+    EtaEstimator blind(1);
+    blind.add_finished("small|a", "small", "|a", 1000, 10, true);
+    EXPECT_DOUBLE_EQ(blind.estimate({}, {{"big|a", "big", "|a", 43200, 0, 0}}).work_left_s, 1000);
+    // Once a kind has run in both worlds, their measured ratio rules.
+    eta.set_area_per_robot("small|b", 19.1);
+    eta.set_area_per_robot("big|b", 76.6);
+    eta.add_finished("small|b", "small", "|b", 500, 5, true);
+    eta.add_finished("big|b", "big", "|b", 1000, 10, true);
+    EXPECT_DOUBLE_EQ(eta.estimate({}, {{"big|a", "big", "|a", 43200, 0, 0}}).work_left_s, 2000);
 }

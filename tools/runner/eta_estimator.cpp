@@ -1,6 +1,7 @@
 #include "eta_estimator.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <queue>
 #include <type_traits>
@@ -41,7 +42,16 @@ void EtaEstimator::add_length(const std::string& group, const std::string& world
     all_lengths_.push_back(sim_time_s);
 }
 
-std::vector<double> EtaEstimator::scaled_lengths(const std::string& world, const std::string& kind) const {
+void EtaEstimator::set_area_per_robot(const std::string& group, double area_m2) {
+    if (area_m2 > 0 && std::isfinite(area_m2)) area_per_robot_m2_[group] = area_m2;
+}
+
+double EtaEstimator::area_of(const std::string& group) const {
+    const auto it = area_per_robot_m2_.find(group);
+    return it != area_per_robot_m2_.end() ? it->second : 0.0;
+}
+
+std::vector<double> EtaEstimator::scaled_lengths(const std::string& group, const std::string& world, const std::string& kind) const {
     std::vector<double> out;
     if (kind.empty()) return out;
     for (const auto& [name, other] : cells_) {
@@ -57,7 +67,13 @@ std::vector<double> EtaEstimator::scaled_lengths(const std::string& world, const
                     ++kinds;
                 }
         }
-        if (kinds == 0) continue;
+        if (kinds == 0) {
+            // No kind run in both worlds yet: scaled by the area each robot searches.
+            const double here = area_of(group), there = area_of(name);
+            if (here > 0 && there > 0)
+                for (double l : other.lengths) out.push_back(l * here / there);
+            continue;
+        }
         for (double l : other.lengths) out.push_back(l * ratio_sum / kinds);
     }
     return out;
@@ -96,7 +112,7 @@ std::optional<double> EtaEstimator::expected_length_s(const TrialWork& trial) co
     if (trial.known_length_s > done_s) length = trial.known_length_s;
     if (!length) {
         const auto cell = cells_.find(trial.group);
-        length = cell != cells_.end() ? mean_beyond(cell->second.lengths, done_s) : mean_beyond(scaled_lengths(trial.world, trial.kind), done_s);
+        length = cell != cells_.end() ? mean_beyond(cell->second.lengths, done_s) : mean_beyond(scaled_lengths(trial.group, trial.world, trial.kind), done_s);
     }
     if (const auto it = world_lengths_.find(trial.world); !length && it != world_lengths_.end()) length = mean_beyond(it->second, done_s);
     if (!length) length = mean_beyond(all_lengths_, done_s);
@@ -164,7 +180,7 @@ EtaEstimate EtaEstimator::estimate(const std::vector<TrialWork>& running, const 
         std::optional<double> length;
         if (w.known_length_s > 0) length = w.known_length_s;
         if (!length) length = mean_of(lengths_of(cells_, w.group).lengths, group_expected, w.group);
-        if (!length) length = mean_beyond(scaled_lengths(w.world, w.kind), 0);
+        if (!length) length = mean_beyond(scaled_lengths(w.group, w.world, w.kind), 0);
         if (!length) length = mean_of(lengths_of(world_lengths_, w.world), world_expected, w.world);
         if (!length) length = mean_beyond(all_lengths_, 0);
         if (length && w.time_limit_s > 0) length = std::min(*length, w.time_limit_s);

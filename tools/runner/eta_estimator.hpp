@@ -11,7 +11,10 @@
 //     parameters, team: a cell) that ran longer than it has run so far;
 //     failing that (a cell not seen yet), of the finished trials of its kind
 //     (the cell but for the world) in other worlds, each scaled by how much
-//     longer its world's trials are than theirs in the kinds both have run;
+//     longer its world's trials are than theirs in the kinds both have run,
+//     or, where no kind has run in both, by how much more arena each robot
+//     has to search (set_area_per_robot: a random search for the pucks takes
+//     time in proportion to the area each robot must cover);
 //     failing that, of its world's; failing that, of every finished trial;
 //     failing that (it has outrun them all) twice what it has run; never past
 //     its time limit. A waiting trial's is the mean over its group's finished
@@ -71,6 +74,10 @@ public:
     void add_finished(const std::string& group, const std::string& world, const std::string& kind, double sim_time_s, double wall_time_s,
                       bool ok);
 
+    // The arena's area per robot of a group's trials, m² (0: unknown), for scaling one world's
+    // lengths to another's before any kind has run in both. Before the first estimate.
+    void set_area_per_robot(const std::string& group, double area_m2);
+
     // The expected total simulated length of a running trial that has run its sim_done_s.
     std::optional<double> expected_length_s(const TrialWork& trial) const;
     // Simulated seconds per wall second of one trial like this one; nullopt when nothing is known.
@@ -91,9 +98,11 @@ private:
     };
     void add_length(const std::string& group, const std::string& world, const std::string& kind, double sim_time_s);
     // A cell not seen yet: the lengths of its kind in other worlds, scaled to its world.
-    std::vector<double> scaled_lengths(const std::string& world, const std::string& kind) const;
+    std::vector<double> scaled_lengths(const std::string& group, const std::string& world, const std::string& kind) const;
+    double area_of(const std::string& group) const;
 
     std::map<std::string, Cell> cells_;                     // ok trials' lengths by group, earlier and now
+    std::map<std::string, double> area_per_robot_m2_;       // by group
     std::map<std::string, std::vector<double>> world_lengths_;  // and by world
     std::vector<double> all_lengths_;
     std::map<std::string, Sample> speed_now_, speed_earlier_, world_speed_now_;  // summed by group, by world

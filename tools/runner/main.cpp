@@ -122,6 +122,7 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
     // are each in range can still not hold together (a turn rate's minimum above its maximum).
     std::set<std::string> checked;
     std::map<std::string, double> world_time_limit_s;  // by checked cell: the world's limit as run, for the progress line
+    std::map<std::string, double> world_area_per_robot_m2;  // by checked cell: the arena each robot searches, for the progress line
     auto checked_cell = [](const TrialSpec& t) {
         return t.world + "|" + t.params + "|" + t.reading + "|" + std::to_string(t.layout) + "|" + std::to_string(t.robots) + "|" +
                t.condition + "|" + troupe::number_text_exact(t.time_limit_s);
@@ -132,7 +133,9 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
         try {
             std::vector<std::string> names;
             const std::string world = world_as_run(t, names);
-            world_time_limit_s[cell] = (world.empty() ? troupe::load_world_file(t.world) : troupe::load_world_text(world, t.world)).time_limit_s;
+            const troupe::WorldDef w = world.empty() ? troupe::load_world_file(t.world) : troupe::load_world_text(world, t.world);
+            world_time_limit_s[cell] = w.time_limit_s;
+            if (!w.robots.empty()) world_area_per_robot_m2[cell] = w.arena.width_m * w.arena.height_m / static_cast<double>(w.robots.size());
             const std::string params = params_as_run(t);
             if (!params.empty()) troupe::client::load_params_text(params, t.params.empty() ? "the default parameters" : t.params);
         } catch (const std::exception& err) {
@@ -155,6 +158,7 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
     std::vector<TrialSpec> todo;
     int already = 0;
     EtaEstimator eta(jobs);
+    for (const TrialSpec& t : trials) eta.set_area_per_robot(t.cell(), world_area_per_robot_m2[checked_cell(t)]);
     // A trial's cell but for its world: what the progress line compares across worlds.
     auto kind_of = [](const TrialSpec& t) { return t.cell().substr(t.world_name.size()); };
     for (const TrialSpec& t : trials) {
