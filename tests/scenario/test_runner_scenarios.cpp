@@ -702,4 +702,10 @@ TEST(RunnerScenario, TheProgressLineCountsWorkAndEndsAtAllOfIt) {
     const std::string first_line = again.substr(first, again.find('\n', first) - first);
     EXPECT_EQ(first_line.find("ETA ?"), std::string::npos) << first_line;
     EXPECT_NE(first_line.find(" 0 % of the work"), std::string::npos) << first_line;
+
+    // A folder named with a trailing "/" looks beside itself too, not inside.
+    const auto before_third = s.log_text().size();
+    ASSERT_EQ(run_experiment(s, s.path("exp.yaml"), "third/", {"--engine", "inprocess", "--jobs", "1"}), 0) << s.log_text();
+    EXPECT_NE(s.log_text().substr(before_third).find("lengths of 4 trials to run known from results beside"), std::string::npos)
+        << s.log_text().substr(before_third);
 }

@@ -54,19 +54,32 @@ double EtaEstimator::area_of(const std::string& group) const {
 std::vector<double> EtaEstimator::scaled_lengths(const std::string& group, const std::string& world, const std::string& kind) const {
     std::vector<double> out;
     if (kind.empty()) return out;
+    // This world's cells' means by kind, once: the ratios below are then one pass over the cells
+    // (an experiment of many cells redraws its line with as many waiting trials).
+    std::multimap<std::string, double> here_by_kind;
+    for (const auto& [name_here, here] : cells_)
+        if (here.world == world && !here.lengths.empty()) here_by_kind.emplace(here.kind, here.mean());
+    // By other world: how much longer this world's trials are than its, kind for kind (sum, kinds).
+    std::map<std::string, std::pair<double, int>> ratios;
+    auto ratio_to = [&](const std::string& other_world) -> const std::pair<double, int>& {
+        const auto it = ratios.find(other_world);
+        if (it != ratios.end()) return it->second;
+        std::pair<double, int> r{0, 0};
+        for (const auto& [name_there, there] : cells_) {
+            if (there.world != other_world || there.lengths.empty()) continue;
+            const double there_mean = there.mean();
+            if (there_mean <= 0) continue;
+            const auto [from, to] = here_by_kind.equal_range(there.kind);
+            for (auto h = from; h != to; ++h) {
+                r.first += h->second / there_mean;
+                ++r.second;
+            }
+        }
+        return ratios.emplace(other_world, r).first->second;
+    };
     for (const auto& [name, other] : cells_) {
         if (other.kind != kind || other.world == world || other.lengths.empty()) continue;
-        // How much longer this world's trials are than the other world's, kind for kind.
-        double ratio_sum = 0;
-        int kinds = 0;
-        for (const auto& [name_here, here] : cells_) {
-            if (here.world != world || here.lengths.empty()) continue;
-            for (const auto& [name_there, there] : cells_)
-                if (there.world == other.world && there.kind == here.kind && !there.lengths.empty() && there.mean() > 0) {
-                    ratio_sum += here.mean() / there.mean();
-                    ++kinds;
-                }
-        }
+        const auto [ratio_sum, kinds] = ratio_to(other.world);
         if (kinds == 0) {
             // No kind run in both worlds yet: scaled by the area each robot searches.
             const double here = area_of(group), there = area_of(name);

@@ -181,7 +181,8 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
     // earlier run on the other engine: results are deterministic, so their lengths are these'.
     std::map<std::string, double> known_length_s;
     try {
-        const fs::path here = fs::absolute(out).lexically_normal();
+        fs::path here = fs::absolute(out).lexically_normal();
+        if (here.filename().empty()) here = here.parent_path();  // "--out results/paper/": the folder, not its inside
         for (const fs::directory_entry& sibling : fs::directory_iterator(here.parent_path())) {
             const fs::path theirs = sibling.path() / "trials";
             if (sibling.path().lexically_normal() == here || !fs::is_directory(theirs)) continue;
