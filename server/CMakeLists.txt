@@ -53,6 +53,7 @@ add_library(troupe_server_io STATIC
   io/supervisor_service.cpp
   io/team_waits.cpp
   io/event_actions.cpp
+  io/resim_recording.cpp
   io/step_loop.cpp
   io/clock_policies.cpp
   io/arena_server.cpp)

@@ -3,6 +3,7 @@
 #include "worker_pool.hpp"
 #include "channel_prefix.hpp"
 #include "arena_server.hpp"
+#include "event_log.hpp"
 #include "exit_status.hpp"
 #include "message_auth.hpp"
 #include "world_keys.hpp"
@@ -50,7 +51,12 @@ static int program_main(int argc, char** argv) {
     app.add_option("--channel-prefix", opt.channel_prefix, "Prefix of every channel name")->capture_default_str();
     app.add_option("--results", opt.results_path, "Write the results JSON here at trial end (atomically)");
     app.add_option("--record", opt.record_path,
-                   "Record every message the server sends and receives (the robots' STATE too) to this LCM event log");
+                   "Record every message the server sends and receives (the robots' STATE too) to this LCM event log (FILE.tlog: "
+                   "the compact format); FILE.trec: the trial's inputs alone, replayed by re-simulating (needs --record-robots; docs/VIEWER.md)");
+    app.add_option("--record-robots", opt.record_algorithm,
+                   "With --record FILE.trec: the robots run troupe's controllers of this algorithm, as troupe-robot does (lock-step only)");
+    app.add_option("--record-params", opt.record_params, "With --record FILE.trec: the robots' parameter file (default: the controllers' defaults)")
+        ->check(CLI::ExistingFile);
     app.add_option("--deadline-ms", opt.deadline_ms, "Lock-step: time a robot has to answer one step before it is detached")
         ->capture_default_str()->check(CLI::PositiveNumber);
     app.add_option("--resend-ms", opt.resend_ms,
@@ -113,6 +119,21 @@ static int program_main(int argc, char** argv) {
     }
     opt.world_file = world_path;
     opt.lanes = !no_lanes;
+    if (troupe::resim_recording_path(opt.record_path)) {
+        if (opt.record_algorithm.empty()) {
+            std::fprintf(stderr, "troupe-server: --record %s keeps the trial's inputs alone, and its replay runs the robots' controllers "
+                                 "again: say which with --record-robots ALGORITHM\n", opt.record_path.c_str());
+            return troupe::kExitUsage;
+        }
+        if (opt.mode != troupe::ClockMode::LockStep) {
+            std::fprintf(stderr, "troupe-server: --record %s needs lock-step: in real time the robots' commands meet the steps "
+                                 "where the network puts them, and a re-simulation could not find them again\n", opt.record_path.c_str());
+            return troupe::kExitUsage;
+        }
+    } else if (!opt.record_algorithm.empty() || !opt.record_params.empty()) {
+        std::fprintf(stderr, "troupe-server: --record-robots and --record-params are for a re-simulation recording (--record FILE.trec)\n");
+        return troupe::kExitUsage;
+    }
     if (opt.monitor_lanes && opt.monitor_url.empty()) {
         std::fprintf(stderr, "troupe-server: --monitor-lanes needs --monitor-url\n");
         return troupe::kExitUsage;

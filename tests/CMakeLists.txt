@@ -73,7 +73,8 @@ add_executable(troupe_scenario_tests
   scenario/test_fiducial_scenarios.cpp
   scenario/test_floor_plan_scenarios.cpp
   scenario/test_obstacle_scenarios.cpp
-  scenario/test_stage_scenarios.cpp)
+  scenario/test_stage_scenarios.cpp
+  scenario/test_recording_scenarios.cpp)
 target_include_directories(troupe_scenario_tests PRIVATE support)
 target_link_libraries(troupe_scenario_tests PRIVATE troupe::inprocess nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(troupe_scenario_tests PRIVATE

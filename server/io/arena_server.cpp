@@ -9,19 +9,25 @@
 #include "atomic_file.hpp"
 #include "clock_policies.hpp"
 #include "event_actions.hpp"
+#include "event_log.hpp"
 #include "exit_status.hpp"
+#include "resim_recording.hpp"
 #include "results_writer.hpp"
 #include "robot_admission.hpp"
 #include "server_state.hpp"
 #include "server_transport.hpp"
+#include "stage_world.hpp"
 #include "step_loop.hpp"
+#include "strict_yaml.hpp"
 #include "supervisor_service.hpp"
 #include "team_waits.hpp"
 #include "trial_feed.hpp"
+#include "world_loader.hpp"
 
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <string>
 #include <thread>
 
@@ -76,10 +82,39 @@ struct ArenaServer::Impl {
     EventActions events{state, net, admission, waits};
     StepLoop loop{state, net, waits, events};
 
+    std::unique_ptr<ResimRecorder> resim;  // --record FILE.trec
+
     Impl(const WorldDef& world, ServerOptions opt)
         : state(world, std::move(opt)), net(state.opt),
           feed(outlet, state.opt.channel_prefix, state.trial_id, schedule_of(state.opt), false) {
         state.trial.add_hook(feed);
+        if (resim_recording_path(state.opt.record_path)) {
+            resim = std::make_unique<ResimRecorder>(state.opt.record_path, resim_header(world));
+            resim->watch(state.trial);
+        }
+    }
+
+    // What a re-simulation needs besides the inputs: the world as loaded, the seed, the robots' controllers.
+    ResimHeader resim_header(const WorldDef& world) const {
+        const ServerOptions& o = state.opt;
+        ResimHeader h;
+        h.build = resim_build_name();
+        h.channel_prefix = o.channel_prefix;
+        h.trial_id = state.trial_id;
+        h.world_file = o.world_file;
+        if (!is_stage_world_path(o.world_file)) h.world_text = read_config_file<WorldFileError>(o.world_file, "world file");
+        h.world_hash = world_file_hash(o.world_file);
+        h.time_limit_s = world.time_limit_s;
+        h.seed = o.seed;
+        h.algorithm = o.record_algorithm;
+        if (!o.record_params.empty()) {
+            h.params_name = o.record_params;
+            h.params_text = read_config_file<WorldFileError>(o.record_params, "parameter file");
+        }
+        h.feed.status_every = o.status_every;
+        h.feed.snapshot_every = o.snapshot_every;
+        h.robots = static_cast<int>(world.robots.size());
+        return h;
     }
 
     void subscribe() {

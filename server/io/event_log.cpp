@@ -9,6 +9,10 @@ bool compact_recording_path(const std::string& path) {
     return path.size() > 5 && path.compare(path.size() - 5, 5, ".tlog") == 0;
 }
 
+bool resim_recording_path(const std::string& path) {
+    return path.size() > 5 && path.compare(path.size() - 5, 5, ".trec") == 0;
+}
+
 EventLogWriter::EventLogWriter(const std::string& path) {
     if (compact_recording_path(path)) {
         compact_ = std::make_unique<compact_log::Writer>(path);

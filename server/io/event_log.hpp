@@ -24,6 +24,8 @@ namespace troupe {
 
 // Whether a recording at path is written in the compact format (its name ends in .tlog).
 bool compact_recording_path(const std::string& path);
+// Whether it is a re-simulation recording, the trial's inputs alone (its name ends in .trec).
+bool resim_recording_path(const std::string& path);
 
 // Where a recording's events go: a file (EventLogWriter), or memory (a
 // re-simulation's events, tools/inprocess/resim_playback.hpp).

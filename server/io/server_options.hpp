@@ -25,6 +25,9 @@ struct ServerOptions {
     std::uint64_t seed = 1;
     std::string results_path;        // "" = no results file
     std::string record_path;         // "" = no recording; else every message sent and received, as an LCM event log
+                                     // (a compact one for .tlog); for .trec the trial's inputs (resim_recording.hpp)
+    std::string record_algorithm;    // .trec: the robots' controllers, troupe's algorithm of this name, as troupe-robot runs them
+    std::string record_params;       // .trec: and their parameter file ("" = the defaults)
     std::string world_file;          // for the results file
     int deadline_ms = 1000;          // lock-step: time a robot has to answer one step
     // Lock-step: re-publish a step's readings to a robot that has not answered, after its retransmission timeout

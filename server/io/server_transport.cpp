@@ -20,7 +20,7 @@ int team_queue_capacity(std::size_t team_size) { return 4 * static_cast<int>(tea
 
 ServerTransport::ServerTransport(const ServerOptions& opt)
     : lcm_url_(opt.lcm_url), monitor_lanes_(opt.monitor_lanes), secret_(opt.secret), lcm_(url_to_listen_on(opt.lcm_url)) {
-    if (!opt.record_path.empty()) {
+    if (!opt.record_path.empty() && !resim_recording_path(opt.record_path)) {  // a .trec is the trial's inputs (ArenaServer)
         recording_ = std::make_unique<EventLogWriter>(opt.record_path);
         compact_recording_ = compact_recording_path(opt.record_path);
     }

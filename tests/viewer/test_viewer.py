@@ -336,11 +336,6 @@ class Recorded(ViewerTest):
         self.assertEqual(p.returncode, 0, p.stderr)
         with open(exported, "rb") as a, open(log, "rb") as b:
             self.assertEqual(a.read(), b.read(), "the LCM log, byte for byte")
-        # Over LCM there is no re-simulation recording: a clear refusal, before anything runs.
-        p = subprocess.run([f"{BIN}/troupe-run", "trial", ENV1, "--engine", "lcm", "--algorithm", "standard", "--seed", "1",
-                            "--record", "--record-format", "resim", "--out", self.s.path("refused")], capture_output=True, text=True)
-        self.assertEqual(p.returncode, 2)
-        self.assertIn("--record-format resim is for --engine inprocess", p.stderr)
 
     def test_render_writes_a_clip_ffprobe_confirms_and_a_still_of_a_known_world_state(self):
         log, r = self.record("inprocess", seed=13, limit_s=30)

@@ -112,6 +112,7 @@ ResimPlayback::ResimPlayback(ResimHeader header, resim::RecordedInputs& inputs, 
         } else {
             world_ = load_world_text(header_.world_text, header_.world_file);
         }
+        if (header_.time_limit_s > 0) world_.time_limit_s = header_.time_limit_s;
         if (!header_.params_name.empty()) params_ = client::load_params_text(header_.params_text, header_.params_name);
     } catch (const resim::ReplayError&) {
         throw;

@@ -455,7 +455,7 @@ static int program_main(int argc, char** argv) {
     trial->add_flag("--record", record, "Also write the trial's traffic to OUT/trial.lcmlog (an LCM event log; troupe-view --replay)");
     std::string record_format = "lcmlog";
     trial->add_option("--record-format", record_format,
-                      "With --record: lcmlog (OUT/trial.lcmlog), compact (OUT/trial.tlog, about a tenth the size) or, in process, "
+                      "With --record: lcmlog (OUT/trial.lcmlog), compact (OUT/trial.tlog, about a tenth the size) or "
                       "resim (OUT/trial.trec: the trial's inputs, replayed by re-simulating; docs/VIEWER.md)")
         ->capture_default_str()->check(CLI::IsMember({"lcmlog", "compact", "resim"}));
 
@@ -473,7 +473,7 @@ static int program_main(int argc, char** argv) {
     experiment->add_option("--port-base", port_base, "First LCM port; trial slot i uses port-base + 259 i and the 258 ports above it (its lanes)")->capture_default_str();
     experiment->add_flag("--record", record, "Write each trial's traffic to its folder's trial.lcmlog");
     experiment->add_option("--record-format", record_format,
-                           "With --record: lcmlog (trial.lcmlog), compact (trial.tlog) or, in process, resim (trial.trec; docs/VIEWER.md)")
+                           "With --record: lcmlog (trial.lcmlog), compact (trial.tlog) or resim (trial.trec; docs/VIEWER.md)")
         ->capture_default_str()->check(CLI::IsMember({"lcmlog", "compact", "resim"}));
     experiment->add_option("--threads", threads, "Threads per trial (as for 'trial'). 0: 1 when --jobs > 1 (the trials "
                                                  "side by side take the cores), else as for 'trial'")
@@ -503,12 +503,6 @@ static int program_main(int argc, char** argv) {
     if (const std::string why = check_launcher(launcher, hosts); !why.empty()) {
         std::fprintf(stderr, "troupe-run: %s\n", why.c_str());
         return troupe::kExitUsage;
-    }
-    if ((*trial || *experiment) && record) {
-        if (const std::string why = check_record_format(engine, record_format); !why.empty()) {
-            std::fprintf(stderr, "troupe-run: %s\n", why.c_str());
-            return troupe::kExitUsage;
-        }
     }
     try {
         if (*trial) {

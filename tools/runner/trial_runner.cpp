@@ -324,7 +324,7 @@ public:
         std::vector<std::string> args{opt_.bin_dir + "/troupe-robot", "--robot", name, "--algorithm", spec_.algorithm,
                                       "--seed", std::to_string(spec_.seed), "--lcm-url", opt_.lcm_url,
                                       "--data-lane", std::to_string(lane), "--secret-file", secret_.path()};
-        if (!opt_.record) args.push_back("--no-state");  // STATE is for watching and recording
+        if (!opt_.record || opt_.record_format == "resim") args.push_back("--no-state");  // STATE is for watching and recording (a re-simulation makes its own)
         if (!spec_.params.empty()) args.insert(args.end(), {"--params", spec_.params});
         if (!opt_.launcher.empty()) {
             const std::string host = opt_.hosts.empty() ? "" : opt_.hosts[processes_.size() % opt_.hosts.size()];
@@ -420,6 +420,11 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
                                          "--snapshot-every", std::to_string(kObserverFeed.snapshot_every), "--secret-file", secret.path()};
     // Recording: the server writes what it sends and receives, so no datagram is missing from the log.
     if (opt.record) server_args.insert(server_args.end(), {"--record", log_file});
+    // A re-simulation recording keeps the inputs alone: its replay runs the robots' controllers again.
+    if (opt.record && opt.record_format == "resim") {
+        server_args.insert(server_args.end(), {"--record-robots", spec.algorithm});
+        if (!spec.params.empty()) server_args.insert(server_args.end(), {"--record-params", spec.params});
+    }
     server_args.insert(server_args.end(), {"--threads", std::to_string(opt.threads > 0 ? opt.threads : 1)});
     Process server(server_args, log, secret.inherit());
     for (const std::string& name : names) robots.start(name);
@@ -465,6 +470,7 @@ EngineResult run_in_process(const TrialSpec& spec, const std::string& world_path
             h.world_file = world_path;
             if (!is_stage_world_path(world_path)) h.world_text = read_config_file<WorldFileError>(world_path, "world file");
             h.world_hash = world_file_hash(world_path);
+            h.time_limit_s = world.time_limit_s;
             h.seed = spec.seed;
             h.algorithm = spec.algorithm;
             if (!spec.params.empty()) {
@@ -570,13 +576,6 @@ double read_trial_progress_s(const std::string& dir) {
 
 void record_failed_trial(const TrialSpec& spec, const std::string& dir, const std::string& engine, const std::string& reason) {
     write_record(spec, dir, engine, static_cast<std::size_t>(spec.team_size), {false, reason}, nlohmann::json::object());
-}
-
-std::string check_record_format(const std::string& engine, const std::string& record_format) {
-    if (record_format == "resim" && engine != "inprocess")
-        return "--record-format resim is for --engine inprocess: over LCM the robots' controllers run in their own processes, "
-               "and a re-simulation would need every command they sent (use compact there)";
-    return "";
 }
 
 TrialOutcome run_trial(const TrialSpec& spec, const std::string& dir, const RunOptions& opt, const std::atomic<bool>& stop) {

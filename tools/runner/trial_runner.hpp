@@ -35,8 +35,8 @@ struct RunOptions {
     std::vector<std::string> hosts;
     // With record: "lcmlog" (DIR/trial.lcmlog, lcm-logger's format), "compact" (DIR/trial.tlog,
     // about a tenth the size: common/compact_log.hpp; troupe-view export makes an LCM log of it)
-    // or, in process only, "resim" (DIR/trial.trec: the trial's inputs, its messages made again
-    // by re-simulating it: common/resim_format.hpp).
+    // or "resim" (DIR/trial.trec: the trial's inputs, its messages made again by re-simulating
+    // it: common/resim_format.hpp; over LCM troupe-server records them, in lock-step).
     std::string record_format = "lcmlog";
     // Threads that sense the robots (Simulation::set_threads): in process the trial's own;
     // over LCM troupe-server's --threads. 0: the machine's cores in process, 1 over LCM
@@ -57,8 +57,6 @@ inline const char* kTrialResimLogFile = "trial.trec";
 inline const char* trial_log_file(const RunOptions& opt) {
     return opt.record_format == "compact" ? kTrialCompactLogFile : opt.record_format == "resim" ? kTrialResimLogFile : kTrialLogFile;
 }
-// "" when the recording format can be used with the engine, else why not.
-std::string check_record_format(const std::string& engine, const std::string& record_format);
 // The trial's fresh secret, readable by its owner only, in the trial folder while a trial
 // through a launcher runs; other trials over LCM keep theirs in memory only.
 inline const char* kTrialSecretFile = "secret";

@@ -1,6 +1,7 @@
 // Writing a re-simulation recording (common/resim_format.hpp): the header,
-// the inputs of each step, and their byte form, which the recorder writes and
-// the re-simulation (resim_playback.hpp) encodes again to compare.
+// the inputs of each step, and their byte form, which the recorder (in
+// process, or troupe-server's) writes and the re-simulation
+// (tools/inprocess/resim_playback.hpp) encodes again to compare.
 //
 // An input's bytes (one after another, in the order they were given):
 //   1 command   varint robot, forward_mps and turn_radps as IEEE doubles (little-endian),
@@ -16,7 +17,6 @@
 #pragma once
 
 #include "compact_log.hpp"
-#include "params.hpp"
 #include "resim_format.hpp"
 #include "trial.hpp"
 #include "trial_feed.hpp"
@@ -35,6 +35,7 @@ struct ResimHeader {
     std::string world_file;       // as given to the trial
     std::string world_text;       // its text (a YAML world: it is loaded from this, its images from beside world_file)
     std::string world_hash;       // world_file_hash() of world_file (a Stage world is loaded from the file and must match)
+    double time_limit_s = 0;      // the world's as run (an option may have set it); 0: the file's
     std::uint64_t seed = 0;
     std::string algorithm;
     std::string params_name;      // the parameter file ("" for the defaults)
@@ -67,6 +68,9 @@ public:
 };
 
 // Collects a trial's inputs step by step: what the recorder writes and the re-simulation compares.
+// A step's inputs are in robot order (a robot's own in the order given), then the rest (scheduled
+// events, an end) as given, then the hash: the order in which robots' commands reach a server is
+// the network's, and changes nothing (each robot's command is its own).
 class InputJournal final : public TrialInputObserver, public TrialHook {
 public:
     // Called with the step k and its inputs (those given during k - 1, and the hash of k when due)
@@ -81,16 +85,26 @@ public:
     // Observes trial's inputs and steps; before its first step.
     void watch(Trial& trial);
 
-    void command(int robot, const RobotCommand& c, std::string_view behaviour) override { InputBytes::command(pending_, robot, c, behaviour); }
-    void detach(int robot, std::string_view reason) override { InputBytes::detach(pending_, robot, reason); }
+    void command(int robot, const RobotCommand& c, std::string_view behaviour) override;
+    void detach(int robot, std::string_view reason) override;
     void scheduled(const WorldEvent& event) override;
-    void ended(TrialEnd reason) override { InputBytes::ended(pending_, reason); }
+    void ended(TrialEnd reason) override;
     void pre_step(Trial& trial) override;
     void finished(Trial& trial) override;
 
 private:
+    struct Entry {
+        int robot;  // INT_MAX: no robot's
+        std::size_t from, to;  // its bytes in pending_
+    };
+    void noted(int robot, std::size_t from);
+    // The step's inputs in their order, then the hash when given; clears what was pending.
+    const std::vector<std::uint8_t>& take(const Trial* hash_of);
+
     Sink& sink_;
-    std::vector<std::uint8_t> pending_;
+    std::vector<std::uint8_t> pending_, ordered_;
+    std::vector<Entry> entries_;
+    bool in_order_ = true;         // entries_ already by robot
     std::int64_t last_step_ = -1;  // the last step handed to the sink
 };
 

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -111,6 +112,7 @@ std::string ResimHeader::to_json() const {
                               {"world_file", world_file},
                               {"world_text", world_text},
                               {"world_hash", world_hash},
+                              {"time_limit_s", time_limit_s},
                               {"seed", seed},
                               {"algorithm", algorithm},
                               {"params_name", params_name},
@@ -135,6 +137,9 @@ ResimHeader ResimHeader::from_json(const std::vector<std::uint8_t>& bytes, const
         h.world_file = j.at("world_file").get<std::string>();
         h.world_text = j.at("world_text").get<std::string>();
         h.world_hash = j.at("world_hash").get<std::string>();
+        h.time_limit_s = j.at("time_limit_s").get<double>();
+        if (!(h.time_limit_s >= 0) || !std::isfinite(h.time_limit_s))
+            throw resim::ReplayError(where + ": the re-simulation header's time_limit_s is not a finite number of seconds, 0 or more");
         const nlohmann::json& seed = j.at("seed");
         if (!seed.is_number_unsigned()) throw resim::ReplayError(where + ": the re-simulation header's seed is not an unsigned 64-bit integer");
         h.seed = seed.get<std::uint64_t>();
@@ -252,21 +257,61 @@ void InputJournal::watch(Trial& trial) {
     trial.add_hook(*this);
 }
 
-void InputJournal::scheduled(const WorldEvent& event) { InputBytes::scheduled(pending_, name_of(event.kind)); }
+void InputJournal::noted(int robot, std::size_t from) {
+    if (!entries_.empty() && entries_.back().robot > robot) in_order_ = false;
+    entries_.push_back({robot, from, pending_.size()});
+}
+
+void InputJournal::command(int robot, const RobotCommand& c, std::string_view behaviour) {
+    const std::size_t from = pending_.size();
+    InputBytes::command(pending_, robot, c, behaviour);
+    noted(robot, from);
+}
+
+void InputJournal::detach(int robot, std::string_view reason) {
+    const std::size_t from = pending_.size();
+    InputBytes::detach(pending_, robot, reason);
+    noted(robot, from);
+}
+
+void InputJournal::scheduled(const WorldEvent& event) {
+    const std::size_t from = pending_.size();
+    InputBytes::scheduled(pending_, name_of(event.kind));
+    noted(std::numeric_limits<int>::max(), from);
+}
+
+void InputJournal::ended(TrialEnd reason) {
+    const std::size_t from = pending_.size();
+    InputBytes::ended(pending_, reason);
+    noted(std::numeric_limits<int>::max(), from);
+}
+
+const std::vector<std::uint8_t>& InputJournal::take(const Trial* hash_of) {
+    std::vector<std::uint8_t>* out = &pending_;
+    if (!in_order_) {
+        std::stable_sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.robot < b.robot; });
+        ordered_.clear();
+        for (const Entry& e : entries_)
+            ordered_.insert(ordered_.end(), pending_.begin() + static_cast<std::ptrdiff_t>(e.from), pending_.begin() + static_cast<std::ptrdiff_t>(e.to));
+        pending_.swap(ordered_);
+    }
+    if (hash_of != nullptr) InputBytes::hash(*out, hash_of->sim().state_hash());
+    entries_.clear();
+    in_order_ = true;
+    return *out;
+}
 
 void InputJournal::pre_step(Trial& trial) {
     const std::int64_t k = trial.step_index();
     if (k == last_step_) return;
-    if (k % resim::kHashEverySteps == 0) InputBytes::hash(pending_, trial.sim().state_hash());
-    sink_.step_inputs(trial, k, pending_);
+    sink_.step_inputs(trial, k, take(k % resim::kHashEverySteps == 0 ? &trial : nullptr));
     pending_.clear();
     last_step_ = k;
 }
 
 void InputJournal::finished(Trial& trial) {
     const bool own = trial.step_index() != last_step_;
-    InputBytes::hash(pending_, trial.sim().state_hash());
-    sink_.end_inputs(trial, own, pending_);
+    sink_.end_inputs(trial, own, take(&trial));
     pending_.clear();
     last_step_ = trial.step_index();
 }
