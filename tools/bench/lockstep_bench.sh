@@ -4,11 +4,15 @@
 # ROBOT is "scripted" (troupe-scripted-robot, wander) or an algorithm of
 # troupe-robot. Each process hears its DATA on its own data lane; with LANES
 # "off" every process is on the one URL (the protocol without lanes). With SECRET
-# "on" every process has a trial secret: each command, MAC'd and checked.
-# Prints lockstep_<ROBOT>_* figures from the results file (lockstep_onegroup_* with LANES off, *_secret_* with SECRET on).
-#   lockstep_bench.sh BUILD STEPS [ROBOT [LANES [SECRET]]]
+# "on" every process has a trial secret: each command, MAC'd and checked. A
+# troupe-robot sends no STATE (--no-state), as troupe-run starts robots for a
+# trial it does not record; with STATE "on" each sends one a step, as for a
+# recording or a watcher.
+# Prints lockstep_<ROBOT>_* figures from the results file (lockstep_onegroup_* with LANES off, *_secret_* with SECRET on,
+# *_state_* with STATE on).
+#   lockstep_bench.sh BUILD STEPS [ROBOT [LANES [SECRET [STATE]]]]
 set -euo pipefail
-build=$1 steps=$2 kind=${3:-scripted} lanes=${4:-on} secret=${5:-off}
+build=$1 steps=$2 kind=${3:-scripted} lanes=${4:-on} secret=${5:-off} state=${6:-off}
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 if [[ ${TROUPE_IN_NETNS:-0} != 1 ]]; then
   TROUPE_IN_NETNS=1 exec "$root/tools/in_netns.sh" "$0" "$@"
@@ -27,14 +31,15 @@ for i in 0 1 2 3; do
   if [[ $kind == scripted ]]; then
     "$build/bin/troupe-scripted-robot" --robot robot$i --mode wander --turn 0.$i --lcm-url "$url" "${lane[@]}" "${auth[@]}" &
   else
-    "$build/bin/troupe-robot" --robot robot$i --algorithm "$kind" --seed 1 --lcm-url "$url" "${lane[@]}" "${auth[@]}" &
+    quiet=(--no-state); [[ $state == on ]] && quiet=()
+    "$build/bin/troupe-robot" --robot robot$i --algorithm "$kind" --seed 1 --lcm-url "$url" "${lane[@]}" "${auth[@]}" "${quiet[@]}" &
   fi
 done
 wait $server
-/usr/bin/python3 - "$dir/r.json" "$kind" "$lanes" "$secret" <<'PY'
+/usr/bin/python3 - "$dir/r.json" "$kind" "$lanes" "$secret" "$state" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-k = "lockstep_" + sys.argv[2] + ("" if sys.argv[3] == "on" else "_onegroup") + ("_secret" if sys.argv[4] == "on" else "")
+k = "lockstep_" + sys.argv[2] + ("" if sys.argv[3] == "on" else "_onegroup") + ("_secret" if sys.argv[4] == "on" else "") + ("_state" if sys.argv[5] == "on" else "")
 wall = r["stepping_wall_time_s"]
 print(f"{k}_robots: {r['team_size']}")
 print(f"{k}_steps: {r['steps']}")

@@ -45,6 +45,8 @@ done
 for a in standard timer probabilistic; do
   "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 3000 : 18000 )) $a
 done
+# The Timer-based trial again with each robot sending its STATE (as when a trial is recorded or watched).
+"$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 3000 : 18000 )) timer on off on
 # Lost datagrams: the same Timer-based trial with 1, 5 and 20 % of the trial's datagrams dropped (nftables in a
 # private namespace), as ratios to the loss-free run of the same round (docs/PERFORMANCE.md, "Lost datagrams").
 "$root/tools/bench/loss_bench.sh" "$build" $(( quick ? 1000 : 3000 )) 1 5 20
