@@ -105,6 +105,7 @@ struct ArenaServer::Impl {
         if (!is_stage_world_path(o.world_file)) h.world_text = read_config_file<WorldFileError>(o.world_file, "world file");
         h.world_hash = world_file_hash(o.world_file);
         h.time_limit_s = world.time_limit_s;
+        h.world_digest = ResimHeader::digest_of(world);
         h.seed = o.seed;
         h.algorithm = o.record_algorithm;
         if (!o.record_params.empty()) {

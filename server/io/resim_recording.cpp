@@ -1,5 +1,8 @@
 #include "resim_recording.hpp"
 
+#include "hash.hpp"
+#include "lcm_codec.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -104,6 +107,14 @@ std::string resim_build_name() {
     return "troupe " + version + ", " + std::string(__VERSION__);
 }
 
+std::string ResimHeader::digest_of(const WorldDef& world) {
+    troupe_lcm::world_geometry_t g{};
+    encode_geometry(world, g);
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(g.getEncodedSize()));
+    g.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+    return hex16(fnv1a64_bytes(bytes.data(), bytes.size()));
+}
+
 std::string ResimHeader::to_json() const {
     const nlohmann::json j = {{"format", "troupe-resim/1"},
                               {"build", build},
@@ -113,6 +124,7 @@ std::string ResimHeader::to_json() const {
                               {"world_text", world_text},
                               {"world_hash", world_hash},
                               {"time_limit_s", time_limit_s},
+                              {"world_digest", world_digest},
                               {"seed", seed},
                               {"algorithm", algorithm},
                               {"params_name", params_name},
@@ -137,9 +149,15 @@ ResimHeader ResimHeader::from_json(const std::vector<std::uint8_t>& bytes, const
         h.world_file = j.at("world_file").get<std::string>();
         h.world_text = j.at("world_text").get<std::string>();
         h.world_hash = j.at("world_hash").get<std::string>();
-        h.time_limit_s = j.at("time_limit_s").get<double>();
-        if (!(h.time_limit_s >= 0) || !std::isfinite(h.time_limit_s))
-            throw resim::ReplayError(where + ": the re-simulation header's time_limit_s is not a finite number of seconds, 0 or more");
+        h.world_digest = j.at("world_digest").get<std::string>();
+        // Simulated seconds, within the world key's own range (docs/WORLDS.md): a step count is made of them.
+        auto seconds = [&](double v, const std::string& key, bool zero_allowed) {
+            if (!(std::isfinite(v) && ((zero_allowed && v == 0) || (v >= 0.1 && v <= 1e7))))
+                throw resim::ReplayError(where + ": the re-simulation header's " + key + " is not " + (zero_allowed ? "0 or " : "") +
+                                         "a number of seconds from 0.1 to 1e7");
+            return v;
+        };
+        h.time_limit_s = seconds(j.at("time_limit_s").get<double>(), "time_limit_s", true);
         const nlohmann::json& seed = j.at("seed");
         if (!seed.is_number_unsigned()) throw resim::ReplayError(where + ": the re-simulation header's seed is not an unsigned 64-bit integer");
         h.seed = seed.get<std::uint64_t>();
@@ -147,7 +165,9 @@ ResimHeader ResimHeader::from_json(const std::vector<std::uint8_t>& bytes, const
         h.params_name = j.at("params_name").get<std::string>();
         h.params_text = j.at("params_text").get<std::string>();
         h.options.horizons_s = j.at("horizons_s").get<std::vector<double>>();
-        h.options.stall_flag_s = j.at("stall_flag_s").get<double>();
+        if (h.options.horizons_s.size() > 64) throw resim::ReplayError(where + ": the re-simulation header has more than 64 horizons_s");
+        for (double v : h.options.horizons_s) seconds(v, "horizons_s", false);
+        h.options.stall_flag_s = seconds(j.at("stall_flag_s").get<double>(), "stall_flag_s", false);
         h.feed.status_every = static_cast<int>(integer_field(j, "status_every", 0, 1 << 30, where));
         h.feed.snapshot_every = static_cast<int>(integer_field(j, "snapshot_every", 0, 1 << 30, where));
         h.robots = static_cast<int>(integer_field(j, "robots", 0, 1 << 20, where));
@@ -247,6 +267,36 @@ bool InputBytes::ended_with(const std::vector<std::uint8_t>& bytes, TrialEnd& re
         if (kind == kEnded && g <= static_cast<std::uint8_t>(TrialEnd::NoRobots)) {
             reason = static_cast<TrialEnd>(g);
             return true;
+        }
+    }
+    return false;
+}
+
+bool InputBytes::give_until_end(const std::vector<std::uint8_t>& bytes, Trial& trial, TrialEnd& reason) {
+    InputReader r{bytes};
+    std::uint8_t kind = 0, g = 0;
+    std::uint64_t robot = 0, u = 0;
+    std::string s;
+    while (r.byte(kind)) {
+        if (kind == kCommand) {
+            RobotCommand c;
+            if (!r.varint(robot) || !r.real(c.forward_mps) || !r.real(c.turn_radps) || !r.byte(g) || !r.text(s)) return false;
+            if (robot >= static_cast<std::uint64_t>(trial.sim().robot_count()) || g > static_cast<std::uint8_t>(GripperAction::Stop)) return false;
+            c.gripper = static_cast<GripperAction>(g);
+            trial.set_command(static_cast<int>(robot), c, s);
+        } else if (kind == kDetach) {
+            if (!r.varint(robot) || !r.text(s) || robot >= static_cast<std::uint64_t>(trial.sim().robot_count())) return false;
+            trial.note_detach(static_cast<int>(robot), s);
+        } else if (kind == kEnded) {
+            if (!r.byte(g) || g > static_cast<std::uint8_t>(TrialEnd::NoRobots)) return false;
+            reason = static_cast<TrialEnd>(g);
+            return true;
+        } else if (kind == kScheduled) {
+            if (!r.text(s)) return false;
+        } else if (kind == kHash) {
+            if (!r.le(u)) return false;
+        } else {
+            return false;
         }
     }
     return false;

@@ -36,6 +36,7 @@ struct ResimHeader {
     std::string world_text;       // its text (a YAML world: it is loaded from this, its images from beside world_file)
     std::string world_hash;       // world_file_hash() of world_file (a Stage world is loaded from the file and must match)
     double time_limit_s = 0;      // the world's as run (an option may have set it); 0: the file's
+    std::string world_digest;     // world_digest() of the world as loaded: its floor plan and every shape the robots meet
     std::uint64_t seed = 0;
     std::string algorithm;
     std::string params_name;      // the parameter file ("" for the defaults)
@@ -43,6 +44,11 @@ struct ResimHeader {
     TrialOptions options;
     FeedSchedule feed;
     int robots = 0;
+
+    // A digest of what a world is to the simulation (its GEOMETRY's bytes: arena, walls, the floor
+    // plan's rectangles, obstacles, homes, pucks, robots), so that a world loaded again from its text
+    // with a side file changed (a floor plan's image) is told apart from the recorded one.
+    static std::string digest_of(const WorldDef& world);
 
     std::string to_json() const;
     // Throws resim::ReplayError naming where for a header this build cannot read.
@@ -65,6 +71,10 @@ public:
     static std::pair<std::string, std::string> first_difference(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b);
     // The end reason the bytes record, if any.
     static bool ended_with(const std::vector<std::uint8_t>& bytes, TrialEnd& reason);
+    // Gives trial the commands and detaches the bytes record, as they were given, up to their end
+    // (an end from outside in the middle of a lock-step round, after some robots had answered);
+    // true with reason when they record one.
+    static bool give_until_end(const std::vector<std::uint8_t>& bytes, Trial& trial, TrialEnd& reason);
 };
 
 // Collects a trial's inputs step by step: what the recorder writes and the re-simulation compares.

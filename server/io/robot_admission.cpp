@@ -107,7 +107,7 @@ void RobotAdmission::on_command(const lcm::ReceiveBuffer* rbuf, const std::strin
     const int i = links.index_of_command_channel(chan);
     troupe_lcm::robot_cmd_t cmd{};
     if (!decode_message(rbuf, cmd)) {
-        if (bare) net_.record_received(rbuf, chan);
+        if (bare) net_.record_received(rbuf, chan + "_REFUSED");
         ++counters.garbled;
         links.refuse(i, "it did not decode as robot_cmd_t");
         return;

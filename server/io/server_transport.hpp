@@ -90,22 +90,27 @@ public:
     }
     // A compact recording of a trial with a secret keeps a command whose MAC verified without it:
     // 32 random bytes a command that only the trial's secret could check, which the server has
-    // checked (a fifth of such a recording). One that did not verify is kept as it came.
+    // checked (a fifth of such a recording). One that did not verify is kept as it came on
+    // <prefix>/<robot>/CMD_REFUSED, so that no refused command, signed or not, reads as a taken one.
     bool records_verified_commands_bare() const { return compact_recording_ && !secret_.empty(); }
     // A command taken from a datagram (rbuf: recorded as it came unless bare) or from a bundle (null:
     // recorded as its robot's own CMD), once the server knows whether its MAC verified.
     void record_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan, const troupe_lcm::robot_cmd_t& cmd, bool verified) {
         if (!recording_ || chan.empty()) return;
         const std::int64_t stamp = rbuf != nullptr ? rbuf->recv_utime : EventLogWriter::now_us();
-        if (verified && records_verified_commands_bare()) {
-            bare_command_ = cmd;
-            bare_command_.mac_size = 0;
-            bare_command_.mac.clear();
-            recording_->write(chan, bare_command_, stamp);
-        } else if (rbuf != nullptr) {
-            if (records_verified_commands_bare()) record_received(rbuf, chan);  // else recorded on arrival
-        } else {
-            recording_->write(chan, cmd, stamp);
+        if (records_verified_commands_bare()) {
+            if (verified) {
+                bare_command_ = cmd;
+                bare_command_.mac_size = 0;
+                bare_command_.mac.clear();
+                recording_->write(chan, bare_command_, stamp);
+            } else if (rbuf != nullptr) {
+                recording_->write_raw(chan + "_REFUSED", rbuf->data, rbuf->data_size, stamp);
+            } else {
+                recording_->write(chan + "_REFUSED", cmd, stamp);
+            }
+        } else if (rbuf == nullptr) {
+            recording_->write(chan, cmd, stamp);  // a datagram's own command was recorded as it arrived
         }
     }
     // --monitor-lanes: the robots' own traffic (DATA, CMD, STATE) is copied to the monitor, so that

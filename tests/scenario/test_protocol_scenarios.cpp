@@ -424,8 +424,9 @@ TEST(ProtocolScenario, WithASecretForgedAndReplayedMessagesAreIgnoredAndTheTrial
         troupe_lcm::robot_cmd_t cmd{};
         cmd.header = {heard.trial_id, heard.step, "robot2"};
         cmd.position2d.vx_mps = 1.0;
+        lcm.publish("TROUPE/robot2/CMD", &cmd);  // unsigned
         wrong.sign(cmd);
-        lcm.publish("TROUPE/robot2/CMD", &cmd);
+        lcm.publish("TROUPE/robot2/CMD", &cmd);  // signed with another secret
         // A forged detach of robot3.
         troupe_lcm::detach_t detach{};
         detach.header = {heard.trial_id, heard.step, "robot3"};
@@ -457,7 +458,7 @@ TEST(ProtocolScenario, WithASecretForgedAndReplayedMessagesAreIgnoredAndTheTrial
     EXPECT_EQ(a["deposits"], b["deposits"]);
     EXPECT_EQ(a["util_final"], b["util_final"]);
     EXPECT_EQ(b["end_reason"], "time_limit") << "a forged END_TRIAL ended the trial";
-    EXPECT_EQ(b["counters"]["bad_mac"], 4) << "two forged ends, a forged command, a forged detach";
+    EXPECT_EQ(b["counters"]["bad_mac"], 5) << "two forged ends, two forged commands, a forged detach";
     EXPECT_EQ(b["counters"]["replayed"], 1) << "the pause sent again";
     EXPECT_GE(b["counters"]["stale_step"].get<int>(), 1) << "robot1's old command sent again";
     EXPECT_EQ(a["counters"]["bad_mac"], 0);
@@ -466,25 +467,33 @@ TEST(ProtocolScenario, WithASecretForgedAndReplayedMessagesAreIgnoredAndTheTrial
     EXPECT_EQ(clean.robots_exit, 0);
     EXPECT_EQ(attacked.robots_exit, 0);
 
-    // Its compact recording keeps each command whose MAC verified without it, and the forged one as it came.
+    // Its compact recording keeps each command whose MAC verified without it, and the forged ones as they
+    // came, apart: no refused command reads as one the server took.
     Process exporter({kBin + "/troupe-view", "export", s.path("attacked.tlog"), "--out", s.path("attacked.lcmlog")}, s.log());
     ASSERT_EQ(exporter.wait_for(30s), 0) << s.log_text();
     lcm::LogFile log(s.path("attacked.lcmlog"), "r");
     ASSERT_TRUE(log.good());
-    int bare = 0, with_mac = 0, forged = 0, replayed = 0;
+    int bare = 0, with_mac = 0, refused_unsigned = 0, refused_signed = 0, replayed = 0;
+    auto ends_with = [](const std::string& c, const std::string& tail) {
+        return c.size() >= tail.size() && c.compare(c.size() - tail.size(), tail.size(), tail) == 0;
+    };
     while (const lcm::LogEvent* e = log.readNextEvent()) {
-        if (e->channel.size() < 4 || e->channel.compare(e->channel.size() - 4, 4, "/CMD") != 0) continue;
+        const bool refused = ends_with(e->channel, "/CMD_REFUSED");
+        if (!refused && !ends_with(e->channel, "/CMD")) continue;
         troupe_lcm::robot_cmd_t cmd{};
         ASSERT_GT(cmd.decode(e->data, 0, e->datalen), 0);
-        (cmd.mac_size == 0 ? bare : with_mac) += 1;
-        if (e->channel == "TROUPE/robot2/CMD" && cmd.position2d.vx_mps == 1.0) {
-            ++forged;
-            EXPECT_EQ(cmd.mac_size, 32) << "the forged command, as it came";
+        if (refused) {
+            EXPECT_EQ(e->channel, "TROUPE/robot2/CMD_REFUSED");
+            EXPECT_EQ(cmd.position2d.vx_mps, 1.0);
+            (cmd.mac_size == 0 ? refused_unsigned : refused_signed) += 1;
+            continue;
         }
+        (cmd.mac_size == 0 ? bare : with_mac) += 1;
         if (e->channel == "TROUPE/robot1/CMD" && cmd.header.step == heard.robot1_command_step) ++replayed;
     }
-    EXPECT_EQ(forged, 1);
-    EXPECT_EQ(with_mac, 1) << "only the forged command keeps a MAC";
+    EXPECT_EQ(refused_unsigned, 1);
+    EXPECT_EQ(refused_signed, 1);
+    EXPECT_EQ(with_mac, 0) << "every command on a robot's CMD is one whose MAC verified, kept without it";
     EXPECT_GE(bare, 4 * b["steps"].get<int>()) << "every command the robots sent, verified";
     EXPECT_GE(replayed, 2) << "robot1's command, and the same command sent again (its MAC verifies; its step is old)";
 }

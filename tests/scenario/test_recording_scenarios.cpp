@@ -9,10 +9,15 @@
 #include "scenario.hpp"
 
 #include <lcm/lcm-cpp.hpp>
+#include <troupe_lcm/supervisor_cmd_t.hpp>
+#include <troupe_lcm/trial_status_t.hpp>
+#include <troupe_lcm/world_snapshot_t.hpp>
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <cstring>
+#include <thread>
 #include <fstream>
 #include <sstream>
 
@@ -81,6 +86,57 @@ TEST(RecordingScenario, ALockStepTrialRecordedAsItsInputsReplaysAsTheSameTrialIn
         else ADD_FAILURE() << "event " << i << " on " << a[i].channel << " differs";
     }
     EXPECT_EQ(same, a.size());
+}
+
+// With one robot stopped (SIGSTOP), the server waits for its answer with the others' commands for
+// the step already taken in: an end from the supervisor then comes with commands for a step that is
+// never taken, and the replay ends there too, with them.
+TEST(RecordingScenario, ATrialEndedBySupervisorMidRoundReplaysToItsEnd) {
+    Scene s;
+    const std::string world = troupe::test::env1_with_limit(s, 600);
+    Process server({kBin + "/troupe-server", world, "--lcm-url", s.url(), "--seed", "6", "--status-every", "10", "--deadline-ms", "5000",
+                    "--record", s.path("t.trec"), "--record-robots", "timer", "--results", s.path("r.json")},
+                   s.log());
+    std::vector<std::unique_ptr<Process>> robots;
+    for (int i = 0; i < 4; ++i)
+        robots.push_back(std::make_unique<Process>(std::vector<std::string>{kBin + "/troupe-robot", "--robot", "robot" + std::to_string(i),
+                                                                            "--algorithm", "timer", "--seed", "6", "--no-state",
+                                                                            "--lcm-url", s.url()},
+                                                   s.log()));
+    struct Heard {
+        std::int64_t trial_id = 0, step = 0;
+        void status(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::trial_status_t* m) {
+            trial_id = m->header.trial_id;
+            step = m->header.step;
+        }
+    } heard;
+    lcm::LCM lcm(s.url());
+    ASSERT_TRUE(lcm.good());
+    lcm.subscribe("TROUPE/STATUS", &Heard::status, &heard);
+    for (int k = 0; k < 1000 && heard.step < 150; ++k) lcm.handleTimeout(20);
+    ASSERT_GE(heard.step, 150) << s.log_text();
+    robots[3]->kill(SIGSTOP);
+    std::this_thread::sleep_for(300ms);  // the round it is in: the other three have answered
+    troupe_lcm::supervisor_cmd_t end{};
+    end.trial_id = heard.trial_id;
+    end.action = troupe_lcm::supervisor_cmd_t::END_TRIAL;
+    lcm.publish("TROUPE/SUPERVISOR", &end);
+    ASSERT_EQ(server.wait_for(30s), 0) << s.log_text();
+    robots[3]->kill(SIGCONT);
+    for (auto& r : robots) r->wait_for(10s);
+    const troupe::test::json r = s.results("r.json");
+    EXPECT_EQ(r["end_reason"], "supervisor");
+    EXPECT_EQ(r["counters"]["detaches_deadline"], 0);
+
+    ASSERT_EQ(run(s, {kBin + "/troupe-view", "export", s.path("t.trec"), "--out", s.path("t.lcmlog")}), 0) << s.log_text();
+    // The replay's last snapshot is the state the server ended in.
+    troupe_lcm::world_snapshot_t last{};
+    for (const Event& e : events_of(s.path("t.lcmlog")))
+        if (e.channel == "TROUPE/WORLD") ASSERT_GT(last.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
+    EXPECT_EQ(last.header.step, r["steps"].get<std::int64_t>());
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(last.state_hash));
+    EXPECT_EQ(std::string(hash), r["state_hash"].get<std::string>());
 }
 
 TEST(RecordingScenario, ARecordingOfOtherControllersThanItNamesIsAnErrorAtTheFirstStepTheyPart) {

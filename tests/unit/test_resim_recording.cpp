@@ -127,9 +127,14 @@ TEST(ResimRecording, AnEnv1TrialReplaysAndExportsAsItsLcmLogBitForBitInUnder60By
     fs::remove_all(resim);
 }
 
-TEST(ResimRecording, ATrialEndedFromOutsideReplaysToTheSameEnd) {
-    // Both recordings of one trial at once, ended by a signal at step 1,234.
-    const fs::path dir = fs::temp_directory_path() / ("troupe-resim-end-" + std::to_string(::getpid()));
+namespace {
+
+// Both recordings of one env2 trial at once (Probabilistic, seed 11), ended by a signal at step end_at;
+// checks that the re-simulation recording replays and exports as the LCM log.
+void check_ended_from_outside_at(std::int64_t end_at) {
+    SCOPED_TRACE("ended at step " + std::to_string(end_at));
+    const fs::path dir = fs::temp_directory_path() / ("troupe-resim-end-" + std::to_string(::getpid()) + "-" + std::to_string(end_at));
+    fs::remove_all(dir);
     fs::create_directories(dir);
     const std::string world_file = TROUPE_SOURCE_DIR "/worlds/env2.yaml";
     const troupe::WorldDef world = troupe::load_world_file(world_file);
@@ -141,6 +146,7 @@ TEST(ResimRecording, ATrialEndedFromOutsideReplaysToTheSameEnd) {
         h.trial_id = 5;
         h.world_file = world_file;
         h.world_text = bytes_of(world_file);
+        h.world_digest = troupe::ResimHeader::digest_of(world);
         h.seed = 11;
         h.algorithm = "probabilistic";
         h.feed = troupe::FeedSchedule{50, 0, 0.0};
@@ -148,17 +154,68 @@ TEST(ResimRecording, ATrialEndedFromOutsideReplaysToTheSameEnd) {
         troupe::ResimRecorder resim((dir / "trial.trec").string(), h);
         trial.record(plain);
         resim.watch(trial.trial());
-        trial.run(1234);
+        trial.run(end_at);
         trial.trial().end(troupe::TrialEnd::Interrupted);
+    }
+    if (end_at == 0) {
+        // Never started, it showed nothing (no GEOMETRY): both recordings say so alike.
+        auto refusal = [](const std::string& path, const troupe::resim::Resimulator& r) -> std::string {
+            try {
+                view::LogIndex log(path, "TROUPE", nullptr, r);
+            } catch (const std::exception& e) {
+                return e.what();
+            }
+            return "";
+        };
+        EXPECT_NE(refusal((dir / "trial.lcmlog").string(), {}).find("no TROUPE/GEOMETRY"), std::string::npos);
+        const std::string why = refusal((dir / "trial.trec").string(), troupe::resimulator());
+        EXPECT_NE(why.find("no TROUPE/GEOMETRY"), std::string::npos) << why;
+        EXPECT_EQ(why.find("diverged"), std::string::npos) << why;
+        fs::remove_all(dir);
+        return;
     }
     view::LogIndex a((dir / "trial.lcmlog").string(), "TROUPE");
     view::LogIndex b((dir / "trial.trec").string(), "TROUPE", nullptr, troupe::resimulator());
-    ASSERT_EQ(b.last_step(), 1234);
+    ASSERT_EQ(b.last_step(), end_at);
     ASSERT_EQ(a.snapshots().size(), b.snapshots().size());
-    for (std::size_t i : {b.snapshots().size() - 1, std::size_t{0}, std::size_t{700}, b.snapshots().size() - 1})
+    for (std::size_t i : {b.snapshots().size() - 1, std::size_t{0}, b.snapshots().size() / 2, b.snapshots().size() - 1})
         ASSERT_EQ(seen_at(a, i, 4), seen_at(b, i, 4)) << "snapshot " << i;
     b.export_lcmlog((dir / "exported.lcmlog").string());
     EXPECT_EQ(bytes_of(dir / "exported.lcmlog"), bytes_of(dir / "trial.lcmlog"));
+    fs::remove_all(dir);
+}
+
+}  // namespace
+
+TEST(ResimRecording, ATrialEndedFromOutsideReplaysToTheSameEndAlsoBeforeItsFirstStep) {
+    check_ended_from_outside_at(1234);
+    check_ended_from_outside_at(0);  // stopped before it began (a runner told to stop at once)
+}
+
+TEST(ResimRecording, AFloorPlanImageChangedSinceTheRecordingIsAClearErrorNotAnotherTrial) {
+    const fs::path dir = fs::temp_directory_path() / ("troupe-resim-plan-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / "plan.pbm") << "P1\n8 8\n11111111\n10000001\n10000001\n10011001\n10011001\n10000001\n10000001\n11111111\n";
+    std::ofstream(dir / "w.yaml") << "floor_plan: {image: plan.pbm, size_m: [8, 8]}\nhome: {x_min_m: 1, x_max_m: 2, y_min_m: 1, y_max_m: 2}\n";
+    troupe::run::TrialSpec spec;
+    spec.world = (dir / "w.yaml").string();
+    spec.world_name = "w";
+    spec.algorithm = "timer";
+    spec.seed = 1;
+    spec.time_limit_s = 5;
+    spec.key = "k";
+    troupe::run::RunOptions opt{"inprocess"};
+    opt.record = true;
+    opt.record_format = "resim";
+    ASSERT_TRUE(troupe::run::run_trial(spec, (dir / "out").string(), opt, std::atomic<bool>{false}).ok);
+    const std::string trec = (dir / "out" / "trial.trec").string();
+    EXPECT_EQ(replay_error(trec, 50), "");
+    // The inner block moved: the world file's text is the recorded one, its image is not.
+    std::ofstream(dir / "plan.pbm") << "P1\n8 8\n11111111\n10000001\n10000001\n11000001\n11000001\n10000001\n10000001\n11111111\n";
+    EXPECT_NE(replay_error(trec, 0).find("is not the one recorded (a file it reads, such as a floor plan's image, has changed)"),
+              std::string::npos)
+        << replay_error(trec, 0);
     fs::remove_all(dir);
 }
 
@@ -207,6 +264,10 @@ TEST(ResimRecording, ChangedInputsOrADamagedHeaderAreAClearErrorNamingWhere) {
     rewrite(events, negative, [](troupe::compact_log::Event& e, std::int64_t) { edit_header(e, [](nlohmann::json& h) { h["seed"] = -1; }); });
     EXPECT_NE(replay_error(huge, 0).find("header's robots is not an integer from 0"), std::string::npos) << replay_error(huge, 0);
     EXPECT_NE(replay_error(negative, 0).find("header's seed is not an unsigned"), std::string::npos) << replay_error(negative, 0);
+    const std::string endless = (dir / "endless.trec").string();
+    rewrite(events, endless, [](troupe::compact_log::Event& e, std::int64_t) { edit_header(e, [](nlohmann::json& h) { h["time_limit_s"] = 1e300; }); });
+    EXPECT_NE(replay_error(endless, 0).find("header's time_limit_s is not 0 or a number of seconds from 0.1 to 1e7"), std::string::npos)
+        << replay_error(endless, 0);
     fs::remove_all(dir);
 }
 

@@ -119,6 +119,9 @@ ResimPlayback::ResimPlayback(ResimHeader header, resim::RecordedInputs& inputs, 
     } catch (const std::exception& e) {
         throw resim::ReplayError(where_ + ": the recorded trial cannot be set up again: " + e.what());
     }
+    if (ResimHeader::digest_of(world_) != header_.world_digest)
+        throw resim::ReplayError(where_ + ": the world loaded again from " + header_.world_file +
+                                 " is not the one recorded (a file it reads, such as a floor plan's image, has changed)");
     if (static_cast<int>(world_.robots.size()) != header_.robots)
         throw resim::ReplayError(where_ + ": the recorded world has " + std::to_string(header_.robots) + " robots, the world loaded again " +
                                  std::to_string(world_.robots.size()));
@@ -136,13 +139,25 @@ void ResimPlayback::restart() {
     }
 }
 
+void ResimPlayback::begin() {
+    // A trial ended before its first step (its robots never came) was never started.
+    TrialEnd reason{};
+    if (const auto* first = inputs_.at_step(0); first != nullptr && InputBytes::ended_with(*first, reason)) {
+        run_->trial.trial().end(reason);
+        return;
+    }
+    run_->trial.trial().start();
+}
+
 void ResimPlayback::step_once() {
     Run& r = *run_;
     if (r.finished()) return;
-    // The recorded trial was ended from outside at this step (a signal, a timeout): so is this one.
+    // The recorded trial was ended from outside at this step (a signal, a timeout, the supervisor): so
+    // is this one, with what its robots had answered by then (over LCM, some may have, mid-round).
     if (r.step() == inputs_.last_step()) {
         TrialEnd reason{};
         if (const auto* end = inputs_.at_end(); end != nullptr && InputBytes::ended_with(*end, reason)) {
+            InputBytes::give_until_end(*end, r.trial.trial(), reason);
             r.trial.trial().end(reason);
             return;
         }
@@ -161,7 +176,7 @@ const std::vector<compact_log::Event>& ResimPlayback::events_at(std::int64_t k) 
             while (r.step() + 1 < k && !r.finished()) step_once();
             r.sink.clear();
             r.sink.on = true;
-            if (k == 0) r.trial.trial().start();
+            if (k == 0) begin();
             else step_once();
             if (r.sink.world_of(k) == nullptr)
                 throw resim::ReplayError(where_ + ": the re-simulation ended at step " + std::to_string(r.step()) + ", before step " +
@@ -187,7 +202,7 @@ void ResimPlayback::replay_all(const std::function<void(const compact_log::Event
         restart();
         Run& r = *run_;
         r.sink.on = true;
-        r.trial.trial().start();
+        begin();
         while (true) {
             for (const compact_log::Event& e : r.sink.events) put(e);
             r.sink.clear();

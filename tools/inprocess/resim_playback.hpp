@@ -33,6 +33,7 @@ public:
 private:
     struct Run;
     void restart();
+    void begin();      // the run's step 0 (or the end it had before it)
     void step_once();  // one step of the run, checked
 
     ResimHeader header_;

@@ -471,6 +471,7 @@ EngineResult run_in_process(const TrialSpec& spec, const std::string& world_path
             if (!is_stage_world_path(world_path)) h.world_text = read_config_file<WorldFileError>(world_path, "world file");
             h.world_hash = world_file_hash(world_path);
             h.time_limit_s = world.time_limit_s;
+            h.world_digest = ResimHeader::digest_of(world);
             h.seed = spec.seed;
             h.algorithm = spec.algorithm;
             if (!spec.params.empty()) {
