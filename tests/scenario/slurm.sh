@@ -174,19 +174,21 @@ launcher)
   url="udpm://239.255.76.67:7800?ttl=1"
   trial=(trial "$root/worlds/env1.yaml" --algorithm timer --seed 5 --time-limit-s 600 --lcm-url "$url" --timeout-s 120)
   # troupe-run and the server on node1, where salloc runs; robot process k on node k mod 2 + 1, each a job step.
+  # Each robot notes the node and the job step it runs as, and its network namespace, before it starts (a
+  # trial of a second leaves no time to watch the processes).
+  note='echo "$SLURMD_NODENAME $SLURM_JOB_ID.$SLURM_STEP_ID $(readlink /proc/self/ns/net)" >>'"$dir/robot_steps"'; exec "$0" "$@"'
   setpriv --pdeathsig KILL nsenter -t "${cluster_holders[0]}" -n -u timeout 300 salloc --quiet --nodes=2 --ntasks-per-node=2 "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/two" \
-    --launcher 'srun --nodes=1 --ntasks=1 --exclusive --quiet -w {host} {command}' --hosts node1,node2 >"$dir/two.out" 2>&1 &
+    --launcher "srun --nodes=1 --ntasks=1 --exclusive --quiet -w {host} sh -c '$note' {command}" --hosts node1,node2 >"$dir/two.out" 2>&1 &
   runner=$! waited=$!
-  most="0 0"
-  while kill -0 $runner 2>/dev/null; do
-    read -r a b <<<"$(steps_per_node troupe-robot)"
-    read -r ma mb <<<"$most"
-    most="$((a > ma ? a : ma)) $((b > mb ? b : mb))"
-    sleep 0.05
-  done
   wait $runner || fail "the trial with robots on two Slurm nodes failed: $(tail -20 "$dir/two.out")"
   waited=
-  [[ $most == "2 2" ]] || fail "expected 2 troupe-robot job steps on each node, saw at most $most (node1 node2)"
+  nets=()
+  for pid in "${cluster_holders[@]}"; do nets+=("$(readlink "/proc/$pid/ns/net")"); done
+  for n in 1 2; do
+    on=$(awk -v node="node$n" -v net="${nets[$((n - 1))]}" '$1 == node && $3 == net && $2 ~ /^[0-9]+\.[0-9]+$/ { k++ } END { print k + 0 }' "$dir/robot_steps" 2>/dev/null || echo 0)
+    ((on == 2)) || fail "expected 2 troupe-robot job steps on node$n (in its namespace), found $on: $(cat "$dir/robot_steps" 2>/dev/null)"
+  done
+  (( $(cut -d' ' -f2 "$dir/robot_steps" | sort -u | wc -l) == 4 )) || fail "expected 4 job steps, one a robot: $(cat "$dir/robot_steps")"
   grep -q '"status": "ok"' "$dir/two/trial.json" || fail "trial.json does not say ok"
   # The same trial with every process on node1, no Slurm.
   run_waited on_node 1 "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/one" >"$dir/one.out" 2>&1 ||

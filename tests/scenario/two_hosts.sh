@@ -29,23 +29,15 @@ in_ns $b ip route add 224.0.0.0/4 dev vb
 url="udpm://239.255.76.67:7800?ttl=1"
 trial=(trial "$root/worlds/env1.yaml" --algorithm timer --seed 5 --time-limit-s 600 --lcm-url "$url" --timeout-s 120)
 
-# The robots on "host" b, through the launcher; watch that they really run there.
-in_ns $a "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/two" \
-  --launcher 'nsenter -t {host} -n {command}' --hosts "$b" >"$dir/two.out" 2>&1 &
-runner=$!
+# The robots on "host" b, through the launcher; each notes the network namespace it runs in, so
+# that where they ran is known for certain (a trial of a second leaves no time to watch them).
+launcher="nsenter -t {host} -n sh -c 'readlink /proc/self/ns/net >>\"$dir/robot_ns\"; exec \"\$0\" \"\$@\"' {command}"
+in_ns $a "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/two" --launcher "$launcher" --hosts "$b" >"$dir/two.out" 2>&1 ||
+  fail "the trial with robots on the other host failed: $(cat "$dir/two.out")"
 b_net=$(readlink /proc/$b/ns/net)
-robots_in_b=0
-while kill -0 $runner 2>/dev/null; do
-  n=0
-  for comm in /proc/[0-9]*/comm; do
-    [[ $(cat "$comm" 2>/dev/null) == troupe-robot ]] || continue
-    [[ $(readlink "${comm%/comm}/ns/net" 2>/dev/null) == "$b_net" ]] && n=$((n + 1))
-  done
-  (( n > robots_in_b )) && robots_in_b=$n
-  sleep 0.05
-done
-wait $runner || fail "the trial with robots on the other host failed: $(cat "$dir/two.out")"
-(( robots_in_b == 4 )) || fail "expected 4 troupe-robot processes in the other namespace, saw at most $robots_in_b"
+robots_in_b=$(grep -cxF "$b_net" "$dir/robot_ns" 2>/dev/null || true)
+(( robots_in_b == 4 )) || fail "expected 4 troupe-robot processes in the other namespace, $robots_in_b noted it: $(cat "$dir/robot_ns" 2>/dev/null)"
+(( $(wc -l <"$dir/robot_ns") == 4 )) || fail "expected 4 robot processes, $(wc -l <"$dir/robot_ns") started"
 grep -q '"status": "ok"' "$dir/two/trial.json" || fail "trial.json does not say ok"
 
 # The same trial with every process on one host.
