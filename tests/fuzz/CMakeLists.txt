@@ -1,6 +1,6 @@
 # libFuzzer harnesses (clang: configure with the "fuzz" preset). Each decode
 # path of the server, the robot and the viewer (and what a page and an HTTP
-# request bring the viewer), and each loader (world, floor-plan images, Stage world,
+# request bring the viewer, a re-simulation recording), and each loader (world, floor-plan images, Stage world,
 # events, parameters, experiment), under AddressSanitizer and UBSan. Seed
 # corpora in corpus/<harness>/; tools/troupe fuzz runs each for a bounded time.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -19,6 +19,8 @@ troupe_fuzzer(fuzz_viewer_messages troupe::viewer)
 troupe_fuzzer(fuzz_viewer_page_messages troupe::viewer)
 troupe_fuzzer(fuzz_viewer_http troupe::viewer)
 troupe_fuzzer(fuzz_compact_log troupe::viewer)
+troupe_fuzzer(fuzz_resim_recording troupe::viewer troupe::inprocess)
+target_compile_definitions(fuzz_resim_recording PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 troupe_fuzzer(fuzz_world_file troupe::server_io)
 troupe_fuzzer(fuzz_floor_plan_image troupe::server_io)
 troupe_fuzzer(fuzz_stage_world troupe::server_io)

@@ -131,8 +131,11 @@ TEST(RecordingScenario, ATrialEndedBySupervisorMidRoundReplaysToItsEnd) {
     ASSERT_EQ(run(s, {kBin + "/troupe-view", "export", s.path("t.trec"), "--out", s.path("t.lcmlog")}), 0) << s.log_text();
     // The replay's last snapshot is the state the server ended in.
     troupe_lcm::world_snapshot_t last{};
-    for (const Event& e : events_of(s.path("t.lcmlog")))
-        if (e.channel == "TROUPE/WORLD") ASSERT_GT(last.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
+    for (const Event& e : events_of(s.path("t.lcmlog"))) {
+        if (e.channel == "TROUPE/WORLD") {
+            ASSERT_GT(last.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
+        }
+    }
     EXPECT_EQ(last.header.step, r["steps"].get<std::int64_t>());
     char hash[17];
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(last.state_hash));

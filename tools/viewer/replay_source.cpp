@@ -38,7 +38,6 @@ void ReplaySource::run(const std::atomic<bool>& stop) {
 }
 
 std::string ReplaySource::command(const nlohmann::json& msg) {
-    using K = ReplayCommand::Kind;
     const ReplayCommand c = parse_replay_command(msg);
     std::lock_guard<std::mutex> lock(clock_mutex_);
     // A step that cannot be shown (a re-simulation that diverges from its recording) is the page's
