@@ -3,7 +3,7 @@
 // algorithm and its parameters, and every input its driver gave the trial,
 // step by step) rather than as the messages it sent. A reader rebuilds the
 // messages (the same GEOMETRY, WORLD, STATUS, DATA, CMD and STATE, bit for
-// bit, as `--record-format lcmlog` writes) by running the trial again with
+// bit, as `--record-format lcmlog` writes in process) by running the trial again with
 // the same build, and checks, step by step, that the inputs it gives are the
 // ones recorded, with the state's hash every kHashEverySteps steps: a
 // recording replayed by a build that simulates differently is an error
@@ -11,10 +11,11 @@
 //
 // The container is the compact format (compact_log.hpp), so its blocks,
 // checksums and snapshot tables serve as they are:
-//   <prefix>/RESIM        once, first: the header, JSON text (tools/inprocess/resim_recording.hpp)
+//   <prefix>/RESIM        once, first: the header, JSON text (server/io/resim_recording.hpp)
 //   <prefix>/RESIM_STEP   one per step k, a snapshot of the compact format (step, simulated time,
-//                         Util_Final of k): the inputs given during step k - 1, in order
-//   <prefix>/RESIM_END    at most once, last: inputs given after the last step (an end from outside)
+//                         Util_Final of k): the inputs given during step k - 1, in robot order
+//   <prefix>/RESIM_END    at most once, last: inputs given after the last step (an end from outside,
+//                         with the commands already taken for the step it cut short)
 // This header is what the viewer needs to know of it: the viewer speaks the
 // wire types only, and whoever opens a recording of this kind gives it a
 // Resimulator that knows the Trial (troupe-view's main: tools/inprocess).

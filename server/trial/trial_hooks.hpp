@@ -40,7 +40,7 @@ struct StepEvents {
 
 // Every input a driver gives the trial, as it is given, in order: what a
 // recording must keep for the trial to be re-simulated from its world and seed
-// (tools/inprocess/resim_recording.hpp), and what a re-simulation checks
+// (server/io/resim_recording.hpp), and what a re-simulation checks
 // against. Commands are as given, before clamping.
 class TrialInputObserver {
 public:
