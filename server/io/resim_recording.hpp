@@ -3,7 +3,7 @@
 // process, or troupe-server's) writes and the re-simulation
 // (tools/inprocess/resim_playback.hpp) encodes again to compare.
 //
-// An input's bytes (one after another, in the order they were given):
+// An input's bytes (one after another; a step's in robot order, InputJournal):
 //   1 command   varint robot, forward_mps and turn_radps as IEEE doubles (little-endian),
 //               u8 gripper action, varint length, the behaviour's name
 //   2 detach    varint robot, varint length, the reason
@@ -36,7 +36,7 @@ struct ResimHeader {
     std::string world_text;       // its text (a YAML world: it is loaded from this, its images from beside world_file)
     std::string world_hash;       // world_file_hash() of world_file (a Stage world is loaded from the file and must match)
     double time_limit_s = 0;      // the world's as run (an option may have set it); 0: the file's
-    std::string world_digest;     // world_digest() of the world as loaded: its floor plan and every shape the robots meet
+    std::string world_digest;     // digest_of() the world as loaded: its floor plan and every shape the robots meet
     std::uint64_t seed = 0;
     std::string algorithm;
     std::string params_name;      // the parameter file ("" for the defaults)
