@@ -16,13 +16,10 @@
 #include "robot_admission.hpp"
 #include "server_state.hpp"
 #include "server_transport.hpp"
-#include "stage_world.hpp"
 #include "step_loop.hpp"
-#include "strict_yaml.hpp"
 #include "supervisor_service.hpp"
 #include "team_waits.hpp"
 #include "trial_feed.hpp"
-#include "world_loader.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -97,24 +94,11 @@ struct ArenaServer::Impl {
     // What a re-simulation needs besides the inputs: the world as loaded, the seed, the robots' controllers.
     ResimHeader resim_header(const WorldDef& world) const {
         const ServerOptions& o = state.opt;
-        ResimHeader h;
-        h.build = resim_build_name();
+        ResimHeader h = ResimHeader::of_trial(world, o.world_file, o.seed, o.record_algorithm, o.record_params);
         h.channel_prefix = o.channel_prefix;
         h.trial_id = state.trial_id;
-        h.world_file = o.world_file;
-        if (!is_stage_world_path(o.world_file)) h.world_text = read_config_file<WorldFileError>(o.world_file, "world file");
-        h.world_hash = world_file_hash(o.world_file);
-        h.time_limit_s = world.time_limit_s;
-        h.world_digest = ResimHeader::digest_of(world);
-        h.seed = o.seed;
-        h.algorithm = o.record_algorithm;
-        if (!o.record_params.empty()) {
-            h.params_name = o.record_params;
-            h.params_text = read_config_file<WorldFileError>(o.record_params, "parameter file");
-        }
         h.feed.status_every = o.status_every;
         h.feed.snapshot_every = o.snapshot_every;
-        h.robots = static_cast<int>(world.robots.size());
         return h;
     }
 

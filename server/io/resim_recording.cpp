@@ -2,6 +2,9 @@
 
 #include "hash.hpp"
 #include "lcm_codec.hpp"
+#include "results_writer.hpp"
+#include "stage_world.hpp"
+#include "strict_yaml.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -105,6 +108,25 @@ std::string resim_build_name() {
     const std::string version = "unknown";
 #endif
     return "troupe " + version + ", " + std::string(__VERSION__);
+}
+
+ResimHeader ResimHeader::of_trial(const WorldDef& world, const std::string& world_file, std::uint64_t seed, const std::string& algorithm,
+                                  const std::string& params_file) {
+    ResimHeader h;
+    h.build = resim_build_name();
+    h.world_file = world_file;
+    if (!is_stage_world_path(world_file)) h.world_text = read_config_file<std::runtime_error>(world_file, "world file");
+    h.world_hash = world_file_hash(world_file);
+    h.time_limit_s = world.time_limit_s;
+    h.world_digest = digest_of(world);
+    h.seed = seed;
+    h.algorithm = algorithm;
+    if (!params_file.empty()) {
+        h.params_name = params_file;
+        h.params_text = read_config_file<std::runtime_error>(params_file, "parameter file");
+    }
+    h.robots = static_cast<int>(world.robots.size());
+    return h;
 }
 
 std::string ResimHeader::digest_of(const WorldDef& world) {

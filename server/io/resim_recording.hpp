@@ -45,6 +45,13 @@ struct ResimHeader {
     FeedSchedule feed;
     int robots = 0;
 
+    // The header of a trial of world, loaded from world_file, whose robots run troupe's algorithm with
+    // the parameter file params_file ("" for the defaults): what the in-process engine and
+    // troupe-server record alike (the caller sets the channel prefix, the trial id and the feed).
+    // Throws std::runtime_error naming a file that cannot be read.
+    static ResimHeader of_trial(const WorldDef& world, const std::string& world_file, std::uint64_t seed, const std::string& algorithm,
+                                const std::string& params_file);
+
     // A digest of what a world is to the simulation (its GEOMETRY's bytes: arena, walls, the floor
     // plan's rectangles, obstacles, homes, pucks, robots), so that a world loaded again from its text
     // with a side file changed (a floor plan's image) is told apart from the recorded one.

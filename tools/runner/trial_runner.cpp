@@ -464,22 +464,9 @@ EngineResult run_in_process(const TrialSpec& spec, const std::string& world_path
         const auto id = static_cast<std::int64_t>(fnv1a64("trial-id/" + std::to_string(spec.seed)) >> 1) | 1;
         const std::string log_path = (fs::path(dir) / trial_log_file(opt)).string();
         if (opt.record && opt.record_format == "resim") {
-            ResimHeader h;
-            h.build = resim_build_name();
+            ResimHeader h = ResimHeader::of_trial(world, world_path, spec.seed, spec.algorithm, spec.params);
             h.trial_id = id;
-            h.world_file = world_path;
-            if (!is_stage_world_path(world_path)) h.world_text = read_config_file<WorldFileError>(world_path, "world file");
-            h.world_hash = world_file_hash(world_path);
-            h.time_limit_s = world.time_limit_s;
-            h.world_digest = ResimHeader::digest_of(world);
-            h.seed = spec.seed;
-            h.algorithm = spec.algorithm;
-            if (!spec.params.empty()) {
-                h.params_name = spec.params;
-                h.params_text = read_config_file<client::ParamsFileError>(spec.params, "parameter file");
-            }
             h.feed = kObserverFeed;
-            h.robots = static_cast<int>(world.robots.size());
             resim = std::make_unique<ResimRecorder>(log_path, std::move(h));
             resim->watch(trial.trial());
         } else if (opt.record) {
