@@ -84,6 +84,36 @@ struct InputReader {
     }
 };
 
+// One input as read back: kind, and the fields of that kind.
+struct Input {
+    std::uint8_t kind = 0;
+    std::uint64_t robot = 0;   // command, detach
+    RobotCommand command;      // command (gripper: the wire's byte, checked by who uses it)
+    std::uint8_t gripper = 0;  // command
+    std::string text;          // command: behaviour; detach: reason; scheduled: kind
+    std::uint8_t end = 0;      // ended: the TrialEnd byte
+    std::uint64_t hash = 0;    // hash
+};
+
+enum class Read { Input, End, Unknown };
+
+// The input at r's position, r moved past it; Unknown for a kind or fields this build does not know.
+Read read_input(InputReader& r, Input& in) {
+    if (!r.byte(in.kind)) return Read::End;
+    bool ok = false;
+    switch (in.kind) {
+        case kCommand:
+            ok = r.varint(in.robot) && r.real(in.command.forward_mps) && r.real(in.command.turn_radps) && r.byte(in.gripper) && r.text(in.text);
+            break;
+        case kDetach: ok = r.varint(in.robot) && r.text(in.text); break;
+        case kScheduled: ok = r.text(in.text); break;
+        case kEnded: ok = r.byte(in.end); break;
+        case kHash: ok = r.le(in.hash); break;
+        default: break;
+    }
+    return ok ? Read::Input : Read::Unknown;
+}
+
 // An integer of the header within [lo, hi] (hi >= 0): nlohmann's get<int> of a number out of range
 // would be undefined behaviour.
 std::int64_t integer_field(const nlohmann::json& j, const char* key, std::int64_t lo, std::int64_t hi, const std::string& where) {
@@ -231,26 +261,27 @@ void InputBytes::hash(std::vector<std::uint8_t>& out, std::uint64_t state_hash) 
 
 namespace {
 
-// The input at r's position, said in words; r moves past it. false at the end or at bytes it does not know.
+// The input at r's position, said in words; r moves past it. false at the end.
 bool describe_one(InputReader& r, std::string& out) {
-    std::ostringstream text;
-    text.precision(17);
-    std::uint8_t kind = 0, g = 0;
-    std::uint64_t robot = 0, v = 0;
-    std::string s;
-    double a = 0, b = 0;
-    if (!r.byte(kind)) return false;
-    if (kind == kCommand && r.varint(robot) && r.real(a) && r.real(b) && r.byte(g) && r.text(s))
-        text << "robot " << robot << " command forward " << a << " m/s, turn " << b << " rad/s, gripper " << int{g} << ", "
-             << (s.empty() ? "no behaviour" : s);
-    else if (kind == kDetach && r.varint(robot) && r.text(s)) text << "robot " << robot << " detached (" << s << ")";
-    else if (kind == kScheduled && r.text(s)) text << "a " << s << " world event from outside";
-    else if (kind == kEnded && r.byte(g)) text << "ended (" << name_of(static_cast<TrialEnd>(g)) << ")";
-    else if (kind == kHash && r.le(v)) text << "state hash " << std::hex << v;
-    else {
+    Input in;
+    const Read read = read_input(r, in);
+    if (read == Read::End) return false;
+    if (read == Read::Unknown) {
         out = "bytes this build does not know";
         r.at = r.b.size();
         return true;
+    }
+    std::ostringstream text;
+    text.precision(17);
+    switch (in.kind) {
+        case kCommand:
+            text << "robot " << in.robot << " command forward " << in.command.forward_mps << " m/s, turn " << in.command.turn_radps
+                 << " rad/s, gripper " << int{in.gripper} << ", " << (in.text.empty() ? "no behaviour" : in.text);
+            break;
+        case kDetach: text << "robot " << in.robot << " detached (" << in.text << ")"; break;
+        case kScheduled: text << "a " << in.text << " world event from outside"; break;
+        case kEnded: text << "ended (" << name_of(static_cast<TrialEnd>(in.end)) << ")"; break;
+        default: text << "state hash " << std::hex << in.hash; break;
     }
     out = text.str();
     return true;
@@ -274,51 +305,31 @@ std::pair<std::string, std::string> InputBytes::first_difference(const std::vect
 
 bool InputBytes::ended_with(const std::vector<std::uint8_t>& bytes, TrialEnd& reason) {
     InputReader r{bytes};
-    std::uint8_t kind = 0, g = 0;
-    std::uint64_t u = 0;
-    std::string s;
-    double d = 0;
-    while (r.byte(kind)) {
-        const bool ok = kind == kCommand    ? r.varint(u) && r.real(d) && r.real(d) && r.byte(g) && r.text(s)
-                        : kind == kDetach    ? r.varint(u) && r.text(s)
-                        : kind == kScheduled ? r.text(s)
-                        : kind == kEnded     ? r.byte(g)
-                        : kind == kHash      ? r.le(u)
-                                             : false;
-        if (!ok) return false;
-        if (kind == kEnded && g <= static_cast<std::uint8_t>(TrialEnd::NoRobots)) {
-            reason = static_cast<TrialEnd>(g);
+    Input in;
+    while (read_input(r, in) == Read::Input)
+        if (in.kind == kEnded && in.end <= static_cast<std::uint8_t>(TrialEnd::NoRobots)) {
+            reason = static_cast<TrialEnd>(in.end);
             return true;
         }
-    }
     return false;
 }
 
 bool InputBytes::give_until_end(const std::vector<std::uint8_t>& bytes, Trial& trial, TrialEnd& reason) {
     InputReader r{bytes};
-    std::uint8_t kind = 0, g = 0;
-    std::uint64_t robot = 0, u = 0;
-    std::string s;
-    while (r.byte(kind)) {
-        if (kind == kCommand) {
-            RobotCommand c;
-            if (!r.varint(robot) || !r.real(c.forward_mps) || !r.real(c.turn_radps) || !r.byte(g) || !r.text(s)) return false;
-            if (robot >= static_cast<std::uint64_t>(trial.sim().robot_count()) || g > static_cast<std::uint8_t>(GripperAction::Stop)) return false;
-            c.gripper = static_cast<GripperAction>(g);
-            trial.set_command(static_cast<int>(robot), c, s);
-        } else if (kind == kDetach) {
-            if (!r.varint(robot) || !r.text(s) || robot >= static_cast<std::uint64_t>(trial.sim().robot_count())) return false;
-            trial.note_detach(static_cast<int>(robot), s);
-        } else if (kind == kEnded) {
-            if (!r.byte(g) || g > static_cast<std::uint8_t>(TrialEnd::NoRobots)) return false;
-            reason = static_cast<TrialEnd>(g);
+    Input in;
+    while (read_input(r, in) == Read::Input) {
+        const bool robot_known = in.robot < static_cast<std::uint64_t>(trial.sim().robot_count());
+        if (in.kind == kCommand) {
+            if (!robot_known || in.gripper > static_cast<std::uint8_t>(GripperAction::Stop)) return false;
+            in.command.gripper = static_cast<GripperAction>(in.gripper);
+            trial.set_command(static_cast<int>(in.robot), in.command, in.text);
+        } else if (in.kind == kDetach) {
+            if (!robot_known) return false;
+            trial.note_detach(static_cast<int>(in.robot), in.text);
+        } else if (in.kind == kEnded) {
+            if (in.end > static_cast<std::uint8_t>(TrialEnd::NoRobots)) return false;
+            reason = static_cast<TrialEnd>(in.end);
             return true;
-        } else if (kind == kScheduled) {
-            if (!r.text(s)) return false;
-        } else if (kind == kHash) {
-            if (!r.le(u)) return false;
-        } else {
-            return false;
         }
     }
     return false;
