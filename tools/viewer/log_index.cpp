@@ -114,15 +114,7 @@ void LogIndex::index_compact(const std::string& path, const std::atomic<bool>* s
             }
         return;
     }
-    for (std::size_t b = 0; b < blocks_.size() && geometry_.empty(); ++b)
-        for (const compact_log::Event& e : block(b))
-            if (e.channel == geometry) {
-                troupe_lcm::world_geometry_t g{};
-                if (!decode_message(e.data.data(), e.data.size(), g)) continue;
-                trial_id_ = g.header.trial_id;
-                geometry_ = e.data;
-                break;
-            }
+    for (std::size_t b = 0; b < blocks_.size() && geometry_.empty(); ++b) take_geometry(block(b));
     if (snapshots_.empty()) throw std::runtime_error(path + ": no " + world + " snapshot in the recording");
     if (geometry_.empty()) throw std::runtime_error(path + ": no " + geometry + " in the recording");
 }
@@ -132,16 +124,20 @@ void LogIndex::open_resim(const std::string& path, const resim::Resimulator& res
         throw std::runtime_error(path + ": a re-simulation recording (--record-format resim), which troupe-view plays; this reader cannot");
     const std::vector<std::uint8_t> header = block(0).front().data;
     resim_ = resimulator(header, *inputs_, path);
+    take_geometry(resim_->events_at(first_step()));
+    if (geometry_.empty()) throw std::runtime_error(path + ": its re-simulation has no " + prefix_ + "/GEOMETRY");
+}
+
+void LogIndex::take_geometry(const std::vector<compact_log::Event>& events) {
     const std::string geometry = prefix_ + "/GEOMETRY";
-    for (const compact_log::Event& e : resim_->events_at(first_step()))
+    for (const compact_log::Event& e : events)
         if (e.channel == geometry) {
             troupe_lcm::world_geometry_t g{};
             if (!decode_message(e.data.data(), e.data.size(), g)) continue;
             trial_id_ = g.header.trial_id;
             geometry_ = e.data;
-            break;
+            return;
         }
-    if (geometry_.empty()) throw std::runtime_error(path + ": its re-simulation has no " + geometry);
 }
 
 const std::vector<std::uint8_t>* LogIndex::Inputs::at_step(std::int64_t step) {

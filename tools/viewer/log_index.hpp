@@ -78,6 +78,8 @@ private:
     void index_compact(const std::string& path, const std::atomic<bool>* stop);
     const std::vector<compact_log::Event>& block(std::size_t b);  // decoded, the last one kept
     void open_resim(const std::string& path, const resim::Resimulator& resimulator);
+    // The first GEOMETRY among events that decodes, as the trial's (and its id); none: left as is.
+    void take_geometry(const std::vector<compact_log::Event>& events);
 
     // A re-simulation recording's inputs, read from its blocks as the re-simulation asks.
     class Inputs final : public resim::RecordedInputs {
