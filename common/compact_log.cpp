@@ -11,6 +11,7 @@
 // same length as runs (so many bytes unchanged, so many new, the new bytes).
 // Like bytes kept together compress better; the runs leave zlib little to do.
 #include "compact_log.hpp"
+#include "varint.hpp"
 
 #include <zlib.h>
 
@@ -39,13 +40,6 @@ void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
 }
 std::uint32_t get_u32(const std::uint8_t* p) {
     return std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 | std::uint32_t{p[2]} << 16 | std::uint32_t{p[3]} << 24;
-}
-void put_varint(std::vector<std::uint8_t>& out, std::uint64_t v) {
-    while (v >= 0x80) {
-        out.push_back(static_cast<std::uint8_t>(v | 0x80));
-        v >>= 7;
-    }
-    out.push_back(static_cast<std::uint8_t>(v));
 }
 std::uint64_t zigzag(std::int64_t v) { return (static_cast<std::uint64_t>(v) << 1) ^ static_cast<std::uint64_t>(v >> 63); }
 std::int64_t unzigzag(std::uint64_t v) { return static_cast<std::int64_t>(v >> 1) ^ -static_cast<std::int64_t>(v & 1); }

@@ -5,6 +5,7 @@
 #include "results_writer.hpp"
 #include "stage_world.hpp"
 #include "strict_yaml.hpp"
+#include "varint.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -18,13 +19,6 @@ namespace troupe {
 
 namespace {
 
-void put_varint(std::vector<std::uint8_t>& out, std::uint64_t v) {
-    while (v >= 0x80) {
-        out.push_back(static_cast<std::uint8_t>(v | 0x80));
-        v >>= 7;
-    }
-    out.push_back(static_cast<std::uint8_t>(v));
-}
 
 void put_le(std::vector<std::uint8_t>& out, std::uint64_t v) {
     for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
