@@ -93,6 +93,7 @@ struct ResimPlayback::Run {
         trial.record(recorder);
         journal.watch(trial.trial());
     }
+    bool begun = false;  // its step 0 taken (or its end before it): a run not begun can serve any step
     std::int64_t step() const { return trial.trial().step_index(); }
     bool finished() const { return trial.trial().finished(); }
 };
@@ -140,6 +141,7 @@ void ResimPlayback::restart() {
 }
 
 void ResimPlayback::begin() {
+    run_->begun = true;
     // A trial ended before its first step (its robots never came) was never started.
     TrialEnd reason{};
     if (const auto* first = inputs_.at_step(0); first != nullptr && InputBytes::ended_with(*first, reason)) {
@@ -151,6 +153,7 @@ void ResimPlayback::begin() {
 
 void ResimPlayback::step_once() {
     Run& r = *run_;
+    r.begun = true;  // a step starts the trial, as InProcessTrial::step does
     if (r.finished()) return;
     // The recorded trial was ended from outside at this step (a signal, a timeout, the supervisor): so
     // is this one, with what its robots had answered by then (over LCM, some may have, mid-round).
@@ -170,14 +173,16 @@ const std::vector<compact_log::Event>& ResimPlayback::events_at(std::int64_t k) 
     try {
         if (k < 0 || k > inputs_.last_step()) throw resim::ReplayError(where_ + ": no step " + std::to_string(k) + " in the recording");
         if (run_ == nullptr || run_->sink.world_of(k) == nullptr) {
-            if (run_ == nullptr || run_->step() >= k) restart();
+            // The run made at opening (or after a seek back) is used as it is; one that has passed
+            // step k without keeping its events starts again.
+            if (run_ == nullptr || (run_->begun && run_->step() >= k)) restart();
             Run& r = *run_;
             r.sink.on = false;
             while (r.step() + 1 < k && !r.finished()) step_once();
             r.sink.clear();
             r.sink.on = true;
-            if (k == 0) begin();
-            else step_once();
+            if (!r.begun) begin();
+            if (k > 0) step_once();
             if (r.sink.world_of(k) == nullptr)
                 throw resim::ReplayError(where_ + ": the re-simulation ended at step " + std::to_string(r.step()) + ", before step " +
                                          std::to_string(k) + " of the recording");
@@ -199,7 +204,7 @@ const std::vector<compact_log::Event>& ResimPlayback::events_at(std::int64_t k) 
 
 void ResimPlayback::replay_all(const std::function<void(const compact_log::Event&)>& put) {
     try {
-        restart();
+        if (run_ == nullptr || run_->begun) restart();
         Run& r = *run_;
         r.sink.on = true;
         begin();
