@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 namespace troupe::test {
@@ -49,6 +50,19 @@ inline nlohmann::json seen_at(view::LogIndex& log, std::size_t i, int robots) {
     nlohmann::json out = {{"frame", scene.frame_json({-1, true}, true)}};
     for (int r = 0; r < robots; ++r) out["robot" + std::to_string(r)] = scene.frame_json({r, false}, true);
     return out;
+}
+
+// Checks that recording b of a trial replays as recording a of it: the same snapshots (step,
+// simulated time, Util), the same page at every step in order, then at each of seeks in turn.
+inline void expect_replays_alike(view::LogIndex& a, view::LogIndex& b, const std::vector<std::size_t>& seeks) {
+    ASSERT_EQ(a.snapshots().size(), b.snapshots().size());
+    EXPECT_EQ(a.util_history(), b.util_history());
+    for (std::size_t i = 0; i < a.snapshots().size(); ++i) {
+        ASSERT_EQ(a.snapshots()[i].step, b.snapshots()[i].step);
+        ASSERT_EQ(a.snapshots()[i].sim_time_s, b.snapshots()[i].sim_time_s);
+    }
+    for (std::size_t i = 0; i < a.snapshots().size(); ++i) ASSERT_EQ(seen_at(a, i, 4), seen_at(b, i, 4)) << "snapshot " << i;
+    for (std::size_t i : seeks) ASSERT_EQ(seen_at(a, i, 4), seen_at(b, i, 4)) << "snapshot " << i << " (a seek)";
 }
 
 }  // namespace troupe::test

@@ -53,16 +53,9 @@ TEST(CompactRecording, AnEnv1TrialTakesAtMost600BytesAStepAndReplaysAsTheLcmLogD
     view::LogIndex a((plain / "trial.lcmlog").string(), "TROUPE"), b((compact / "trial.tlog").string(), "TROUPE");
     EXPECT_FALSE(a.compact());
     EXPECT_TRUE(b.compact());
-    ASSERT_EQ(a.snapshots().size(), b.snapshots().size());
-    EXPECT_EQ(a.util_history(), b.util_history());
-    for (std::size_t i = 0; i < a.snapshots().size(); ++i) {
-        EXPECT_EQ(a.snapshots()[i].step, b.snapshots()[i].step);
-        EXPECT_EQ(a.snapshots()[i].sim_time_s, b.snapshots()[i].sim_time_s);
-    }
     // Every step, in order, then seeks back and forth across blocks.
-    for (std::size_t i = 0; i < a.snapshots().size(); ++i) ASSERT_EQ(seen(a, i, 4), seen(b, i, 4)) << "snapshot " << i;
-    for (std::size_t i : {a.snapshots().size() - 1, std::size_t{0}, a.snapshots().size() / 2, std::size_t{129}, std::size_t{127}})
-        ASSERT_EQ(seen(a, i, 4), seen(b, i, 4)) << "snapshot " << i;
+    troupe::test::expect_replays_alike(a, b, {a.snapshots().size() - 1, 0, a.snapshots().size() / 2, 129, 127});
+    if (HasFatalFailure()) return;
 
     // Exported, it is an LCM log with the same events, and indexes as the original does.
     const std::string exported = (compact / "exported.lcmlog").string();

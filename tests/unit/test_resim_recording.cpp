@@ -100,17 +100,9 @@ TEST(ResimRecording, AnEnv1TrialReplaysAndExportsAsItsLcmLogBitForBitInUnder60By
     view::LogIndex a((plain / "trial.lcmlog").string(), "TROUPE");
     view::LogIndex b((resim / "trial.trec").string(), "TROUPE", nullptr, troupe::resimulator());
     EXPECT_TRUE(b.resimulated());
-    ASSERT_EQ(a.snapshots().size(), b.snapshots().size());
-    EXPECT_EQ(a.util_history(), b.util_history());
-    for (std::size_t i = 0; i < a.snapshots().size(); ++i) {
-        ASSERT_EQ(a.snapshots()[i].step, b.snapshots()[i].step);
-        ASSERT_EQ(a.snapshots()[i].sim_time_s, b.snapshots()[i].sim_time_s);
-    }
     // Every step, in order, then seeks back and forth.
-    for (std::size_t i = 0; i < a.snapshots().size(); ++i) ASSERT_EQ(seen_at(a, i, 4), seen_at(b, i, 4)) << "snapshot " << i;
-    for (std::size_t i : {a.snapshots().size() - 1, std::size_t{0}, a.snapshots().size() / 2, std::size_t{129}, std::size_t{128},
-                          std::size_t{1}, a.snapshots().size() - 2})
-        ASSERT_EQ(seen_at(a, i, 4), seen_at(b, i, 4)) << "snapshot " << i;
+    troupe::test::expect_replays_alike(a, b, {a.snapshots().size() - 1, 0, a.snapshots().size() / 2, 129, 128, 1, a.snapshots().size() - 2});
+    if (HasFatalFailure()) return;
 
     // Exported, it is the LCM log the other format wrote, byte for byte.
     const fs::path exported = resim / "exported.lcmlog";
