@@ -4,11 +4,15 @@ compiles them. As generated, a decoder sizes an array from the count a message
 claims before it checks that the message holds that many elements, so one
 garbled datagram can ask for gigabytes; and it takes a string's length from the
 message and subtracts one from it, which overflows for the most negative
-length. Each element takes at least one byte on the wire, and a string's
-length counts its terminating NUL, so:
+length. Each element takes at least troupe_lcm_wire::minimum_bytes of its type
+on the wire (lcm_wire_minimum.hpp: a robot's readings in a bundle, 156 bytes),
+and a string's length counts its terminating NUL, so:
 
-  - before `this->X.resize(this->N);`  a check that 0 <= N <= the bytes left;
-  - `if(LEN > maxlen - pos) return -1;` becomes `if(LEN <= 0 || LEN > maxlen - pos) return -1;`.
+  - before `this->X.resize(this->N);`  a check that 0 <= N and that N elements
+    of X's type fit in the bytes left (a count of one-byte elements would let a
+    64 kB bundle claim 65,000 readings, 21 MB in memory);
+  - `if(LEN > maxlen - pos) return -1;` becomes `if(LEN <= 0 || LEN > maxlen - pos) return -1;`;
+  - the header includes lcm_wire_minimum.hpp.
 
 The fuzzers found both (tests/fuzz; GeneratedDecoders.* keep them fixed).
 
@@ -20,12 +24,22 @@ import sys
 
 RESIZE = re.compile(r"^(\s*)this->(\w+)\.resize\(this->(\w+)\);$", re.M)
 STRING = re.compile(r"if\((__\w+)\s*>\s*maxlen - pos\) return -1;")
+CORETYPES = "#include <lcm/lcm_coretypes.h>\n"
+
+
+def checked_resize(m):
+    indent, array, count = m.group(1), m.group(2), m.group(3)
+    element = f"decltype(this->{array})::value_type"
+    return (f"{indent}if(this->{count} < 0 || this->{count} > (maxlen - pos) / troupe_lcm_wire::minimum_bytes<{element}>()) return -1;\n"
+            f"{indent}this->{array}.resize(this->{count});")
 
 
 def harden(text):
-    text = RESIZE.sub(lambda m: f"{m.group(1)}if(this->{m.group(3)} < 0 || this->{m.group(3)} > maxlen - pos) return -1;\n"
-                                f"{m.group(1)}this->{m.group(2)}.resize(this->{m.group(3)});", text)
-    return STRING.sub(lambda m: f"if({m.group(1)} <= 0 || {m.group(1)} > maxlen - pos) return -1;", text)
+    hardened = RESIZE.sub(checked_resize, text)
+    hardened = STRING.sub(lambda m: f"if({m.group(1)} <= 0 || {m.group(1)} > maxlen - pos) return -1;", hardened)
+    if hardened != text:
+        hardened = hardened.replace(CORETYPES, CORETYPES + '#include "lcm_wire_minimum.hpp"\n', 1)
+    return hardened
 
 
 def main():

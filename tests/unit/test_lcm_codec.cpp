@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <troupe_lcm/commands_bundle_t.hpp>
+#include <troupe_lcm/readings_bundle_t.hpp>
+
+#include <cstring>
 #include <vector>
 
 using namespace troupe;
@@ -82,4 +86,74 @@ TEST(GeneratedDecoders, AStringLengthOfIntMinIsRefused) {
     buf[len_at + 3] = 0;  // zero: not even the NUL
     buf[len_at] = 0;
     EXPECT_LT(back.decode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+}
+
+namespace {
+
+// A bundle of `bytes` bytes that claims `count` elements: its fingerprint and fields
+// before the count as an empty bundle encodes them, then the count, then zeros.
+template <class Bundle>
+std::vector<std::uint8_t> bundle_claiming(std::int32_t count, std::size_t bytes) {
+    Bundle empty{};
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(empty.getEncodedSize()));
+    EXPECT_GT(empty.encode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+    buf.resize(bytes, 0);
+    const std::size_t count_at = static_cast<std::size_t>(empty.getEncodedSize()) - 4;  // the count is the last field before the array
+    const auto u = static_cast<std::uint32_t>(count);
+    const std::uint8_t be[4] = {std::uint8_t(u >> 24), std::uint8_t(u >> 16), std::uint8_t(u >> 8), std::uint8_t(u)};
+    std::memcpy(buf.data() + count_at, be, 4);
+    return buf;
+}
+
+// Decodes a garbled bundle and gives the bytes its array was sized to (it is refused either way).
+template <class Bundle, class Array>
+std::size_t claimed_bytes(const std::vector<std::uint8_t>& buf, Array Bundle::*array) {
+    Bundle probe{};
+    EXPECT_LT(probe.decode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+    return (probe.*array).capacity() * sizeof(typename Array::value_type);
+}
+
+}  // namespace
+
+// A bundle's elements are whole robots' readings or commands, 156 and 45 bytes at
+// the least on the wire but 328 and 136 in memory: a count bounded by the bytes
+// alone let one 60 kB datagram size 20 MB of readings (and a robot process keeps
+// its bundle's capacity). Bounded by each element's fewest bytes, a garbled bundle
+// sizes no more than a few times what it is.
+TEST(GeneratedDecoders, ABundleCountingMoreRobotsThanItsBytesCanHoldIsRefusedBeforeItIsSized) {
+    const std::size_t datagram = 60000;
+    const auto all = static_cast<std::int32_t>(datagram - 64);  // a count of as many elements as bytes after it
+    const int fewest_readings = troupe_lcm::robot_data_t{}._getEncodedSizeNoHash();
+    const int fewest_command = troupe_lcm::robot_cmd_t{}._getEncodedSizeNoHash();
+    for (const std::int32_t count : {all, static_cast<std::int32_t>(datagram / static_cast<std::size_t>(fewest_readings))}) {
+        SCOPED_TRACE(count);
+        EXPECT_LE(claimed_bytes(bundle_claiming<troupe_lcm::readings_bundle_t>(count, datagram), &troupe_lcm::readings_bundle_t::robots), 3 * datagram);
+    }
+    EXPECT_EQ(claimed_bytes(bundle_claiming<troupe_lcm::readings_bundle_t>(all, datagram), &troupe_lcm::readings_bundle_t::robots), 0u)
+        << "refused before sizing the array";
+    for (const std::int32_t count : {all, static_cast<std::int32_t>(datagram / static_cast<std::size_t>(fewest_command))}) {
+        SCOPED_TRACE(count);
+        EXPECT_LE(claimed_bytes(bundle_claiming<troupe_lcm::commands_bundle_t>(count, datagram), &troupe_lcm::commands_bundle_t::commands), 4 * datagram);
+    }
+}
+
+TEST(GeneratedDecoders, ABundleOfRealReadingsStillDecodes) {
+    WorldDef w = test::bare_world();
+    for (int k = 0; k < 3; ++k) test::add_robot(w, "r" + std::to_string(k), 2.0 + k, 5, 0);
+    Simulation sim(w, 1);
+    troupe_lcm::readings_bundle_t bundle{};
+    bundle.trial_id = 77;
+    bundle.robots_count = 3;
+    bundle.robots.resize(3);
+    for (int k = 0; k < 3; ++k) {
+        bundle.robots[static_cast<std::size_t>(k)].header = {77, 0, "r" + std::to_string(k)};
+        encode_readings(sim.readings(k), bundle.robots[static_cast<std::size_t>(k)]);
+    }
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(bundle.getEncodedSize()));
+    ASSERT_GT(bundle.encode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+    troupe_lcm::readings_bundle_t back{};
+    ASSERT_EQ(back.decode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
+    ASSERT_EQ(back.robots.size(), 3u);
+    EXPECT_EQ(back.robots[2].header.robot, "r2");
+    EXPECT_EQ(back.robots[2].laser.count, 181);
 }
