@@ -2,7 +2,8 @@
 // robot handles it: an attach reply's home region, a readings message turned
 // into the controller's readings and decided on by each algorithm, a detach,
 // a status; a status and a readings message as a robot with a secret takes
-// them (the MAC after the message). The first byte picks the type.
+// them (the MAC after the message); a bundle of readings, each robot's in it
+// handled as a readings message, unsigned and signed. The first byte picks the type.
 #include "controller.hpp"
 #include "lcm_lanes.hpp"
 #include "message_auth.hpp"
@@ -10,6 +11,7 @@
 
 #include <troupe_lcm/attach_reply_t.hpp>
 #include <troupe_lcm/detach_t.hpp>
+#include <troupe_lcm/readings_bundle_t.hpp>
 #include <troupe_lcm/robot_data_t.hpp>
 #include <troupe_lcm/trial_status_t.hpp>
 
@@ -18,11 +20,25 @@
 
 using namespace troupe::client;
 
+namespace {
+
+// A robot's readings as its controller takes them, under each algorithm.
+void decide_on(const troupe_lcm::robot_data_t& m, int steps) {
+    const Readings r = readings_from(m);
+    for (const std::string& algorithm : algorithm_names()) {
+        ControllerParams p;
+        Controller c("robot0", make_algorithm(algorithm, p), p, {0.0, 1.0, 0.0, 8.0}, 1);
+        for (int k = 0; k < steps; ++k) (void)c.step(r);
+    }
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < 1) return 0;
     const std::uint8_t* body = data + 1;
     const std::size_t n = size - 1;
-    switch (data[0] % 4) {
+    switch (data[0] % 5) {
         case 0: {
             troupe_lcm::attach_reply_t m{};
             if (!troupe::decode_message(body, n, m)) break;
@@ -35,12 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 1: {
             troupe_lcm::robot_data_t m{};
             if (!troupe::decode_message(body, n, m)) break;
-            const Readings r = readings_from(m);
-            for (const std::string& algorithm : algorithm_names()) {
-                ControllerParams p;
-                Controller c("robot0", make_algorithm(algorithm, p), p, {0.0, 1.0, 0.0, 8.0}, 1);
-                for (int k = 0; k < 40; ++k) (void)c.step(r);  // long enough for every multi-step behaviour
-            }
+            decide_on(m, 40);  // long enough for every multi-step behaviour
             break;
         }
         case 2: {
@@ -57,6 +68,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             (void)secret.take_signed(body, n, signed_status);
             troupe_lcm::robot_data_t signed_data{};
             (void)secret.take_signed(body, n, signed_data);
+            break;
+        }
+        case 4: {
+            // As client/bundle_reader.cpp takes a bundle (with a secret, a MAC after it; without, anything after it passed
+            // over): each robot's readings in it, as far as the count and the array agree.
+            static const troupe::TrialSecret secret = troupe::TrialSecret::from_text("a secret for fuzzing, 32 bytes..");
+            troupe_lcm::readings_bundle_t m{};
+            if (secret.take_signed(body, n, m) == troupe::TrialSecret::Heard::Garbled) break;
+            const auto count = static_cast<std::size_t>(m.robots_count);
+            for (std::size_t k = 0; k < count && k < m.robots.size() && k < 4; ++k) decide_on(m.robots[k], 10);
             break;
         }
     }

@@ -1,7 +1,8 @@
 // libFuzzer: every message troupe-server accepts, as bytes off the wire, decoded
 // and then handled as the server handles it (a command applied and stepped, a
 // supervisor event scheduled and applied, a pose set), and a whole datagram as
-// the server's lane socket reads it. The first byte picks the channel's type.
+// the server's lane socket reads it, a bundle of commands each applied as a
+// command alone is. The first byte picks the channel's type.
 // Nothing here may crash, hang or trip a sanitizer.
 #include "lane_receiver.hpp"
 #include "lcm_codec.hpp"
@@ -11,6 +12,7 @@
 #include "trial.hpp"
 
 #include <troupe_lcm/attach_request_t.hpp>
+#include <troupe_lcm/commands_bundle_t.hpp>
 #include <troupe_lcm/detach_t.hpp>
 #include <troupe_lcm/robot_cmd_t.hpp>
 #include <troupe_lcm/robot_state_t.hpp>
@@ -48,7 +50,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::uint8_t* body = data + 1;
     const std::size_t n = size - 1;
     troupe::Trial trial(world, 1);
-    switch (data[0] % 6) {
+    switch (data[0] % 7) {
         case 0: {
             troupe_lcm::attach_request_t m{};
             if (!troupe::decode_message(body, n, m)) break;
@@ -104,6 +106,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                 run(trial, 5);
             });
             (void)lane.dispatch(body, n, 0);
+            break;
+        }
+        case 6: {
+            // As server/io/robot_admission.cpp takes a bundle: each command vetted and applied as though it came alone.
+            troupe_lcm::commands_bundle_t m{};
+            if (!troupe::decode_message(body, n, m)) break;
+            const auto count = static_cast<std::size_t>(m.commands_count);
+            for (std::size_t k = 0; k < count && k < m.commands.size(); ++k) {
+                const troupe_lcm::robot_cmd_t& cmd = m.commands[k];
+                (void)secret.verify(cmd);
+                trial.set_command(std::max(0, trial.sim().robot_index(cmd.header.robot)), troupe::decode_command(cmd), cmd.behaviour);
+            }
+            run(trial, 5);
             break;
         }
     }

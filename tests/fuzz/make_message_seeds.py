@@ -9,8 +9,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(sys.argv[1], "proto_lcm", "gen", "python"))
-from troupe_lcm import (attach_reply_t, attach_request_t, detach_t, header_t, robot_cmd_t, robot_data_t,  # noqa: E402
-                        robot_state_t, supervisor_cmd_t, trial_status_t, world_event_t, world_geometry_t,
+from troupe_lcm import (attach_reply_t, attach_request_t, commands_bundle_t, detach_t, header_t,  # noqa: E402
+                        readings_bundle_t, robot_cmd_t, robot_data_t, robot_state_t, supervisor_cmd_t, trial_status_t, world_event_t, world_geometry_t,
                         world_snapshot_t, blobfinder_blob_t)
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus")
@@ -55,6 +55,15 @@ def main():
     # The same command as a datagram on the command lane: LCM's short-message header ("LC02", a sequence number, the channel, NUL).
     with open(os.path.join(here, "fuzz_server_messages", "lane_robot_cmd"), "wb") as f:
         f.write(bytes([5]) + b"LC02" + (9).to_bytes(4, "big") + b"TROUPE/robot0/CMD\0" + cmd.encode())
+    bundle = commands_bundle_t()
+    for name in ("robot0", "robot1"):
+        c = robot_cmd_t()
+        c.header = header(robot=name)
+        c.position2d.vx_mps, c.position2d.va_radps = 0.3, -0.2
+        c.behaviour, c.mac = "random_walk", b""
+        bundle.commands.append(c)
+    bundle.commands_count = len(bundle.commands)
+    write("fuzz_server_messages", "commands_bundle", 6, bundle)
     d = detach_t()
     d.header, d.from_server, d.reason = header(), False, "leaving"
     write("fuzz_server_messages", "detach", 2, d)
@@ -103,6 +112,10 @@ def main():
     data.gps.x_m, data.gps.y_m, data.gps.heading_rad = 5.0, 4.0, 3.1
     data.gripper.paddles, data.gripper.lift, data.gripper.beams = 1, 1, 1
     write("fuzz_robot_messages", "robot_data_beam_on", 1, data)
+    readings = readings_bundle_t()
+    readings.trial_id, readings.step = 42, 5
+    readings.robots, readings.robots_count = [data, data], 2
+    write("fuzz_robot_messages", "readings_bundle", 4, readings)
     d.from_server = True
     write("fuzz_robot_messages", "detach_from_server", 2, d)
     ts = trial_status_t()
