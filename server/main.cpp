@@ -87,6 +87,9 @@ static int program_main(int argc, char** argv) {
     double time_limit_s = 0;
     app.add_option("--time-limit-s", time_limit_s,
                    "Override the world's time limit, its safety net (simulated seconds, as the world's time_limit_s)");
+    app.add_flag("--round-times", opt.round_times,
+                 "Keep where each round's wall time goes (readings out, the wait for the robots, the step, the round) "
+                 "and write its percentiles to the results file as round_times_us");
     app.add_flag("--quiet", opt.quiet, "Print only errors");
     app.set_version_flag("--version", TROUPE_VERSION);
     TROUPE_CLI_PARSE(app, argc, argv)

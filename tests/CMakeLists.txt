@@ -26,6 +26,7 @@ add_executable(troupe_unit_tests
   unit/test_robot_models.cpp
   unit/test_determinism.cpp
   unit/test_worker_pool.cpp
+  unit/test_duration_histogram.cpp
   unit/test_lcm_codec.cpp
   unit/test_networks.cpp
   unit/test_controller.cpp

@@ -168,6 +168,10 @@ int ArenaServer::run(const std::atomic<bool>& stop) {
     info.wall_time_s = std::chrono::duration<double>(Clock::now() - s.started).count();
     info.stepping_wall_time_s = std::chrono::duration<double>(Clock::now() - s.stepping_started).count();
     info.counters = impl.net.reported(s.counters).by_name();
+    if (s.opt.round_times) {
+        const RoundTimes& t = impl.loop.round_times();
+        info.round_times_us = {{"prepare", t.prepare}, {"readings_out", t.readings_out}, {"await", t.await}, {"step", t.step}, {"round", t.round}};
+    }
     const std::string end_reason(name_of(s.trial.end_reason()));
 
     // The end, said three times a little apart (the final state with it, when

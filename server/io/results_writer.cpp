@@ -160,6 +160,13 @@ json results_document(const Trial& trial, const TrialInfo& info) {
         {"state_hash", hex16(sim.state_hash())},
     };
     if (sim.object_count() > 0) out["objects"] = objects_of(sim);  // only a world with objects has the key
+    if (!info.round_times_us.empty()) {
+        json phases = json::object();
+        for (const auto& [phase, h] : info.round_times_us)
+            phases[phase] = {{"rounds", h.count()}, {"mean", h.mean_us()}, {"p50", h.percentile_us(0.5)},
+                             {"p90", h.percentile_us(0.9)}, {"p99", h.percentile_us(0.99)}, {"max", h.percentile_us(1.0)}};
+        out["round_times_us"] = phases;
+    }
     return out;
 }
 

@@ -4,6 +4,7 @@
 // served over LCM and for one run in process, so the two can be compared.
 #pragma once
 
+#include "duration_histogram.hpp"
 #include "trial.hpp"
 
 #include <nlohmann/json.hpp>
@@ -21,6 +22,7 @@ struct TrialInfo {
     double wall_time_s = 0.0;           // from start to the end
     double stepping_wall_time_s = 0.0;  // from the first step to the end (no attach wait)
     std::map<std::string, std::int64_t> counters;  // the server's: rejected messages by kind, detaches, ...
+    std::map<std::string, DurationHistogram> round_times_us;  // troupe-server --round-times: by phase of a round (none: left out)
 };
 
 // The results as a JSON document, and as the file's text.

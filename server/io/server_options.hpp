@@ -42,6 +42,7 @@ struct ServerOptions {
     double snapshot_hz = 0.0;        // also publish WORLD at most this often per wall second, whatever the pace (0 = off): for watching
     TrialSecret secret;              // empty: no MACs asked for; else what robots and supervisors send must carry one
     int threads = 1;                 // sensing threads in all (Simulation::set_threads); the robots' processes want the other cores
+    bool round_times = false;        // results.json's round_times_us: where each round's wall time went
     bool quiet = false;
 };
 

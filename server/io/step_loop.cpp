@@ -47,13 +47,29 @@ void StepLoop::run(ClockPolicy& clock, const std::atomic<bool>& stop) {
     s_.stepping_started = ServerState::Clock::now();
     clock.stepping_begins();
     if (!waits_.keep_team(stop, false)) return;
+    using Clock = ServerState::Clock;
+    const bool timed = s_.opt.round_times;
+    const auto us = [](Clock::time_point from, Clock::time_point to) { return std::chrono::duration<double, std::micro>(to - from).count(); };
+    Clock::time_point round_began{};
     while (!stop && !s_.trial.finished()) {
         if (!waits_.wait_while_paused(stop)) break;
+        const Clock::time_point preparing = timed ? Clock::now() : Clock::time_point{};
         if (!clock.prepare_round(stop)) break;
+        const Clock::time_point began = timed ? Clock::now() : Clock::time_point{};
         publish_round();
+        const Clock::time_point out = timed ? Clock::now() : Clock::time_point{};
         s_.round_open = true;
         if (!clock.await_round(stop)) break;  // END_TRIAL ends the round too
+        const Clock::time_point answered = timed ? Clock::now() : Clock::time_point{};
         s_.trial.step();
+        if (timed) {
+            times_.prepare.add(us(preparing, began));
+            times_.readings_out.add(us(began, out));
+            times_.await.add(us(out, answered));
+            times_.step.add(us(answered, Clock::now()));
+            if (round_began != Clock::time_point{}) times_.round.add(us(round_began, began));
+            round_began = began;
+        }
         s_.round_open = false;
         if (s_.step_budget > 0) --s_.step_budget;
         events_.act(stop);

@@ -13,6 +13,8 @@
 #include "server_transport.hpp"
 #include "team_waits.hpp"
 
+#include "duration_histogram.hpp"
+
 #include <troupe_lcm/robot_data_t.hpp>
 
 #include <atomic>
@@ -35,6 +37,14 @@ public:
     virtual void after_step(const std::atomic<bool>&) {}
 };
 
+// Where the rounds' wall time went, kept when troupe-server is given --round-times: the
+// clock's preparing (lock-step: what came in between rounds, a late attach, a supervisor
+// command), the readings made and sent, the clock's wait (lock-step: until the last
+// robot's command), the step, and the whole round from one round's readings to the next one's.
+struct RoundTimes {
+    DurationHistogram prepare, readings_out, await, step, round;
+};
+
 class StepLoop {
 public:
     StepLoop(ServerState& state, ServerTransport& transport, TeamWaits& waits, EventActions& events)
@@ -46,6 +56,7 @@ public:
     // Every attached robot's readings of the current step: bundled on its data lane for the
     // robots that asked for bundles (readings_bundles.hpp), one message each for the rest.
     void publish_round();
+    const RoundTimes& round_times() const { return times_; }
 
 private:
     ServerState& s_;
@@ -56,6 +67,7 @@ private:
 
     troupe_lcm::robot_data_t data_msg_{};
     ReadingsBundles bundles_;
+    RoundTimes times_;
 };
 
 }  // namespace troupe

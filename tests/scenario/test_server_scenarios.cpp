@@ -249,6 +249,39 @@ TEST(Scenario, RealTimeModeKeepsWallClockPaceAndStopsASilentRobot) {
     EXPECT_LT(x, 3.0 - 0.3 * 5.0) << x;
 }
 
+// --round-times: where a lock-step round's wall time goes, in results.json. A robot that
+// sleeps 5 ms before each answer shows as the wait for the robots, not as the server's step.
+TEST(Scenario, RoundTimesShowASlowRobotAsTheWaitForItsCommand) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", one_robot_world(5));
+    {
+        Process server(server_args(s, world, "plain.json"), s.log());
+        Process robot(robot_args(s, "robot0", {"--mode", "wander"}), s.log());
+        ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+    }
+    EXPECT_FALSE(s.results("plain.json").contains("round_times_us")) << "only when asked for";
+    auto args = server_args(s, world, "r.json");
+    args.push_back("--round-times");
+    Process server(args, s.log());
+    Process robot(robot_args(s, "robot0", {"--mode", "wander", "--slow-ms", "5"}), s.log());
+    ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    ASSERT_EQ(r["steps"], 50);
+    const json& t = r["round_times_us"];
+    for (const char* phase : {"prepare", "readings_out", "await", "step", "round"}) {
+        SCOPED_TRACE(phase);
+        ASSERT_TRUE(t.contains(phase)) << t.dump();
+        // Every step's phases; a round runs from one step's readings to the next one's.
+        EXPECT_EQ(t[phase]["rounds"], std::string(phase) == "round" ? 49 : 50);
+        EXPECT_LE(t[phase]["p50"].get<double>(), t[phase]["p90"].get<double>());
+        EXPECT_LE(t[phase]["p90"].get<double>(), t[phase]["p99"].get<double>());
+        EXPECT_LE(t[phase]["p99"].get<double>(), t[phase]["max"].get<double>());
+    }
+    EXPECT_GE(t["await"]["p50"].get<double>(), 5000.0) << t.dump();
+    EXPECT_LT(t["step"]["p50"].get<double>(), t["await"]["p50"].get<double>()) << t.dump();
+    EXPECT_GE(t["round"]["p50"].get<double>(), t["await"]["p50"].get<double>()) << t.dump();
+}
+
 TEST(Scenario, ASupervisorEventAppliesAtTheStepItNamesAndIsRecordedLikeAScriptedOne) {
     Scene s;
     const std::string world = s.write_world(
