@@ -10,6 +10,7 @@
 //                (troupe::LaneReceiver, as troupe-server and troupe-robot read
 //                theirs) instead of through LCM's receive thread
 #include "cli_parse.hpp"
+#include "duration_histogram.hpp"
 #include "lane_receiver.hpp"
 #include "lcm_lanes.hpp"
 #include "main_guard.hpp"
@@ -130,14 +131,21 @@ static int program_main(int argc, char** argv) {
     for (int k = 0; k < processes; ++k) channels.push_back("R" + std::to_string(k) + "/DATA");
     std::vector<char> message(static_cast<std::size_t>(std::max(bytes, 8)));
 
+    // Where a round's time goes, as troupe-server --round-times has it for a lock-step round.
+    troupe::DurationHistogram send_us, replies_us;
+    const auto us = [](Clock::time_point from, Clock::time_point to) { return std::chrono::duration<double, std::micro>(to - from).count(); };
     auto round = [&](std::int64_t r) {
         counter.last = r;
         counter.replies = 0;
         std::memcpy(message.data(), &r, sizeof r);
+        const auto began = Clock::now();
         for (int k = 0; k < processes; ++k)
             (on ? *data[static_cast<std::size_t>(k)] : control).publish(channels[static_cast<std::size_t>(k)], message.data(), static_cast<unsigned>(message.size()));
-        const auto give_up = Clock::now() + std::chrono::milliseconds(200);
+        const auto sent = Clock::now();
+        const auto give_up = sent + std::chrono::milliseconds(200);
         while (counter.replies < processes && Clock::now() < give_up) replies_in.wait(50);
+        send_us.add(us(began, sent));
+        replies_us.add(us(sent, Clock::now()));
         return counter.replies == processes;
     };
     // Warm up until every process answers (they subscribe after the fork).
@@ -162,6 +170,8 @@ static int program_main(int argc, char** argv) {
     const std::string key = "lcm_floor_" + std::string(direct ? "direct" : on ? "lanes" : "onegroup") + "_" + std::to_string(processes) + "p";
     std::printf("%s_rounds_per_s: %.0f\n", key.c_str(), rounds / wall);
     std::printf("%s_lost_rounds: %d\n", key.c_str(), lost);
+    std::printf("%s_send_us_p50: %.1f\n", key.c_str(), send_us.percentile_us(0.5));
+    std::printf("%s_replies_us_p50: %.1f\n", key.c_str(), replies_us.percentile_us(0.5));
     return 0;
 }
 

@@ -9,7 +9,8 @@
 # trial it does not record; with STATE "on" each sends one a step, as for a
 # recording or a watcher.
 # Prints lockstep_<ROBOT>_* figures from the results file (lockstep_onegroup_* with LANES off, *_secret_* with SECRET on,
-# *_state_* with STATE on).
+# *_state_* with STATE on), and where a round's time went (the server's --round-times): *_round_<phase>_us_p50 and _p90
+# for prepare (what came in between rounds), readings_out, await (until the last command), step and the whole round.
 #   lockstep_bench.sh BUILD STEPS [ROBOT [LANES [SECRET [STATE]]]]
 set -euo pipefail
 build=$1 steps=$2 kind=${3:-scripted} lanes=${4:-on} secret=${5:-off} state=${6:-off}
@@ -24,7 +25,7 @@ sed "s/^time_limit_s:.*/time_limit_s: $(awk "BEGIN{print $steps/10}")/" "$root/w
 url="udpm://239.255.76.67:7450?ttl=0"
 auth=()
 if [[ $secret == on ]]; then (umask 077; head -c 32 /dev/urandom | od -An -tx1 | tr -d ' \n' >"$dir/secret"); auth=(--secret-file "$dir/secret"); fi
-"$build/bin/troupe-server" "$dir/world.yaml" --lcm-url "$url" --results "$dir/r.json" --quiet --snapshot-every 0 --status-every 100 --seed 1 "${auth[@]}" &
+"$build/bin/troupe-server" "$dir/world.yaml" --lcm-url "$url" --results "$dir/r.json" --quiet --snapshot-every 0 --status-every 100 --seed 1 --round-times "${auth[@]}" &
 server=$!
 for i in 0 1 2 3; do
   lane=(); [[ $lanes == on ]] && lane=(--data-lane $i)
@@ -47,6 +48,10 @@ print(f"{k}_steps_per_s: {r['steps'] / wall:.0f}")
 print(f"{k}_robot_steps_per_s: {r['steps'] * r['team_size'] / wall:.0f}")
 print(f"{k}_realtime_factor: {r['sim_time_s'] / wall:.0f}")
 print(f"{k}_deadline_detaches: {r['counters']['detaches_deadline']}")
+for phase in ("prepare", "readings_out", "await", "step", "round"):
+    t = r["round_times_us"][phase]
+    print(f"{k}_round_{phase}_us_p50: {t['p50']:.1f}")
+    print(f"{k}_round_{phase}_us_p90: {t['p90']:.1f}")
 if sys.argv[2] != "scripted":
     print(f"{k}_util_final: {r['util_final']:.1f}")
     print(f"{k}_end_reason: {r['end_reason']}")
