@@ -227,6 +227,10 @@ foreach(case
   set_tests_properties(ToolsKeys.${case} PROPERTIES TIMEOUT 300 LABELS "tools")
 endforeach()
 
+# The message fuzzers' seeds are written for the message types as they are (tests/fuzz/make_message_seeds.py).
+add_test(NAME FuzzSeeds.AreWrittenForTheMessageTypesAsBuilt
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check_message_seeds.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
 # Stage world files (docs/STAGE.md) through the programs a user runs: troupe-import-stage
 # writes a world troupe loads (it checks that itself), refuses one it cannot represent naming
 # file, line and word; troupe-run runs a .world over real LCM (troupe-server converting it).

@@ -1,11 +1,16 @@
 #!/usr/bin/python3
 """Writes the seed corpora of the message fuzzers (tests/fuzz/corpus/fuzz_*_messages/):
 well-formed messages of every type each process accepts, encoded with the
-Python types lcm-gen made, behind the byte that picks the type.
+Python types lcm-gen made, behind the byte that picks the type; and the inputs
+the fuzzers once crashed on, made again from those messages so that they reach
+the decoders for the types as they are now (a seed written for a type since
+changed fails at the fingerprint and tests nothing). FuzzSeeds.* checks that the
+corpora are what this writes; run it again when a message type changes.
 
-    make_message_seeds.py BUILD_DIR
+    make_message_seeds.py BUILD_DIR [OUT_DIR]   (OUT_DIR: tests/fuzz/corpus)
 """
 import os
+import struct
 import sys
 
 sys.path.insert(0, os.path.join(sys.argv[1], "proto_lcm", "gen", "python"))
@@ -13,7 +18,7 @@ from troupe_lcm import (attach_reply_t, attach_request_t, commands_bundle_t, det
                         readings_bundle_t, robot_cmd_t, robot_data_t, robot_state_t, supervisor_cmd_t, trial_status_t, world_event_t, world_geometry_t,
                         world_snapshot_t, blobfinder_blob_t)
 
-here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus")
+here = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "corpus")
 
 
 def header(step=5, robot="robot0"):
@@ -22,12 +27,34 @@ def header(step=5, robot="robot0"):
     return h
 
 
-def write(harness, name, selector, message):
+def encoded(message):
     if getattr(message, "mac", None) == "":  # lcm-gen's Python default for a byte array is a str
         message.mac = b""
-    path = os.path.join(here, harness, name)
-    with open(path, "wb") as f:
-        f.write(bytes([selector]) + message.encode())
+    return message.encode()
+
+
+def write_bytes(harness, name, data):
+    os.makedirs(os.path.join(here, harness), exist_ok=True)
+    with open(os.path.join(here, harness, name), "wb") as f:
+        f.write(data)
+
+
+def write(harness, name, selector, message):
+    write_bytes(harness, name, bytes([selector]) + encoded(message))
+
+
+def replaced(data, old, new):
+    """data with the one occurrence of old made new (the same length)."""
+    assert data.count(old) == 1 and len(old) == len(new), old
+    return data.replace(old, new)
+
+
+def viewer_frames(*channel_and_bodies):
+    """fuzz_viewer_messages' input: each message a length byte (in 8-byte units), a channel byte, its bytes padded."""
+    seq = b""
+    for channel, body in channel_and_bodies:
+        seq += bytes([(len(body) + 7) // 8, channel]) + body + b"\0" * ((8 - len(body) % 8) % 8)
+    return seq
 
 
 def event(kind, **fields):
@@ -53,8 +80,11 @@ def main():
     cmd.behaviour = "random_walk"
     write("fuzz_server_messages", "robot_cmd", 1, cmd)
     # The same command as a datagram on the command lane: LCM's short-message header ("LC02", a sequence number, the channel, NUL).
-    with open(os.path.join(here, "fuzz_server_messages", "lane_robot_cmd"), "wb") as f:
-        f.write(bytes([5]) + b"LC02" + (9).to_bytes(4, "big") + b"TROUPE/robot0/CMD\0" + cmd.encode())
+    write_bytes("fuzz_server_messages", "lane_robot_cmd", bytes([5]) + b"LC02" + (9).to_bytes(4, "big") + b"TROUPE/robot0/CMD\0" + encoded(cmd))
+    # Found by the fuzzers: a string whose length is INT_MIN (the robot's name, after fingerprint, trial and step).
+    name = struct.pack(">i", len("robot0") + 1) + b"robot0\0"
+    write_bytes("fuzz_server_messages", "string-length-int-min",
+                bytes([1]) + replaced(encoded(cmd), name, struct.pack(">i", -2**31) + b"robot0\0"))
     bundle = commands_bundle_t()
     for name in ("robot0", "robot1"):
         c = robot_cmd_t()
@@ -82,6 +112,8 @@ def main():
     s = supervisor_cmd_t()
     s.trial_id, s.action, s.object, s.x_m, s.y_m, s.yaw_rad = 42, s.SET_POSE, "robot0", 2.0, 2.0, 1.0
     write("fuzz_server_messages", "supervisor_set_pose", 3, s)
+    s.yaw_rad = 1e300  # found by the fuzzers: finite, but infinite as Box2D's float
+    write("fuzz_server_messages", "set-pose-huge-yaw", 3, s)
     st = robot_state_t()
     st.header, st.algorithm, st.behaviour, st.network_row = header(), "timer", "homing", 4
     st.values_count, st.value_names, st.values = 1, ["timer_steps"], [800.0]
@@ -112,6 +144,10 @@ def main():
     data.gps.x_m, data.gps.y_m, data.gps.heading_rad = 5.0, 4.0, 3.1
     data.gripper.paddles, data.gripper.lift, data.gripper.beams = 1, 1, 1
     write("fuzz_robot_messages", "robot_data_beam_on", 1, data)
+    # Found by the fuzzers: a laser claiming 2^30 ranges in a message of 181.
+    laser = struct.pack(">ffffi", data.laser.min_angle_rad, data.laser.max_angle_rad, data.laser.resolution_rad,
+                        data.laser.max_range_m, 181)
+    write_bytes("fuzz_robot_messages", "huge-array-count", bytes([1]) + replaced(encoded(data), laser, laser[:16] + struct.pack(">i", 2**30)))
     readings = readings_bundle_t()
     readings.trial_id, readings.step = 42, 5
     readings.robots, readings.robots_count = [data, data], 2
@@ -142,12 +178,19 @@ def main():
     snap.behaviours_count, snap.behaviour_names = 1, ["homing"]
     snap.puck_x_m, snap.puck_y_m, snap.puck_status = [2.0, 4.0], [2.0, 4.0], [0, 1]
     snap.objects_count, snap.object_x_m, snap.object_y_m, snap.object_yaw_rad = 1, [3.0], [1.5], [0.3]
-    seq = b""
-    for channel, msg in ((0, g), (1, snap), (2, ts), (3, data), (4, st)):
-        body = msg.encode()
-        seq += bytes([(len(body) + 7) // 8, channel]) + body + b"\0" * ((8 - len(body) % 8) % 8)
-    with open(os.path.join(here, "fuzz_viewer_messages", "one_of_each"), "wb") as f:
-        f.write(seq)
+    geometry = encoded(g)
+    write_bytes("fuzz_viewer_messages", "one_of_each",
+                viewer_frames((0, geometry), (1, encoded(snap)), (2, encoded(ts)), (3, encoded(data)), (4, encoded(st))))
+    # Found by the fuzzers: a geometry claiming 2^30 robots; a robot's name that is not UTF-8; a snapshot
+    # at a step near INT64_MIN, then one at a step after it (the rate between them overflowed).
+    names = struct.pack(">ii", 1, len("robot0") + 1) + b"robot0\0"
+    write_bytes("fuzz_viewer_messages", "huge-array-count",
+                viewer_frames((0, replaced(geometry, names, struct.pack(">ii", 2**30, 7) + b"robot0\0")), (1, encoded(snap))))
+    write_bytes("fuzz_viewer_messages", "name-not-utf8",
+                viewer_frames((0, replaced(geometry, b"robot0\0", b"robo\xff\xfe\0")), (1, encoded(snap))))
+    low = world_snapshot_t.decode(encoded(snap))
+    low.header.step = -2**63 + 5
+    write_bytes("fuzz_viewer_messages", "crash_negative_step", viewer_frames((0, geometry), (1, encoded(low)), (1, encoded(snap))))
 
 
 if __name__ == "__main__":
