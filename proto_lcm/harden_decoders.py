@@ -14,6 +14,9 @@ and a string's length counts its terminating NUL, so:
   - `if(LEN > maxlen - pos) return -1;` becomes `if(LEN <= 0 || LEN > maxlen - pos) return -1;`;
   - the header includes lcm_wire_minimum.hpp.
 
+A resize it cannot bound (an array of arrays, whose rows may be empty) stops the
+build, naming the header, rather than leaving a decoder unchecked.
+
 The fuzzers found both (tests/fuzz; GeneratedDecoders.* keep them fixed).
 
     harden_decoders.py DIR_OF_GENERATED_HEADERS
@@ -22,7 +25,8 @@ import pathlib
 import re
 import sys
 
-RESIZE = re.compile(r"^(\s*)this->(\w+)\.resize\(this->(\w+)\);$", re.M)
+RESIZE = re.compile(r"^([ \t]*)this->(\w+)\.resize\(this->(\w+)\);$", re.M)
+ANY_RESIZE = re.compile(r"^[ \t]*(.*)\.resize\(", re.M)
 STRING = re.compile(r"if\((__\w+)\s*>\s*maxlen - pos\) return -1;")
 CORETYPES = "#include <lcm/lcm_coretypes.h>\n"
 
@@ -42,10 +46,20 @@ def harden(text):
     return hardened
 
 
+def unchecked(text):
+    """The resizes that harden() left as they were: an array of arrays (its rows are not this->X)."""
+    lines = text.splitlines()
+    return [line.strip() for k, line in enumerate(lines)
+            if ANY_RESIZE.match(line) and not (k > 0 and "minimum_bytes" in lines[k - 1])]
+
+
 def main():
     for path in sorted(pathlib.Path(sys.argv[1]).glob("*.hpp")):
         text = path.read_text()
         hardened = harden(text)
+        left = unchecked(hardened)
+        if left:
+            sys.exit(f"harden_decoders.py: {path.name}: an array this script cannot bound (an array of arrays?): {left[0]}")
         if hardened != text:
             path.write_text(hardened)
 

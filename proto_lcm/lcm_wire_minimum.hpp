@@ -17,6 +17,8 @@ int minimum_bytes() {
     } else if constexpr (std::is_same_v<Element, std::string>) {
         return 4 + 1;
     } else {
+        static_assert(requires { Element{}._getEncodedSizeNoHash(); },
+                      "an LCM array of arrays: a row may be empty, so no count of rows is bounded by the bytes left");
         static const int empty = Element{}._getEncodedSizeNoHash();
         return empty > 0 ? empty : 1;
     }
