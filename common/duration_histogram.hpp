@@ -1,12 +1,13 @@
 // Durations counted into bins of fixed relative width, so that a trial of any
-// length keeps its percentiles in a few tens of kilobytes: troupe-server's
+// length keeps its percentiles in at most 100 kB a histogram (the bins up to the
+// longest duration added: 40 kB for rounds up to 10 ms): troupe-server's
 // --round-times (where a lock-step round's time goes) and the LCM floor
 // benchmark's own rounds, read side by side in docs/PERFORMANCE.md.
 //
 // A duration is kept in tenths of a microsecond. Below 102.4 µs each tenth has
 // its own bin; above, a bin is 1/512 of its value wide (0.2 %), up to about
-// 7 minutes; longer durations share the last bin. A percentile is the lower
-// edge of the bin it falls in.
+// 7 minutes; longer durations share the last bin, and a negative one (or NaN)
+// counts as 0. A percentile is the lower edge of the bin it falls in.
 #pragma once
 
 #include <algorithm>
@@ -19,13 +20,14 @@ namespace troupe {
 class DurationHistogram {
 public:
     void add(double microseconds) {
-        const double tenths = std::max(0.0, microseconds) * 10.0;
+        const double us = std::max(0.0, microseconds);  // NaN too: max(0, NaN) is 0
+        const double tenths = us * 10.0;
         const std::uint64_t x = tenths >= static_cast<double>(kMaxTenths) ? kMaxTenths : static_cast<std::uint64_t>(tenths);
         const std::size_t b = bin_of(x);
         if (bins_.size() <= b) bins_.resize(b + 1, 0);
         ++bins_[b];
         ++count_;
-        sum_us_ += microseconds;
+        sum_us_ += us;
     }
 
     std::uint64_t count() const { return count_; }

@@ -151,6 +151,8 @@ static int program_main(int argc, char** argv) {
     // Warm up until every process answers (they subscribe after the fork).
     std::int64_t r = 0;
     while (!round(r++)) {}
+    send_us = {};
+    replies_us = {};  // the rounds timed, not the warm-up's
     int lost = 0;
     const auto t0 = Clock::now();
     for (int i = 0; i < rounds; ++i) lost += round(r++) ? 0 : 1;
