@@ -277,7 +277,8 @@ TEST(Scenario, RoundTimesShowASlowRobotAsTheWaitForItsCommand) {
         EXPECT_LE(t[phase]["p90"].get<double>(), t[phase]["p99"].get<double>());
         EXPECT_LE(t[phase]["p99"].get<double>(), t[phase]["max"].get<double>());
     }
-    EXPECT_GE(t["await"]["p50"].get<double>(), 5000.0) << t.dump();
+    // The robot may take its readings (and begin its sleep) before the server has read the clock after sending.
+    EXPECT_GE(t["await"]["p50"].get<double>(), 4500.0) << t.dump();
     EXPECT_LT(t["step"]["p50"].get<double>(), t["await"]["p50"].get<double>()) << t.dump();
     EXPECT_GE(t["round"]["p50"].get<double>(), t["await"]["p50"].get<double>()) << t.dump();
 }
