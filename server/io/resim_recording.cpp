@@ -19,7 +19,6 @@ namespace troupe {
 
 namespace {
 
-
 void put_le(std::vector<std::uint8_t>& out, std::uint64_t v) {
     for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
 }

@@ -105,7 +105,7 @@ public:
                 bare_command_.mac.clear();
                 recording_->write(chan, bare_command_, stamp);
             } else if (rbuf != nullptr) {
-                recording_->write_raw(chan + "_REFUSED", rbuf->data, rbuf->data_size, stamp);
+                record_received(rbuf, chan + "_REFUSED");
             } else {
                 recording_->write(chan + "_REFUSED", cmd, stamp);
             }
