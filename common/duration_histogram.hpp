@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +29,12 @@ public:
         ++bins_[b];
         ++count_;
         sum_us_ += us;
+    }
+
+    // The span from one reading of the clock to a later one.
+    template <class Rep, class Period>
+    void add(std::chrono::duration<Rep, Period> span) {
+        add(std::chrono::duration<double, std::micro>(span).count());
     }
 
     std::uint64_t count() const { return count_; }

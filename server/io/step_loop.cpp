@@ -49,7 +49,6 @@ void StepLoop::run(ClockPolicy& clock, const std::atomic<bool>& stop) {
     if (!waits_.keep_team(stop, false)) return;
     using Clock = ServerState::Clock;
     const bool timed = s_.opt.round_times;
-    const auto us = [](Clock::time_point from, Clock::time_point to) { return std::chrono::duration<double, std::micro>(to - from).count(); };
     Clock::time_point round_began{};
     while (!stop && !s_.trial.finished()) {
         if (!waits_.wait_while_paused(stop)) break;
@@ -63,11 +62,11 @@ void StepLoop::run(ClockPolicy& clock, const std::atomic<bool>& stop) {
         const Clock::time_point answered = timed ? Clock::now() : Clock::time_point{};
         s_.trial.step();
         if (timed) {
-            times_.prepare.add(us(preparing, began));
-            times_.readings_out.add(us(began, out));
-            times_.await.add(us(out, answered));
-            times_.step.add(us(answered, Clock::now()));
-            if (round_began != Clock::time_point{}) times_.round.add(us(round_began, began));
+            times_.prepare.add(began - preparing);
+            times_.readings_out.add(out - began);
+            times_.await.add(answered - out);
+            times_.step.add(Clock::now() - answered);
+            if (round_began != Clock::time_point{}) times_.round.add(began - round_began);
             round_began = began;
         }
         s_.round_open = false;

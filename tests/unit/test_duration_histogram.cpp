@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 using troupe::DurationHistogram;
 
 TEST(DurationHistogram, EmptyGivesZeros) {
@@ -38,6 +40,15 @@ TEST(DurationHistogram, LongDurationsKeepTheirPercentilesWithinAFifthOfAPercent)
         EXPECT_GT(one.percentile_us(0.5), seconds * 1e6 * 0.998) << seconds;
         EXPECT_LE(one.percentile_us(0.5), seconds * 1e6) << seconds;
     }
+}
+
+TEST(DurationHistogram, AClockSpanIsCountedInMicroseconds) {
+    DurationHistogram h;
+    h.add(std::chrono::nanoseconds(42'300));
+    h.add(std::chrono::milliseconds(5));
+    EXPECT_DOUBLE_EQ(h.percentile_us(0.0), 42.3);
+    EXPECT_GT(h.percentile_us(1.0), 5000.0 * 0.998);
+    EXPECT_NEAR(h.mean_us(), (42.3 + 5000.0) / 2, 1e-9);
 }
 
 TEST(DurationHistogram, NegativeAndHugeDurationsAreCountedAtTheEnds) {

@@ -133,7 +133,6 @@ static int program_main(int argc, char** argv) {
 
     // Where a round's time goes, as troupe-server --round-times has it for a lock-step round.
     troupe::DurationHistogram send_us, replies_us;
-    const auto us = [](Clock::time_point from, Clock::time_point to) { return std::chrono::duration<double, std::micro>(to - from).count(); };
     auto round = [&](std::int64_t r) {
         counter.last = r;
         counter.replies = 0;
@@ -144,8 +143,8 @@ static int program_main(int argc, char** argv) {
         const auto sent = Clock::now();
         const auto give_up = sent + std::chrono::milliseconds(200);
         while (counter.replies < processes && Clock::now() < give_up) replies_in.wait(50);
-        send_us.add(us(began, sent));
-        replies_us.add(us(sent, Clock::now()));
+        send_us.add(sent - began);
+        replies_us.add(Clock::now() - sent);
         return counter.replies == processes;
     };
     // Warm up until every process answers (they subscribe after the fork).
