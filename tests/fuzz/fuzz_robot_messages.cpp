@@ -36,6 +36,8 @@ void decide_on(const troupe_lcm::robot_data_t& m, int steps) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < 1) return 0;
+    // A status, readings or a bundle as a robot with a secret takes them: the message, then exactly a MAC's bytes after it.
+    static const troupe::TrialSecret secret = troupe::TrialSecret::from_text("a secret for fuzzing, 32 bytes..");
     const std::uint8_t* body = data + 1;
     const std::size_t n = size - 1;
     switch (data[0] % 5) {
@@ -62,8 +64,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 3: {
             troupe_lcm::trial_status_t m{};
             (void)troupe::decode_message(body, n, m);
-            // As a robot with a secret takes it: the message, then exactly a MAC's bytes after it.
-            static const troupe::TrialSecret secret = troupe::TrialSecret::from_text("a secret for fuzzing, 32 bytes..");
             troupe_lcm::trial_status_t signed_status{};
             (void)secret.take_signed(body, n, signed_status);
             troupe_lcm::robot_data_t signed_data{};
@@ -73,7 +73,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 4: {
             // As client/bundle_reader.cpp takes a bundle (with a secret, a MAC after it; without, anything after it passed
             // over): each robot's readings in it, as far as the count and the array agree.
-            static const troupe::TrialSecret secret = troupe::TrialSecret::from_text("a secret for fuzzing, 32 bytes..");
             troupe_lcm::readings_bundle_t m{};
             if (secret.take_signed(body, n, m) == troupe::TrialSecret::Heard::Garbled) break;
             const auto count = static_cast<std::size_t>(m.robots_count);
