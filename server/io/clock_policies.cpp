@@ -85,6 +85,9 @@ bool LockStepClock::await_round(const std::atomic<bool>& stop) {
     for (std::size_t i = 0; i < resends_.size() && i < s_.links.size(); ++i)
         if (resends_[i].awaited) resend_at = std::min(resend_at, resends_[i].due);
     std::int64_t drops = net_.command_lane_drops();
+    // --spin-us: the first part of the wait polls without sleeping, so that neither the server's wake-up
+    // nor the robots' waking of it lies on the round (docs/PERFORMANCE.md, "Spinning for the commands").
+    const auto spin_until = Clock::now() + std::chrono::microseconds(s_.opt.spin_us);
     while (!stop && !s_.trial.finished() && s_.links.awaiting() > 0) {
         auto now = Clock::now();
         if (now >= deadline) {
@@ -101,6 +104,10 @@ bool LockStepClock::await_round(const std::atomic<bool>& stop) {
             status_at = now + kLongRound;
         }
         if (now >= resend_at) resend_at = resend_due_readings(now);
+        if (now < spin_until) {
+            net_.handle(std::chrono::microseconds(0));
+            continue;
+        }
         const auto wake = std::min({deadline, resend_at, status_at});
         net_.handle(std::max(std::chrono::microseconds(1),
                              std::chrono::duration_cast<std::chrono::microseconds>(wake - Clock::now())));

@@ -59,6 +59,16 @@ TEST(InputScenario, TheServerRefusesAFifoOrADeviceAsItsWorldOrItsSecretAtOnce) {
     EXPECT_TRUE(logged(s, "--secret-file: the secret file '/dev/zero' is a character device")) << s.log_text();
 }
 
+TEST(InputScenario, ASpinOutOfRangeOrInRealTimeIsRefusedByName) {
+    Scene s;
+    for (const char* spin : {"-1", "100001", "lots"})
+        EXPECT_EQ(run(s, {kBin + "/troupe-server", troupe::test::kEnv1, "--lcm-url", s.url(), "--spin-us", spin}), 2) << spin << "\n" << s.log_text();
+    EXPECT_TRUE(logged(s, "--spin-us")) << s.log_text();
+    EXPECT_EQ(run(s, {kBin + "/troupe-server", troupe::test::kEnv1, "--lcm-url", s.url(), "--spin-us", "100", "--realtime", "2"}), 2)
+        << s.log_text();
+    EXPECT_TRUE(logged(s, "troupe-server: --spin-us is for lock-step")) << s.log_text();
+}
+
 TEST(InputScenario, ASecretFileOthersMayReadIsRefusedWithTheChmodThatMendsIt) {
     Scene s;
     const std::string secret = s.path("secret");

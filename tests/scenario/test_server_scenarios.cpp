@@ -13,10 +13,13 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 using nlohmann::json;
@@ -281,6 +284,67 @@ TEST(Scenario, RoundTimesShowASlowRobotAsTheWaitForItsCommand) {
     EXPECT_GE(t["await"]["p50"].get<double>(), 4500.0) << t.dump();
     EXPECT_LT(t["step"]["p50"].get<double>(), t["await"]["p50"].get<double>()) << t.dump();
     EXPECT_GE(t["round"]["p50"].get<double>(), t["await"]["p50"].get<double>()) << t.dump();
+}
+
+namespace {
+// The CPU time a process has had so far, its threads' user and system time together (/proc/PID/stat).
+double cpu_seconds(pid_t pid) {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::istringstream fields(stat.substr(stat.rfind(')') + 2));  // after the command's name, which may hold spaces
+    std::string field;
+    double ticks = 0;
+    for (int k = 3; k <= 15 && fields >> field; ++k)
+        if (k >= 14) ticks += std::stod(field);  // fields 14 and 15: utime, stime
+    return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+}  // namespace
+
+// --spin-us changes how the server waits for a round's commands, never what the trial does.
+TEST(Scenario, SpinningForTheCommandsGivesTheSameTrial) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml",
+        "name: two\ntime_limit_s: 40\narena: {width_m: 6, height_m: 6}\n"
+        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
+        "pucks: {list: [{x_m: 4, y_m: 3, colour: red}, {x_m: 4.5, y_m: 3, colour: blue}]}\n"
+        "robots:\n  - {name: robot0, x_m: 2, y_m: 2, heading_deg: 0}\n  - {name: robot1, x_m: 2, y_m: 4, heading_deg: 0}\n");
+    json results[2];
+    for (int run = 0; run < 2; ++run) {
+        const std::string file = "r" + std::to_string(run) + ".json";
+        auto args = server_args(s, world, file);
+        if (run == 1) args.insert(args.end(), {"--spin-us", "500"});
+        Process server(args, s.log());
+        Process a(robot_args(s, "robot0", {"--mode", "wander", "--turn", "0.2"}), s.log());
+        Process b(robot_args(s, "robot1", {"--mode", "wander", "--turn", "-0.3"}), s.log());
+        ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
+        results[run] = s.results(file);
+    }
+    EXPECT_EQ(results[1]["steps"], 400);
+    EXPECT_EQ(results[0]["state_hash"], results[1]["state_hash"]);
+    EXPECT_EQ(results[0]["robots"], results[1]["robots"]);
+}
+
+// The spin is a bound, not a busy wait: a robot that takes 5 ms to answer finds the server asleep for
+// most of each round, not holding a core for the whole trial.
+TEST(Scenario, ASpinningServerSleepsThroughASlowRobotsRound) {
+    Scene s;
+    const std::string world = s.write_world("w.yaml", one_robot_world(200));
+    auto args = server_args(s, world, "r.json");
+    args.insert(args.end(), {"--spin-us", "200"});
+    Process server(args, s.log());
+    Process robot(robot_args(s, "robot0", {"--mode", "wander", "--slow-ms", "5"}), s.log());
+    std::this_thread::sleep_for(1s);  // attached and stepping
+    const double cpu_before = cpu_seconds(server.pid());
+    const auto wall_before = std::chrono::steady_clock::now();
+    std::this_thread::sleep_for(2s);
+    const double cpu = cpu_seconds(server.pid()) - cpu_before;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_before).count();
+    ASSERT_TRUE(server.running()) << s.log_text();
+    // About 200 µs of each 5 ms round, and the steps themselves: some 5 %. Spinning throughout would be 100 %.
+    EXPECT_LT(cpu, 0.3 * wall) << cpu << " s of CPU in " << wall << " s";
+    server.kill(SIGTERM);
+    EXPECT_EQ(server.wait_for(10s), 3) << s.log_text();
+    EXPECT_GT(s.results("r.json")["steps"].get<int>(), 100);
 }
 
 TEST(Scenario, ASupervisorEventAppliesAtTheStepItNamesAndIsRecordedLikeAScriptedOne) {
