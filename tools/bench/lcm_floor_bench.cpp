@@ -9,6 +9,8 @@
 //   --lanes direct: as on, with every lane read in the handling thread
 //                (troupe::LaneReceiver, as troupe-server and troupe-robot read
 //                theirs) instead of through LCM's receive thread
+//   --spin-us N: the "server" waits for the replies N µs without sleeping
+//                before it sleeps, as troupe-server --spin-us does (keys *_spin_*)
 #include "cli_parse.hpp"
 #include "duration_histogram.hpp"
 #include "lane_receiver.hpp"
@@ -101,7 +103,7 @@ int run_process(const std::string& base, const std::string& data_url, const std:
 // main's body; main below runs it inside run_main (common/main_guard.hpp).
 static int program_main(int argc, char** argv) {
     CLI::App app{"troupe-bench-lcm-floor: LCM's lock-step round floor (one message out to each process, one reply back)"};
-    int processes = 4, rounds = 20000, bytes = 900;
+    int processes = 4, rounds = 20000, bytes = 900, spin_us = 0;
     std::string url = "udpm://239.255.76.67:7460?ttl=0", lanes = "on";
     app.add_option("--processes", processes, "Robot processes")->capture_default_str();
     app.add_option("--rounds", rounds, "Rounds")->capture_default_str();
@@ -109,6 +111,8 @@ static int program_main(int argc, char** argv) {
     app.add_option("--lcm-url", url, "Base LCM URL")->capture_default_str();
     app.add_option("--lanes", lanes, "on: a data lane per process; off: one URL; direct: lanes read without LCM's receive thread")
         ->check(CLI::IsMember({"on", "off", "direct"}));
+    app.add_option("--spin-us", spin_us, "Wait for a round's replies this long without sleeping, then sleep")
+        ->capture_default_str()->check(CLI::Range(0, 100000));
     TROUPE_CLI_PARSE(app, argc, argv)
     const bool direct = lanes == "direct";
     const bool on = lanes != "off";
@@ -142,6 +146,8 @@ static int program_main(int argc, char** argv) {
             (on ? *data[static_cast<std::size_t>(k)] : control).publish(channels[static_cast<std::size_t>(k)], message.data(), static_cast<unsigned>(message.size()));
         const auto sent = Clock::now();
         const auto give_up = sent + std::chrono::milliseconds(200);
+        const auto spin_until = sent + std::chrono::microseconds(spin_us);
+        while (counter.replies < processes && Clock::now() < spin_until) replies_in.wait(0);
         while (counter.replies < processes && Clock::now() < give_up) replies_in.wait(50);
         send_us.add(sent - began);
         replies_us.add(Clock::now() - sent);
@@ -168,7 +174,8 @@ static int program_main(int argc, char** argv) {
         kill(pid, SIGKILL);
         waitpid(pid, &status, WNOHANG);
     }
-    const std::string key = "lcm_floor_" + std::string(direct ? "direct" : on ? "lanes" : "onegroup") + "_" + std::to_string(processes) + "p";
+    const std::string key = "lcm_floor_" + std::string(direct ? "direct" : on ? "lanes" : "onegroup") + (spin_us > 0 ? "_spin" : "") + "_" +
+                            std::to_string(processes) + "p";
     std::printf("%s_rounds_per_s: %.0f\n", key.c_str(), rounds / wall);
     std::printf("%s_lost_rounds: %d\n", key.c_str(), lost);
     std::printf("%s_send_us_p50: %.1f\n", key.c_str(), send_us.percentile_us(0.5));

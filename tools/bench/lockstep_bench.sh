@@ -7,13 +7,14 @@
 # "on" every process has a trial secret: each command, MAC'd and checked. A
 # troupe-robot sends no STATE (--no-state), as troupe-run starts robots for a
 # trial it does not record; with STATE "on" each sends one a step, as for a
-# recording or a watcher.
+# recording or a watcher. With SPIN (µs, default 0) the server waits for each round's
+# commands that long without sleeping (troupe-server --spin-us) and the keys are *_spin_*.
 # Prints lockstep_<ROBOT>_* figures from the results file (lockstep_onegroup_* with LANES off, *_secret_* with SECRET on,
 # *_state_* with STATE on), and where a round's time went (the server's --round-times): *_round_<phase>_us_p50 and _p90
 # for prepare (what came in between rounds), readings_out, await (until the last command), step and the whole round.
-#   lockstep_bench.sh BUILD STEPS [ROBOT [LANES [SECRET [STATE]]]]
+#   lockstep_bench.sh BUILD STEPS [ROBOT [LANES [SECRET [STATE [SPIN]]]]]
 set -euo pipefail
-build=$1 steps=$2 kind=${3:-scripted} lanes=${4:-on} secret=${5:-off} state=${6:-off}
+build=$1 steps=$2 kind=${3:-scripted} lanes=${4:-on} secret=${5:-off} state=${6:-off} spin=${7:-0}
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 if [[ ${TROUPE_IN_NETNS:-0} != 1 ]]; then
   TROUPE_IN_NETNS=1 exec "$root/tools/in_netns.sh" "$0" "$@"
@@ -25,7 +26,7 @@ sed "s/^time_limit_s:.*/time_limit_s: $(awk "BEGIN{print $steps/10}")/" "$root/w
 url="udpm://239.255.76.67:7450?ttl=0"
 auth=()
 if [[ $secret == on ]]; then (umask 077; head -c 32 /dev/urandom | od -An -tx1 | tr -d ' \n' >"$dir/secret"); auth=(--secret-file "$dir/secret"); fi
-"$build/bin/troupe-server" "$dir/world.yaml" --lcm-url "$url" --results "$dir/r.json" --quiet --snapshot-every 0 --status-every 100 --seed 1 --round-times "${auth[@]}" &
+"$build/bin/troupe-server" "$dir/world.yaml" --lcm-url "$url" --results "$dir/r.json" --quiet --snapshot-every 0 --status-every 100 --seed 1 --round-times --spin-us "$spin" "${auth[@]}" &
 server=$!
 for i in 0 1 2 3; do
   lane=(); [[ $lanes == on ]] && lane=(--data-lane $i)
@@ -37,10 +38,10 @@ for i in 0 1 2 3; do
   fi
 done
 wait $server
-/usr/bin/python3 - "$dir/r.json" "$kind" "$lanes" "$secret" "$state" <<'PY'
+/usr/bin/python3 - "$dir/r.json" "$kind" "$lanes" "$secret" "$state" "$spin" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-k = "lockstep_" + sys.argv[2] + ("" if sys.argv[3] == "on" else "_onegroup") + ("_secret" if sys.argv[4] == "on" else "") + ("_state" if sys.argv[5] == "on" else "")
+k = "lockstep_" + sys.argv[2] + ("" if sys.argv[3] == "on" else "_onegroup") + ("_secret" if sys.argv[4] == "on" else "") + ("_state" if sys.argv[5] == "on" else "") + ("_spin" if sys.argv[6] != "0" else "")
 wall = r["stepping_wall_time_s"]
 print(f"{k}_robots: {r['team_size']}")
 print(f"{k}_steps: {r['steps']}")

@@ -47,6 +47,10 @@ for a in standard timer probabilistic; do
 done
 # The Timer-based trial again with each robot sending its STATE (as when a trial is recorded or watched).
 "$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 3000 : 18000 )) timer on off on
+# And with the server spinning for each round's commands (troupe-server --spin-us 200), beside the floor spinning
+# the same (docs/PERFORMANCE.md, "Spinning for the commands").
+"$root/tools/bench/lockstep_bench.sh" "$build" $(( quick ? 3000 : 18000 )) timer on off off 200
+"$root/tools/in_netns.sh" "$bin/troupe-bench-lcm-floor" --processes 4 --rounds $(( quick ? 2000 : 20000 )) --lanes direct --spin-us 200 | grep -v lost_rounds
 # Lost datagrams: the same Timer-based trial with 1, 5 and 20 % of the trial's datagrams dropped (nftables in a
 # private namespace), as ratios to the loss-free run of the same round (docs/PERFORMANCE.md, "Lost datagrams").
 "$root/tools/bench/loss_bench.sh" "$build" $(( quick ? 1000 : 3000 )) 1 5 20
