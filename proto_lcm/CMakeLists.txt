@@ -52,11 +52,12 @@ if(TROUPE_BUILD_JAVA)
       OUTPUT ${TROUPE_JAR}
       COMMAND ${CMAKE_COMMAND} -E rm -rf ${gen}/java ${gen}/classes
       COMMAND ${LCM_GEN} --java --jpath ${gen}/java ${TROUPE_LCM_FILES}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/harden_java_decoders.py ${gen}/java/troupe_lcm ${TROUPE_LCM_FILES}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}/classes ${CMAKE_BINARY_DIR}/share
       COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -d ${gen}/classes -cp ${LCM_JAR} ${java_sources}
       COMMAND ${Java_JAR_EXECUTABLE} cf ${TROUPE_JAR} -C ${gen}/classes .
-      DEPENDS ${TROUPE_LCM_FILES}
-      COMMENT "lcm-gen + javac: troupe_lcm.jar for lcm-spy")
+      DEPENDS ${TROUPE_LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/harden_java_decoders.py
+      COMMENT "lcm-gen + javac: troupe_lcm.jar for lcm-spy (its decoders hardened: harden_java_decoders.py)")
     add_custom_target(troupe_lcm_jar ALL DEPENDS ${TROUPE_JAR})
   else()
     message(WARNING "No javac or lcm.jar: the Java types for lcm-spy are not built")

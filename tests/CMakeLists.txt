@@ -114,6 +114,9 @@ if(TROUPE_BUILD_JAVA AND TARGET troupe_lcm_jar)
   add_test(NAME lcm_spy_finds_every_troupe_type
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenario/spy_finds_types.sh ${PROJECT_SOURCE_DIR}/tools/troupe ${CMAKE_BINARY_DIR})
   set_tests_properties(lcm_spy_finds_every_troupe_type PROPERTIES TIMEOUT 90 LABELS scenario)
+  add_test(NAME JavaDecoders.RefuseAGarbledCountOrLengthBeforeAllocating
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/java/garbled_decoders.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(JavaDecoders.RefuseAGarbledCountOrLengthBeforeAllocating PROPERTIES TIMEOUT 60 LABELS unit)
 endif()
 
 # The viewer, as a person would check it: a real trial, troupe-view, and a
