@@ -218,6 +218,25 @@ TEST(RunnerScenario, TheInProcessEngineEndsEveryTrialInExactlyTheStateOfTheTrial
     EXPECT_EQ(compared, 4);
 }
 
+// --spin-us reaches each trial's troupe-server and changes how it waits, not the trial.
+TEST(RunnerScenario, TrialsWhoseServersSpinEndInTheStateOfTheInProcessOnes) {
+    Scene s;
+    const std::string file = small_experiment(s, 150, 1);
+    ASSERT_EQ(run_experiment(s, file, "lcm", {"--spin-us", "200", "--jobs", "1"}), 0) << s.log_text();
+    ASSERT_EQ(run_experiment(s, file, "inprocess", {"--engine", "inprocess"}), 0) << s.log_text();
+    int compared = 0;
+    for (auto [dir, a, b] : twin_results(s)) {
+        for (json* j : {&a, &b})
+            for (const char* k : {"mode", "wall_time_s", "stepping_wall_time_s", "counters", "world_file"}) j->erase(k);
+        EXPECT_EQ(a.dump(1), b.dump(1)) << dir.filename();
+        ++compared;
+    }
+    EXPECT_EQ(compared, 2);
+    // In process no one waits for a command: the option is refused there, by name.
+    EXPECT_EQ(run_experiment(s, file, "refused", {"--engine", "inprocess", "--spin-us", "200"}), 2) << s.log_text();
+    EXPECT_NE(s.log_text().find("--spin-us is for --engine lcm"), std::string::npos) << s.log_text();
+}
+
 TEST(RunnerScenario, WorldEventsGiveTheSameTrialOverLcmAndInProcess) {
     // Every kind of event, robots killed and started by troupe-run as the server announces them.
     Scene s;

@@ -96,10 +96,11 @@ void write_outputs(const std::string& root, const std::string& title, const std:
 
 int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& engine, const std::string& url,
               double timeout_s, bool record, const std::string& launcher, const std::vector<std::string>& hosts,
-              const std::string& record_format, int threads) {
+              const std::string& record_format, int threads, int spin_us) {
     RunOptions opt{engine, bin_dir(), url, timeout_s, record, launcher, hosts};
     opt.record_format = record_format;
     opt.threads = threads;
+    opt.spin_us = spin_us;
     const TrialOutcome o = run_trial(spec, out, opt, g_stop);
     if (!o.ok) std::fprintf(stderr, "troupe-run: trial %s failed: %s\n", spec.key.c_str(), o.reason.c_str());
     else std::fprintf(stderr, "troupe-run: trial done: %s/results.json\n", out.c_str());
@@ -109,7 +110,7 @@ int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& 
 int cmd_experiment(const std::string& file, const std::string& engine, int jobs, const std::string& shard_text,
                    std::string out, double timeout_s, bool plots, int port_base, bool record, const std::string& record_format,
                    const std::string& launcher,
-                   const std::vector<std::string>& hosts, int threads) {
+                   const std::vector<std::string>& hosts, int threads, int spin_us) {
     ExperimentDef e;
     try {
         e = load_experiment_file(file);
@@ -319,6 +320,7 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
             if (record) args.insert(args.end(), {"--record", "--record-format", record_format});
             // Trials side by side take a core each; one trial alone may take them all (in process).
             args.insert(args.end(), {"--threads", std::to_string(threads > 0 ? threads : (jobs > 1 ? 1 : 0))});
+            if (spin_us > 0) args.insert(args.end(), {"--spin-us", std::to_string(spin_us)});
             if (!t.condition.empty()) args.insert(args.end(), {"--condition", t.condition});
             if (!t.reading.empty()) args.insert(args.end(), {"--reading", t.reading});
             for (const Setting& s : t.settings) args.insert(args.end(), {"--set", s.key + "=" + troupe::number_text_exact(s.value)});
@@ -451,6 +453,10 @@ static int program_main(int argc, char** argv) {
     const char* threads_help = "Threads that sense the robots (any number gives the same trial bit for bit). 0: in process "
                                "the machine's cores, over LCM 1 for troupe-server (the robots' processes want the others)";
     trial->add_option("--threads", threads, threads_help)->capture_default_str()->check(CLI::Range(0, 1024));
+    int spin_us = 0;
+    const char* spin_help = "Over LCM: troupe-server waits for each round's commands this long without sleeping, then sleeps "
+                            "(troupe-server --spin-us; the same trial, faster on a machine it has to itself)";
+    trial->add_option("--spin-us", spin_us, spin_help)->capture_default_str()->check(CLI::Range(0, 100000));
     bool record = false;
     trial->add_flag("--record", record, "Also write the trial's traffic to OUT/trial.lcmlog (an LCM event log; troupe-view --replay)");
     std::string record_format = "lcmlog";
@@ -478,6 +484,8 @@ static int program_main(int argc, char** argv) {
     experiment->add_option("--threads", threads, "Threads per trial (as for 'trial'). 0: 1 when --jobs > 1 (the trials "
                                                  "side by side take the cores), else as for 'trial'")
         ->capture_default_str()->check(CLI::Range(0, 1024));
+    experiment->add_option("--spin-us", spin_us, std::string(spin_help) + "; each trial's server spins, so keep it for --jobs 1")
+        ->capture_default_str()->check(CLI::Range(0, 100000));
     experiment->add_option("--launcher", launcher, std::string(launcher_help) + "; trials then run with ttl=1 outside a private network namespace");
     experiment->add_option("--hosts", hosts, "Hosts for {host}, comma-separated")->delimiter(',');
 
@@ -500,6 +508,10 @@ static int program_main(int argc, char** argv) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
+    if (spin_us > 0 && engine != "lcm") {
+        std::fprintf(stderr, "troupe-run: --spin-us is for --engine lcm: in process no one waits for a robot's command\n");
+        return troupe::kExitUsage;
+    }
     if (const std::string why = check_launcher(launcher, hosts); !why.empty()) {
         std::fprintf(stderr, "troupe-run: %s\n", why.c_str());
         return troupe::kExitUsage;
@@ -517,7 +529,7 @@ static int program_main(int argc, char** argv) {
                 out << list;
                 spec.events_yaml = out.c_str();
             }
-            return cmd_trial(spec, trial_out, engine, url, timeout_s, record, launcher, hosts, record_format, threads);
+            return cmd_trial(spec, trial_out, engine, url, timeout_s, record, launcher, hosts, record_format, threads, spin_us);
         }
         if (*experiment) {
             // The kernel binds send sockets to ports from its ephemeral range; one there takes a lane's port for good.
@@ -534,7 +546,7 @@ static int program_main(int argc, char** argv) {
         }
         if (app.got_subcommand("score")) return serve_scores(std::cin, std::cout) > 0 ? 1 : 0;
         if (*experiment)
-            return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, record_format, launcher, hosts, threads);
+            return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, record_format, launcher, hosts, threads, spin_us);
         return cmd_merge(dirs, merge_out, !no_plots);
     } catch (const std::bad_alloc&) {
         throw;  // run_main's to report

@@ -426,6 +426,7 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
         if (!spec.params.empty()) server_args.insert(server_args.end(), {"--record-params", spec.params});
     }
     server_args.insert(server_args.end(), {"--threads", std::to_string(opt.threads > 0 ? opt.threads : 1)});
+    if (opt.spin_us > 0) server_args.insert(server_args.end(), {"--spin-us", std::to_string(opt.spin_us)});
     Process server(server_args, log, secret.inherit());
     for (const std::string& name : names) robots.start(name);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(opt.timeout_s);

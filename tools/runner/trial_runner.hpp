@@ -42,6 +42,8 @@ struct RunOptions {
     // over LCM troupe-server's --threads. 0: the machine's cores in process, 1 over LCM
     // (where the robots' processes want the other cores).
     int threads = 0;
+    // Over LCM: troupe-server's --spin-us (0: it sleeps at once while it waits for commands).
+    int spin_us = 0;
 };
 
 // What the launcher template runs: the template with {host} and {command}
