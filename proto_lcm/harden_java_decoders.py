@@ -7,18 +7,20 @@ byte of either, so one garbled datagram can ask a JVM for gigabytes (or throw
 NegativeArraySizeException). In each `_decodeRecursive`:
 
   - before `this.X = new T[(int) N];` with N a field: a check that 0 <= N and,
-    when the bytes come from a message (lcm.lcm.LCMDataInputStream, as LCM's
-    subscriptions and lcm-spy hand them over), that N elements of T's fewest
-    bytes fit in what is left of it;
+    when the bytes come from a message (lcm.lcm.LCMDataInputStream: the
+    byte[] constructor, LCM's subscriptions, lcm-spy), that N elements of T's
+    fewest bytes fit in what is left of it (from another DataInput only the
+    sign can be checked);
   - a string's length must be at least 1 (it counts the terminating NUL) and
     fit in what is left.
 
-Either failing throws java.io.IOException naming the type and field, which is
-what the decoder throws for a message cut short anyway. An element's fewest
-bytes come from the .lcm files: a number's size, 5 for a string (its length and
-NUL), and for a struct its fields with every variable-length array empty. An
-array of arrays with a variable dimension stops the build (none in troupe).
-The C++ decoders have the same bounds (harden_decoders.py).
+Either failing throws java.io.EOFException (an IOException) naming the type and
+field: what the decoder throws for a message cut short anyway. An element's
+fewest bytes come from the .lcm files: a number's size, 5 for a string (its
+length and NUL), and for a struct its fields with every variable-length array
+empty (at least 1). An array of arrays with a size taken from the message stops
+the build (none in troupe), and so does any allocation from the message left
+without its check. The C++ decoders have the same bounds (harden_decoders.py).
 
     harden_java_decoders.py DIR_OF_GENERATED_JAVA FILE.lcm...
 """
@@ -32,7 +34,9 @@ JAVA_BYTES = {"byte": 1, "boolean": 1, "short": 2, "int": 4, "float": 4, "long":
 FIELD = re.compile(r"^\s*([\w.]+)\s+(\w+)((?:\s*\[\s*\w+\s*\])*)\s*;\s*$")
 STRUCT = re.compile(r"struct\s+(\w+)\s*\{(.*?)\}", re.S)
 DECODE = re.compile(r"public void _decodeRecursive\(DataInput ins\) throws IOException\s*\{(.*?)\n    \}\n", re.S)
-ARRAY = re.compile(r"^([ \t]*)this\.(\w+) = new ([\w.]+)\[\(int\) ([A-Za-z_]\w*)\](\[[^\]]*\])*;$", re.M)
+# An array allocated in a decoder: its element type and every size, e.g. `this.cells = new float[(int) rows][(int) 3];`.
+ARRAY = re.compile(r"^([ \t]*)this\.(\w+) = new ([\w.]+)((?:\[\(int\) \w+\])+);$", re.M)
+SIZES = re.compile(r"\[\(int\) (\w+)\]")
 STRING = re.compile(r"__strbuf = new char\[ins\.readInt\(\)-1\];(.*?this\.(\w+)(?:\[\w+\])* = new String\(__strbuf\);)")
 FROM_MESSAGE = "ins instanceof lcm.lcm.LCMDataInputStream"
 LEFT = "((lcm.lcm.LCMDataInputStream) ins).available()"
@@ -65,7 +69,9 @@ def fewest_bytes(name, table, seen=()):
     """The fewest bytes a value of this .lcm type takes on the wire."""
     if name in PRIMITIVE_BYTES:
         return PRIMITIVE_BYTES[name]
-    if name not in table or name in seen:
+    if name in seen:
+        raise Unbounded(f"the struct '{name}' holds itself")
+    if name not in table:
         raise Unbounded(f"no .lcm struct '{name}'")
     total = 0
     for type_name, dims in table[name]:
@@ -75,7 +81,7 @@ def fewest_bytes(name, table, seen=()):
         for d in dims:
             count *= int(d)
         total += count * fewest_bytes(type_name, table, seen + (name,))
-    return total
+    return max(1, total)  # as lcm_wire_minimum.hpp: an empty struct still bounds a count
 
 
 def element_bytes(java_type, table):
@@ -86,26 +92,54 @@ def element_bytes(java_type, table):
 
 def harden_decoder(body, type_name, table):
     def array(m):
-        indent, field, java_type, count, more = m.group(1), m.group(2), m.group(3), m.group(4), m.group(5)
-        if more:
-            raise Unbounded(f"{type_name}.{field}: an array of arrays cannot be bounded by its first count")
-        least = element_bytes(java_type, table)
-        return (f"{indent}if ({count} < 0 || ({FROM_MESSAGE} && (long) {count} * {least} > {LEFT}))\n"
-                f"{indent}    throw new IOException(\"troupe_lcm.{type_name}.{field}: a count of \" + {count} + \" is more than the message holds\");\n"
+        indent, field, java_type = m.group(1), m.group(2), m.group(3)
+        sizes = SIZES.findall(m.group(4))
+        if all(size.isdigit() for size in sizes):
+            return m.group(0)  # a fixed size, not the message's
+        if len(sizes) > 1:
+            raise Unbounded(f"{type_name}.{field}: an array of arrays sized from the message cannot be bounded")
+        count, least = sizes[0], element_bytes(java_type, table)
+        # Divided, not multiplied: an int64 count times the element's bytes could overflow.
+        return (f"{indent}if ({count} < 0 || ({FROM_MESSAGE} && {count} > {LEFT} / {least}))\n"
+                f"{indent}    throw new java.io.EOFException({guard_text(type_name, field, 'a count')} + {count});\n"
                 f"{m.group(0)}")
 
     def string(m):
         field = m.group(2)
         return ("{ final int __len = ins.readInt(); "
                 f"if (__len <= 0 || ({FROM_MESSAGE} && __len > {LEFT})) "
-                f"throw new IOException(\"troupe_lcm.{type_name}.{field}: a string length of \" + __len + \" is more than the message holds\"); "
+                f"throw new java.io.EOFException({guard_text(type_name, field, 'a string length')} + __len); "
                 "__strbuf = new char[__len-1]; }" + m.group(1))
 
     return STRING.sub(string, ARRAY.sub(array, body))
 
 
+def guard_text(type_name, field, what):
+    return f'"{type_name}.{field}: the message cannot hold {what} of "'
+
+
 def harden(text, type_name, table):
+    if len(DECODE.findall(text)) != 1:
+        raise Unbounded("not one _decodeRecursive(DataInput) as lcm-gen 1.3.1 writes it")
     return DECODE.sub(lambda m: m.group(0).replace(m.group(1), harden_decoder(m.group(1), type_name, table)), text)
+
+
+def left_unchecked(text, type_name):
+    """The allocations from a message that harden() left without their own check just before them."""
+    body = DECODE.search(text).group(1)
+    lines = body.splitlines()
+    left = []
+    for k, line in enumerate(lines):
+        m = ARRAY.match(line)
+        if not m or all(size.isdigit() for size in SIZES.findall(m.group(4))):
+            continue
+        if k < 2 or guard_text(type_name, m.group(2), "a count") not in lines[k - 1] or "if (" not in lines[k - 2]:
+            left.append(line.strip())
+    # A string sized from the message anywhere in the file, other than through the checked length.
+    # (The encoders' `new char[this.X.length()]` are sized from the object being sent.)
+    left += [f"new char[{rest}..." for rest in re.findall(r"new char\[(.{0,24})", text)
+             if not rest.startswith("__len-1]") and not rest.startswith("this.")]
+    return left
 
 
 def main():
@@ -117,12 +151,8 @@ def main():
         except Unbounded as e:
             sys.exit(f"harden_java_decoders.py: {path.name}: {e}")
         # Every allocation sized from a message is checked, or the build stops.
-        for body in DECODE.findall(hardened):
-            for m in ARRAY.finditer(body):
-                if "more than the message holds" not in body[max(0, m.start() - 300):m.start()]:
-                    sys.exit(f"harden_java_decoders.py: {path.name}: '{m.group(0).strip()}' is left unchecked")
-            if "new char[ins.readInt()-1]" in body:
-                sys.exit(f"harden_java_decoders.py: {path.name}: a string decoder is left unchecked")
+        for line in left_unchecked(hardened, path.stem):
+            sys.exit(f"harden_java_decoders.py: {path.name}: '{line}' is left unchecked")
         if hardened != text:
             path.write_text(hardened)
 

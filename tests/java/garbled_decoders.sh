@@ -9,4 +9,4 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 cp="/usr/share/java/lcm.jar:$build/share/troupe_lcm.jar"
 javac -nowarn -d "$dir" -cp "$cp" "$here/GarbledDecoders.java"
-exec java -Xmx32m -cp "$cp:$dir" GarbledDecoders
+java -Xmx32m -cp "$cp:$dir" GarbledDecoders "$build/share/troupe_lcm.jar"
