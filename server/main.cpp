@@ -68,8 +68,9 @@ static int program_main(int argc, char** argv) {
                    "Lock-step: the shortest wait before readings go again to a robot that has not answered (and the least margin over its answer time)")
         ->capture_default_str()->check(CLI::Range(0.01, 60000.0));
     app.add_option("--spin-us", opt.spin_us,
-                   "Lock-step: after a round's readings go out, wait for the commands this long without sleeping, then sleep "
-                   "(for a trial alone on its machine: spinning takes a core from anything beside it; the trial is the same)")
+                   "Lock-step: after a round's readings go out, wait for the commands this long without sleeping, then sleep, "
+                   "while every robot is on a data lane (for a trial alone on its machine: spinning takes a core from anything "
+                   "beside it; the trial is the same)")
         ->capture_default_str()->check(CLI::Range(0, 100000));
     app.add_option("--start-wait-ms", opt.start_wait_ms, "Lock-step: wait this long for every robot to attach, then start anyway")
         ->capture_default_str()->check(CLI::NonNegativeNumber);
@@ -118,7 +119,7 @@ static int program_main(int argc, char** argv) {
 
     if (lockstep && app.count("--realtime") > 0) {
         std::fprintf(stderr, "troupe-server: --lockstep and --realtime exclude each other\n");
-        return 2;
+        return troupe::kExitUsage;
     }
     if (app.count("--realtime") > 0 && opt.spin_us > 0) {
         std::fprintf(stderr, "troupe-server: --spin-us is for lock-step: in real time the server sleeps until each step is due\n");

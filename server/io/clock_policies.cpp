@@ -85,9 +85,11 @@ bool LockStepClock::await_round(const std::atomic<bool>& stop) {
     for (std::size_t i = 0; i < resends_.size() && i < s_.links.size(); ++i)
         if (resends_[i].awaited) resend_at = std::min(resend_at, resends_[i].due);
     std::int64_t drops = net_.command_lane_drops();
-    // --spin-us: the first part of the wait polls without sleeping, so that neither the server's wake-up
-    // nor the robots' waking of it lies on the round (docs/PERFORMANCE.md, "Spinning for the commands").
-    const auto spin_until = Clock::now() + std::chrono::microseconds(s_.opt.spin_us);
+    // --spin-us: the first part of the wait polls without sleeping, so that the server's own sleep and
+    // wake-up are not on the round (docs/PERFORMANCE.md, "Spinning for the commands"). Only while every
+    // robot's commands come on a lane this thread reads: through LCM's receive thread, which wants a core
+    // too, spinning measured slower.
+    const auto spin_until = Clock::now() + std::chrono::microseconds(every_command_on_a_lane() ? s_.opt.spin_us : 0);
     while (!stop && !s_.trial.finished() && s_.links.awaiting() > 0) {
         auto now = Clock::now();
         if (now >= deadline) {
@@ -115,6 +117,13 @@ bool LockStepClock::await_round(const std::atomic<bool>& stop) {
     if (stop || s_.trial.finished()) return false;
     sample_round_trips();
     detach_the_silent();
+    return true;
+}
+
+bool LockStepClock::every_command_on_a_lane() const {
+    if (s_.opt.spin_us == 0) return false;
+    for (int i = 0; i < static_cast<int>(s_.links.size()); ++i)
+        if (s_.links[i].attached && s_.links[i].lane < 0) return false;
     return true;
 }
 

@@ -31,6 +31,8 @@ public:
 
 private:
     void detach_the_silent();
+    // Every attached robot's commands come on a lane (read in this thread), none through LCM's receive thread.
+    bool every_command_on_a_lane() const;
     // A robot's timer, made afresh for each of its attachments (a new process may be nearer or farther).
     RetransmitTimer& timer_of(int i);
     // Readings again to each robot still silent whose timeout is over; the next time one is due.

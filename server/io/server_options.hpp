@@ -36,7 +36,8 @@ struct ServerOptions {
     int resend_ms = 100;
     int resend_min_us = 250;
     // Lock-step: after a round's readings go out, poll for the commands this long without sleeping, then sleep
-    // until they come (0: sleep at once). For a trial alone on its machine; it takes a core from anything beside it.
+    // until they come (0: sleep at once), while every robot is on a lane. For a trial alone on its machine; it
+    // takes a core from anything beside it.
     int spin_us = 0;
     int start_wait_ms = 10000;       // lock-step: how long to wait for every robot before starting anyway
     int watchdog_ms = 500;           // real-time: a command older than this stops the robot

@@ -63,7 +63,10 @@ TEST(InputScenario, ASpinOutOfRangeOrInRealTimeIsRefusedByName) {
     Scene s;
     for (const char* spin : {"-1", "100001", "lots"})
         EXPECT_EQ(run(s, {kBin + "/troupe-server", troupe::test::kEnv1, "--lcm-url", s.url(), "--spin-us", spin}), 2) << spin << "\n" << s.log_text();
-    EXPECT_TRUE(logged(s, "--spin-us")) << s.log_text();
+    const std::string log = s.log_text();
+    std::size_t named = 0;
+    for (std::size_t at = log.find("--spin-us"); at != std::string::npos; at = log.find("--spin-us", at + 1)) ++named;
+    EXPECT_GE(named, 3u) << "each refusal names the option\n" << log;
     EXPECT_EQ(run(s, {kBin + "/troupe-server", troupe::test::kEnv1, "--lcm-url", s.url(), "--spin-us", "100", "--realtime", "2"}), 2)
         << s.log_text();
     EXPECT_TRUE(logged(s, "troupe-server: --spin-us is for lock-step")) << s.log_text();

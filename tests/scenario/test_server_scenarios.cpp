@@ -19,7 +19,6 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <sstream>
 #include <string>
 
 using nlohmann::json;
@@ -287,16 +286,13 @@ TEST(Scenario, RoundTimesShowASlowRobotAsTheWaitForItsCommand) {
 }
 
 namespace {
-// The CPU time a process has had so far, its threads' user and system time together (/proc/PID/stat).
-double cpu_seconds(pid_t pid) {
-    std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::istringstream fields(stat.substr(stat.rfind(')') + 2));  // after the command's name, which may hold spaces
-    std::string field;
-    double ticks = 0;
-    for (int k = 3; k <= 15 && fields >> field; ++k)
-        if (k >= 14) ticks += std::stod(field);  // fields 14 and 15: utime, stime
-    return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
+// How long a process's main thread has been on a CPU or waiting in the run queue for one, in seconds
+// (/proc/PID/schedstat): a thread that never sleeps is one or the other all the time, however loaded the machine.
+double runnable_seconds(pid_t pid) {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/schedstat");
+    double on_cpu_ns = -1, waiting_ns = -1;
+    in >> on_cpu_ns >> waiting_ns;
+    return in ? (on_cpu_ns + waiting_ns) / 1e9 : -1.0;
 }
 }  // namespace
 
@@ -314,8 +310,9 @@ TEST(Scenario, SpinningForTheCommandsGivesTheSameTrial) {
         auto args = server_args(s, world, file);
         if (run == 1) args.insert(args.end(), {"--spin-us", "500"});
         Process server(args, s.log());
-        Process a(robot_args(s, "robot0", {"--mode", "wander", "--turn", "0.2"}), s.log());
-        Process b(robot_args(s, "robot1", {"--mode", "wander", "--turn", "-0.3"}), s.log());
+        // On data lanes: a server spins only for commands it reads itself.
+        Process a(robot_args(s, "robot0", {"--mode", "wander", "--turn", "0.2", "--data-lane", "0"}), s.log());
+        Process b(robot_args(s, "robot1", {"--mode", "wander", "--turn", "-0.3", "--data-lane", "1"}), s.log());
         ASSERT_EQ(server.wait_for(60s), 0) << s.log_text();
         results[run] = s.results(file);
     }
@@ -325,26 +322,39 @@ TEST(Scenario, SpinningForTheCommandsGivesTheSameTrial) {
 }
 
 // The spin is a bound, not a busy wait: a robot that takes 5 ms to answer finds the server asleep for
-// most of each round, not holding a core for the whole trial.
+// most of each round, not holding a core for the whole trial. And a robot off the lanes, whose commands
+// come through LCM's receive thread, finds it asleep however long the spin asked for.
 TEST(Scenario, ASpinningServerSleepsThroughASlowRobotsRound) {
     Scene s;
     const std::string world = s.write_world("w.yaml", one_robot_world(200));
-    auto args = server_args(s, world, "r.json");
-    args.insert(args.end(), {"--spin-us", "200"});
-    Process server(args, s.log());
-    Process robot(robot_args(s, "robot0", {"--mode", "wander", "--slow-ms", "5"}), s.log());
-    std::this_thread::sleep_for(1s);  // attached and stepping
-    const double cpu_before = cpu_seconds(server.pid());
-    const auto wall_before = std::chrono::steady_clock::now();
-    std::this_thread::sleep_for(2s);
-    const double cpu = cpu_seconds(server.pid()) - cpu_before;
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_before).count();
-    ASSERT_TRUE(server.running()) << s.log_text();
-    // About 200 µs of each 5 ms round, and the steps themselves: some 5 %. Spinning throughout would be 100 %.
-    EXPECT_LT(cpu, 0.3 * wall) << cpu << " s of CPU in " << wall << " s";
-    server.kill(SIGTERM);
-    EXPECT_EQ(server.wait_for(10s), 3) << s.log_text();
-    EXPECT_GT(s.results("r.json")["steps"].get<int>(), 100);
+    struct Case {
+        const char* spin_us;
+        std::vector<std::string> lane;
+    };
+    for (const Case& c : {Case{"200", {"--data-lane", "0"}}, Case{"100000", {}}}) {
+        SCOPED_TRACE(std::string("--spin-us ") + c.spin_us + (c.lane.empty() ? ", no lane" : ", on a lane"));
+        const std::string file = std::string("r") + c.spin_us + ".json";
+        auto args = server_args(s, world, file);
+        args.insert(args.end(), {"--spin-us", c.spin_us});
+        Process server(args, s.log());
+        std::vector<std::string> robot{"--mode", "wander", "--slow-ms", "5"};
+        robot.insert(robot.end(), c.lane.begin(), c.lane.end());
+        Process slow(robot_args(s, "robot0", robot), s.log());
+        std::this_thread::sleep_for(1s);  // attached and stepping
+        const double before = runnable_seconds(server.pid());
+        const auto wall_before = std::chrono::steady_clock::now();
+        std::this_thread::sleep_for(2s);
+        const double runnable = runnable_seconds(server.pid()) - before;
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_before).count();
+        ASSERT_TRUE(server.running()) << s.log_text();
+        ASSERT_GE(before, 0.0) << "no /proc/" << server.pid() << "/schedstat";
+        // About 200 µs of each 5 ms round and the steps themselves: some 6-10 %, more waiting for a core on a
+        // loaded machine. Spinning throughout is runnable all the time (99.6 % measured, loaded or not).
+        EXPECT_LT(runnable, 0.6 * wall) << runnable << " s runnable in " << wall << " s";
+        server.kill(SIGTERM);
+        EXPECT_EQ(server.wait_for(10s), 3) << s.log_text();
+        EXPECT_GT(s.results(file)["steps"].get<int>(), 300) << "the robot was stepping all along";
+    }
 }
 
 TEST(Scenario, ASupervisorEventAppliesAtTheStepItNamesAndIsRecordedLikeAScriptedOne) {

@@ -41,7 +41,7 @@ wait $server
 /usr/bin/python3 - "$dir/r.json" "$kind" "$lanes" "$secret" "$state" "$spin" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-k = "lockstep_" + sys.argv[2] + ("" if sys.argv[3] == "on" else "_onegroup") + ("_secret" if sys.argv[4] == "on" else "") + ("_state" if sys.argv[5] == "on" else "") + ("_spin" if sys.argv[6] != "0" else "")
+k = "lockstep_" + sys.argv[2] + ("" if sys.argv[3] == "on" else "_onegroup") + ("_secret" if sys.argv[4] == "on" else "") + ("_state" if sys.argv[5] == "on" else "") + ("_spin" if int(sys.argv[6]) > 0 else "")
 wall = r["stepping_wall_time_s"]
 print(f"{k}_robots: {r['team_size']}")
 print(f"{k}_steps: {r['steps']}")
