@@ -12,7 +12,9 @@ and a string's length counts its terminating NUL, so:
     of X's type fit in the bytes left (a count of one-byte elements would let a
     64 kB bundle claim 65,000 readings, 21 MB in memory);
   - `if(LEN > maxlen - pos) return -1;` becomes `if(LEN <= 0 || LEN > maxlen - pos) return -1;`;
-  - the header includes lcm_wire_minimum.hpp.
+  - the header includes lcm_wire_minimum.hpp;
+  - `decode`'s fingerprint starts at 0: read only after a successful read of it, but
+    gcc's -Wmaybe-uninitialized cannot see that and warned in every file that decodes.
 
 A resize it cannot bound (an array of arrays, whose rows may be empty) stops the
 build, naming the header, rather than leaving a decoder unchecked.
@@ -43,7 +45,7 @@ def harden(text):
     hardened = STRING.sub(lambda m: f"if({m.group(1)} <= 0 || {m.group(1)} > maxlen - pos) return -1;", hardened)
     if hardened != text:
         hardened = hardened.replace(CORETYPES, CORETYPES + '#include "lcm_wire_minimum.hpp"\n', 1)
-    return hardened
+    return hardened.replace("    int64_t msg_hash;\n", "    int64_t msg_hash = 0;\n")
 
 
 def unchecked(text):
