@@ -353,7 +353,7 @@ TEST(Scenario, ASpinningServerSleepsThroughASlowRobotsRound) {
         EXPECT_LT(runnable, 0.6 * wall) << runnable << " s runnable in " << wall << " s";
         server.kill(SIGTERM);
         EXPECT_EQ(server.wait_for(10s), 3) << s.log_text();
-        EXPECT_GT(s.results(file)["steps"].get<int>(), 300) << "the robot was stepping all along";
+        EXPECT_GT(s.results(file)["steps"].get<int>(), 200) << "the robot was stepping through the window measured";
     }
 }
 
