@@ -106,13 +106,10 @@ bool LockStepClock::await_round(const std::atomic<bool>& stop) {
             status_at = now + kLongRound;
         }
         if (now >= resend_at) resend_at = resend_due_readings(now);
-        if (now < spin_until) {
-            net_.handle(std::chrono::microseconds(0));
-            continue;
-        }
         const auto wake = std::min({deadline, resend_at, status_at});
-        net_.handle(std::max(std::chrono::microseconds(1),
-                             std::chrono::duration_cast<std::chrono::microseconds>(wake - Clock::now())));
+        net_.handle(now < spin_until ? std::chrono::microseconds(0)
+                                     : std::max(std::chrono::microseconds(1),
+                                                std::chrono::duration_cast<std::chrono::microseconds>(wake - Clock::now())));
     }
     if (stop || s_.trial.finished()) return false;
     sample_round_trips();
