@@ -152,8 +152,7 @@ TEST(FloodScenario, ATeamKilledByScriptedEventsAndRecoveredIsTheSameTrialOverLcm
     for (int k = 0; k < 2; ++k) {
         auto p = start_trial(s, engines[k], {"--engine", engines[k], "--time-limit-s", "40", "--events", s.path("events.yaml")});
         ASSERT_EQ(p->wait_for(120s), 0) << s.log_text();
-        results[k] = results_of(s, engines[k]);
-        for (const char* key : {"mode", "wall_time_s", "stepping_wall_time_s", "counters", "world_file"}) results[k].erase(key);
+        results[k] = troupe::test::trial_of(results_of(s, engines[k]));
     }
     EXPECT_EQ(results[0]["status"], "truncated");
     EXPECT_EQ(results[0]["steps"], 400);

@@ -23,8 +23,7 @@ TEST(RangerBumperScenario, SmallRobotsWithoutALaserForageOverLcmAsInProcess) {
                   s.log());
         ASSERT_EQ(p.wait_for(120s), 0) << s.log_text();
         std::ifstream in(s.path(std::string(engines[k]) + "/results.json"));
-        results[k] = json::parse(in);
-        for (const char* key : {"mode", "wall_time_s", "stepping_wall_time_s", "counters", "world_file"}) results[k].erase(key);
+        results[k] = troupe::test::trial_of(json::parse(in));
     }
     EXPECT_EQ(results[0].dump(1), results[1].dump(1));
     EXPECT_EQ(results[0]["end_reason"], "all_pucks_home");

@@ -208,9 +208,7 @@ TEST(RunnerScenario, TheInProcessEngineEndsEveryTrialInExactlyTheStateOfTheTrial
         EXPECT_EQ(b["mode"], "inprocess");
         // What only the transport knows (wall time, its counters, where the world file was) aside,
         // everything is equal: the trajectory, every deposit, every robot's and puck's record.
-        for (json* j : {&a, &b})
-            for (const char* k : {"mode", "wall_time_s", "stepping_wall_time_s", "counters", "world_file"}) j->erase(k);
-        EXPECT_EQ(a.dump(1), b.dump(1)) << dir.filename();
+        EXPECT_EQ(troupe::test::trial_of(a).dump(1), troupe::test::trial_of(b).dump(1)) << dir.filename();
         EXPECT_GT(a["robots"][0]["steps_reported"].get<int>(), 1000) << "the behaviours came over the wire";
         EXPECT_GE(a["robots"][0]["behaviours"].size(), 2u);
         ++compared;
@@ -226,9 +224,7 @@ TEST(RunnerScenario, TrialsWhoseServersSpinEndInTheStateOfTheInProcessOnes) {
     ASSERT_EQ(run_experiment(s, file, "inprocess", {"--engine", "inprocess"}), 0) << s.log_text();
     int compared = 0;
     for (auto [dir, a, b] : twin_results(s)) {
-        for (json* j : {&a, &b})
-            for (const char* k : {"mode", "wall_time_s", "stepping_wall_time_s", "counters", "world_file"}) j->erase(k);
-        EXPECT_EQ(a.dump(1), b.dump(1)) << dir.filename();
+        EXPECT_EQ(troupe::test::trial_of(a).dump(1), troupe::test::trial_of(b).dump(1)) << dir.filename();
         ++compared;
     }
     EXPECT_EQ(compared, 2);
@@ -259,8 +255,7 @@ TEST(RunnerScenario, WorldEventsGiveTheSameTrialOverLcmAndInProcess) {
                   s.log());
         ASSERT_EQ(p.wait_for(120s), 0) << s.log_text();
         std::ifstream in(s.path(std::string(engines[k]) + "/results.json"));
-        results[k] = json::parse(in);
-        for (const char* key : {"mode", "wall_time_s", "stepping_wall_time_s", "counters", "world_file"}) results[k].erase(key);
+        results[k] = troupe::test::trial_of(json::parse(in));
     }
     EXPECT_EQ(results[0].dump(1), results[1].dump(1));
     ASSERT_EQ(results[0]["events"].size(), 8u);

@@ -13,8 +13,6 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -34,6 +32,15 @@ std::string one_robot_world(double time_limit_s, const std::string& pucks = "") 
            "\narena: {width_m: 6, height_m: 6}\n"
            "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n" + pucks +
            "robots:\n  - {name: robot0, x_m: 3, y_m: 3, heading_deg: 180}\n";
+}
+
+// Two robots west of a red and a blue puck: a trial whose robots meet and whose pucks they may push.
+std::string two_robots_two_pucks_world(double time_limit_s) {
+    return "name: two\ntime_limit_s: " + std::to_string(time_limit_s) +
+           "\narena: {width_m: 6, height_m: 6}\n"
+           "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
+           "pucks: {list: [{x_m: 4, y_m: 3, colour: red}, {x_m: 4.5, y_m: 3, colour: blue}]}\n"
+           "robots:\n  - {name: robot0, x_m: 2, y_m: 2, heading_deg: 0}\n  - {name: robot1, x_m: 2, y_m: 4, heading_deg: 0}\n";
 }
 
 std::vector<std::string> server_args(const Scene& s, const std::string& world, const std::string& results, int offset = 0) {
@@ -211,11 +218,7 @@ TEST(Scenario, SignalWritesResultsMarkedIncomplete) {
 
 TEST(Scenario, SameSeedSameWorldGivesTheSameTrajectory) {
     Scene s;
-    const std::string world = s.write_world("w.yaml",
-        "name: two\ntime_limit_s: 60\narena: {width_m: 6, height_m: 6}\n"
-        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
-        "pucks: {list: [{x_m: 4, y_m: 3, colour: red}, {x_m: 4.5, y_m: 3, colour: blue}]}\n"
-        "robots:\n  - {name: robot0, x_m: 2, y_m: 2, heading_deg: 0}\n  - {name: robot1, x_m: 2, y_m: 4, heading_deg: 0}\n");
+    const std::string world = s.write_world("w.yaml", two_robots_two_pucks_world(60));
     std::string hashes[2];
     for (int run = 0; run < 2; ++run) {
         const std::string file = "r" + std::to_string(run) + ".json";
@@ -299,11 +302,7 @@ double runnable_seconds(pid_t pid) {
 // --spin-us changes how the server waits for a round's commands, never what the trial does.
 TEST(Scenario, SpinningForTheCommandsGivesTheSameTrial) {
     Scene s;
-    const std::string world = s.write_world("w.yaml",
-        "name: two\ntime_limit_s: 40\narena: {width_m: 6, height_m: 6}\n"
-        "home: {x_min_m: 0, x_max_m: 1, y_min_m: 0, y_max_m: 6}\n"
-        "pucks: {list: [{x_m: 4, y_m: 3, colour: red}, {x_m: 4.5, y_m: 3, colour: blue}]}\n"
-        "robots:\n  - {name: robot0, x_m: 2, y_m: 2, heading_deg: 0}\n  - {name: robot1, x_m: 2, y_m: 4, heading_deg: 0}\n");
+    const std::string world = s.write_world("w.yaml", two_robots_two_pucks_world(40));
     json results[2];
     for (int run = 0; run < 2; ++run) {
         const std::string file = "r" + std::to_string(run) + ".json";

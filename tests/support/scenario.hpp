@@ -96,4 +96,11 @@ inline std::string env1_with_limit(const Scene& s, double time_limit_s) {
     return s.write_world("env1.yaml", text);
 }
 
+// A results file less what only the transport knows (its mode, wall times, counters, where the world
+// file was): what is left is the trial itself, to compare between engines or ways of waiting.
+inline json trial_of(json results) {
+    for (const char* key : {"mode", "wall_time_s", "stepping_wall_time_s", "counters", "world_file"}) results.erase(key);
+    return results;
+}
+
 }  // namespace troupe::test
