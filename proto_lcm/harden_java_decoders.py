@@ -90,11 +90,17 @@ def element_bytes(java_type, table):
     return fewest_bytes(java_type.split(".")[-1], table)
 
 
+def sized_from_message(m):
+    """An ARRAY match's sizes, when one of them is a field of the message (not a number)."""
+    sizes = SIZES.findall(m.group(4))
+    return sizes if not all(size.isdigit() for size in sizes) else []
+
+
 def harden_decoder(body, type_name, table):
     def array(m):
         indent, field, java_type = m.group(1), m.group(2), m.group(3)
-        sizes = SIZES.findall(m.group(4))
-        if all(size.isdigit() for size in sizes):
+        sizes = sized_from_message(m)
+        if not sizes:
             return m.group(0)  # a fixed size, not the message's
         if len(sizes) > 1:
             raise Unbounded(f"{type_name}.{field}: an array of arrays sized from the message cannot be bounded")
@@ -131,7 +137,7 @@ def left_unchecked(text, type_name):
     left = []
     for k, line in enumerate(lines):
         m = ARRAY.match(line)
-        if not m or all(size.isdigit() for size in SIZES.findall(m.group(4))):
+        if not m or not sized_from_message(m):
             continue
         if k < 2 or guard_text(type_name, m.group(2), "a count") not in lines[k - 1] or "if (" not in lines[k - 2]:
             left.append(line.strip())

@@ -29,14 +29,6 @@ public class GarbledDecoders {
         return buffer.toByteArray();
     }
 
-    // Every message below has its count or length at byte 24: an 8-byte
-    // fingerprint, then 16 bytes of fields (four floats, or two int64s).
-    static byte[] with_int_at_24(byte[] message, int value) {
-        byte[] copy = message.clone();
-        ByteBuffer.wrap(copy).putInt(24, value);
-        return copy;
-    }
-
     static void expect_refused(String what, Decoder d, byte[] data, String field) {
         try {
             d.decode(data);
@@ -112,6 +104,8 @@ public class GarbledDecoders {
         System.out.println("sweep: " + types.size() + " types, " + decodes + " garbled decodes, " + refused + " refused, the rest decoded");
     }
 
+    // The message with a 4-byte word set. Each named case below garbles byte 24, its count or length: an
+    // 8-byte fingerprint, then 16 bytes of fields (four floats, or two int64s).
     static byte[] with_int_at(byte[] message, int at, int value) {
         byte[] copy = message.clone();
         ByteBuffer.wrap(copy).putInt(at, value);
@@ -126,16 +120,16 @@ public class GarbledDecoders {
         troupe_lcm.laser_data_t back = new troupe_lcm.laser_data_t(laser_bytes);
         if (back.count != 3 || back.ranges_m[2] != 1.5f) { System.out.println("FAIL a real scan does not decode"); ++failures; }
         Decoder as_laser = troupe_lcm.laser_data_t::new;
-        expect_refused("laser count 2^30", as_laser, with_int_at_24(laser_bytes, 1 << 30), "laser_data_t.ranges_m");
-        expect_refused("laser count -1", as_laser, with_int_at_24(laser_bytes, -1), "laser_data_t.ranges_m");
+        expect_refused("laser count 2^30", as_laser, with_int_at(laser_bytes, 24, 1 << 30), "laser_data_t.ranges_m");
+        expect_refused("laser count -1", as_laser, with_int_at(laser_bytes, 24, -1), "laser_data_t.ranges_m");
         // Four ranges claimed, three there: cut short, as lcm-gen's decoder always found.
-        expect_refused("laser count 4 of 3", as_laser, with_int_at_24(laser_bytes, 4), "laser_data_t.ranges_m");
+        expect_refused("laser count 4 of 3", as_laser, with_int_at(laser_bytes, 24, 4), "laser_data_t.ranges_m");
 
         troupe_lcm.readings_bundle_t bundle = new troupe_lcm.readings_bundle_t();
         bundle.robots = new troupe_lcm.robot_data_t[0];
         byte[] bundle_bytes = bytes_of(bundle::encode);
         if (new troupe_lcm.readings_bundle_t(bundle_bytes).robots_count != 0) { System.out.println("FAIL an empty bundle does not decode"); ++failures; }
-        expect_refused("bundle of 2^28 robots", troupe_lcm.readings_bundle_t::new, with_int_at_24(bundle_bytes, 1 << 28),
+        expect_refused("bundle of 2^28 robots", troupe_lcm.readings_bundle_t::new, with_int_at(bundle_bytes, 24, 1 << 28),
                        "readings_bundle_t.robots");
 
         troupe_lcm.header_t header = new troupe_lcm.header_t();
@@ -143,9 +137,9 @@ public class GarbledDecoders {
         byte[] header_bytes = bytes_of(header::encode);
         if (!new troupe_lcm.header_t(header_bytes).robot.equals("robot0")) { System.out.println("FAIL a header does not decode"); ++failures; }
         Decoder as_header = troupe_lcm.header_t::new;
-        expect_refused("name length 2^31-1", as_header, with_int_at_24(header_bytes, Integer.MAX_VALUE), "header_t.robot");
-        expect_refused("name length 0", as_header, with_int_at_24(header_bytes, 0), "header_t.robot");
-        expect_refused("name length INT_MIN", as_header, with_int_at_24(header_bytes, Integer.MIN_VALUE), "header_t.robot");
+        expect_refused("name length 2^31-1", as_header, with_int_at(header_bytes, 24, Integer.MAX_VALUE), "header_t.robot");
+        expect_refused("name length 0", as_header, with_int_at(header_bytes, 24, 0), "header_t.robot");
+        expect_refused("name length INT_MIN", as_header, with_int_at(header_bytes, 24, Integer.MIN_VALUE), "header_t.robot");
 
         sweep(args[0]);
         System.out.println(failures == 0 ? "every garbled count and length refused" : failures + " failure(s)");
