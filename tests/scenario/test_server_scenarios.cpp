@@ -291,11 +291,23 @@ TEST(Scenario, RoundTimesShowASlowRobotAsTheWaitForItsCommand) {
 namespace {
 // How long a process's main thread has been on a CPU or waiting in the run queue for one, in seconds
 // (/proc/PID/schedstat): a thread that never sleeps is one or the other all the time, however loaded the machine.
-double runnable_seconds(pid_t pid) {
-    std::ifstream in("/proc/" + std::to_string(pid) + "/schedstat");
-    double on_cpu_ns = -1, waiting_ns = -1;
-    in >> on_cpu_ns >> waiting_ns;
-    return in ? (on_cpu_ns + waiting_ns) / 1e9 : -1.0;
+// A process's main thread: its time on a core and how often it went to sleep (voluntary
+// context switches), so far. Neither grows with the load of other processes.
+struct MainThread {
+    double on_cpu_s = -1.0;
+    long sleeps = -1;
+};
+MainThread main_thread(pid_t pid) {
+    const std::string task = "/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid);
+    MainThread m;
+    std::ifstream schedstat(task + "/schedstat");
+    double on_cpu_ns = 0.0;
+    if (schedstat >> on_cpu_ns) m.on_cpu_s = on_cpu_ns / 1e9;
+    std::ifstream status(task + "/status");
+    const std::string key = "voluntary_ctxt_switches:";
+    for (std::string line; std::getline(status, line);)
+        if (line.rfind(key, 0) == 0) m.sleeps = std::stol(line.substr(key.size()));
+    return m;
 }
 }  // namespace
 
@@ -340,16 +352,22 @@ TEST(Scenario, ASpinningServerSleepsThroughASlowRobotsRound) {
         robot.insert(robot.end(), c.lane.begin(), c.lane.end());
         Process slow(robot_args(s, "robot0", robot), s.log());
         std::this_thread::sleep_for(1s);  // attached and stepping
-        const double before = runnable_seconds(server.pid());
+        const MainThread before = main_thread(server.pid());
         const auto wall_before = std::chrono::steady_clock::now();
         std::this_thread::sleep_for(2s);
-        const double runnable = runnable_seconds(server.pid()) - before;
+        const MainThread after = main_thread(server.pid());
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_before).count();
         ASSERT_TRUE(server.running()) << s.log_text();
-        ASSERT_GE(before, 0.0) << "no /proc/" << server.pid() << "/schedstat";
-        // About 200 µs of each 5 ms round and the steps themselves: some 6-10 %, more waiting for a core on a
-        // loaded machine. Spinning throughout is runnable all the time (99.6 % measured, loaded or not).
-        EXPECT_LT(runnable, 0.6 * wall) << runnable << " s runnable in " << wall << " s";
+        ASSERT_GE(before.on_cpu_s, 0.0) << "no schedstat for " << server.pid();
+        ASSERT_GE(before.sleeps, 0) << "no voluntary_ctxt_switches for " << server.pid();
+        // About 200 µs of each 5 ms round and the steps themselves: a few % of the time on a core. And it goes
+        // to sleep in every round: some 400 times in 2 s, fewer when a loaded machine makes the rounds longer.
+        // A server that spins through the round is on a core 1.98-2.00 s of 2 (less when other processes
+        // share the cores); on a lane it never sleeps (0 measured), off a lane it still does some 500 times,
+        // waiting on LCM's receive thread. Neither figure grows with the load of other processes.
+        const double on_cpu_s = after.on_cpu_s - before.on_cpu_s;
+        EXPECT_LT(on_cpu_s, 0.6 * wall) << on_cpu_s << " s on a core in " << wall << " s";
+        EXPECT_GE(after.sleeps - before.sleeps, 100) << "sleeps in " << wall << " s";
         server.kill(SIGTERM);
         EXPECT_EQ(server.wait_for(10s), 3) << s.log_text();
         EXPECT_GT(s.results(file)["steps"].get<int>(), 200) << "the robot was stepping through the window measured";
