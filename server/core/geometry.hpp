@@ -34,6 +34,32 @@ inline double wrap_angle(double a) {
     return a - kPi;
 }
 
+// atan2(y, x) within kRoughBearingErrorRad: a polynomial for atan on [0, 1]
+// (Abramowitz and Stegun 4.4.49, an error of 1.15e-5 rad with its rounded
+// coefficients) placed in its octant by arithmetic rather than branches, which
+// bearings in every direction would mispredict. Cheaper than atan2; for bounding
+// which beams can meet a disc, never for a reading. (0, 0) gives 0.
+inline constexpr double kRoughBearingErrorRad = 2e-5;
+inline double rough_bearing(double y, double x) {
+    const double ax = std::abs(x), ay = std::abs(y);
+    const double big = std::max(ax, ay);
+    if (big == 0.0) return 0.0;
+    const double t = std::min(ax, ay) / big;
+    const double t2 = t * t;
+    double a = t * (0.9998660 + t2 * (-0.3302995 + t2 * (0.1801410 + t2 * (-0.0851330 + t2 * 0.0208351))));
+    a += static_cast<double>(ay > ax) * (kPi / 2 - 2 * a);  // pi/2 - a above the diagonal
+    a += static_cast<double>(x < 0.0) * (kPi - 2 * a);      // pi - a on the left
+    return std::copysign(a, y);
+}
+
+// An angle within (-pi, pi] give or take rounding, for an angle within one turn of
+// it; like rough_bearing, without branches, for bounds and never for a reading.
+inline double rough_wrap_angle(double a) {
+    constexpr double turn = 2.0 * kPi;
+    a -= static_cast<double>(a > kPi) * turn;
+    return a + static_cast<double>(a <= -kPi) * turn;
+}
+
 struct Pose2 {
     double x_m = 0.0;
     double y_m = 0.0;

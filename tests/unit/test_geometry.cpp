@@ -112,3 +112,22 @@ TEST(Geometry, RayBoxInsideGivesTheBranchingFormsDoubleBitForBit) {
         }
     }
 }
+
+// rough_bearing bounds which beams can meet a disc; its error must stay within the
+// bound the laser widens its windows by, in every octant and at every scale.
+TEST(Geometry, RoughBearingIsAtan2WithinItsStatedError) {
+    double worst = 0.0;
+    for (const double scale : {1e-6, 0.3, 1.0, 7.5, 1e4})
+        for (int i = 0; i <= 200000; ++i) {
+            const double a = -kPi + 2 * kPi * i / 200000;
+            const double y = scale * std::sin(a), x = scale * std::cos(a);
+            const double err = std::abs(wrap_angle(rough_bearing(y, x) - std::atan2(y, x)));
+            worst = std::max(worst, err);
+        }
+    EXPECT_LE(worst, kRoughBearingErrorRad);
+    EXPECT_GT(worst, kRoughBearingErrorRad / 4);  // the bound is the polynomial's, not loose by orders
+    EXPECT_EQ(rough_bearing(0.0, 0.0), 0.0);
+    EXPECT_EQ(rough_bearing(0.0, 2.0), 0.0);
+    EXPECT_DOUBLE_EQ(rough_bearing(1.0, 0.0), kPi / 2);
+    EXPECT_DOUBLE_EQ(rough_bearing(0.0, -1.0), kPi);
+}

@@ -7,6 +7,64 @@
 
 namespace troupe {
 
+namespace {
+
+// The beams [lo, hi] of a scan that can meet a robot's disc, seen at rel from the laser's
+// origin (dist its length, beyond the disc's radius), or false when the disc is out of view.
+struct BeamWindow {
+    double yaw_rad, min_angle_rad, fov_rad, resolution_rad;
+    int beams;
+    // The rough bounds need a view of at most half a turn and a heading within (-pi, pi].
+    bool rough = fov_rad <= kPi && std::abs(yaw_rad) <= kPi;
+
+    // From the bearings a0 and a1 of the disc's edges, measured from the first beam.
+    bool between(double a0, double a1, int& lo, int& hi) const {
+        if (a1 < 0.0 || a0 > fov_rad) return false;
+        lo = std::max(0, static_cast<int>(std::floor(a0 / resolution_rad)));
+        hi = std::min(beams - 1, static_cast<int>(std::ceil(a1 / resolution_rad)));
+        return true;
+    }
+
+    // The bearing is wrapped about the heading, so that the seam lies behind the
+    // robot. A view wider than half a turn can meet a disc on both sides of the seam:
+    // then every beam is cast (those beyond the disc's edges miss it).
+    bool exact(const Vec2& rel, double dist, double radius, int& lo, int& hi) const {
+        const double half = std::asin(radius / dist);
+        const double mid = wrap_angle(std::atan2(rel.y(), rel.x()) - yaw_rad) - min_angle_rad;
+        const double a0 = mid - half, a1 = mid + half;
+        if (fov_rad > kPi && (a0 + 2.0 * kPi <= fov_rad || a1 - 2.0 * kPi >= 0.0)) {
+            lo = 0;
+            hi = beams - 1;
+            return true;
+        }
+        return between(a0, a1, lo, hi);
+    }
+
+    // The exact window's beams, and perhaps a few more, without atan2 and asin: the
+    // bearing from rough_bearing, the half-width from asin(x) <= x + x^3/5 (x <= 1/2),
+    // both widened by kPad. Every beam the exact window leaves out lies a whole
+    // resolution outside the disc's edge and misses it, so the ranges are the same
+    // doubles. Where the disc is so near either end of the view that the exact test
+    // might rule it out of view where this one does not, the exact one decides. The
+    // fields of view over half a turn and discs nearer than two radii take the exact
+    // path: there the seam, or a wide half-width, could put the two on different sides
+    // (and so does a heading outside (-pi, pi], which rough_wrap_angle does not wrap).
+    bool covering(const Vec2& rel, double dist, double radius, int& lo, int& hi) const {
+        constexpr double kPad = 1e-4;     // > kRoughBearingErrorRad and the rounding of either path
+        constexpr double kUnsure = 2e-3;  // > the widest excess: kPad + that error + asin's bound (1.5e-3 at 1/2)
+        const double x = radius / dist;
+        if (!rough || x > 0.5) return exact(rel, dist, radius, lo, hi);
+        const double half = x + 0.2 * x * x * x + kPad;
+        const double mid = rough_wrap_angle(rough_bearing(rel.y(), rel.x()) - yaw_rad) - min_angle_rad;
+        const double a0 = mid - half, a1 = mid + half;
+        if (a1 < 0.0 || a0 > fov_rad) return false;  // then the exact window's edges are out of view too
+        if (a1 < kUnsure || a0 > fov_rad - kUnsure) return exact(rel, dist, radius, lo, hi);
+        return between(a0, a1, lo, hi);
+    }
+};
+
+}  // namespace
+
 std::vector<DeviceCone> cones_of(const LaserDef& laser) {
     const double yaw = deg_to_rad(laser.mount.yaw_deg);
     const Vec2 apex = Vec2{laser.mount.x_m, laser.mount.y_m} + laser.offset_m * Vec2{std::cos(yaw), std::sin(yaw)};
@@ -63,6 +121,7 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
         }
 
     const double reach_any = laser.max_range_m + scene.max_robot_radius_m;
+    const BeamWindow window{pose.yaw_rad, out.min_angle_rad, fov, out.resolution_rad, n};
     scene.robot_grid.for_each_near(origin, reach_any, [&](int other) {
         if (other == self) return;
         const double radius = scene.robot_radii_m[static_cast<std::size_t>(other)];
@@ -72,16 +131,7 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
         const double dist = rel.norm();
         if (dist > reach) return;
         int lo = 0, hi = n - 1;
-        if (dist > radius && n > 1) {
-            const double half = std::asin(radius / dist);
-            // Bearing measured from the first beam, wrapped about the heading so
-            // the seam lies behind the robot, outside any field of view < 360 deg.
-            const double mid = wrap_angle(std::atan2(rel.y(), rel.x()) - pose.yaw_rad) - out.min_angle_rad;
-            const double a0 = mid - half, a1 = mid + half;
-            if (a1 < 0.0 || a0 > fov) return;
-            lo = std::max(0, static_cast<int>(std::floor(a0 / out.resolution_rad)));
-            hi = std::min(n - 1, static_cast<int>(std::ceil(a1 / out.resolution_rad)));
-        }
+        if (dist > radius && n > 1 && !window.covering(rel, dist, radius, lo, hi)) return;
         for (int j = lo; j <= hi; ++j) {
             const auto k = static_cast<std::size_t>(j);
             ranges[k] = std::min(ranges[k], ray_disc(origin, dirs[k], centre, radius));
