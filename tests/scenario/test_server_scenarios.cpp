@@ -289,8 +289,6 @@ TEST(Scenario, RoundTimesShowASlowRobotAsTheWaitForItsCommand) {
 }
 
 namespace {
-// How long a process's main thread has been on a CPU or waiting in the run queue for one, in seconds
-// (/proc/PID/schedstat): a thread that never sleeps is one or the other all the time, however loaded the machine.
 // A process's main thread: its time on a core and how often it went to sleep (voluntary
 // context switches), so far. Neither grows with the load of other processes.
 struct MainThread {

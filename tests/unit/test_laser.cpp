@@ -137,7 +137,7 @@ TEST(Laser, ReadsWhatEveryBeamCastAtEveryRobotReads) {
     std::mt19937_64 gen(20261225);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const double side_m = 24.0;
-    int scans = 0, discs_in_reach = 0;
+    int scans = 0, discs_in_reach = 0, beams_on_a_robot = 0;
     for (const double fov_deg : {1.0, 45.0, 90.0, 179.0, 180.0, 181.0, 270.0, 340.0, 359.0})
         for (const int samples : {2, 3, 37, 181, 720, 4096}) {  // 4096 over 1 deg: beams finer than rough_bearing's error
             LaserDef laser;
@@ -173,10 +173,12 @@ TEST(Laser, ReadsWhatEveryBeamCastAtEveryRobotReads) {
                 ASSERT_EQ(scan.ranges_m, every_beam_at_every_disc(laser, scene, 0, pose))
                     << "fov " << fov_deg << " deg, " << samples << " beams, crowd " << crowd;
                 ++scans;
+                for (float r : scan.ranges_m) beams_on_a_robot += r > 0.0f && r < 6.0f;  // the walls are 12 m off, out of range
             }
         }
     EXPECT_EQ(scans, 9 * 6 * 6);
     EXPECT_GT(discs_in_reach, scans * 100);
+    EXPECT_GT(beams_on_a_robot, scans * 10) << "the crowds stop beams";
 
     // A lone far disc with both edges in a narrow view of beams finer than
     // rough_bearing's error: what the window's widening is for.

@@ -14,8 +14,7 @@ namespace {
 struct BeamWindow {
     double yaw_rad, min_angle_rad, fov_rad, resolution_rad;
     int beams;
-    // The rough bounds need a view of at most half a turn and a heading within (-pi, pi].
-    bool rough = fov_rad <= kPi && std::abs(yaw_rad) <= kPi;
+    bool rough;  // the rough bounds hold: a view of at most half a turn, a heading within [-pi, pi]
 
     // From the bearings a0 and a1 of the disc's edges, measured from the first beam.
     bool between(double a0, double a1, int& lo, int& hi) const {
@@ -27,12 +26,14 @@ struct BeamWindow {
 
     // The bearing is wrapped about the heading, so that the seam lies behind the
     // robot. A view wider than half a turn can meet a disc on both sides of the seam:
-    // then every beam is cast (those beyond the disc's edges miss it).
+    // then every beam is cast (those beyond the disc's edges miss it), also where the
+    // disc only grazes the far side to within rounding (kGraze).
     bool exact(const Vec2& rel, double dist, double radius, int& lo, int& hi) const {
+        constexpr double kGraze = 1e-9;
         const double half = std::asin(radius / dist);
         const double mid = wrap_angle(std::atan2(rel.y(), rel.x()) - yaw_rad) - min_angle_rad;
         const double a0 = mid - half, a1 = mid + half;
-        if (fov_rad > kPi && (a0 + 2.0 * kPi <= fov_rad || a1 - 2.0 * kPi >= 0.0)) {
+        if (fov_rad > kPi && (a0 + 2.0 * kPi <= fov_rad + kGraze || a1 - 2.0 * kPi >= -kGraze)) {
             lo = 0;
             hi = beams - 1;
             return true;
@@ -48,7 +49,7 @@ struct BeamWindow {
     // might rule it out of view where this one does not, the exact one decides. The
     // fields of view over half a turn and discs nearer than two radii take the exact
     // path: there the seam, or a wide half-width, could put the two on different sides
-    // (and so does a heading outside (-pi, pi], which rough_wrap_angle does not wrap).
+    // (and so does a heading outside [-pi, pi], which rough_wrap_angle does not wrap).
     bool covering(const Vec2& rel, double dist, double radius, int& lo, int& hi) const {
         constexpr double kPad = 1e-4;     // > kRoughBearingErrorRad and the rounding of either path
         constexpr double kUnsure = 2e-3;  // > the widest excess: kPad + that error + asin's bound (1.5e-3 at 1/2)
@@ -121,7 +122,8 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
         }
 
     const double reach_any = laser.max_range_m + scene.max_robot_radius_m;
-    const BeamWindow window{pose.yaw_rad, out.min_angle_rad, fov, out.resolution_rad, n};
+    const BeamWindow window{pose.yaw_rad, out.min_angle_rad, fov, out.resolution_rad, n,
+                            fov <= kPi && std::abs(pose.yaw_rad) <= kPi};
     scene.robot_grid.for_each_near(origin, reach_any, [&](int other) {
         if (other == self) return;
         const double radius = scene.robot_radii_m[static_cast<std::size_t>(other)];
