@@ -101,16 +101,27 @@ void sense(const LaserDef& laser, const SenseContext& ctx, LaserScan& out) {
 
     // The running direction is kept in two scalars: as a Vec2 on the stack its two
     // halves were stored apart and loaded together, a store-forwarding stall each beam.
-    // (Casting each beam in the same pass measured slower.)
+    // Turning it is a chain of dependent multiplies and adds; casting a beam at the
+    // arena's walls is divisions that need nothing of the chain but that beam. So each
+    // block of beams is cast while the next block is turned, and the core runs both at
+    // once. (Casting each beam right after turning it measured slower.)
+    constexpr int kBlock = 8;
     const double cr = std::cos(out.resolution_rad), sr = std::sin(out.resolution_rad);
     double dx = std::cos(first), dy = std::sin(first);
-    for (int j = 0; j < n; ++j) {
-        dirs[static_cast<std::size_t>(j)] = Vec2{dx, dy};
-        const double nx = cr * dx - sr * dy, ny = sr * dx + cr * dy;
-        dx = nx;
-        dy = ny;
+    auto cast_block = [&](int from, int count) {
+        ray_box_inside_each(origin, dirs.data() + from, count, scene.arena_width_m, scene.arena_height_m, ranges.data() + from);
+    };
+    for (int b = 0; b < n; b += kBlock) {
+        for (int j = b, end = std::min(n, b + kBlock); j < end; ++j) {
+            dirs[static_cast<std::size_t>(j)] = Vec2{dx, dy};
+            const double nx = cr * dx - sr * dy, ny = sr * dx + cr * dy;
+            dx = nx;
+            dy = ny;
+        }
+        if (b > 0) cast_block(b - kBlock, kBlock);
     }
-    ray_box_inside_each(origin, dirs.data(), n, scene.arena_width_m, scene.arena_height_m, ranges.data());
+    const int last_block = (n - 1) / kBlock * kBlock;
+    cast_block(last_block, n - last_block);
     if (!walls.empty() || any_shape)
         for (int j = 0; j < n; ++j) {
             const auto k = static_cast<std::size_t>(j);
