@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -126,6 +127,15 @@ std::vector<float> every_beam_at_every_disc(const LaserDef& laser, const SensorS
     }
     return ranges;
 }
+
+// The scene's robots as the simulation indexes them after a step: present, their largest
+// radius known, in the grid.
+void index_robots(SensorScene& scene) {
+    scene.robot_present.assign(scene.robot_positions.size(), 1);
+    scene.robot_yaws_rad.assign(scene.robot_positions.size(), 0.0);
+    scene.max_robot_radius_m = *std::max_element(scene.robot_radii_m.begin(), scene.robot_radii_m.end());
+    scene.robot_grid.rebuild(scene.robot_positions, scene.robot_present);
+}
 }  // namespace
 
 // The laser casts a beam only at the robots whose disc it can meet (a window of beams
@@ -164,10 +174,7 @@ TEST(Laser, ReadsWhatEveryBeamCastAtEveryRobotReads) {
                     scene.robot_radii_m.push_back(radius);
                     discs_in_reach += dist < laser.max_range_m + radius;
                 }
-                scene.robot_present.assign(scene.robot_positions.size(), 1);
-                scene.robot_yaws_rad.assign(scene.robot_positions.size(), 0.0);
-                scene.max_robot_radius_m = *std::max_element(scene.robot_radii_m.begin(), scene.robot_radii_m.end());
-                scene.robot_grid.rebuild(scene.robot_positions, scene.robot_present);
+                index_robots(scene);
                 LaserScan scan;
                 sense(laser, SenseContext{scene, 0, pose, 0.15, nullptr}, scan);
                 ASSERT_EQ(scan.ranges_m, every_beam_at_every_disc(laser, scene, 0, pose))
@@ -192,10 +199,7 @@ TEST(Laser, ReadsWhatEveryBeamCastAtEveryRobotReads) {
         const double bearing = pose.yaw_rad + deg_to_rad(0.6) * (2 * u(gen) - 1);
         scene.robot_positions = {pose.position(), pose.position() + 5.8 * Vec2{std::cos(bearing), std::sin(bearing)}};
         scene.robot_radii_m = {0.15, 0.04};
-        scene.robot_present.assign(2, 1);
-        scene.robot_yaws_rad.assign(2, 0.0);
-        scene.max_robot_radius_m = 0.15;
-        scene.robot_grid.rebuild(scene.robot_positions, scene.robot_present);
+        index_robots(scene);
         LaserScan scan;
         sense(fine, SenseContext{scene, 0, pose, 0.15, nullptr}, scan);
         ASSERT_EQ(scan.ranges_m, every_beam_at_every_disc(fine, scene, 0, pose)) << "lone disc " << k;
