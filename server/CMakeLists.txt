@@ -14,6 +14,7 @@ add_library(troupe_core STATIC
   core/devices/bumper.cpp
   core/devices/fiducial.cpp
   core/devices/sense_devices.cpp
+  core/box2d_timers.cpp
   core/simulation.cpp
   core/simulation_changes.cpp
   core/worker_pool.cpp)

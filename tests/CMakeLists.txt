@@ -26,6 +26,7 @@ add_executable(troupe_unit_tests
   unit/test_robot_models.cpp
   unit/test_determinism.cpp
   unit/test_worker_pool.cpp
+  unit/test_box2d_timers.cpp
   unit/test_duration_histogram.cpp
   unit/test_lcm_codec.cpp
   unit/test_networks.cpp
@@ -45,7 +46,7 @@ add_executable(troupe_unit_tests
   unit/test_message_auth.cpp
   unit/test_main_guard.cpp)
 target_include_directories(troupe_unit_tests PRIVATE support)
-target_link_libraries(troupe_unit_tests PRIVATE troupe::inprocess troupe::runner GTest::gtest_main PkgConfig::PNG z)
+target_link_libraries(troupe_unit_tests PRIVATE troupe::inprocess troupe::runner GTest::gtest_main PkgConfig::PNG z box2d::box2d)
 target_compile_definitions(troupe_unit_tests PRIVATE TROUPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET troupe_viewer)
   target_sources(troupe_unit_tests PRIVATE unit/test_viewer_scene.cpp unit/test_viewer_guard.cpp

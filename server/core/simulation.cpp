@@ -1,5 +1,6 @@
 #include "simulation_impl.hpp"
 
+#include "box2d_timers.hpp"
 #include "hash.hpp"
 
 #include <algorithm>
@@ -34,7 +35,7 @@ double clamp_abs(double v, double limit, bool& changed) {
 
 }  // namespace
 
-Simulation::Simulation(const WorldDef& world, std::uint64_t seed) : impl_(std::make_unique<Impl>(world, seed)) {}
+Simulation::Simulation(const WorldDef& world, std::uint64_t seed) : impl_(std::make_unique<Impl>(world, seed)) { quiet_box2d_timers(); }
 Simulation::~Simulation() = default;
 
 const WorldDef& Simulation::world() const { return impl_->world; }
