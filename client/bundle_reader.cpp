@@ -2,6 +2,7 @@
 // readings' vectors keep their capacity; a link takes its robot's readings by swap.
 #include "bundle_reader.hpp"
 
+#include "channels.hpp"
 #include "receive.hpp"
 
 #include <utility>
@@ -9,7 +10,7 @@
 namespace troupe::client {
 
 BundleReader::BundleReader(ClientLanes& lanes, const std::string& channel_prefix, TrialSecret secret) : secret_(std::move(secret)) {
-    if (LaneReceiver* lane = lanes.data()) lane->subscribe(channel_prefix + "/DATA_BUNDLE", &BundleReader::on_bundle, this);
+    if (LaneReceiver* lane = lanes.data()) lane->subscribe(Channels(channel_prefix).data_bundle(), &BundleReader::on_bundle, this);
 }
 
 void BundleReader::add(RobotLink& link) { links_[link.robot()] = &link; }

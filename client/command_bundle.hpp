@@ -5,6 +5,8 @@
 // robots asked for bundled readings (a server that sends bundles takes them).
 #pragma once
 
+#include "channels.hpp"
+
 #include <lcm/lcm-cpp.hpp>
 #include <troupe_lcm/commands_bundle_t.hpp>
 #include <troupe_lcm/robot_cmd_t.hpp>
@@ -16,7 +18,7 @@ namespace troupe::client {
 
 class CommandBundle {
 public:
-    explicit CommandBundle(const std::string& channel_prefix) : channel_(channel_prefix + "/CMD_BUNDLE") {}
+    explicit CommandBundle(const std::string& channel_prefix) : channel_(Channels(channel_prefix).command_bundle()) {}
 
     // A command to go out on `via` (the command lane) with the others of this pass.
     void add(lcm::LCM& via, const troupe_lcm::robot_cmd_t& cmd);

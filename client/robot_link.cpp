@@ -1,5 +1,6 @@
 #include "robot_link.hpp"
 
+#include "channels.hpp"
 #include "receive.hpp"
 
 #include <troupe_lcm/attach_reply_t.hpp>
@@ -27,17 +28,18 @@ constexpr int kOwnCopies = 3;
 
 RobotLink::RobotLink(ClientLanes& lanes, LinkOptions options)
     : lanes_(lanes), lcm_(lanes.control()), command_lcm_(&lanes.control()), state_lcm_(&lanes.control()), opt_(std::move(options)),
-      client_nonce_(random_nonce()), cmd_channel_(opt_.channel_prefix + "/" + opt_.robot + "/CMD"),
+      client_nonce_(random_nonce()), cmd_channel_(Channels(opt_.channel_prefix).command(opt_.robot)),
       resend_timer_(fresh_timer()) {
     // Every robot of the trial attaches at about the same time, and each reply goes to every
     // process: a deeper queue than LCM's 30 messages, or a reply may be dropped (and asked for again).
-    lcm_.subscribe(opt_.channel_prefix + "/ATTACH_REPLY", &RobotLink::on_reply, this)->setQueueCapacity(kReplyQueue);
+    const Channels channels(opt_.channel_prefix);
+    lcm_.subscribe(channels.attach_reply(), &RobotLink::on_reply, this)->setQueueCapacity(kReplyQueue);
     // DATA on the base too: a server without lanes answers a lane request with the base URL.
-    const std::string data_channel = opt_.channel_prefix + "/" + opt_.robot + "/DATA";
+    const std::string data_channel = channels.data(opt_.robot);
     lcm_.subscribe(data_channel, &RobotLink::on_data, this);
     if (lanes_.data()) lanes_.data()->subscribe(data_channel, &RobotLink::on_data, this);
-    lcm_.subscribe(opt_.channel_prefix + "/DETACH", &RobotLink::on_detach, this);
-    lcm_.subscribe(opt_.channel_prefix + "/STATUS", &RobotLink::on_status, this);
+    lcm_.subscribe(channels.detach(), &RobotLink::on_detach, this);
+    lcm_.subscribe(channels.status(), &RobotLink::on_status, this);
 }
 
 void RobotLink::start_attach() {
@@ -65,7 +67,10 @@ void RobotLink::send_request() {
     req.client_nonce = client_nonce_;
     req.data_url = lanes_.data_url();
     opt_.secret.sign(req);
-    lcm_.publish(opt_.channel_prefix + (opt_.bundled && lanes_.data() ? "/ATTACH_BUNDLED" : lanes_.commands_on_data_lane() ? "/ATTACH_CMD_ON_LANE" : "/ATTACH"), &req);
+    const Channels channels(opt_.channel_prefix);
+    if (opt_.bundled && lanes_.data()) lcm_.publish(channels.attach_bundled(), &req);
+    else if (lanes_.commands_on_data_lane()) lcm_.publish(channels.attach_commands_on_lane(), &req);
+    else lcm_.publish(channels.attach(), &req);
     last_request_ = Clock::now();
 }
 
@@ -302,7 +307,7 @@ void RobotLink::detach(const std::string& reason) {
     msg.reason = reason;
     msg.client_nonce = client_nonce_;
     opt_.secret.sign(msg);
-    lcm_.publish(opt_.channel_prefix + "/DETACH", &msg);
+    lcm_.publish(Channels(opt_.channel_prefix).detach(), &msg);
     state_ = LinkState::Detached;
 }
 

@@ -8,6 +8,7 @@
 // devices give (laser, blobfinder, GPS, gripper, odometry); nothing else.
 #pragma once
 
+#include "channels.hpp"
 #include "client_lanes.hpp"
 #include "command_bundle.hpp"
 #include "device_proxies.hpp"
@@ -25,7 +26,7 @@
 namespace troupe::client {
 
 struct LinkOptions {
-    std::string channel_prefix = "TROUPE";
+    std::string channel_prefix = std::string(kDefaultChannelPrefix);
     std::string robot;             // robot name from the world file
     int silence_timeout_ms = 2000; // no data for this long: the server is gone or has restarted
     TrialSecret secret;            // empty: send no MACs; else sign attach requests, commands and detaches with it

@@ -2,6 +2,7 @@
 // each seeing only its own devices over LCM.
 #include "cli_parse.hpp"
 #include "channel_prefix.hpp"
+#include "channels.hpp"
 #include "control/controller.hpp"
 #include "control/param_keys.hpp"
 #include "control/state_message.hpp"
@@ -51,7 +52,7 @@ void publish_state(Robot& r, const troupe_lcm::robot_data_t& data) {
 static int program_main(int argc, char** argv) {
     CLI::App app{"troupe-robot: behaviour-based foraging controllers (troupe-robot --algorithms lists them).\n"
                  "Each robot attaches to a troupe-server, reads its own devices every step and answers with a command."};
-    std::string robot, robots_csv, algorithm, params_path, url, prefix = "TROUPE";
+    std::string robot, robots_csv, algorithm, params_path, url, prefix = std::string(troupe::kDefaultChannelPrefix);
     std::uint64_t seed = 1;
     bool wait = false, no_state = false;
     int attach_timeout_ms = 10000, silence_ms = 2000;
@@ -209,7 +210,7 @@ static int program_main(int argc, char** argv) {
             bundles.add(*r.link);
             r.link->bundle_commands(commands);
         }
-        r.state_channel = prefix + "/" + n + "/STATE";
+        r.state_channel = troupe::Channels(prefix).state(n);
         r.attach_started = std::chrono::steady_clock::now();
         r.link->start_attach();
         robots.push_back(std::move(r));

@@ -15,7 +15,7 @@ namespace troupe {
 
 inline constexpr std::size_t kMaxLcmChannelChars = 63;     // LCM's own limit on a channel name
 inline constexpr std::size_t kMaxChannelPrefixChars = 32;
-// Of a robot's channels (PREFIX/ROBOT/DATA, /CMD, /STATE) the longest ends so.
+// Of a robot's channels (PREFIX/ROBOT/DATA, /CMD, /STATE: Channels in channels.hpp) the longest ends so.
 inline constexpr std::string_view kLongestRobotChannelSuffix = "/STATE";
 
 // The length of the longest channel the robot's name goes into under prefix.

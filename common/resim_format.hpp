@@ -31,9 +31,6 @@
 
 namespace troupe::resim {
 
-inline constexpr const char* kHeaderChannel = "RESIM";
-inline constexpr const char* kStepChannel = "RESIM_STEP";
-inline constexpr const char* kEndChannel = "RESIM_END";
 inline constexpr std::int64_t kHashEverySteps = 100;
 
 // A re-simulation that diverged from its recording, or a recording it cannot replay.

@@ -103,34 +103,33 @@ struct ArenaServer::Impl {
     }
 
     void subscribe() {
-        const ServerOptions& opt = state.opt;
         lcm::LCM& lcm = net.base();
         const std::size_t team = state.links.size();
-        net.deepen(lcm.subscribe(state.channel("ATTACH"), &RobotAdmission::on_attach, &admission), team);
+        net.deepen(lcm.subscribe(state.channels.attach(), &RobotAdmission::on_attach, &admission), team);
         // The same request from a client that wants its readings bundled (docs/PROTOCOL.md, "Bundled readings").
-        net.deepen(lcm.subscribe(state.channel("ATTACH_BUNDLED"), &RobotAdmission::on_attach, &admission), team);
+        net.deepen(lcm.subscribe(state.channels.attach_bundled(), &RobotAdmission::on_attach, &admission), team);
         // And from a client that sends its commands on its data lane (docs/PROTOCOL.md, "Commands on the data lane").
-        net.deepen(lcm.subscribe(state.channel("ATTACH_CMD_ON_LANE"), &RobotAdmission::on_attach, &admission), team);
-        net.deepen(lcm.subscribe(opt.channel_prefix + "/[^/]+/CMD", &RobotAdmission::on_command, &admission), team);
-        lcm.subscribe(state.channel("DETACH"), &RobotAdmission::on_detach, &admission);
-        lcm.subscribe(state.channel("SUPERVISOR"), &SupervisorService::on_supervisor, &supervisor);
+        net.deepen(lcm.subscribe(state.channels.attach_commands_on_lane(), &RobotAdmission::on_attach, &admission), team);
+        net.deepen(lcm.subscribe(state.channels.every_robots_command(), &RobotAdmission::on_command, &admission), team);
+        lcm.subscribe(state.channels.detach(), &RobotAdmission::on_detach, &admission);
+        lcm.subscribe(state.channels.supervisor(), &SupervisorService::on_supervisor, &supervisor);
         // The robots' STATE is only for watching: the server hears it when it records or mirrors.
         if (net.recording() || net.mirror())
-            net.deepen(lcm.subscribe(opt.channel_prefix + "/[^/]+/STATE", &ServerTransport::on_state, &net), team);
+            net.deepen(lcm.subscribe(state.channels.every_robots_state(), &ServerTransport::on_state, &net), team);
         // The lanes queue in the kernel's socket buffer (kLaneReceiveBufferBytes), not in LCM's 30-message queues.
         // A data lane heard for commands (docs/PROTOCOL.md, "Commands on the data lane") takes
         // one-per-robot CMD only; bundles come on the command lane.
         net.on_lane_commands([this](LaneReceiver& lane) {
-            lane.subscribe(state.opt.channel_prefix + "/[^/]+/CMD", &RobotAdmission::on_command, &admission);
+            lane.subscribe(state.channels.every_robots_command(), &RobotAdmission::on_command, &admission);
         });
         if (LaneReceiver* lane = net.command_lane()) {
-            lane->subscribe(opt.channel_prefix + "/[^/]+/CMD", &RobotAdmission::on_command, &admission);
-            lane->subscribe(opt.channel_prefix + "/CMD_BUNDLE", &RobotAdmission::on_command_bundle, &admission);
+            lane->subscribe(state.channels.every_robots_command(), &RobotAdmission::on_command, &admission);
+            lane->subscribe(state.channels.command_bundle(), &RobotAdmission::on_command_bundle, &admission);
         }
         if (LaneReceiver* lane = net.state_lane())
-            lane->subscribe(opt.channel_prefix + "/[^/]+/STATE", &ServerTransport::on_state, &net);
+            lane->subscribe(state.channels.every_robots_state(), &ServerTransport::on_state, &net);
         if (lcm::LCM* monitor = net.monitor())
-            monitor->subscribe(state.channel("SUPERVISOR"), &SupervisorService::on_supervisor, &supervisor);
+            monitor->subscribe(state.channels.supervisor(), &SupervisorService::on_supervisor, &supervisor);
     }
 };
 

@@ -14,7 +14,7 @@ void EventActions::act(const std::atomic<bool>& stop) {
     for (const AppliedEvent& a : s_.trial.events_applied_now()) {
         troupe_lcm::world_event_t msg{};
         encode_event(a, s_.trial_id, msg);
-        net_.publish_for_observers(s_.channel("EVENT"), msg);
+        net_.publish_for_observers(s_.channels.event(), msg);
         s_.log(std::string(name_of(a.event.kind)) + " at step " + std::to_string(a.step) + ": " + a.outcome);
         if (!a.applied) continue;
         RobotLinks& links = s_.links;

@@ -1,5 +1,6 @@
 #include "resim_recording.hpp"
 
+#include "channels.hpp"
 #include "hash.hpp"
 #include "lcm_codec.hpp"
 #include "results_writer.hpp"
@@ -393,10 +394,10 @@ void InputJournal::finished(Trial& trial) {
 }
 
 ResimRecorder::ResimRecorder(const std::string& path, ResimHeader header)
-    : step_channel_(header.channel_prefix + "/" + resim::kStepChannel), end_channel_(header.channel_prefix + "/" + resim::kEndChannel),
+    : step_channel_(Channels(header.channel_prefix).resim_step()), end_channel_(Channels(header.channel_prefix).resim_end()),
       writer_(path), journal_(*this) {
     const std::string text = header.to_json();
-    writer_.write(header.channel_prefix + "/" + resim::kHeaderChannel, text.data(), text.size(), 0, {});
+    writer_.write(Channels(header.channel_prefix).resim_header(), text.data(), text.size(), 0, {});
 }
 
 void ResimRecorder::step_inputs(const Trial& trial, std::int64_t step, const std::vector<std::uint8_t>& inputs) {

@@ -16,6 +16,7 @@
 // robot) and one event a step; the compact writer compresses on its own thread.
 #pragma once
 
+#include "channels.hpp"
 #include "compact_log.hpp"
 #include "resim_format.hpp"
 #include "trial.hpp"
@@ -30,7 +31,7 @@ namespace troupe {
 // What a re-simulation needs that is not an input: the header's JSON.
 struct ResimHeader {
     std::string build;            // the build that recorded (TROUPE_VERSION and compiler); shown when a replay diverges
-    std::string channel_prefix = "TROUPE";
+    std::string channel_prefix = std::string(kDefaultChannelPrefix);
     std::int64_t trial_id = 0;
     std::string world_file;       // as given to the trial
     std::string world_text;       // its text (a YAML world: it is loaded from this, its images from beside world_file)

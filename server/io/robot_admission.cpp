@@ -76,8 +76,8 @@ void RobotAdmission::on_attach(const lcm::ReceiveBuffer* rbuf, const std::string
             links[i].first_step = sim.step_index() + (s_.round_open && links[i].answered ? 1 : 0);
             // Bundles (and commands heard on the data lane) only on a data lane, and only as the
             // attachment asked at its start: a repeat of the request on another channel changes nothing.
-            links[i].bundled = lane >= 0 && chan == s_.channel("ATTACH_BUNDLED");
-            links[i].commands_on_lane = lane >= 0 && chan == s_.channel("ATTACH_CMD_ON_LANE") && net_.hear_commands_on(lane, refusal);
+            links[i].bundled = lane >= 0 && chan == s_.channels.attach_bundled();
+            links[i].commands_on_lane = lane >= 0 && chan == s_.channels.attach_commands_on_lane() && net_.hear_commands_on(lane, refusal);
             s_.log("robot " + req.robot + (was_attached ? " re-attached" : " attached") + " at step " +
                    std::to_string(links[i].first_step) + (lane >= 0 ? " on data lane " + std::to_string(lane) : "") +
                    (refusal.empty() ? "" : " (" + refusal + ")"));
@@ -94,7 +94,7 @@ void RobotAdmission::on_attach(const lcm::ReceiveBuffer* rbuf, const std::string
         reply.accepted = true;
         reply.step = links[i].first_step;
     }
-    net_.publish(s_.channel("ATTACH_REPLY"), reply);
+    net_.publish(s_.channels.attach_reply(), reply);
 }
 
 void RobotAdmission::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& chan) {
@@ -137,7 +137,7 @@ void RobotAdmission::on_command_bundle(const lcm::ReceiveBuffer* rbuf, const std
             take_command(i, cmd, nullptr, std::string());  // counted; not mirrored under a made-up name
             continue;
         }
-        const std::string own = copied ? s_.opt.channel_prefix + "/" + cmd.header.robot + "/CMD" : std::string();
+        const std::string own = copied ? s_.channels.command(cmd.header.robot) : std::string();
         take_command(i, cmd, nullptr, own);  // recorded there, once its MAC is checked
     }
 }
@@ -228,7 +228,7 @@ void RobotAdmission::detach(int i, const std::string& reason, bool tell_robot) {
     msg.client_nonce = s_.links[i].client_nonce;
     // Signed (with a secret) in its own MAC field: the nonce binds it to the attachment it ends.
     s_.opt.secret.sign(msg);
-    net_.publish(s_.channel("DETACH"), msg);
+    net_.publish(s_.channels.detach(), msg);
 }
 
 }  // namespace troupe

@@ -5,10 +5,10 @@ namespace troupe {
 void RobotLinks::add(const std::string& robot) {
     const int i = static_cast<int>(links_.size());
     Link link;
-    link.data_channel = prefix_ + "/" + robot + "/DATA";
+    link.data_channel = channels_.data(robot);
     links_.push_back(std::move(link));
     by_name_.emplace(robot, i);
-    by_command_channel_.emplace(prefix_ + "/" + robot + "/CMD", i);
+    by_command_channel_.emplace(channels_.command(robot), i);
 }
 
 int RobotLinks::index_of(std::string_view robot) const {

@@ -6,6 +6,8 @@
 // still waits for, so the server's work per round is linear in the team.
 #pragma once
 
+#include "channels.hpp"
+
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -47,8 +49,8 @@ public:
 
     // keep_ended_nonces: remember every ended attachment's nonce (with a trial secret, where only a
     // holder of the secret makes attachments, so the sets grow with the trial's own attachments alone).
-    explicit RobotLinks(std::string channel_prefix, bool keep_ended_nonces = false)
-        : prefix_(std::move(channel_prefix)), keep_ended_nonces_(keep_ended_nonces) {}
+    explicit RobotLinks(Channels channels, bool keep_ended_nonces = false)
+        : channels_(std::move(channels)), keep_ended_nonces_(keep_ended_nonces) {}
 
     // Robots are added in the world's order (and as they join): index i is the simulation's robot i.
     void add(const std::string& robot);
@@ -85,7 +87,7 @@ private:
 
     void end_attachment(Link& link);
 
-    std::string prefix_;
+    Channels channels_;
     bool keep_ended_nonces_;
     std::vector<Link> links_;
     Index by_name_;

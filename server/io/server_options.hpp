@@ -3,6 +3,7 @@
 // Plain data, filled in by server/main.cpp's command line (or a test).
 #pragma once
 
+#include "channels.hpp"
 #include "message_auth.hpp"
 
 #include <cstdint>
@@ -17,7 +18,7 @@ struct ServerOptions {
     std::string monitor_url;         // "" = none; else GEOMETRY, WORLD and STATUS go there too, and SUPERVISOR is heard there:
                                      // a viewer on it watches without joining (and slowing) the trial's traffic
     bool monitor_lanes = false;      // also copy the robots' DATA, CMD and STATE to the monitor: the whole trial on one URL
-    std::string channel_prefix = "TROUPE";
+    std::string channel_prefix = std::string(kDefaultChannelPrefix);
     bool lanes = true;               // hear CMD on the command lane and serve data lanes (lcm_lanes.hpp) when robots ask
     ClockMode mode = ClockMode::LockStep;
     double speedup = 1.0;            // real-time mode: simulated seconds per wall second

@@ -5,6 +5,7 @@
 // policies each act on it, and arena_server puts them together.
 #pragma once
 
+#include "channels.hpp"
 #include "receive.hpp"
 #include "robot_links.hpp"
 #include "server_counters.hpp"
@@ -22,7 +23,7 @@ struct ServerState {
     using Clock = std::chrono::steady_clock;
 
     ServerState(const WorldDef& world, ServerOptions options)
-        : trial(world, options.seed), sim(trial.sim()), opt(std::move(options)), links(opt.channel_prefix, !opt.secret.empty()) {
+        : trial(world, options.seed), sim(trial.sim()), opt(std::move(options)), channels(opt.channel_prefix), links(channels, !opt.secret.empty()) {
         for (const RobotDef& r : world.robots) links.add(r.name);
         sim.set_threads(opt.threads);
     }
@@ -31,6 +32,7 @@ struct ServerState {
     Simulation& sim;
     const ServerOptions opt;
     const std::int64_t trial_id = random_nonce();
+    const Channels channels;
     RobotLinks links;
     ServerCounters counters;
     bool paused = false;
@@ -41,7 +43,6 @@ struct ServerState {
     Clock::time_point started = Clock::now();
     Clock::time_point stepping_started = Clock::now();  // after the wait for robots
 
-    std::string channel(const char* name) const { return opt.channel_prefix + "/" + name; }
     const std::string& robot_name(int i) const { return sim.world().robots[static_cast<std::size_t>(i)].name; }
     void log(const std::string& text) const {
         if (!opt.quiet) std::fprintf(stderr, "troupe-server: %s\n", text.c_str());

@@ -48,7 +48,7 @@ struct RoundTimes {
 class StepLoop {
 public:
     StepLoop(ServerState& state, ServerTransport& transport, TeamWaits& waits, EventActions& events)
-        : s_(state), net_(transport), waits_(waits), events_(events), bundles_(transport, state.channel("DATA_BUNDLE")) {}
+        : s_(state), net_(transport), waits_(waits), events_(events), bundles_(transport, state.channels.data_bundle()) {}
 
     void run(ClockPolicy& clock, const std::atomic<bool>& stop);
     // Robot i's readings of the current step, on its data lane when it has one.

@@ -2,13 +2,15 @@
 // (schedule_step_), so that a hook called again for a step sends nothing twice.
 #include "trial_feed.hpp"
 
+#include "channels.hpp"
+
 namespace troupe {
 
 TrialFeed::TrialFeed(Outlet& outlet, const std::string& channel_prefix, std::int64_t trial_id, FeedSchedule schedule,
                      bool announces_end)
     : outlet_(outlet), trial_id_(trial_id), schedule_(schedule), announces_end_(announces_end),
-      geometry_channel_(channel_prefix + "/GEOMETRY"), status_channel_(channel_prefix + "/STATUS"),
-      world_channel_(channel_prefix + "/WORLD") {}
+      geometry_channel_(Channels(channel_prefix).geometry()), status_channel_(Channels(channel_prefix).status()),
+      world_channel_(Channels(channel_prefix).world()) {}
 
 void TrialFeed::open(const Trial& trial) {
     opened_ = true;

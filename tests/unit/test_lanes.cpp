@@ -1,6 +1,7 @@
-// Lanes (common/lcm_lanes.hpp), the lane receiver's datagram handling
+// Lanes (common/lcm_lanes.hpp), the channels' names (common/channels.hpp), the lane receiver's datagram handling
 // (proto_lcm/lane_receiver.hpp) and the server's robot table (server/io/robot_links.hpp).
 #include "channel_prefix.hpp"
+#include "channels.hpp"
 #include "lane_receiver.hpp"
 #include "lcm_lanes.hpp"
 #include "robot_links.hpp"
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -61,6 +63,69 @@ TEST(ChannelPrefix, IsAPlainNameOrRefusedSayingWhy) {
     EXPECT_NE(troupe::channel_prefix_error(std::string(33, 'P')).find("longer than 32"), std::string::npos);
 }
 
+TEST(Channels, AreTheProtocolsNamesUnderThePrefix) {
+    const troupe::Channels c("P");
+    EXPECT_EQ(c.attach(), "P/ATTACH");
+    EXPECT_EQ(c.attach_bundled(), "P/ATTACH_BUNDLED");
+    EXPECT_EQ(c.attach_commands_on_lane(), "P/ATTACH_CMD_ON_LANE");
+    EXPECT_EQ(c.attach_reply(), "P/ATTACH_REPLY");
+    EXPECT_EQ(c.detach(), "P/DETACH");
+    EXPECT_EQ(c.data_bundle(), "P/DATA_BUNDLE");
+    EXPECT_EQ(c.command_bundle(), "P/CMD_BUNDLE");
+    EXPECT_EQ(c.status(), "P/STATUS");
+    EXPECT_EQ(c.geometry(), "P/GEOMETRY");
+    EXPECT_EQ(c.world(), "P/WORLD");
+    EXPECT_EQ(c.event(), "P/EVENT");
+    EXPECT_EQ(c.supervisor(), "P/SUPERVISOR");
+    EXPECT_EQ(c.data("r0"), "P/r0/DATA");
+    EXPECT_EQ(c.command("r0"), "P/r0/CMD");
+    EXPECT_EQ(c.state("r0"), "P/r0/STATE");
+    EXPECT_EQ(troupe::Channels().status(), "TROUPE/STATUS") << "the default prefix";
+}
+
+TEST(Channels, ARobotsLongestChannelIsTheOneItsNamesLengthIsCheckedAgainst) {
+    const std::string name(troupe::max_robot_name_chars(6), 'r');
+    const troupe::Channels c("TROUPE");
+    EXPECT_EQ(c.state(name).size(), troupe::longest_robot_channel_chars("TROUPE", name));
+    EXPECT_EQ(c.state(name).size(), troupe::kMaxLcmChannelChars);
+    EXPECT_LE(c.data(name).size(), c.state(name).size());
+    EXPECT_LE(c.command(name).size(), c.state(name).size());
+    EXPECT_EQ(troupe::robot_name_error("TROUPE", name), "");
+    EXPECT_NE(troupe::robot_name_error("TROUPE", name + "r"), "");
+}
+
+TEST(Channels, NameTheRobotOfARobotsChannelAndNoOther) {
+    const troupe::Channels c("P");
+    EXPECT_EQ(c.robot_of_data("P/r0/DATA"), "r0");
+    EXPECT_EQ(c.robot_of_state("P/robot_7/STATE"), "robot_7");
+    EXPECT_EQ(c.robot_of_command("P/a-b/CMD"), "a-b");
+    EXPECT_FALSE(c.robot_of_data("P/r0/STATE"));
+    EXPECT_FALSE(c.robot_of_data("Q/r0/DATA")) << "another prefix";
+    EXPECT_FALSE(c.robot_of_data("PP/r0/DATA"));
+    EXPECT_FALSE(c.robot_of_data("P//DATA")) << "no name";
+    EXPECT_FALSE(c.robot_of_data("P/a/b/DATA")) << "a name holds no '/'";
+    EXPECT_FALSE(c.robot_of_data("P/r0DATA"));
+    EXPECT_FALSE(c.robot_of_data("P/DATA"));
+    EXPECT_FALSE(c.robot_of_data("P/DATA_BUNDLE"));
+    EXPECT_FALSE(c.robot_of_data(""));
+}
+
+TEST(Channels, ThePatternsOfEveryRobotMatchEachRobotsChannelAndNothingElse) {
+    const troupe::Channels c("P");
+    const std::regex command(c.every_robots_command(), std::regex::extended), state(c.every_robots_state(), std::regex::extended),
+        both(c.every_robots_data_and_state(), std::regex::extended);
+    EXPECT_TRUE(std::regex_match(c.command("r0"), command));
+    EXPECT_FALSE(std::regex_match(c.command_bundle(), command));
+    EXPECT_FALSE(std::regex_match("Q/r0/CMD", command));
+    EXPECT_FALSE(std::regex_match("P/a/b/CMD", command));
+    EXPECT_TRUE(std::regex_match(c.state("r0"), state));
+    EXPECT_FALSE(std::regex_match(c.data("r0"), state));
+    EXPECT_TRUE(std::regex_match(c.data("r0"), both));
+    EXPECT_TRUE(std::regex_match(c.state("r0"), both));
+    EXPECT_FALSE(std::regex_match(c.command("r0"), both));
+    EXPECT_FALSE(std::regex_match(c.data_bundle(), both));
+}
+
 TEST(Lanes, OnlyTheTrialsOwnDataLanesAreRecognised) {
     const std::string base = "udpm://239.255.76.67:7450?ttl=0";
     EXPECT_EQ(troupe::data_lane_of(base, "udpm://239.255.76.67:7453?ttl=0"), 0);
@@ -102,7 +167,7 @@ TEST(Lanes, AReceiveBufferIsAddedOnce) {
 }
 
 TEST(RobotLinks, FindsRobotsByNameAndByCommandChannel) {
-    RobotLinks links("P");
+    RobotLinks links(troupe::Channels("P"));
     for (int i = 0; i < 1000; ++i) links.add("robot" + std::to_string(i));
     EXPECT_EQ(links.index_of("robot0"), 0);
     EXPECT_EQ(links.index_of("robot999"), 999);
@@ -114,7 +179,7 @@ TEST(RobotLinks, FindsRobotsByNameAndByCommandChannel) {
 }
 
 TEST(RobotLinks, TheRoundCountsDownTheAttachedRobotsStillToAnswer) {
-    RobotLinks links("P");
+    RobotLinks links(troupe::Channels("P"));
     for (int i = 0; i < 4; ++i) links.add("robot" + std::to_string(i));
     const auto now = RobotLinks::Clock::now();
     EXPECT_TRUE(links.attach(0, 11, -1, now));
@@ -144,7 +209,7 @@ TEST(RobotLinks, TheRoundCountsDownTheAttachedRobotsStillToAnswer) {
 }
 
 TEST(RobotLinks, WithEndedNoncesKeptAnAttachmentThatEndedOrWasReplacedIsRememberedAndTheCurrentOneIsNot) {
-    RobotLinks links("P", true);  // a trial with a secret
+    RobotLinks links(troupe::Channels("P"), true);  // a trial with a secret
     links.add("robot0");
     links.add("robot1");
     const auto now = RobotLinks::Clock::now();
@@ -159,7 +224,7 @@ TEST(RobotLinks, WithEndedNoncesKeptAnAttachmentThatEndedOrWasReplacedIsRemember
 }
 
 TEST(RobotLinks, WithoutEndedNoncesKeptTheSameNonceAttachesAgainAfterADetach) {
-    RobotLinks links("P");
+    RobotLinks links(troupe::Channels("P"));
     links.add("robot0");
     const auto now = RobotLinks::Clock::now();
     EXPECT_TRUE(links.attach(0, 7, -1, now));

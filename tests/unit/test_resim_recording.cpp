@@ -5,6 +5,7 @@
 // replays to the same end; and a recording the build cannot replay as
 // recorded (changed inputs, a damaged header) is an error naming the step or
 // the field, never a different trial shown as if it were the one recorded.
+#include "channels.hpp"
 #include "compact_log.hpp"
 #include "inprocess_trial.hpp"
 #include "log_index.hpp"
@@ -58,7 +59,7 @@ void rewrite(const std::vector<troupe::compact_log::Event>& events, const std::s
     std::int64_t step = 0;
     for (troupe::compact_log::Event e : events) {
         troupe::compact_log::EventHint hint;
-        if (e.channel == "TROUPE/RESIM_STEP") {
+        if (e.channel == troupe::Channels().resim_step()) {
             hint.snapshot = true;
             hint.step = step++;
         }
@@ -69,7 +70,7 @@ void rewrite(const std::vector<troupe::compact_log::Event>& events, const std::s
 
 // The header's JSON, changed by change.
 void edit_header(troupe::compact_log::Event& e, const std::function<void(nlohmann::json&)>& change) {
-    if (e.channel != "TROUPE/RESIM") return;
+    if (e.channel != troupe::Channels().resim_header()) return;
     nlohmann::json h = nlohmann::json::parse(e.data.begin(), e.data.end());
     change(h);
     const std::string text = h.dump();

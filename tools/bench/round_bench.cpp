@@ -10,6 +10,7 @@
 // per robot's readings: the server's MAC after the message and the robot's check
 // (docs/PROTOCOL.md, "Signed server messages").
 #include "bench_worlds.hpp"
+#include "channels.hpp"
 #include "lcm_codec.hpp"
 #include "main_guard.hpp"
 #include "message_auth.hpp"
@@ -34,12 +35,13 @@ struct Round {
     std::vector<std::vector<std::uint8_t>> cmds;  // each robot's command as it arrives
     troupe_lcm::robot_data_t data{};
     std::vector<std::uint8_t> out;
+    troupe::Channels channels;
 
     explicit Round(int robots) : trial(troupe::bench::scale_world(robots), 1) {
         trial.start();
         for (int i = 0; i < robots; ++i) {
             const std::string& name = trial.sim().world().robots[static_cast<std::size_t>(i)].name;
-            cmd_channels.push_back("TROUPE/" + name + "/CMD");
+            cmd_channels.push_back(troupe::Channels().command(name));
             troupe_lcm::robot_cmd_t c{};
             c.header = {42, 0, name};
             c.position2d.vx_mps = 0.2;
@@ -65,7 +67,7 @@ struct Round {
 void LockStepRound(benchmark::State& state) {
     const int n = static_cast<int>(state.range(0));
     Round r(n);
-    troupe::RobotLinks links("TROUPE");
+    troupe::RobotLinks links{troupe::Channels()};
     const auto now = troupe::RobotLinks::Clock::now();
     for (int i = 0; i < n; ++i) {
         links.add(r.trial.sim().world().robots[static_cast<std::size_t>(i)].name);
@@ -98,7 +100,7 @@ void LinearLookup(benchmark::State& state) {
             troupe_lcm::robot_cmd_t cmd{};
             if (!troupe::decode_message(r.cmds[static_cast<std::size_t>(i)].data(), r.cmds[static_cast<std::size_t>(i)].size(), cmd)) continue;
             const int k = r.trial.sim().robot_index(cmd.header.robot);
-            if (k < 0 || r.cmd_channels[static_cast<std::size_t>(i)] != "TROUPE/" + cmd.header.robot + "/CMD") continue;
+            if (k < 0 || r.cmd_channels[static_cast<std::size_t>(i)] != r.channels.command(cmd.header.robot)) continue;
             r.trial.set_command(k, troupe::decode_command(cmd), cmd.behaviour);
             answered[static_cast<std::size_t>(k)] = 1;
             benchmark::DoNotOptimize(std::all_of(answered.begin(), answered.end(), [](char a) { return a != 0; }));

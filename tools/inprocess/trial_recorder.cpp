@@ -7,11 +7,11 @@
 namespace troupe {
 
 TrialRecorder::TrialRecorder(const std::string& path, std::string channel_prefix, std::int64_t trial_id, FeedSchedule schedule)
-    : file_(std::make_unique<EventLogWriter>(path)), sink_(*file_), prefix_(std::move(channel_prefix)),
-      feed_(*this, prefix_, trial_id, schedule, true) {}
+    : file_(std::make_unique<EventLogWriter>(path)), sink_(*file_), channels_(std::move(channel_prefix)),
+      feed_(*this, channels_.prefix(), trial_id, schedule, true) {}
 
 TrialRecorder::TrialRecorder(EventSink& sink, std::string channel_prefix, std::int64_t trial_id, FeedSchedule schedule)
-    : sink_(sink), prefix_(std::move(channel_prefix)), feed_(*this, prefix_, trial_id, schedule, true) {}
+    : sink_(sink), channels_(std::move(channel_prefix)), feed_(*this, channels_.prefix(), trial_id, schedule, true) {}
 
 void TrialRecorder::watch(Trial& trial) {
     trial_ = &trial;
@@ -27,12 +27,12 @@ TrialFeed::DriverFacts TrialRecorder::facts() const {
 void TrialRecorder::robot_step(const Trial& trial, int robot, const troupe_lcm::robot_data_t& data,
                                const troupe_lcm::robot_cmd_t& cmd, const client::Controller& controller) {
     if (!sink_.wanted()) return;
-    const std::string base = prefix_ + "/" + trial.world().robots[static_cast<std::size_t>(robot)].name;
-    write(base + "/DATA", data);
-    write(base + "/CMD", cmd);
+    const std::string& name = trial.world().robots[static_cast<std::size_t>(robot)].name;
+    write(channels_.data(name), data);
+    write(channels_.command(name), cmd);
     troupe_lcm::robot_state_t state{};
     client::encode_state(controller, data.header, state);
-    write(base + "/STATE", state);
+    write(channels_.state(name), state);
 }
 
 }  // namespace troupe

@@ -9,6 +9,7 @@
 // resim_playback.hpp); while the sink wants none, no message is encoded to bytes.
 #pragma once
 
+#include "channels.hpp"
 #include "controller.hpp"
 #include "event_log.hpp"
 #include "trial.hpp"
@@ -59,7 +60,7 @@ private:
 
     std::unique_ptr<EventLogWriter> file_;  // the sink, when the recorder writes a file
     EventSink& sink_;
-    std::string prefix_;
+    Channels channels_;
     TrialFeed feed_;
     const Trial* trial_ = nullptr;  // the trial being recorded (watch())
 };

@@ -1,6 +1,7 @@
 #include "trial_runner.hpp"
 
 #include "atomic_file.hpp"
+#include "channels.hpp"
 #include "child_process.hpp"
 #include "exit_status.hpp"
 #include "hash.hpp"
@@ -412,8 +413,9 @@ EngineResult run_over_lcm(const TrialSpec& spec, const std::string& world, const
         out.reason = "cannot open LCM at '" + opt.lcm_url + "'";
         return out;
     }
-    lcm->subscribe("TROUPE/STATUS", &StatusListener::on_status, &status);
-    if (needs_processes(world)) lcm->subscribe("TROUPE/EVENT", &RobotProcesses::on_event, &robots);
+    const Channels channels;  // the server below is on the default prefix: each trial has a port of its own
+    lcm->subscribe(channels.status(), &StatusListener::on_status, &status);
+    if (needs_processes(world)) lcm->subscribe(channels.event(), &RobotProcesses::on_event, &robots);
     const std::string log_file = (fs::path(dir) / trial_log_file(opt)).string();
     std::vector<std::string> server_args{opt.bin_dir + "/troupe-server", world, "--seed", std::to_string(spec.seed),
                                          "--results", results, "--lcm-url", opt.lcm_url, "--quiet", "--status-every", std::to_string(kObserverFeed.status_every),
@@ -471,7 +473,7 @@ EngineResult run_in_process(const TrialSpec& spec, const std::string& world_path
             resim = std::make_unique<ResimRecorder>(log_path, std::move(h));
             resim->watch(trial.trial());
         } else if (opt.record) {
-            recorder = std::make_unique<TrialRecorder>(log_path, "TROUPE", id, kObserverFeed);
+            recorder = std::make_unique<TrialRecorder>(log_path, std::string(kDefaultChannelPrefix), id, kObserverFeed);
             trial.record(*recorder);
         }
         const auto started = std::chrono::steady_clock::now();

@@ -22,15 +22,16 @@ double wall_s() {
 
 LiveSource::LiveSource(const std::string& url, const std::string& inspect_url, const std::string& channel_prefix,
                        Scene& scene, std::mutex& scene_mutex, TrialSecret secret)
-    : lcm_(url_to_listen_on(url)), inspect_url_(inspect_url), prefix_(channel_prefix), scene_(scene), scene_mutex_(scene_mutex),
+    : lcm_(url_to_listen_on(url)), inspect_url_(inspect_url), channels_(channel_prefix), scene_(scene), scene_mutex_(scene_mutex),
       signer_(std::move(secret)) {
     if (!lcm_.good()) throw std::runtime_error("cannot open LCM at '" + url + "' (is there a multicast route?)");
     // Only what the page shows: not the robots' commands, nor attach traffic.
     // LCM keeps 30 messages per subscription and drops what comes after, so a batch (see run)
     // could miss the newest snapshot, the one that matters: the queues hold a batch's worth.
-    lcm_.subscribe(prefix_ + "/(GEOMETRY|WORLD|STATUS)", &LiveSource::on_message, this)->setQueueCapacity(kBatchQueue);
+    for (const std::string& channel : {channels_.geometry(), channels_.world(), channels_.status()})
+        lcm_.subscribe(channel, &LiveSource::on_message, this)->setQueueCapacity(kBatchQueue);
     if (inspect_url_.empty())
-        lcm_.subscribe(prefix_ + "/[^/]+/(DATA|STATE)", &LiveSource::on_message, this)->setQueueCapacity(kBatchQueue);
+        lcm_.subscribe(channels_.every_robots_data_and_state(), &LiveSource::on_message, this)->setQueueCapacity(kBatchQueue);
 }
 
 void LiveSource::on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -51,7 +52,7 @@ void LiveSource::run(const std::atomic<bool>& stop) {
             if (detail_wanted_ && !inspect_) {
                 inspect_ = std::make_unique<lcm::LCM>(url_to_listen_on(inspect_url_));
                 if (inspect_->good())
-                    inspect_->subscribe(prefix_ + "/[^/]+/(DATA|STATE)", &LiveSource::on_message, this)->setQueueCapacity(kBatchQueue);
+                    inspect_->subscribe(channels_.every_robots_data_and_state(), &LiveSource::on_message, this)->setQueueCapacity(kBatchQueue);
                 else inspect_.reset();
             } else if (!detail_wanted_ && inspect_) {
                 inspect_.reset();  // leave the trial's traffic: watching costs it nothing again
@@ -78,7 +79,7 @@ void LiveSource::publish_supervisor(std::int8_t action, std::int32_t steps, std:
     cmd.steps = steps;
     std::lock_guard<std::mutex> lock(publish_mutex_);
     signer_.sign(cmd);
-    lcm_.publish(prefix_ + "/SUPERVISOR", &cmd);
+    lcm_.publish(channels_.supervisor(), &cmd);
 }
 
 std::string LiveSource::command(const nlohmann::json& msg) {

@@ -3,6 +3,7 @@
 // (pause, resume, single step, end trial), stamped with the trial's id.
 #pragma once
 
+#include "channels.hpp"
 #include "message_auth.hpp"
 #include "scene.hpp"
 #include "web_server.hpp"
@@ -39,7 +40,7 @@ private:
     std::string inspect_url_;
     std::unique_ptr<lcm::LCM> inspect_;  // the trial's own traffic, while wanted
     std::atomic<bool> detail_wanted_{false};
-    std::string prefix_;
+    Channels channels_;
     Scene& scene_;
     std::mutex& scene_mutex_;
     std::mutex publish_mutex_;

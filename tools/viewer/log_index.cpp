@@ -27,7 +27,7 @@ const std::string& checked(const std::string& path) {
 
 LogIndex::LogIndex(const std::string& path, const std::string& channel_prefix, const std::atomic<bool>* stop,
                    const resim::Resimulator& resimulator)
-    : prefix_(channel_prefix), log_(checked(path), "r") {
+    : channels_(channel_prefix), log_(checked(path), "r") {
     if (!log_.good()) throw std::runtime_error(path + ": cannot read the log");
     FILE* f = log_.getFilePtr();
     if (compact_log::is_compact(f)) {
@@ -41,7 +41,7 @@ LogIndex::LogIndex(const std::string& path, const std::string& channel_prefix, c
     if (std::fread(head, 1, sizeof head, f) != sizeof head || std::memcmp(head, kEventSync, sizeof head) != 0)
         throw std::runtime_error(path + ": not an LCM log (it does not begin with an event) nor a compact recording");
     fseeko(f, 0, SEEK_SET);
-    const std::string world = prefix_ + "/WORLD", geometry = prefix_ + "/GEOMETRY";
+    const std::string world = channels_.world(), geometry = channels_.geometry();
     while (true) {
         if (stop != nullptr && *stop) throw LogInterrupted(path + ": indexing stopped by a signal");
         const long long offset = ftello(f);
@@ -101,12 +101,12 @@ void LogIndex::index_compact(const std::string& path, const std::atomic<bool>* s
             snapshots_.push_back({s.step, s.sim_time_s, s.util_final, b, s.event});
         }
     }
-    const std::string world = prefix_ + "/WORLD", geometry = prefix_ + "/GEOMETRY";
+    const std::string world = channels_.world(), geometry = channels_.geometry();
     // A re-simulation recording begins with its header; its GEOMETRY is made again (open_resim).
-    if (!blocks_.empty() && !block(0).empty() && block(0).front().channel == prefix_ + "/" + resim::kHeaderChannel) {
+    if (!blocks_.empty() && !block(0).empty() && block(0).front().channel == channels_.resim_header()) {
         if (snapshots_.empty()) throw std::runtime_error(path + ": no step in the re-simulation recording");
         inputs_ = std::make_unique<Inputs>(*this);
-        const std::string end = prefix_ + "/" + resim::kEndChannel;
+        const std::string end = channels_.resim_end();
         for (const compact_log::Event& e : block(blocks_.size() - 1))
             if (e.channel == end) {
                 inputs_->has_end_ = true;
@@ -125,11 +125,11 @@ void LogIndex::open_resim(const std::string& path, const resim::Resimulator& res
     const std::vector<std::uint8_t> header = block(0).front().data;
     resim_ = resimulator(header, *inputs_, path);
     take_geometry(resim_->events_at(first_step()));
-    if (geometry_.empty()) throw std::runtime_error(path + ": its re-simulation has no " + prefix_ + "/GEOMETRY");
+    if (geometry_.empty()) throw std::runtime_error(path + ": its re-simulation has no " + channels_.geometry());
 }
 
 void LogIndex::take_geometry(const std::vector<compact_log::Event>& events) {
-    const std::string geometry = prefix_ + "/GEOMETRY";
+    const std::string geometry = channels_.geometry();
     for (const compact_log::Event& e : events)
         if (e.channel == geometry) {
             troupe_lcm::world_geometry_t g{};
@@ -183,9 +183,9 @@ void LogIndex::export_lcmlog(const std::string& out) {
 
 void LogIndex::load(std::size_t i, Scene& scene) {
     scene.clear();
-    scene.take(prefix_ + "/GEOMETRY", geometry_.data(), geometry_.size(), 0.0);
+    scene.take(channels_.geometry(), geometry_.data(), geometry_.size(), 0.0);
     if (resim_) {
-        const std::string geometry = prefix_ + "/GEOMETRY";
+        const std::string geometry = channels_.geometry();
         for (const compact_log::Event& e : resim_->events_at(snapshots_.at(i).step))
             if (e.channel != geometry) scene.take(e.channel, e.data.data(), e.data.size(), 0.0);
         return;
@@ -193,7 +193,7 @@ void LogIndex::load(std::size_t i, Scene& scene) {
     if (compact_) {
         const Snapshot& s = snapshots_.at(i);
         const std::vector<compact_log::Event>& events = block(static_cast<std::size_t>(s.offset));
-        const std::string world = prefix_ + "/WORLD", geometry = prefix_ + "/GEOMETRY";
+        const std::string world = channels_.world(), geometry = channels_.geometry();
         for (std::size_t k = s.event; k < events.size(); ++k) {
             const compact_log::Event& e = events[k];
             if (k > s.event && e.channel == world) break;
@@ -209,7 +209,7 @@ void LogIndex::load(std::size_t i, Scene& scene) {
 }
 
 void LogIndex::feed_until_next_snapshot(Scene& scene) {
-    const std::string world = prefix_ + "/WORLD", geometry = prefix_ + "/GEOMETRY";
+    const std::string world = channels_.world(), geometry = channels_.geometry();
     while (const lcm::LogEvent* e = log_.readNextEvent()) {
         if (e->channel == world) break;
         if (e->channel == geometry) continue;  // already known

@@ -13,6 +13,7 @@
 // FIFO or a file of zeros is refused at once, and indexing stops when asked.
 #pragma once
 
+#include "channels.hpp"
 #include "compact_log.hpp"
 #include "resim_format.hpp"
 #include "scene.hpp"
@@ -102,7 +103,7 @@ private:
     std::size_t cached_block_ = static_cast<std::size_t>(-1);
     std::vector<compact_log::Event> cached_events_;
 
-    std::string prefix_;
+    Channels channels_;
     lcm::LogFile log_;
     std::int64_t trial_id_ = 0;
     std::vector<std::uint8_t> geometry_;  // the trial's first world_geometry_t, raw

@@ -56,20 +56,8 @@ const char* lift_name(std::int8_t l) { return l == 1 ? "down" : l == 2 ? "up" : 
 
 }  // namespace
 
-std::optional<std::string> Scene::robot_of(const std::string& channel, const std::string& suffix) const {
-    // <prefix>/<robot>/<suffix>
-    if (channel.size() <= prefix_.size() + suffix.size() + 2 || channel.compare(0, prefix_.size(), prefix_) != 0 ||
-        channel[prefix_.size()] != '/' || channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) != 0 ||
-        channel[channel.size() - suffix.size() - 1] != '/')
-        return std::nullopt;
-    std::string robot = channel.substr(prefix_.size() + 1, channel.size() - prefix_.size() - suffix.size() - 2);
-    if (robot.empty() || robot.find('/') != std::string::npos) return std::nullopt;
-    return robot;
-}
-
 bool Scene::take(const std::string& channel, const void* data, std::size_t size, double wall_time_s) {
-    const std::string p = prefix_ + "/";
-    if (channel == p + "GEOMETRY") {
+    if (channel == geometry_channel_) {
         troupe_lcm::world_geometry_t g{};
         if (!decode_message(data, size, g)) return false;
         if (geometry_ && geometry_->header.trial_id != g.header.trial_id) clear();
@@ -77,7 +65,7 @@ bool Scene::take(const std::string& channel, const void* data, std::size_t size,
         forget_robots_not_in_geometry();
         return true;
     }
-    if (channel == p + "WORLD") {
+    if (channel == world_channel_) {
         // Only the header now. On LCM's wire a message is its 8-byte type fingerprint, then its
         // fields in order, big-endian, a nested struct without a fingerprint of its own: the
         // header's trial_id and step are the int64s at bytes 8 and 16.
@@ -107,16 +95,16 @@ bool Scene::take(const std::string& channel, const void* data, std::size_t size,
         raw_step_ = h.step;
         return true;
     }
-    if (channel == p + "STATUS") {
+    if (channel == status_channel_) {
         troupe_lcm::trial_status_t s{};
         if (!decode_message(data, size, s)) return false;
         status_ = std::move(s);
         return true;
     }
-    if (const auto robot = robot_of(channel, "DATA")) {
+    if (const auto robot = channels_.robot_of_data(channel)) {
         return keep(data_, *robot, data, size);
     }
-    if (const auto robot = robot_of(channel, "STATE")) {
+    if (const auto robot = channels_.robot_of_state(channel)) {
         return keep(states_, *robot, data, size);
     }
     return false;

@@ -9,6 +9,8 @@
 // and decoded when a frame asks for them.
 #pragma once
 
+#include "channels.hpp"
+
 #include <troupe_lcm/trial_status_t.hpp>
 #include <troupe_lcm/world_geometry_t.hpp>
 #include <troupe_lcm/world_snapshot_t.hpp>
@@ -37,7 +39,9 @@ struct FrameOptions {
 
 class Scene {
 public:
-    explicit Scene(std::string channel_prefix) : prefix_(std::move(channel_prefix)) {}
+    explicit Scene(std::string channel_prefix)
+        : channels_(std::move(channel_prefix)), geometry_channel_(channels_.geometry()), world_channel_(channels_.world()),
+          status_channel_(channels_.status()) {}
 
     // Takes one message as it came off the wire (or out of a log). Returns
     // false for a channel the viewer does not use or bytes that do not decode.
@@ -74,12 +78,12 @@ public:
 
 private:
     nlohmann::json selected_json(int robot) const;
-    std::optional<std::string> robot_of(const std::string& channel, const std::string& suffix) const;
     // Keeps the bytes of a robot's message when the robot is one of the trial's (or, before the geometry, while few are known).
     bool keep(std::map<std::string, std::vector<std::uint8_t>>& latest, const std::string& robot, const void* data, std::size_t size);
     void forget_robots_not_in_geometry();
 
-    std::string prefix_;
+    Channels channels_;
+    std::string geometry_channel_, world_channel_, status_channel_;  // built once: take() compares every message's
     std::optional<troupe_lcm::world_geometry_t> geometry_;
     void decode_snapshot() const;
     mutable std::optional<troupe_lcm::world_snapshot_t> snapshot_;
