@@ -2,6 +2,7 @@
 
 #include <troupe_lcm/fiducial_item_t.hpp>
 #include <troupe_lcm/gripper_data_t.hpp>
+#include <troupe_lcm/robot_data_t.hpp>
 
 #include <algorithm>
 

@@ -4,11 +4,14 @@
 // A model's listed devices (fiducial finders, ...) come as lists, in its order.
 #pragma once
 
-#include <troupe_lcm/robot_data_t.hpp>
-
 #include <cstdint>
 #include <optional>
 #include <vector>
+
+// The wire type only by name: a controller that reads these proxies need not see the wire.
+namespace troupe_lcm {
+class robot_data_t;
+}  // namespace troupe_lcm
 
 namespace troupe::client {
 

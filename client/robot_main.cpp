@@ -134,7 +134,7 @@ static int program_main(int argc, char** argv) {
             params = load_params_file(params_path);
         } catch (const ParamsFileError& e) {
             std::fprintf(stderr, "troupe-robot: %s\n", e.what());
-            return 2;
+            return troupe::kExitUsage;
         }
     }
     if (print_params) {
@@ -155,7 +155,7 @@ static int program_main(int argc, char** argv) {
         if (!n.empty()) names.push_back(n);
     if (names.empty()) {
         std::fprintf(stderr, "troupe-robot: give --robot NAME or --robots A,B,...\n");
-        return 2;
+        return troupe::kExitUsage;
     }
     for (const std::string& n : names)
         if (const std::string why = troupe::robot_name_error(prefix, n); !why.empty()) {
@@ -174,7 +174,7 @@ static int program_main(int argc, char** argv) {
     }
 
     lcm::LCM lcm(troupe::url_to_listen_on(url));
-    if (!lcm_ok(lcm, url, "troupe-robot")) return 1;
+    if (!lcm_ok(lcm, url, "troupe-robot")) return troupe::kExitFailure;
     if (data_lane >= 0) data_url = troupe::data_lane_url(url, data_lane);
     if (data_lane >= 0 && data_url.empty()) {
         std::fprintf(stderr, "troupe-robot: --data-lane needs a udpm:// LCM URL with room for the lane's port\n");

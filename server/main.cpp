@@ -165,7 +165,7 @@ static int program_main(int argc, char** argv) {
         world = troupe::load_world_file(world_path);
     } catch (const troupe::WorldFileError& e) {
         std::fprintf(stderr, "troupe-server: %s\n", e.what());
-        return 2;
+        return troupe::kExitUsage;
     }
     if (app.count("--time-limit-s") > 0) {
         // The world key's own range and words, so the option and the file take the same values.

@@ -66,6 +66,10 @@ struct Pose2 {
     double yaw_rad = 0.0;
 
     Vec2 position() const { return {x_m, y_m}; }
+    // The rotations are written out rather than taken from Eigen::Rotation2D: the order of
+    // every multiply and add is then the source's, not that of an expression template that a
+    // version of Eigen or a vector unit may evaluate otherwise, and each reading's doubles
+    // (and the golden hashes built on them) rest on that order.
     // A point given in this pose's frame, expressed in the parent frame.
     Vec2 to_world(const Vec2& local) const {
         const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);

@@ -104,7 +104,7 @@ int cmd_trial(const TrialSpec& spec, const std::string& out, const std::string& 
     const TrialOutcome o = run_trial(spec, out, opt, g_stop);
     if (!o.ok) std::fprintf(stderr, "troupe-run: trial %s failed: %s\n", spec.key.c_str(), o.reason.c_str());
     else std::fprintf(stderr, "troupe-run: trial done: %s/results.json\n", out.c_str());
-    return o.ok ? 0 : 1;
+    return o.ok ? troupe::kExitOk : troupe::kExitFailure;
 }
 
 int cmd_experiment(const std::string& file, const std::string& engine, int jobs, const std::string& shard_text,
@@ -353,9 +353,9 @@ int cmd_experiment(const std::string& file, const std::string& engine, int jobs,
     write_outputs(out, "Experiment " + e.name, &keys, expected, plots);
     if (g_stop) {
         std::fprintf(stderr, "troupe-run: interrupted; %d trials finished this run are kept; run again to finish the rest\n", done);
-        return 130;
+        return troupe::kExitInterrupted;
     }
-    return failed > 0 ? 1 : 0;
+    return failed > 0 ? troupe::kExitFailure : troupe::kExitOk;
 }
 
 // Each trial folder arrives whole or not at all (copied beside its place, flushed, renamed);
@@ -542,9 +542,9 @@ static int program_main(int argc, char** argv) {
         }
         if (app.got_subcommand("keys")) {
             std::printf("%s\n", key_tables().dump(1).c_str());
-            return 0;
+            return troupe::kExitOk;
         }
-        if (app.got_subcommand("score")) return serve_scores(std::cin, std::cout) > 0 ? 1 : 0;
+        if (app.got_subcommand("score")) return serve_scores(std::cin, std::cout) > 0 ? troupe::kExitFailure : troupe::kExitOk;
         if (*experiment)
             return cmd_experiment(file, engine, jobs, shard_text, exp_out, timeout_s, !no_plots, port_base, record, record_format, launcher, hosts, threads, spin_us);
         return cmd_merge(dirs, merge_out, !no_plots);
