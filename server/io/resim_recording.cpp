@@ -35,7 +35,7 @@ void put_text(std::vector<std::uint8_t>& out, std::string_view s) {
     out.insert(out.end(), s.begin(), s.end());
 }
 
-enum Kind : std::uint8_t { kCommand = 1, kDetach = 2, kScheduled = 3, kEnded = 4, kHash = 5 };
+enum Kind : std::uint8_t { kCommand = 1, kDetach = 2, kScheduled = 3, kEnded = 4, kHash = 5, kMoved = 6 };
 
 // Reads the byte form back, for describe() and ended_with(); false at the end or at bytes it does not know.
 struct InputReader {
@@ -84,7 +84,8 @@ struct Input {
     std::uint64_t robot = 0;   // command, detach
     RobotCommand command;      // command (gripper: the wire's byte, checked by who uses it)
     std::uint8_t gripper = 0;  // command
-    std::string text;          // command: behaviour; detach: reason; scheduled: kind
+    std::string text;          // command: behaviour; detach: reason; scheduled: kind; moved: the object
+    Pose2 pose;                // moved
     std::uint8_t end = 0;      // ended: the TrialEnd byte
     std::uint64_t hash = 0;    // hash
 };
@@ -101,6 +102,7 @@ Read read_input(InputReader& r, Input& in) {
             break;
         case kDetach: ok = r.varint(in.robot) && r.text(in.text); break;
         case kScheduled: ok = r.text(in.text); break;
+        case kMoved: ok = r.text(in.text) && r.real(in.pose.x_m) && r.real(in.pose.y_m) && r.real(in.pose.yaw_rad); break;
         case kEnded: ok = r.byte(in.end); break;
         case kHash: ok = r.le(in.hash); break;
         default: break;
@@ -243,6 +245,14 @@ void InputBytes::scheduled(std::vector<std::uint8_t>& out, std::string_view kind
     put_text(out, kind);
 }
 
+void InputBytes::moved(std::vector<std::uint8_t>& out, std::string_view object, const Pose2& pose) {
+    out.push_back(kMoved);
+    put_text(out, object);
+    put_double(out, pose.x_m);
+    put_double(out, pose.y_m);
+    put_double(out, pose.yaw_rad);
+}
+
 void InputBytes::ended(std::vector<std::uint8_t>& out, TrialEnd reason) {
     out.push_back(kEnded);
     out.push_back(static_cast<std::uint8_t>(reason));
@@ -274,6 +284,9 @@ bool describe_one(InputReader& r, std::string& out) {
             break;
         case kDetach: text << "robot " << in.robot << " detached (" << in.text << ")"; break;
         case kScheduled: text << "a " << in.text << " world event from outside"; break;
+        case kMoved:
+            text << in.text << " moved from outside to x " << in.pose.x_m << " m, y " << in.pose.y_m << " m, yaw " << in.pose.yaw_rad << " rad";
+            break;
         case kEnded: text << "ended (" << name_of(static_cast<TrialEnd>(in.end)) << ")"; break;
         default: text << "state hash " << std::hex << in.hash; break;
     }
@@ -294,6 +307,19 @@ std::pair<std::string, std::string> InputBytes::first_difference(const std::vect
                           std::equal(a.begin() + static_cast<std::ptrdiff_t>(from_a), a.begin() + static_cast<std::ptrdiff_t>(ra.at),
                                      b.begin() + static_cast<std::ptrdiff_t>(from_b));
         if (!same) return {da, db};
+    }
+}
+
+std::string InputBytes::first_from_outside(const std::vector<std::uint8_t>& bytes) {
+    InputReader r{bytes};
+    while (true) {
+        InputReader at = r;
+        Input in;
+        if (read_input(r, in) != Read::Input) return "";
+        if (in.kind != kScheduled && in.kind != kMoved) continue;
+        std::string said;
+        describe_one(at, said);
+        return said;
     }
 }
 
@@ -354,6 +380,12 @@ void InputJournal::detach(int robot, std::string_view reason) {
 void InputJournal::scheduled(const WorldEvent& event) {
     const std::size_t from = pending_.size();
     InputBytes::scheduled(pending_, name_of(event.kind));
+    noted(std::numeric_limits<int>::max(), from);
+}
+
+void InputJournal::moved(std::string_view object, const Pose2& pose) {
+    const std::size_t from = pending_.size();
+    InputBytes::moved(pending_, object, pose);
     noted(std::numeric_limits<int>::max(), from);
 }
 

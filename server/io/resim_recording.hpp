@@ -72,11 +72,15 @@ public:
     static void command(std::vector<std::uint8_t>& out, int robot, const RobotCommand& c, std::string_view behaviour);
     static void detach(std::vector<std::uint8_t>& out, int robot, std::string_view reason);
     static void scheduled(std::vector<std::uint8_t>& out, std::string_view kind);
+    static void moved(std::vector<std::uint8_t>& out, std::string_view object, const Pose2& pose);
     static void ended(std::vector<std::uint8_t>& out, TrialEnd reason);
     static void hash(std::vector<std::uint8_t>& out, std::uint64_t state_hash);
     // The first input where two byte forms differ, as each says it, for errors
     // ("robot 2 command forward 0.1 m/s, ..."; "no input" where one has ended).
     static std::pair<std::string, std::string> first_difference(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b);
+    // The first change from outside the bytes record (a world event scheduled, a robot or puck
+    // moved), said in words; "" when there is none. A re-simulation cannot make such a change again.
+    static std::string first_from_outside(const std::vector<std::uint8_t>& bytes);
     // The end reason the bytes record, if any.
     static bool ended_with(const std::vector<std::uint8_t>& bytes, TrialEnd& reason);
     // Gives trial the commands and detaches the bytes record, as they were given, up to their end
@@ -87,8 +91,9 @@ public:
 
 // Collects a trial's inputs step by step: what the recorder writes and the re-simulation compares.
 // A step's inputs are in robot order (a robot's own in the order given), then the rest (scheduled
-// events, an end) as given, then the hash: the order in which robots' commands reach a server is
-// the network's, and changes nothing (each robot's command is its own).
+// events, moves from outside, an end) as given, then the hash. The order in which robots' commands
+// reach a server is the network's, and changes nothing (each robot's command is its own). Events and
+// moves from outside are kept so that a replay stops where they were given: it cannot make them again.
 class InputJournal final : public TrialInputObserver, public TrialHook {
 public:
     // Called with the step k and its inputs (those given during k - 1, and the hash of k when due)
@@ -106,6 +111,7 @@ public:
     void command(int robot, const RobotCommand& c, std::string_view behaviour) override;
     void detach(int robot, std::string_view reason) override;
     void scheduled(const WorldEvent& event) override;
+    void moved(std::string_view object, const Pose2& pose) override;
     void ended(TrialEnd reason) override;
     void pre_step(Trial& trial) override;
     void finished(Trial& trial) override;

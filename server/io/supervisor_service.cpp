@@ -49,17 +49,16 @@ void SupervisorService::schedule_event(const troupe_lcm::world_event_t& wire) {
 }
 
 void SupervisorService::set_pose(const troupe_lcm::supervisor_cmd_t& cmd) {
-    Simulation& sim = s_.sim;
     const Pose2 pose{cmd.x_m, cmd.y_m, cmd.yaw_rad};
     bool ok = false;
     if (cmd.object.rfind("puck:", 0) == 0) {
         try {
-            ok = sim.set_puck_pose(std::stoi(cmd.object.substr(5)), pose);
+            ok = s_.trial.move_puck(std::stoi(cmd.object.substr(5)), pose);
         } catch (...) {
             ok = false;
         }
     } else {
-        ok = sim.set_robot_pose(sim.robot_index(cmd.object), pose);
+        ok = s_.trial.move_robot(s_.sim.robot_index(cmd.object), pose);
     }
     if (!ok) {
         ++s_.counters.refused_set_pose;

@@ -38,6 +38,18 @@ void Trial::schedule(WorldEvent event) {
     events_.schedule(std::move(event), started_ ? step_index() + 1 : 0);
 }
 
+bool Trial::move_robot(int robot, const Pose2& pose) {
+    if (!sim_.set_robot_pose(robot, pose)) return false;
+    for (TrialInputObserver* o : input_observers_) o->moved(sim_.world().robots[static_cast<std::size_t>(robot)].name, pose);
+    return true;
+}
+
+bool Trial::move_puck(int puck, const Pose2& pose) {
+    if (!sim_.set_puck_pose(puck, pose)) return false;
+    for (TrialInputObserver* o : input_observers_) o->moved("puck:" + std::to_string(puck), pose);
+    return true;
+}
+
 const std::string& Trial::behaviour(int robot) const {
     static const std::string failed = "failed", none;
     if (static_cast<std::size_t>(robot) >= behaviours_.size()) return none;

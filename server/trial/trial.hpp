@@ -79,6 +79,10 @@ public:
     // A world event to apply at its step (at the next step when that has passed):
     // from the supervisor, or added before start().
     void schedule(WorldEvent event);
+    // A robot or puck moved at once, from outside (Simulation::set_robot_pose, set_puck_pose):
+    // false, and nothing changed or observed, for no such one or a pose it cannot take.
+    bool move_robot(int robot, const Pose2& pose);
+    bool move_puck(int puck, const Pose2& pose);
     // The world events applied at the start of the current step: what a driver
     // acts on (a robot process to kill, start or restart) before handing out its readings.
     std::span<const AppliedEvent> events_applied_now() const { return events_.applied_at(step_index()); }

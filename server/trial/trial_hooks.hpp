@@ -48,6 +48,9 @@ public:
     virtual void command(int robot, const RobotCommand& command, std::string_view behaviour) = 0;
     virtual void detach(int robot, std::string_view reason) = 0;
     virtual void scheduled(const WorldEvent& event) = 0;
+    // A robot or puck moved from outside (the supervisor's SET_POSE): object as the
+    // supervisor names it, a robot's name or "puck:<index>".
+    virtual void moved(std::string_view object, const Pose2& pose) = 0;
     virtual void ended(TrialEnd reason) = 0;
 };
 

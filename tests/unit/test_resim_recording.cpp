@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <functional>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -183,6 +184,59 @@ void check_ended_from_outside_at(std::int64_t end_at) {
 TEST(ResimRecording, ATrialEndedFromOutsideReplaysToTheSameEndAlsoBeforeItsFirstStep) {
     check_ended_from_outside_at(1234);
     check_ended_from_outside_at(0);  // stopped before it began (a runner told to stop at once)
+}
+
+namespace {
+
+// An env2 trial (Probabilistic, seed 11) recorded for re-simulation, changed from outside by
+// change after step 300 (a supervisor's SET_POSE or EVENT does the same to the Trial), run to step 600.
+std::string recorded_changed_from_outside(const std::string& name, const std::function<void(troupe::Trial&)>& change) {
+    const fs::path dir = fs::temp_directory_path() / ("troupe-resim-outside-" + name + "-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string world_file = TROUPE_SOURCE_DIR "/worlds/env2.yaml";
+    const troupe::WorldDef world = troupe::load_world_file(world_file);
+    troupe::InProcessTrial trial(world, "probabilistic", 11);
+    troupe::ResimHeader h = troupe::ResimHeader::of_trial(world, world_file, 11, "probabilistic", "");
+    h.trial_id = 5;
+    troupe::ResimRecorder resim((dir / "trial.trec").string(), h);
+    resim.watch(trial.trial());
+    trial.run(300);
+    change(trial.trial());
+    trial.run(600);
+    trial.trial().end(troupe::TrialEnd::Interrupted);
+    return (dir / "trial.trec").string();
+}
+
+}  // namespace
+
+TEST(ResimRecording, ATrialChangedFromOutsideReplaysUpToTheChangeAndThenSaysWhatChangedIt) {
+    const troupe::Pose2 pose{4.0, 2.0, 1.5};
+    const std::string moved_robot = recorded_changed_from_outside("robot", [&](troupe::Trial& t) { ASSERT_TRUE(t.move_robot(1, pose)); });
+    const std::string moved_puck = recorded_changed_from_outside("puck", [&](troupe::Trial& t) { ASSERT_TRUE(t.move_puck(3, pose)); });
+    const std::string failed = recorded_changed_from_outside("event", [](troupe::Trial& t) {
+        troupe::WorldEvent e;
+        e.kind = troupe::EventKind::RobotFail;
+        e.robot = "robot2";
+        t.schedule(e);
+    });
+    const std::string refused = recorded_changed_from_outside("refused", [&](troupe::Trial& t) {
+        ASSERT_FALSE(t.move_robot(1, troupe::Pose2{-5.0, 2.0, 0.0})) << "outside the arena";
+        ASSERT_FALSE(t.move_puck(100000, pose));
+    });
+    for (const std::string& trec : {moved_robot, moved_puck, failed}) {
+        SCOPED_TRACE(trec);
+        EXPECT_EQ(replay_error(trec, 299), "");
+        const std::string why = replay_error(trec, 300);
+        EXPECT_NE(why.find("trial.trec: the recorded trial was changed from outside during step 300 ("), std::string::npos) << why;
+        EXPECT_NE(why.find("), which a re-simulation cannot do again: it replays up to step 299"), std::string::npos) << why;
+    }
+    EXPECT_NE(replay_error(moved_robot, 300).find("(robot1 moved from outside to x 4 m, y 2 m, yaw 1.5 rad)"), std::string::npos);
+    EXPECT_NE(replay_error(moved_puck, 300).find("(puck:3 moved from outside to x 4 m"), std::string::npos);
+    EXPECT_NE(replay_error(failed, 300).find("(a robot_fail world event from outside)"), std::string::npos) << replay_error(failed, 300);
+    // A move refused changed nothing, and is not kept: the trial replays to its end.
+    EXPECT_EQ(replay_error(refused, 600), "");
+    for (const std::string& trec : {moved_robot, moved_puck, failed, refused}) fs::remove_all(fs::path(trec).parent_path());
 }
 
 TEST(ResimRecording, AFloorPlanImageChangedSinceTheRecordingIsAClearErrorNotAnotherTrial) {

@@ -65,6 +65,10 @@ private:
             return;  // past the end of a recording cut short: nothing to compare
         }
         if (*recorded == got) return;
+        if (const std::string outside = InputBytes::first_from_outside(*recorded); !outside.empty())
+            throw resim::ReplayError(where_ + ": the recorded trial was changed from outside during step " + std::to_string(step - 1) + " (" +
+                                     outside + "), which a re-simulation cannot do again: it replays up to step " +
+                                     std::to_string(step - 2) + "; a compact recording keeps such a trial whole");
         const auto [was, is] = InputBytes::first_difference(*recorded, got);
         throw resim::ReplayError(where_ + ": the re-simulation diverged from the recording at step " + std::to_string(step) +
                                  " (in the inputs given during step " + std::to_string(step - 1) + " or the state of step " +
