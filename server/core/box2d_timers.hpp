@@ -13,7 +13,12 @@
 //
 // A program gets the definitions by linking troupe_core: the Simulation calls
 // quiet_box2d_timers(), which pulls box2d_timers.cpp out of the archive.
-// Box2DTimers.ReadNoClockInAStep checks that they took effect.
+// Box2DTimers.ReadNoClockInAStep checks that they took effect. They do not
+// where libbox2d binds its own calls (linked -Bsymbolic-functions, or built
+// with hidden visibility), nor in a Python process that loaded libbox2d for
+// another module first: there its own timers run, every result the same and
+// the step slower, and that test fails to say so. A static libbox2d.a would
+// clash with them at link time, loudly (Debian ships none).
 #pragma once
 
 namespace troupe {

@@ -189,8 +189,10 @@ TEST(ResimRecording, ATrialEndedFromOutsideReplaysToTheSameEndAlsoBeforeItsFirst
 namespace {
 
 // An env2 trial (Probabilistic, seed 11) recorded for re-simulation, changed from outside by
-// change after step 300 (a supervisor's SET_POSE or EVENT does the same to the Trial), run to step 600.
-std::string recorded_changed_from_outside(const std::string& name, const std::function<void(troupe::Trial&)>& change) {
+// change once at steps have been taken (a supervisor's SET_POSE or EVENT does the same to the
+// Trial), run to step 600 and ended from outside.
+std::string recorded_changed_from_outside(const std::string& name, const std::function<void(troupe::Trial&)>& change,
+                                          std::int64_t at = 300) {
     const fs::path dir = fs::temp_directory_path() / ("troupe-resim-outside-" + name + "-" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
@@ -201,7 +203,7 @@ std::string recorded_changed_from_outside(const std::string& name, const std::fu
     h.trial_id = 5;
     troupe::ResimRecorder resim((dir / "trial.trec").string(), h);
     resim.watch(trial.trial());
-    trial.run(300);
+    trial.run(at);
     change(trial.trial());
     trial.run(600);
     trial.trial().end(troupe::TrialEnd::Interrupted);
@@ -236,7 +238,16 @@ TEST(ResimRecording, ATrialChangedFromOutsideReplaysUpToTheChangeAndThenSaysWhat
     EXPECT_NE(replay_error(failed, 300).find("(a robot_fail world event from outside)"), std::string::npos) << replay_error(failed, 300);
     // A move refused changed nothing, and is not kept: the trial replays to its end.
     EXPECT_EQ(replay_error(refused, 600), "");
-    for (const std::string& trec : {moved_robot, moved_puck, failed, refused}) fs::remove_all(fs::path(trec).parent_path());
+    // Before the first step (a supervisor's message while the server waits for its robots), and
+    // during the last, which an end from outside cut short.
+    auto move = [&](troupe::Trial& t) { ASSERT_TRUE(t.move_robot(1, pose)); };
+    const std::string first = recorded_changed_from_outside("first", move, 0), last = recorded_changed_from_outside("last", move, 600);
+    EXPECT_NE(replay_error(first, 0).find("changed from outside before its first step (robot1 moved"), std::string::npos) << replay_error(first, 0);
+    EXPECT_NE(replay_error(first, 0).find("none of its steps replays"), std::string::npos) << replay_error(first, 0);
+    EXPECT_EQ(replay_error(last, 599), "");
+    EXPECT_NE(replay_error(last, 600).find("changed from outside during step 600 (robot1 moved"), std::string::npos) << replay_error(last, 600);
+    EXPECT_NE(replay_error(last, 600).find("it replays up to step 599"), std::string::npos) << replay_error(last, 600);
+    for (const std::string& trec : {moved_robot, moved_puck, failed, refused, first, last}) fs::remove_all(fs::path(trec).parent_path());
 }
 
 TEST(ResimRecording, AFloorPlanImageChangedSinceTheRecordingIsAClearErrorNotAnotherTrial) {

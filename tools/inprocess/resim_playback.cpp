@@ -50,14 +50,18 @@ public:
         : inputs_(inputs), where_(where), recorded_by_(recorded_by) {}
 
     void step_inputs(const Trial&, std::int64_t step, const std::vector<std::uint8_t>& got) override {
-        compare(step, inputs_.at_step(step), got);
+        compare(step, step - 1, inputs_.at_step(step), got);
     }
     void end_inputs(const Trial& trial, bool step_of_its_own, const std::vector<std::uint8_t>& got) override {
-        compare(trial.step_index(), step_of_its_own ? inputs_.at_step(trial.step_index()) : inputs_.at_end(), got);
+        // Without a step of its own, the end's inputs were given during the step it cut short.
+        const std::int64_t k = trial.step_index();
+        compare(k, step_of_its_own ? k - 1 : k, step_of_its_own ? inputs_.at_step(k) : inputs_.at_end(), got);
     }
 
 private:
-    void compare(std::int64_t step, const std::vector<std::uint8_t>* recorded, const std::vector<std::uint8_t>& got) const {
+    // given_during: the step during which the recorded inputs were given (-1: before the first).
+    void compare(std::int64_t step, std::int64_t given_during, const std::vector<std::uint8_t>* recorded,
+                 const std::vector<std::uint8_t>& got) const {
         if (recorded == nullptr) {
             if (step <= inputs_.last_step())
                 throw resim::ReplayError(where_ + ": the recording has no inputs for step " + std::to_string(step) +
@@ -65,13 +69,17 @@ private:
             return;  // past the end of a recording cut short: nothing to compare
         }
         if (*recorded == got) return;
+        // A step is shown with the inputs given during it: the last one a replay shows is the one before the change.
         if (const std::string outside = InputBytes::first_from_outside(*recorded); !outside.empty())
-            throw resim::ReplayError(where_ + ": the recorded trial was changed from outside during step " + std::to_string(step - 1) + " (" +
-                                     outside + "), which a re-simulation cannot do again: it replays up to step " +
-                                     std::to_string(step - 2) + "; a compact recording keeps such a trial whole");
+            throw resim::ReplayError(where_ + ": the recorded trial was changed from outside " +
+                                     (given_during < 0 ? std::string("before its first step") : "during step " + std::to_string(given_during)) +
+                                     " (" + outside + "), which a re-simulation cannot do again: " +
+                                     (given_during < 1 ? std::string("none of its steps replays")
+                                                       : "it replays up to step " + std::to_string(given_during - 1)) +
+                                     "; a compact recording keeps such a trial whole");
         const auto [was, is] = InputBytes::first_difference(*recorded, got);
         throw resim::ReplayError(where_ + ": the re-simulation diverged from the recording at step " + std::to_string(step) +
-                                 " (in the inputs given during step " + std::to_string(step - 1) + " or the state of step " +
+                                 " (in the inputs given during step " + std::to_string(given_during) + " or the state of step " +
                                  std::to_string(step) + "): recorded " + was + "; re-simulated " + is + " (recorded by " + recorded_by_ +
                                  "; this is " + resim_build_name() + ")");
     }
