@@ -41,7 +41,7 @@ struct Round {
         trial.start();
         for (int i = 0; i < robots; ++i) {
             const std::string& name = trial.sim().world().robots[static_cast<std::size_t>(i)].name;
-            cmd_channels.push_back(troupe::Channels().command(name));
+            cmd_channels.push_back(channels.command(name));
             troupe_lcm::robot_cmd_t c{};
             c.header = {42, 0, name};
             c.position2d.vx_mps = 0.2;
