@@ -50,16 +50,8 @@ void SupervisorService::schedule_event(const troupe_lcm::world_event_t& wire) {
 
 void SupervisorService::set_pose(const troupe_lcm::supervisor_cmd_t& cmd) {
     const Pose2 pose{cmd.x_m, cmd.y_m, cmd.yaw_rad};
-    bool ok = false;
-    if (cmd.object.rfind("puck:", 0) == 0) {
-        try {
-            ok = s_.trial.move_puck(std::stoi(cmd.object.substr(5)), pose);
-        } catch (...) {
-            ok = false;
-        }
-    } else {
-        ok = s_.trial.move_robot(s_.sim.robot_index(cmd.object), pose);
-    }
+    const std::optional<int> puck = puck_of_object_name(cmd.object);
+    const bool ok = puck ? s_.trial.move_puck(*puck, pose) : s_.trial.move_robot(s_.sim.robot_index(cmd.object), pose);
     if (!ok) {
         ++s_.counters.refused_set_pose;
         s_.log("supervisor SET_POSE refused for '" + cmd.object + "' (no such object, home, or outside the arena)");

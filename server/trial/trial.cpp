@@ -1,6 +1,23 @@
 #include "trial.hpp"
 
+#include <charconv>
+
 namespace troupe {
+
+namespace {
+constexpr std::string_view kPuckPrefix = "puck:";
+}  // namespace
+
+std::string puck_object_name(int puck) { return std::string(kPuckPrefix) + std::to_string(puck); }
+
+std::optional<int> puck_of_object_name(std::string_view object) {
+    if (!object.starts_with(kPuckPrefix)) return std::nullopt;
+    const std::string_view digits = object.substr(kPuckPrefix.size());
+    int index = -1;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), index);
+    const bool whole = !digits.empty() && digits.front() != '-' && error == std::errc{} && end == digits.data() + digits.size();
+    return whole ? index : -1;
+}
 
 std::string_view name_of(TrialEnd end) {
     switch (end) {
@@ -46,7 +63,7 @@ bool Trial::move_robot(int robot, const Pose2& pose) {
 
 bool Trial::move_puck(int puck, const Pose2& pose) {
     if (!sim_.set_puck_pose(puck, pose)) return false;
-    for (TrialInputObserver* o : input_observers_) o->moved("puck:" + std::to_string(puck), pose);
+    for (TrialInputObserver* o : input_observers_) o->moved(puck_object_name(puck), pose);
     return true;
 }
 

@@ -31,6 +31,7 @@
 #include "world_events.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,6 +46,13 @@ enum class TrialEnd : std::uint8_t {
     Interrupted,   // stopped from outside before it could end (a signal)
     NoRobots,      // stopped before it could end: every robot gone, none back within the wait for robots
 };
+
+// Where robots and pucks share one space of names (the supervisor's SET_POSE, a
+// re-simulation recording's moves), a puck is "puck:<index>" (decimal digits only).
+std::string puck_object_name(int puck);
+// The index a "puck:" name gives, -1 when its digits are missing or malformed ("puck:3a",
+// "puck: 3", "puck:-1"); nullopt for a name without that prefix (a robot's).
+std::optional<int> puck_of_object_name(std::string_view object);
 
 // "running", "all_pucks_home", "time_limit", "supervisor", "signal", "no_robots".
 std::string_view name_of(TrialEnd end);

@@ -7,10 +7,10 @@
 // error at the first step they part, never another trial shown as this one;
 // and the server refuses, before anything runs, a recording it cannot keep.
 #include "scenario.hpp"
+#include "status_watch.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 #include <troupe_lcm/supervisor_cmd_t.hpp>
-#include <troupe_lcm/trial_status_t.hpp>
 #include <troupe_lcm/world_snapshot_t.hpp>
 
 #include <gtest/gtest.h>
@@ -103,22 +103,14 @@ TEST(RecordingScenario, ATrialEndedBySupervisorMidRoundReplaysToItsEnd) {
                                                                             "--algorithm", "timer", "--seed", "6", "--no-state",
                                                                             "--lcm-url", s.url()},
                                                    s.log()));
-    struct Heard {
-        std::int64_t trial_id = 0, step = 0;
-        void status(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::trial_status_t* m) {
-            trial_id = m->header.trial_id;
-            step = m->header.step;
-        }
-    } heard;
     lcm::LCM lcm(s.url());
     ASSERT_TRUE(lcm.good());
-    lcm.subscribe("TROUPE/STATUS", &Heard::status, &heard);
-    for (int k = 0; k < 1000 && heard.step < 150; ++k) lcm.handleTimeout(20);
-    ASSERT_GE(heard.step, 150) << s.log_text();
+    troupe::test::StatusWatch status(lcm);
+    ASSERT_TRUE(status.wait_for_step(150, 400)) << s.log_text();
     robots[3]->kill(SIGSTOP);
     std::this_thread::sleep_for(300ms);  // the round it is in: the other three have answered
     troupe_lcm::supervisor_cmd_t end{};
-    end.trial_id = heard.trial_id;
+    end.trial_id = status.trial_id();
     end.action = troupe_lcm::supervisor_cmd_t::END_TRIAL;
     lcm.publish("TROUPE/SUPERVISOR", &end);
     ASSERT_EQ(server.wait_for(30s), 0) << s.log_text();

@@ -3,12 +3,12 @@
 // in_netns.sh) and on its own port. Each asserts what a user would check in
 // the results file or on the wire.
 #include "scenario.hpp"
+#include "status_watch.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 #include <nlohmann/json.hpp>
 #include <troupe_lcm/robot_cmd_t.hpp>
 #include <troupe_lcm/supervisor_cmd_t.hpp>
-#include <troupe_lcm/trial_status_t.hpp>
 #include <troupe_lcm/world_event_t.hpp>
 
 #include <gtest/gtest.h>
@@ -22,6 +22,7 @@
 using nlohmann::json;
 using troupe::test::Process;
 using troupe::test::Scene;
+using troupe::test::StatusWatch;
 using troupe::test::kBin;
 using namespace std::chrono_literals;
 
@@ -383,23 +384,18 @@ TEST(Scenario, ASupervisorEventAppliesAtTheStepItNamesAndIsRecordedLikeAScripted
     lcm::LCM lcm(s.url());
     ASSERT_TRUE(lcm.good());
     struct Heard {
-        std::int64_t trial_id = 0, step = 0;
         std::vector<troupe_lcm::world_event_t> events;
-        void status(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::trial_status_t* m) {
-            trial_id = m->header.trial_id;
-            step = m->header.step;
-        }
         void event(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::world_event_t* m) { events.push_back(*m); }
     } heard;
-    lcm.subscribe("TROUPE/STATUS", &Heard::status, &heard);
+    StatusWatch status(lcm);
     lcm.subscribe("TROUPE/EVENT", &Heard::event, &heard);
-    for (int k = 0; k < 100 && heard.step < 10; ++k) lcm.handleTimeout(50);
-    ASSERT_GT(heard.trial_id, 0);
-    ASSERT_LT(heard.step, 250) << "the trial got too far before the event was sent";
+    status.wait_for_step(10);
+    ASSERT_GT(status.trial_id(), 0);
+    ASSERT_LT(status.step(), 250) << "the trial got too far before the event was sent";
     troupe_lcm::supervisor_cmd_t cmd{};
-    cmd.trial_id = heard.trial_id;
+    cmd.trial_id = status.trial_id();
     cmd.action = troupe_lcm::supervisor_cmd_t::EVENT;
-    cmd.event.header = {heard.trial_id, 300, ""};
+    cmd.event.header = {status.trial_id(), 300, ""};
     cmd.event.kind = troupe_lcm::world_event_t::PUCK_REMOVE;
     cmd.event.pucks = troupe_lcm::world_event_t::PUCKS_ALL;
     lcm.publish("TROUPE/SUPERVISOR", &cmd);
@@ -419,4 +415,50 @@ TEST(Scenario, ASupervisorEventAppliesAtTheStepItNamesAndIsRecordedLikeAScripted
     ASSERT_EQ(heard.events.size(), 1u) << "announced on TROUPE/EVENT";
     EXPECT_TRUE(heard.events[0].applied);
     EXPECT_EQ(heard.events[0].header.step, 300);
+}
+
+// A supervisor's SET_POSE over LCM moves a robot and a puck at once; names that are neither a
+// robot's nor exactly "puck:<index>" are refused and counted, and change nothing.
+TEST(Scenario, ASupervisorMovesARobotAndAPuckAndRefusesANameThatIsNeither) {
+    Scene s;
+    const std::string world = s.write_world(
+        "w.yaml", one_robot_world(600, "pucks: {list: [{x_m: 4, y_m: 4, colour: red}, {x_m: 4, y_m: 2, colour: blue}]}\n"));
+    std::vector<std::string> args = server_args(s, world, "r.json");
+    args.insert(args.end(), {"--pace", "100"});
+    Process server(args, s.log());
+    Process robot(robot_args(s, "robot0", {"--mode", "idle"}), s.log());
+    lcm::LCM lcm(s.url());
+    ASSERT_TRUE(lcm.good());
+    StatusWatch status(lcm);
+    status.wait_for_step(10);
+    ASSERT_GT(status.trial_id(), 0);
+    troupe_lcm::supervisor_cmd_t cmd{};
+    cmd.trial_id = status.trial_id();
+    cmd.action = troupe_lcm::supervisor_cmd_t::SET_POSE;
+    auto set_pose = [&](const std::string& object, double x, double y, double yaw) {
+        cmd.object = object;
+        cmd.x_m = x;
+        cmd.y_m = y;
+        cmd.yaw_rad = yaw;
+        lcm.publish("TROUPE/SUPERVISOR", &cmd);
+    };
+    set_pose("robot0", 2.5, 5.0, 0.5);
+    set_pose("puck:1", 5.0, 5.0, 0.0);
+    for (const char* neither : {"puck:1x", "puck: 0", "puck:-1", "puck:2", "robot9"}) set_pose(neither, 5.0, 1.0, 0.0);
+    ASSERT_TRUE(status.wait_for_step(status.step() + 20)) << "the moves are applied before the trial ends";
+    troupe_lcm::supervisor_cmd_t end{};
+    end.trial_id = status.trial_id();
+    end.action = troupe_lcm::supervisor_cmd_t::END_TRIAL;
+    lcm.publish("TROUPE/SUPERVISOR", &end);
+    ASSERT_EQ(server.wait_for(30s), 0) << s.log_text();
+    const json r = s.results("r.json");
+    EXPECT_EQ(r["status"], "ended");
+    EXPECT_EQ(r["counters"]["refused_set_pose"], 5);
+    EXPECT_NEAR(r["robots"][0]["x_m"].get<double>(), 2.5, 1e-6) << "an idle robot stays where it was put";
+    EXPECT_NEAR(r["robots"][0]["y_m"].get<double>(), 5.0, 1e-6);
+    EXPECT_NEAR(r["robots"][0]["yaw_rad"].get<double>(), 0.5, 1e-6);
+    EXPECT_NEAR(r["pucks"][1]["x_m"].get<double>(), 5.0, 1e-6);
+    EXPECT_NEAR(r["pucks"][1]["y_m"].get<double>(), 5.0, 1e-6);
+    EXPECT_NEAR(r["pucks"][0]["x_m"].get<double>(), 4.0, 1e-6) << "no name moved puck 0";
+    EXPECT_NEAR(r["pucks"][0]["y_m"].get<double>(), 4.0, 1e-6);
 }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,15 @@ TEST(Trial, HooksRunInTheDocumentedOrderAndFinishedOnce) {
                                              "a post 1", "b post 1", "a finished 2", "b finished 2"}));
     EXPECT_EQ(t.end_reason(), TrialEnd::TimeLimit);
     EXPECT_EQ(status_of(t.end_reason()), "truncated");
+}
+
+TEST(Trial, APuckIsNamedByItsIndexAndOnlyThatExactNameGivesTheIndexBack) {
+    EXPECT_EQ(puck_object_name(3), "puck:3");
+    for (int k : {0, 7, 120}) EXPECT_EQ(puck_of_object_name(puck_object_name(k)), k);
+    EXPECT_EQ(puck_of_object_name("robot1"), std::nullopt);  // not a puck's name: a robot's
+    EXPECT_EQ(puck_of_object_name("pucks:1"), std::nullopt);
+    for (const char* bad : {"puck:", "puck:3a", "puck: 3", "puck:-1", "puck:+3", "puck:3.0", "puck:99999999999"})
+        EXPECT_EQ(puck_of_object_name(bad), -1) << bad;
 }
 
 TEST(Trial, EndingFromOutsideRunsTheFinishedHooks) {
