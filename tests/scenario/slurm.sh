@@ -24,11 +24,11 @@ source "$root/tests/scenario/slurm_cluster.sh"
 dir=$(mktemp -d /tmp/troupe-slurm-XXXXXX)
 # Long commands run as background jobs the script waits for (run_waited), so that a signal
 # to the script is acted on at once, and the job is ended before the cluster is stopped.
-# "on_node N CMD" is run as nsenter's command line, so that the job's pid is CMD's own; each
-# job dies with the script, should the script be killed outright.
+# "on_node N CMD" is run as node N's nsenter line (slurm_cluster.sh), so that the job's pid is
+# CMD's own; each job dies with the script, should the script be killed outright.
 waited=
 as_command() {
-  if [[ $1 == on_node ]]; then set -- nsenter -t "${cluster_holders[$(($2 - 1))]}" -n -u "${@:3}"; fi
+  if [[ $1 == on_node ]]; then node_enter_line "$2"; set -- "${node_enter[@]}" "${@:3}"; fi
   command=(setpriv --pdeathsig KILL "$@")
 }
 run_waited() {
@@ -177,7 +177,8 @@ launcher)
   # Each robot notes the node and the job step it runs as, and its network namespace, before it starts (a
   # trial of a second leaves no time to watch the processes).
   note='echo "$SLURMD_NODENAME $SLURM_JOB_ID.$SLURM_STEP_ID $(readlink /proc/self/ns/net)" >>'"$dir/robot_steps"'; exec "$0" "$@"'
-  setpriv --pdeathsig KILL nsenter -t "${cluster_holders[0]}" -n -u timeout 300 salloc --quiet --nodes=2 --ntasks-per-node=2 "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/two" \
+  node_enter_line 1
+  setpriv --pdeathsig KILL "${node_enter[@]}" timeout 300 salloc --quiet --nodes=2 --ntasks-per-node=2 "$bin/troupe-run" --no-plots "${trial[@]}" --out "$dir/two" \
     --launcher "srun --nodes=1 --ntasks=1 --exclusive --quiet -w {host} sh -c '$note' {command}" --hosts node1,node2 >"$dir/two.out" 2>&1 &
   runner=$! waited=$!
   wait $runner || fail "the trial with robots on two Slurm nodes failed: $(tail -20 "$dir/two.out")"

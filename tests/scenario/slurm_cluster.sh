@@ -23,7 +23,10 @@ cluster_holders=() cluster_daemons=() cluster_watchdog=
 
 cluster_say() { printf 'slurm_cluster: %s\n' "$*" >&2; }
 
-on_node() { local n=$1; shift; nsenter -t "${cluster_holders[$((n - 1))]}" -n -u "$@"; }
+# The command line that enters node N's namespaces, in node_enter[]: nsenter's, which runs the
+# command as its own process, so that a job's pid is the command's.
+node_enter_line() { node_enter=(nsenter -t "${cluster_holders[$(($1 - 1))]}" -n -u); }
+on_node() { node_enter_line "$1"; shift; "${node_enter[@]}" "$@"; }
 
 cluster_start() {
   cluster_dir=$1 cluster_nodes=$2
@@ -115,10 +118,12 @@ EOF
     ((SECONDS < deadline)) || { cluster_say "munged did not start: $(tail -5 "$d/log/munged.log" "$d/log/munged.err" 2>&1)"; return 1; }
     sleep 0.1
   done
-  setpriv --pdeathsig KILL nsenter -t "${cluster_holders[0]}" -n -u slurmctld -D -c -f "$d/slurm.conf" 2>>"$d/log/slurmctld.err" &
+  node_enter_line 1
+  setpriv --pdeathsig KILL "${node_enter[@]}" slurmctld -D -c -f "$d/slurm.conf" 2>>"$d/log/slurmctld.err" &
   cluster_daemons+=($!)
   for ((n = 1; n <= cluster_nodes; n++)); do
-    setpriv --pdeathsig KILL nsenter -t "${cluster_holders[$((n - 1))]}" -n -u slurmd -D -f "$d/slurm.conf" 2>>"$d/log/slurmd-node$n.err" &
+    node_enter_line "$n"
+    setpriv --pdeathsig KILL "${node_enter[@]}" slurmd -D -f "$d/slurm.conf" 2>>"$d/log/slurmd-node$n.err" &
     cluster_daemons+=($!)
   done
   # Up when every node is idle.
