@@ -20,9 +20,10 @@ endif()
 # from one build site to another.
 add_compile_options(-ffp-contract=off)
 
-# Debug information names the sources relative to the clone (./server/...), so that two clones
-# compile the same objects: a compiler cache then serves the sanitizer and fuzz builds of one
-# clone from another's (ccache leaves the build directory out of its hash with this flag).
+# Debug information names the sources relative to the clone, not by absolute path, so that
+# two clones compile the same objects: a compiler cache then serves the sanitizer and fuzz
+# builds of one clone from another's (ccache leaves the build directory out of its hash with
+# this flag).
 add_compile_options("-fdebug-prefix-map=${PROJECT_SOURCE_DIR}=.")
 
 # The libraries are linked into the Python extension module too, so they are
