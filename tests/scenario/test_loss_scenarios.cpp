@@ -6,9 +6,9 @@
 // measured round trips, bring every step through.
 #include "lcm_lanes.hpp"
 #include "scenario.hpp"
+#include "status_watch.hpp"
 
 #include <lcm/lcm-cpp.hpp>
-#include <troupe_lcm/trial_status_t.hpp>
 
 #include <gtest/gtest.h>
 
@@ -118,15 +118,8 @@ json course_of(json r) {
 // Waits until the trial's STATUS says it has passed step, or until timeout.
 bool wait_for_step(const Scene& s, std::int64_t step, std::chrono::milliseconds timeout) {
     lcm::LCM lcm(s.url());
-    std::int64_t heard = -1;
-    struct On {
-        std::int64_t* heard;
-        void status(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::trial_status_t* m) { *heard = m->header.step; }
-    } on{&heard};
-    lcm.subscribe("TROUPE/STATUS", &On::status, &on);
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (heard < step && std::chrono::steady_clock::now() < until) lcm.handleTimeout(20);
-    return heard >= step;
+    troupe::test::StatusWatch status(lcm);
+    return status.wait_for_step(step, timeout);
 }
 
 }  // namespace

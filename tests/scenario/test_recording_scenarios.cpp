@@ -106,7 +106,7 @@ TEST(RecordingScenario, ATrialEndedBySupervisorMidRoundReplaysToItsEnd) {
     lcm::LCM lcm(s.url());
     ASSERT_TRUE(lcm.good());
     troupe::test::StatusWatch status(lcm);
-    ASSERT_TRUE(status.wait_for_step(150, 400)) << s.log_text();
+    ASSERT_TRUE(status.wait_for_step(150, 20s)) << s.log_text();
     robots[3]->kill(SIGSTOP);
     std::this_thread::sleep_for(300ms);  // the round it is in: the other three have answered
     troupe_lcm::supervisor_cmd_t end{};

@@ -6,6 +6,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 
@@ -19,14 +20,15 @@ public:
     StatusWatch(const StatusWatch&) = delete;  // the subscription holds this object's address
     StatusWatch& operator=(const StatusWatch&) = delete;
 
-    // Listens until a STATUS says the trial has reached `step`, for at most tries × 50 ms; true if it did.
-    bool wait_for_step(std::int64_t step, int tries = 100) {
-        for (int k = 0; k < tries && step_ < step; ++k) lcm_.handleTimeout(50);
+    // Listens until a STATUS says the trial has reached `step`, or until the timeout has passed; true if it did.
+    bool wait_for_step(std::int64_t step, std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
+        const auto until = std::chrono::steady_clock::now() + timeout;
+        while (step_ < step && std::chrono::steady_clock::now() < until) lcm_.handleTimeout(20);
         return step_ >= step;
     }
 
     std::int64_t trial_id() const { return trial_id_; }  // 0 until a STATUS came
-    std::int64_t step() const { return step_; }
+    std::int64_t step() const { return step_; }         // -1 until a STATUS came
 
 private:
     void on_status(const lcm::ReceiveBuffer*, const std::string&, const troupe_lcm::trial_status_t* m) {
@@ -36,7 +38,7 @@ private:
 
     lcm::LCM& lcm_;
     std::int64_t trial_id_ = 0;
-    std::int64_t step_ = 0;
+    std::int64_t step_ = -1;
 };
 
 }  // namespace troupe::test
